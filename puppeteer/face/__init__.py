@@ -1,0 +1,1 @@
+"""The face model: mesh and regions, muscle rig, solver and face state."""
