@@ -1,0 +1,130 @@
+"""The base class of every input source (MIDI port, HID pad, serial box, OSC server, simulator).
+
+Template method, as mido's ports: the public ``start``/``stop``/``status`` own the reader thread,
+the connection state and the counters; a subclass implements only
+
+- ``_open()``: connect to the device; raise DeviceUnavailable if it is not there (yet),
+- ``_read(timeout)``: return the events that arrived within about ``timeout`` seconds (possibly
+  none); raise DeviceLost when the device went away,
+- ``_close()``: release it (called after a loss too; must not raise).
+
+The thread reconnects after a loss every ``reconnect_interval`` seconds, so unplugging and
+replugging a controller mid-show needs nothing from the performer. Junk from a device is the
+subclass's to count in ``self.bad`` (never raise for it). Nothing here blocks the main loop.
+"""
+
+from __future__ import annotations
+
+import logging
+import threading
+import time
+from collections import Counter
+
+from puppeteer.inputs.events import ControlEvent, EventQueue
+
+log = logging.getLogger(__name__)
+
+
+class DeviceUnavailable(Exception):
+    """The device cannot be opened now (absent, busy, subsystem missing)."""
+
+
+class DeviceLost(Exception):
+    """The device went away while open (unplugged, read error)."""
+
+
+class InputSource:
+    """Base of all input sources; see the module docstring for the subclass contract."""
+
+    #: how the source's state reads in ``status``: connecting, connected, lost, closed
+    reconnect_interval = 0.5
+    read_timeout = 0.02
+
+    def __init__(self, name: str, queue: EventQueue) -> None:
+        self.name = name
+        self.queue = queue
+        self.status = "connecting"
+        self.message = ""
+        self.events = 0
+        self.bad: Counter[str] = Counter()
+        self.losses = 0
+        self._stop = threading.Event()
+        self._thread: threading.Thread | None = None
+        self._status_lock = threading.Lock()
+
+    # -- public API ------------------------------------------------------------------------
+    def start(self) -> "InputSource":
+        if self._thread is None:
+            self._thread = threading.Thread(target=self._run, name=f"input:{self.name}", daemon=True)
+            self._thread.start()
+        return self
+
+    def stop(self, timeout: float = 1.0) -> None:
+        self._stop.set()
+        if self._thread is not None:
+            self._thread.join(timeout)
+            self._thread = None
+        self._set_status("closed")
+
+    def __enter__(self) -> "InputSource":
+        return self.start()
+
+    def __exit__(self, *exc) -> None:
+        self.stop()
+
+    @property
+    def alive(self) -> bool:
+        return self._thread is not None and self._thread.is_alive()
+
+    def emit(self, event: ControlEvent) -> None:
+        """Queue one event (subclasses may call this from ``_read`` instead of returning)."""
+        self.events += 1
+        self.queue.put(event)
+
+    # -- subclass hooks --------------------------------------------------------------------
+    def _open(self) -> None:
+        raise NotImplementedError
+
+    def _read(self, timeout: float) -> list[ControlEvent]:
+        raise NotImplementedError
+
+    def _close(self) -> None:
+        pass
+
+    # -- the reader thread -----------------------------------------------------------------
+    def _set_status(self, status: str, message: str = "") -> None:
+        with self._status_lock:
+            if status != self.status or message != self.message:
+                if status == "lost" and self.status == "connected":
+                    self.losses += 1
+                self.status, self.message = status, message
+                log.info("input %s: %s %s", self.name, status, message)
+
+    def _run(self) -> None:
+        opened = False
+        while not self._stop.is_set():
+            if not opened:
+                try:
+                    self._open()
+                    opened = True
+                    self._set_status("connected")
+                except DeviceUnavailable as exc:
+                    self._set_status("lost" if self.status in ("connected", "lost") else "connecting", str(exc))
+                    self._stop.wait(self.reconnect_interval)
+                    continue
+            try:
+                for event in self._read(self.read_timeout):
+                    self.emit(event)
+            except DeviceLost as exc:
+                self._safe_close()
+                opened = False
+                self._set_status("lost", str(exc))
+                self._stop.wait(self.reconnect_interval)
+        if opened:
+            self._safe_close()
+
+    def _safe_close(self) -> None:
+        try:
+            self._close()
+        except Exception:  # a device failing while closing must not kill the thread
+            log.exception("input %s: error while closing", self.name)
