@@ -76,6 +76,20 @@ class InputSource:
     def alive(self) -> bool:
         return self._thread is not None and self._thread.is_alive()
 
+    def device_status(self) -> dict[str, str]:
+        """Status of each device this source reads, by the name its events carry in ``device``.
+
+        A source that reads several devices (all MIDI ports matching a pattern) reports each one,
+        so the mapping layer can hold or ease exactly the controls of a device that was lost.
+        """
+        return {self.name: self.status}
+
+    def send_feedback(self, device: str, control: str, value: float) -> bool:
+        """Show ``value`` (0..1) on ``control`` of ``device`` if the source can (LED rings,
+        motor faders). Must never block the caller; returns False when the source has no way to
+        show values. The default source cannot."""
+        return False
+
     def emit(self, event: ControlEvent) -> None:
         """Queue one event (subclasses may call this from ``_read`` instead of returning)."""
         self.events += 1

@@ -1,0 +1,44 @@
+"""Values back to MIDI messages, for feedback to controllers that can show them.
+
+LED rings, button LEDs and motor faders display what they receive on the address they send on,
+so feedback is the inverse of decoding: a control address and a 0..1 value become the messages
+that would have produced that value. Buttons and pads light with the profile's ``on`` value (127
+by default) above one half and ``off`` below. Kinds that cannot be shown (program change,
+aftertouch) give no messages.
+"""
+
+from __future__ import annotations
+
+import mido
+
+from puppeteer.inputs.midi import address as midi_address
+
+
+def feedback_messages(address_text: str, value: float, on: int = 127, off: int = 0,
+                      button: bool = False) -> list[mido.Message]:
+    """Messages that show ``value`` (0..1) on the control at ``address_text``."""
+    addr = midi_address.parse(address_text)
+    if addr.channel is None:
+        return []
+    ch = addr.channel - 1
+    value = min(1.0, max(0.0, float(value)))
+    seven = round(value * 127)
+    fourteen = round(value * 16383)
+    if addr.kind == "cc":
+        data = (on if value >= 0.5 else off) if button else seven
+        return [mido.Message("control_change", channel=ch, control=addr.number, value=data)]
+    if addr.kind == "note":
+        vel = on if value >= 0.5 else off
+        if vel == 0:
+            return [mido.Message("note_off", channel=ch, note=addr.number, velocity=0)]
+        return [mido.Message("note_on", channel=ch, note=addr.number, velocity=vel)]
+    if addr.kind == "cc14":
+        return [mido.Message("control_change", channel=ch, control=addr.number, value=fourteen >> 7),
+                mido.Message("control_change", channel=ch, control=addr.number + 32, value=fourteen & 127)]
+    if addr.kind in ("nrpn", "rpn"):
+        sel = (99, 98) if addr.kind == "nrpn" else (101, 100)
+        cc = [(sel[0], addr.number >> 7), (sel[1], addr.number & 127), (6, fourteen >> 7), (38, fourteen & 127)]
+        return [mido.Message("control_change", channel=ch, control=c, value=v) for c, v in cc]
+    if addr.kind == "pitchbend":
+        return [mido.Message("pitchwheel", channel=ch, pitch=fourteen - 8192)]
+    return []

@@ -1,0 +1,200 @@
+"""The mapping engine: control events in, face-state changes, app actions and feedback out.
+
+The main loop calls ``step(events, now)`` once per frame with what it drained from the event
+queue. The engine knows no devices: events are matched to bindings by control address (and by
+the binding's device selector), app actions go to callbacks the app registers with
+``on_action``, and feedback goes to whichever attached sources report a matching device. It
+writes a target only when one of its bindings produced a new value, so presets, the panel and
+take playback can set the face too; a binding notices such an outside change (the target no
+longer holds what the engine last wrote) and takes over again according to its takeover mode.
+
+A mapping is swapped in only after it loaded completely (``try_load`` keeps the previous one
+and returns the one-line error), so a typo in a hot-reloaded file never takes the face down.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections import Counter, OrderedDict, defaultdict
+from pathlib import Path
+from typing import Callable
+
+from puppeteer.errors import UserError
+from puppeteer.face.controls import FaceState
+from puppeteer.inputs.events import ControlEvent
+from puppeteer.inputs.midi.address import any_channel
+from puppeteer.inputs.select import selects
+from puppeteer.mapping.binding import Binding, target_range
+from puppeteer.mapping.combine import combine
+from puppeteer.mapping.feedback import Feedback
+from puppeteer.mapping.loader import Mapping, load_mapping
+
+log = logging.getLogger(__name__)
+ActionCallback = Callable[[str | None, ControlEvent], None]
+
+
+class MappingEngine:
+    status_interval = 0.1   # how often device loss is checked (s)
+    max_activity = 512
+
+    def __init__(self, state: FaceState, mapping: Mapping | None = None) -> None:
+        self.state = state
+        self.mapping: Mapping | None = None
+        self.bindings: list[Binding] = []
+        self.sources: list = []
+        self.stats: Counter[str] = Counter()
+        self.unhandled_actions: Counter[str] = Counter()
+        self.activity: OrderedDict[tuple[str, str], tuple[float, float]] = OrderedDict()
+        self._actions: dict[str, list[ActionCallback]] = defaultdict(list)
+        self._observers: list[Callable[[ControlEvent], None]] = []
+        self._index: dict[str, list[Binding]] = {}
+        self._wild: dict[str, list[Binding]] = {}
+        self._live: set[Binding] = set()
+        self._written: dict[str, float] = {}
+        self._contrib: dict[str, dict[int, float]] = defaultdict(dict)
+        self._device_state: dict[str, str] = {}
+        self._next_status = 0.0
+        self.feedback = Feedback(self)
+        if mapping is not None:
+            self.use(mapping)
+
+    # -- configuration ---------------------------------------------------------------------
+    def load(self, path: Path | str) -> Mapping:
+        """Load and use a mapping file; UserError (and the old mapping kept) if it is bad."""
+        mapping = load_mapping(path, self.state.space)
+        self.use(mapping)
+        return mapping
+
+    def try_load(self, path: Path | str) -> str | None:
+        """Like ``load`` but returns the error line instead of raising (hot reload)."""
+        try:
+            self.load(path)
+        except UserError as exc:
+            log.warning("%s", exc)
+            return str(exc)
+        return None
+
+    def use(self, mapping: Mapping) -> None:
+        bindings = [Binding(spec, self.state.space, i) for i, spec in enumerate(mapping.bindings)]
+        index: dict[str, list[Binding]] = defaultdict(list)
+        wild: dict[str, list[Binding]] = defaultdict(list)
+        for b in bindings:
+            (wild if ":*" in b.spec.address else index)[b.spec.address].append(b)
+        self.mapping, self.bindings = mapping, bindings
+        self._index, self._wild = dict(index), dict(wild)
+        self._live.clear()
+        self._contrib.clear()
+        self.feedback.reset()
+
+    def on_action(self, name: str, callback: ActionCallback) -> None:
+        """Call ``callback(arg, event)`` when a control fires ``name`` (e.g. "preset", arg "smile")."""
+        self._actions[name].append(callback)
+
+    def observe(self, callback: Callable[[ControlEvent], None]) -> None:
+        """Also hand every event to ``callback`` (MIDI learn, recorders, the overlay)."""
+        self._observers.append(callback)
+
+    def attach(self, source) -> None:
+        """Use ``source`` for device status (hold/ease on loss) and feedback."""
+        if source not in self.sources:
+            self.sources.append(source)
+
+    # -- the per-frame entry point ---------------------------------------------------------
+    def step(self, events: list[ControlEvent], now: float | None = None) -> None:
+        now = time.monotonic() if now is None else now
+        for ev in events:
+            self.process(ev, now)
+        self.update(now)
+
+    def process(self, ev: ControlEvent, now: float) -> None:
+        self.stats["events"] += 1
+        for observer in list(self._observers):
+            observer(ev)
+        self.activity[(ev.device, ev.control)] = (ev.value, ev.timestamp)
+        self.activity.move_to_end((ev.device, ev.control))
+        if len(self.activity) > self.max_activity:
+            self.activity.popitem(last=False)
+        found = self._index.get(ev.control, ())
+        if self._wild:
+            found = list(found) + self._wild.get(any_channel(ev.control), [])
+        matched = False
+        for b in found:
+            if not selects(b.spec.device, ev.device):
+                continue
+            matched = True
+            self._feed(b, ev, now)
+        self.stats["matched" if matched else "unmatched"] += 1
+
+    def _feed(self, b: Binding, ev: ControlEvent, now: float) -> None:
+        current = b.reference(self.state)
+        if b.targets and self._moved_elsewhere(b):
+            b.retake(current, now)
+        b.last_event = now
+        result = b.feed(ev, current, now)
+        if result == "press":
+            self._fire(b, ev)
+        elif result:
+            self._live.add(b)
+
+    def _moved_elsewhere(self, b: Binding) -> bool:
+        target = b.targets[0][0]
+        if target not in self._written:
+            return False
+        return abs(self.state.get(target) - self._written[target]) > 1e-9
+
+    def _fire(self, b: Binding, ev: ControlEvent) -> None:
+        name = b.spec.action
+        self.stats["actions"] += 1
+        callbacks = self._actions.get(name)
+        if not callbacks:
+            self.unhandled_actions[name] += 1
+            return
+        for callback in callbacks:
+            try:
+                callback(b.spec.action_arg, ev)
+            except Exception:  # an app callback failing must not stop the input pipeline
+                log.exception("action %s failed", name)
+                self.stats["action_errors"] += 1
+
+    def update(self, now: float) -> None:
+        """Advance smoothing, envelopes and easing; write changed targets; send feedback."""
+        if now >= self._next_status:
+            self._next_status = now + self.status_interval
+            self._check_devices(now)
+        dirty: dict[str, int] = {}
+        for b in list(self._live):
+            if b.update(now):
+                for target, value in b.outputs():
+                    self._contrib[target][b.id] = value
+                    dirty[target] = b.id
+            if not b.busy(now):
+                self._live.discard(b)
+        for target, latest in dirty.items():
+            low, high, _ = target_range(self.state.space, target)
+            mode = self.bindings[latest].spec["combine"]
+            self.state.set(target, combine(mode, self._contrib[target], latest, low, high))
+            self._written[target] = self.state.get(target)
+        self.stats["writes"] += len(dirty)
+        self.feedback.update(now)
+
+    def _check_devices(self, now: float) -> None:
+        current: dict[str, str] = {}
+        for source in self.sources:
+            current.update(source.device_status())
+        for device, status in current.items():
+            was = self._device_state.get(device)
+            if status == "lost" and was == "connected":
+                self._device_lost(device, current, now)
+        self._device_state = current
+
+    def _device_lost(self, device: str, current: dict[str, str], now: float) -> None:
+        still = [d for d, s in current.items() if s == "connected" and d != device]
+        for b in self.bindings:
+            if b.spec["on_lost"] != "neutral" or not b.targets or not selects(b.spec.device, device):
+                continue
+            if any(selects(b.spec.device, d) for d in still):
+                continue  # another matching device still drives it
+            b.ease_to_rest(now)
+            self._live.add(b)
+        self.stats["devices_lost"] += 1
