@@ -20,6 +20,8 @@ COMMANDS: dict[str, str] = {
     "render": "draw one offscreen frame to a PNG",
     "export": "write the posed mesh (OBJ) or the rig (JSON)",
     "bench": "measure the solver and reproduce the paper's Table 1",
+    "simulate": "play a simulated controller through the real MIDI adapter and print the face",
+    "devices": "list the MIDI ports (and other controllers) and the profile each matches",
 }
 
 

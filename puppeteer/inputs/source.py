@@ -51,6 +51,7 @@ class InputSource:
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
         self._status_lock = threading.Lock()
+        self._changed = threading.Condition()
 
     # -- public API ------------------------------------------------------------------------
     def start(self) -> "InputSource":
@@ -113,6 +114,20 @@ class InputSource:
                     self.losses += 1
                 self.status, self.message = status, message
                 log.info("input %s: %s %s", self.name, status, message)
+        self._notify()
+
+    def _notify(self) -> None:
+        """Wake ``wait_until`` callers: status, device status or counters changed."""
+        with self._changed:
+            self._changed.notify_all()
+
+    def wait_until(self, predicate, timeout: float) -> bool:
+        """Block until ``predicate()`` is true (re-checked on every change) or ``timeout``.
+
+        For tests and headless tools that must wait for 'connected' or 'lost' without sleeping.
+        """
+        with self._changed:
+            return self._changed.wait_for(predicate, timeout)
 
     def _run(self) -> None:
         opened = False

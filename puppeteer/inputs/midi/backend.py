@@ -3,7 +3,8 @@
 The real path is mido with python-rtmidi. On Linux rtmidi's ALSA API needs the sequencer device
 /dev/snd/seq; without it rtmidi raises and ALSA's C library prints its own complaint to stderr
 before Python sees anything. So the sequencer is checked for first, and a missing MIDI subsystem
-becomes the one line ``NO_ALSA`` (raised as MidiUnavailable) that callers show once, while
+becomes the one line ``NO_ALSA`` ("MIDI: no ALSA sequencer (/dev/snd/seq missing); MIDI devices
+unavailable", raised as MidiUnavailable) that callers show once, while
 everything that does not need MIDI keeps working. Any other backend failure is turned into one
 line too. ``MIDO_BACKEND`` selects another backend as in mido (e.g. the simulated one, or
 ``mido.backends.rtmidi/UNIX_JACK`` for JACK, which needs no ALSA sequencer).
@@ -20,7 +21,7 @@ import mido
 RTMIDI = "mido.backends.rtmidi"
 SIM = "puppeteer.inputs.midi.simbackend"
 ALSA_SEQ = "/dev/snd/seq"
-NO_ALSA = f"MIDI: no ALSA sequencer ({ALSA_SEQ} missing); MIDI devices unavailable"
+NO_ALSA = "MIDI: no ALSA sequencer ({path} missing); MIDI devices unavailable"
 
 
 class MidiUnavailable(Exception):
@@ -42,7 +43,7 @@ def problem(name: str | None = None) -> str | None:
     backend = get(name)
     uses_alsa = backend.name == RTMIDI and (backend.api in (None, "LINUX_ALSA"))
     if uses_alsa and sys.platform.startswith("linux") and not os.path.exists(ALSA_SEQ):
-        return NO_ALSA
+        return NO_ALSA.format(path=ALSA_SEQ)
     return None
 
 

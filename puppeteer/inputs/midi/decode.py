@@ -14,8 +14,8 @@ messages of one device. The rules, from the MIDI 1.0 specification:
   parameter that has never received an LSB is treated as 7-bit (MSB/127), so 7-bit NRPN devices
   reach full scale.
 - Clock, active sensing, start/stop, song position, SysEx and the rest of the system messages
-  are counted in ``ignored`` and produce nothing; data entry with no parameter selected is
-  counted in ``bad``.
+  are counted in ``ignored`` and produce nothing. With no parameter selected, CC 6 and 38 are
+  ordinary controls (the nanoKONTROL2's seventh fader is CC 6).
 """
 
 from __future__ import annotations
@@ -102,8 +102,6 @@ class MidiDecoder:
             return out
         if ch in self._param and cc in (_DATA_MSB, _DATA_LSB, _INC, _DEC):
             return out + self._data_entry(ch, cc, value, now)
-        if cc in (_DATA_MSB, _DATA_LSB) and ch not in self._param:
-            self.bad["data_entry_without_parameter"] += 1
         out.append(ControlEvent(self.device, address("cc", ch, cc), value, value / 127.0, now, "cc"))
         if cc < 32:
             prev = self._pending.pop(ch, None)

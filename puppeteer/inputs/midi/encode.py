@@ -14,9 +14,13 @@ import mido
 from puppeteer.inputs.midi import address as midi_address
 
 
-def feedback_messages(address_text: str, value: float, on: int = 127, off: int = 0,
+def value_messages(address_text: str, value: float, on: int = 127, off: int = 0,
                       button: bool = False) -> list[mido.Message]:
-    """Messages that show ``value`` (0..1) on the control at ``address_text``."""
+    """Messages that set the control at ``address_text`` to ``value`` (0..1).
+
+    Used for feedback (``button`` true for LEDs: on/off) and by the simulator, which plays a
+    device by the same encoding (a note with ``button`` false strikes with velocity ``value``).
+    """
     addr = midi_address.parse(address_text)
     if addr.channel is None:
         return []
@@ -28,7 +32,7 @@ def feedback_messages(address_text: str, value: float, on: int = 127, off: int =
         data = (on if value >= 0.5 else off) if button else seven
         return [mido.Message("control_change", channel=ch, control=addr.number, value=data)]
     if addr.kind == "note":
-        vel = on if value >= 0.5 else off
+        vel = (on if value >= 0.5 else off) if button else seven
         if vel == 0:
             return [mido.Message("note_off", channel=ch, note=addr.number, velocity=0)]
         return [mido.Message("note_on", channel=ch, note=addr.number, velocity=vel)]

@@ -24,7 +24,7 @@ from puppeteer.inputs import profiles
 from puppeteer.inputs.events import ControlEvent, EventQueue
 from puppeteer.inputs.midi import backend
 from puppeteer.inputs.midi.decode import MidiDecoder
-from puppeteer.inputs.midi.encode import feedback_messages
+from puppeteer.inputs.midi.encode import value_messages
 from puppeteer.inputs.select import selects
 from puppeteer.inputs.source import DeviceLost, DeviceUnavailable, InputSource
 
@@ -137,6 +137,7 @@ class MidiSource(InputSource):
                                   Counter(getattr(inp, "bad", None) or {}))
         with self._cv:
             self._status[name] = "connected"
+        self._notify()
 
     def _open_output(self, name: str, profile: profiles.Profile | None):
         if not self.feedback:
@@ -154,6 +155,7 @@ class MidiSource(InputSource):
         port = self._ports.pop(name, None)
         with self._cv:
             self._status[name] = status
+        self._notify()
         if port is None:
             return
         self._retired_bad.update(port.bad())
@@ -205,7 +207,7 @@ class MidiSource(InputSource):
                 continue
             spec = port.profile.control_at(control) if port.profile else None
             try:
-                msgs = feedback_messages(control, value, spec.on if spec else 127, spec.off if spec else 0,
+                msgs = value_messages(control, value, spec.on if spec else 127, spec.off if spec else 0,
                                          button=bool(spec and spec.type in ("button", "pad")))
             except ValueError:
                 self._own_bad["feedback_bad_address"] += 1
@@ -223,4 +225,7 @@ class MidiSource(InputSource):
         for port in self._ports.values():
             bad.update(port.bad())
             ignored.update(port.decoder.ignored)
+        changed = bad != self.bad
         self.bad, self.ignored = bad, ignored
+        if changed:
+            self._notify()

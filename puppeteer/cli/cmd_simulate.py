@@ -1,0 +1,94 @@
+"""``puppeteer simulate PROFILE [--pattern sweep|random|script FILE]``: a controller without hardware.
+
+Plugs a simulated device for the profile into the simulated MIDI backend, reads it with the
+real MIDI adapter, maps it with the profile's default mapping (or ``--mapping``) and prints the
+face-state changes as they happen, plus app actions and a summary of counters at the end. The
+same path as a real controller from the first byte, so it doubles as a check of a mapping file.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+from puppeteer import resources
+from puppeteer.errors import UserError
+from puppeteer.face.controls import FaceState
+from puppeteer.inputs import profiles
+from puppeteer.inputs.events import EventQueue
+from puppeteer.inputs.midi.simsource import SimulatedMidiSource
+from puppeteer.inputs.midi.simulate import PATTERNS, pattern
+from puppeteer.mapping.engine import MappingEngine
+from puppeteer.mapping.space import mapping_space
+from puppeteer.mapping.spec import ACTIONS
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("profile", help="device profile, e.g. nanokontrol2, midimix, xtouch_mini")
+    parser.add_argument("--pattern", nargs="+", default=["sweep"], metavar="NAME",
+                        help="sweep, random, or script FILE (default sweep)")
+    parser.add_argument("--seconds", type=float, default=None,
+                        help="how long to run (default 5 for sweep/random, the script's length)")
+    parser.add_argument("--mapping", help="mapping file (default: the profile's default mapping)")
+    parser.add_argument("--rate", type=float, default=50.0, help="updates per second per control")
+    parser.add_argument("--seed", type=int, default=None, help="seed of the random pattern")
+    parser.add_argument("--fps", type=float, default=20.0, help="face-state samples per second")
+
+
+def _pattern_args(words: list[str]) -> tuple[str, str | None]:
+    name, rest = words[0], words[1:]
+    if name not in PATTERNS:
+        raise UserError(f"unknown pattern {name!r}; valid: {', '.join(PATTERNS)}")
+    if name == "script" and len(rest) != 1:
+        raise UserError("pattern script takes exactly one FILE: --pattern script FILE")
+    if name != "script" and rest:
+        raise UserError(f"pattern {name} takes no file (got {' '.join(rest)!r})")
+    return name, rest[0] if rest else None
+
+
+def run(args: argparse.Namespace) -> int:
+    profile = profiles.get(args.profile)
+    name, script = _pattern_args(args.pattern)
+    if args.rate <= 0 or args.fps <= 0:
+        raise UserError("--rate and --fps must be positive")
+    mapping = args.mapping or (resources.config_path("mappings", profile.mapping) if profile.mapping else None)
+    if mapping is None:
+        raise UserError(f"profile {profile.name} has no default mapping; give one with --mapping FILE")
+    state = FaceState(mapping_space())
+    engine = MappingEngine(state)
+    engine.load(mapping)
+    for action in ACTIONS:
+        engine.on_action(action, lambda arg, ev, a=action: print(
+            f"  action {a}{':' + arg if arg else ''}  (from {ev.control})"))
+    steps = pattern(name, profile, script, args.rate, args.seed)
+    queue = EventQueue()
+    source = SimulatedMidiSource(queue, profile, steps)
+    engine.attach(source)
+    seconds = args.seconds if args.seconds is not None else (
+        (max((at for at, _ in steps), default=0.0) + 1.0) if name == "script" else 5.0)
+    print(f"simulating {profile.title} on port {source.device.name!r}, pattern {name}, "
+          f"mapping {mapping}, {seconds:g} s")
+    _loop(engine, source, queue, seconds, 1.0 / args.fps)
+    bad = dict(source.bad) or "none"
+    print(f"done: {source.events} events, bad bytes/messages: {bad}, ignored: {dict(source.ignored) or 'none'}, "
+          f"state writes: {engine.stats['writes']}, feedback sent: {engine.feedback.sent}")
+    return 0
+
+
+def _loop(engine: MappingEngine, source: SimulatedMidiSource, queue: EventQueue, seconds: float,
+          frame: float) -> None:
+    shown = engine.state.as_dict()
+    start = time.monotonic()
+    with source:
+        while (now := time.monotonic()) - start < seconds:
+            queue.wait(frame)  # wakes early on events; the frame pacing stays at ``frame``
+            if time.monotonic() - now < frame:
+                time.sleep(max(0.0, frame - (time.monotonic() - now)))
+            engine.step(queue.drain())
+            current = engine.state.as_dict()
+            changed = {k: v for k, v in current.items() if abs(v - shown.get(k, 0.0)) > 5e-4}
+            changed.update({k: 0.0 for k in shown if k not in current})
+            if changed:
+                text = "  ".join(f"{k}={v:.3f}" for k, v in sorted(changed.items()))
+                print(f"{now - start:6.2f}s  {text}")
+            shown = current
