@@ -92,6 +92,9 @@ class Binding:
     def feed(self, ev: ControlEvent, current: float, now: float) -> bool | str:
         """Take one event; True when the goal changed, "press" for an action's press edge."""
         self._ease = None
+        for f in (self.smooth, self.slew):  # filters start where the face is, never from nowhere
+            if f is not None and f.value is None:
+                f.reset(current, now)
         if self.button is not None:
             return self._feed_button(ev, now)
         if self.mode == "relative":

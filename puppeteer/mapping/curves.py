@@ -104,7 +104,7 @@ class Shape:
             return table(x, list(self.points[0]), list(self.points[1]))
         return x
 
-    def inverse(self, y: float, iterations: int = 24) -> float:
+    def inverse(self, y: float, iterations: int = 32) -> float:
         """An input x with shape(x) closest to y (bisection: every part is monotonic)."""
         y = _clip(y)
         lo, hi = 0.0, 1.0
@@ -115,5 +115,5 @@ class Shape:
                 lo = mid
             else:
                 hi = mid
-        x = 0.5 * (lo + hi)
-        return x if math.isfinite(x) else 0.0
+        best = min((lo, 0.5 * (lo + hi), hi), key=lambda x: abs(self(x) - y))
+        return best if math.isfinite(best) else 0.0

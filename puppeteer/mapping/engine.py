@@ -53,6 +53,7 @@ class MappingEngine:
         self._live: set[Binding] = set()
         self._written: dict[str, float] = {}
         self._contrib: dict[str, dict[int, float]] = defaultdict(dict)
+        self._moved: dict[str, int] = {}   # target -> binding the hand moved last ("latest")
         self._device_state: dict[str, str] = {}
         self._next_status = 0.0
         self.feedback = Feedback(self)
@@ -85,6 +86,7 @@ class MappingEngine:
         self._index, self._wild = dict(index), dict(wild)
         self._live.clear()
         self._contrib.clear()
+        self._moved.clear()
         self.feedback.reset()
 
     def on_action(self, name: str, callback: ActionCallback) -> None:
@@ -136,6 +138,8 @@ class MappingEngine:
             self._fire(b, ev)
         elif result:
             self._live.add(b)
+            for target, *_ in b.targets:
+                self._moved[target] = b.id
 
     def _moved_elsewhere(self, b: Binding) -> bool:
         target = b.targets[0][0]
@@ -171,6 +175,9 @@ class MappingEngine:
             if not b.busy(now):
                 self._live.discard(b)
         for target, latest in dirty.items():
+            moved = self._moved.get(target)
+            if moved in self._contrib[target]:
+                latest = moved
             low, high, _ = target_range(self.state.space, target)
             mode = self.bindings[latest].spec["combine"]
             self.state.set(target, combine(mode, self._contrib[target], latest, low, high))
