@@ -1,0 +1,82 @@
+"""The procedural default head (see build.py for the steps, shape.py for the surface).
+
+``build_head(lod)`` returns the same deterministic FaceMesh every time for the same
+``configs/face/head.toml``; results are cached in memory and on disk (the build casts a few
+thousand rays and takes seconds; a cached load takes milliseconds).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import os
+import tomllib
+from functools import cache
+from pathlib import Path
+
+import numpy as np
+
+from puppeteer import resources
+from puppeteer.face.mesh import FaceMesh
+
+_BUILD_VERSION = "1"
+
+
+def head_params() -> dict:
+    with resources.config_path("face", "head.toml").open("rb") as fh:
+        return tomllib.load(fh)
+
+
+def _cache_dir() -> Path:
+    base = os.environ.get("PUPPETEER_CACHE") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME", os.path.expanduser("~/.cache")), "puppeteer")
+    return Path(base)
+
+
+def _key(lod: int) -> str:
+    src = resources.config_path("face", "head.toml").read_bytes()
+    code = b"".join((Path(__file__).parent / f).read_bytes()
+                    for f in ("shape.py", "loops.py", "sampling.py", "regions.py", "build.py"))
+    return hashlib.sha256(src + code + _BUILD_VERSION.encode() + bytes([lod])).hexdigest()[:16]
+
+
+def _save(mesh: FaceMesh, path: Path) -> None:
+    arrays = {"vertices": mesh.vertices, "triangles": mesh.triangles, "region": mesh.region,
+              "tint": mesh.tint, "lod": np.array(mesh.lod)}
+    arrays.update({f"sub_{k}": v for k, v in mesh.subregions.items()})
+    arrays.update({f"lm_{k}": v for k, v in mesh.landmarks.items()})
+    buf = io.BytesIO()
+    np.savez(buf, **arrays)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(f".tmp{os.getpid()}")
+    tmp.write_bytes(buf.getvalue())
+    os.replace(tmp, path)
+
+
+def _load(path: Path) -> FaceMesh:
+    with np.load(path) as z:
+        return FaceMesh(vertices=z["vertices"], triangles=z["triangles"], region=z["region"],
+                        subregions={k[4:]: z[k] for k in z.files if k.startswith("sub_")},
+                        tint=z["tint"], landmarks={k[3:]: z[k] for k in z.files if k.startswith("lm_")},
+                        lod=int(z["lod"]))
+
+
+@cache
+def build_head(lod: int = 0) -> FaceMesh:
+    """The default head at a level of detail: 0 (~2,500 vertices), 1 (~10k), 2 (~40k)."""
+    if lod not in (0, 1, 2, 3):
+        raise ValueError(f"level of detail {lod} out of range; valid: 0, 1, 2, 3")
+    path = _cache_dir() / f"head-lod{lod}-{_key(lod)}.npz"
+    try:
+        return _load(path)
+    except (OSError, ValueError, KeyError):
+        pass
+    from puppeteer.face.head.build import build
+    mesh = build(head_params(), lod)
+    for arr in (mesh.vertices, mesh.triangles, mesh.region, mesh.tint):
+        arr.setflags(write=False)
+    try:
+        _save(mesh, path)
+    except OSError:
+        pass   # a read-only home only costs the rebuild next time
+    return mesh

@@ -1,0 +1,156 @@
+"""Edge loops around the eyes and the mouth, in the front (x, y) plane.
+
+Concentric loops of vertices around each eye opening and around the mouth give the mesh the
+ring structure a face needs to deform well (lids slide, lips purse) and make the openings
+exact: the innermost eye loop is the lid margin, the innermost mouth loop is the lip seam, a
+thin lens whose upper and lower branches are separate vertices (so the mouth can open) and that
+``build`` closes to a small parting in 3D. Each loop is returned with labels saying which
+branch (upper/lower) and which ring every point belongs to.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from puppeteer.face.head.shape import EyeShape, MouthShape
+
+
+@dataclass
+class Loops:
+    """Points of a family of loops. xy: (n, 2); ring: (n,) ring index (0 = opening);
+    upper: (n,) bool upper branch; hole: (m, 2) polygon of the opening."""
+
+    xy: np.ndarray
+    ring: np.ndarray
+    upper: np.ndarray
+    hole: np.ndarray
+    outer: np.ndarray    # polygon of the outermost ring
+
+
+def _resample(poly: np.ndarray, n: int) -> np.ndarray:
+    """n points evenly spaced by arc length along a closed polygon."""
+    closed = np.vstack([poly, poly[:1]])
+    seg = np.linalg.norm(np.diff(closed, axis=0), axis=1)
+    s = np.concatenate([[0], np.cumsum(seg)])
+    t = np.linspace(0, s[-1], n, endpoint=False)
+    return np.stack([np.interp(t, s, closed[:, 0]), np.interp(t, s, closed[:, 1])], axis=1)
+
+
+def _offset(poly: np.ndarray, d: float) -> np.ndarray:
+    """Offset a closed counter-clockwise polygon outwards by d along smoothed vertex normals."""
+    prev, nxt = np.roll(poly, 1, axis=0), np.roll(poly, -1, axis=0)
+    tang = nxt - prev
+    normal = np.stack([tang[:, 1], -tang[:, 0]], axis=1)
+    for _ in range(3):   # smooth the normals so corners fan out gradually
+        normal = normal + 0.5 * (np.roll(normal, 1, axis=0) + np.roll(normal, -1, axis=0))
+    normal /= np.linalg.norm(normal, axis=1, keepdims=True)
+    return poly + d * normal
+
+
+def _ccw(poly: np.ndarray) -> np.ndarray:
+    x, y = poly[:, 0], poly[:, 1]
+    area = 0.5 * np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y)
+    return poly if area > 0 else poly[::-1]
+
+
+def eye_loops(eye: EyeShape, offsets, counts) -> Loops:
+    """Rings around one eye opening: ring 0 is the lid margin (the hole's boundary)."""
+    n0 = counts[0]
+    half = n0 // 2
+    t = np.linspace(0, 1, half + 1)
+    upper = eye.margin(t, upper=True)                  # inner canthus -> outer canthus
+    lower = eye.margin(t[::-1][1:-1], upper=False)     # back, without the canthi
+    margin = np.vstack([upper, lower])
+    is_upper = np.r_[np.ones(len(upper), bool), np.zeros(len(lower), bool)]
+    margin_ccw = _ccw(margin)
+    flipped = margin_ccw is not margin
+    if flipped:
+        is_upper = is_upper[::-1]
+    pts, ring, up = [margin_ccw], [np.zeros(len(margin), int)], [is_upper]
+    cy = eye.centre[1] + 0.5 * (eye.p["inner_y"] + eye.p["outer_y"])
+    dense = np.vstack([_resample(margin_ccw, 400)])
+    outer = margin_ccw
+    for k, (d, n) in enumerate(zip(offsets[1:], counts[1:]), start=1):
+        ringpts = _resample(_offset(dense, d), n)
+        pts.append(ringpts)
+        ring.append(np.full(n, k))
+        up.append(ringpts[:, 1] >= cy)
+        outer = ringpts
+    return Loops(np.vstack(pts), np.concatenate(ring), np.concatenate(up), margin_ccw, outer)
+
+
+def _branch_s(n: int) -> np.ndarray:
+    """n parameters in (-1, 1), symmetric, none at 0 for even n, sparser towards the corners."""
+    u = (np.arange(n) + 0.5) / n * 2 - 1
+    return 0.55 * u + 0.45 * (2 / np.pi) * np.arcsin(u)
+
+
+def mouth_loops(mouth: MouthShape, p: dict) -> Loops:
+    """Loops around the mouth: the seam lens, rings across the red of the lips, skin rings."""
+    w = p["half_width"]
+    gap = p["lens_gap"]
+    n = p["loop_points"]           # per branch, even (no vertex on the midline)
+    s = _branch_s(n)
+    red_rings = p["red_rings"]
+    pts, ring, up = [], [], []
+
+    def add(xs, yu, yl, k, xc):
+        # one loop: the two corners at (+-xc, seam) and the two branches
+        ys_c = mouth.seam_y(np.array([xc]))[0] - 0.0
+        loop_xy = np.vstack([np.stack([xs, yu], 1), [[xc, ys_c]], np.stack([xs[::-1], yl[::-1]], 1), [[-xc, ys_c]]])
+        lab = np.r_[np.ones(n, bool), False, np.zeros(n, bool), False]
+        pts.append(loop_xy)
+        ring.append(np.full(len(loop_xy), k))
+        up.append(lab)
+        return loop_xy
+
+    # ring 0: the lens between the upper and lower inner lines
+    x0 = s * w
+    g = gap * np.sqrt(np.clip(1 - s ** 2, 0, 1))
+    ys0 = mouth.seam_y(x0)
+    hole = add(x0, ys0 + g / 2, ys0 - g / 2, 0, w)
+    # rings across the vermilion, to the border (which reaches a little past the corner)
+    for k in range(1, red_rings + 1):
+        f = k / red_rings
+        xc = w + p["border_overhang"] * f
+        xs = s * xc
+        ysk = mouth.seam_y(xs)
+        gk = gap * np.sqrt(np.clip(1 - s ** 2, 0, 1)) * (1 - f)
+        yu = ysk + gk / 2 + f * mouth.upper_red(xs) * np.clip(1 - np.abs(s) ** 6, 0.15, 1)
+        yl = ysk - gk / 2 - f * mouth.lower_red(xs) * np.clip(1 - np.abs(s) ** 6, 0.15, 1)
+        border = add(xs, yu, yl, k, xc)
+    # skin rings, growing and rounding out
+    outer = border
+    for j, d in enumerate(p["skin_offsets"], start=red_rings + 1):
+        xc = w + p["border_overhang"] + 1.15 * d
+        xs = s * xc
+        base_u = mouth.seam_y(xs) + mouth.upper_red(xs / xc * w) * np.clip(1 - np.abs(s) ** 6, 0.15, 1)
+        base_l = mouth.seam_y(xs) - mouth.lower_red(xs / xc * w) * np.clip(1 - np.abs(s) ** 6, 0.15, 1)
+        env = np.sqrt(np.clip(1 - s ** 2, 0, 1))
+        yu = base_u + d * (0.35 + 0.65 * env)
+        yl = base_l - d * (0.35 + 0.65 * env)
+        outer = add(xs, yu, yl, j, xc)
+    return Loops(np.vstack(pts), np.concatenate(ring), np.concatenate(up), hole, outer)
+
+
+def inside(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
+    """Even-odd point-in-polygon test for (n, 2) points against a closed (m, 2) polygon."""
+    x, y = points[:, 0:1], points[:, 1:2]
+    x1, y1 = poly[:, 0], poly[:, 1]
+    x2, y2 = np.roll(x1, -1), np.roll(y1, -1)
+    cond = (y1 > y) != (y2 > y)
+    xint = x1 + (y - y1) * (x2 - x1) / np.where(y2 == y1, 1e-12, y2 - y1)
+    return np.count_nonzero(cond & (x < xint), axis=1) % 2 == 1
+
+
+def polygon_distance(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
+    """Distance from (n, 2) points to the edges of a closed polygon."""
+    a = poly
+    b = np.roll(poly, -1, axis=0)
+    ab = b - a
+    ap = points[:, None, :] - a[None]
+    t = np.clip((ap * ab).sum(-1) / np.maximum((ab * ab).sum(-1), 1e-12), 0, 1)
+    d = ap - t[..., None] * ab
+    return np.sqrt((d * d).sum(-1)).min(axis=1)

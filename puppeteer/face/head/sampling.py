@@ -1,0 +1,84 @@
+"""Place the vertices of the head: Poisson-disc samples with a spacing that varies over the head.
+
+Spacing is what sets the mesh density: fine around the eyes, nose and mouth, a little coarser on
+the forehead and cheeks, coarse on the sides and back of the head, as the paper asks (2.1). The
+samples are drawn on the subject's right half only and mirrored, so the mesh is exactly
+symmetric (vertex i on the right has a mirror vertex on the left), which the symmetry tests and
+any left/right comparison of muscles rely on. No vertex lies on the midline itself.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+
+def fibonacci_sphere(n: int) -> np.ndarray:
+    """(n, 3) nearly uniform unit directions (a Fibonacci lattice): deterministic, no RNG."""
+    i = np.arange(n) + 0.5
+    phi = np.arccos(1 - 2 * i / n)
+    theta = np.pi * (1 + 5 ** 0.5) * i
+    return np.stack([np.cos(theta) * np.sin(phi), np.cos(phi), np.sin(theta) * np.sin(phi)], axis=1)
+
+
+def _smooth(t):
+    t = np.clip(t, 0.0, 1.0)
+    return t * t * (3 - 2 * t)
+
+
+def spacing(points: np.ndarray, params: dict) -> np.ndarray:
+    """Target vertex spacing (cm) at surface points (n, 3) of the head."""
+    d = params["density"]
+    x, y, z = points[:, 0], points[:, 1], points[:, 2]
+    ax = np.abs(x)
+    front = _smooth((z + 1.5) / 3.0) * _smooth((10.8 - y) / 1.5) * _smooth((y + 11.5) / 1.5)
+    back = _smooth((-z - 4.0) / 4.0)
+    s = d["sides"] * (1 - back) + d["back"] * back
+    s = s * (1 - front) + d["face"] * front
+    neck = _smooth((-y - 12.0) / 3.0)
+    s = s * (1 - neck) + d["back"] * neck
+    # forehead
+    fh = front * _smooth((y - 4.0) / 1.0)
+    s = s * (1 - fh) + d["forehead"] * fh
+    # features: eyes, nose, mouth
+    e = params["eyes"]
+    ex, ey = e["centre"][0], e["centre"][1]
+    w_eye = _smooth((2.6 - np.sqrt(((ax - ex) / 1.25) ** 2 + ((y - ey - 0.2) / 1.0) ** 2)) / 1.0)
+    w_nose = _smooth((1.9 - ax) / 0.6) * _smooth((y + 2.2) / 0.6) * _smooth((3.2 - y) / 0.8)
+    m = params["mouth"]
+    w_mouth = _smooth((2.4 - np.sqrt((ax / (m["half_width"] + 0.6)) ** 2 + ((y - m["centre_y"]) / 1.0) ** 2) * 1.6) / 0.8)
+    w = np.maximum.reduce([w_eye, w_nose, w_mouth]) * front
+    s = s * (1 - w) + d["features"] * w
+    # ears
+    er = params["ears"]
+    w_ear = _smooth((2.5 - np.sqrt(((y - er["centre"][1]) / 1.3) ** 2 + ((z - er["centre"][2]) / 0.9) ** 2)) / 1.0) \
+        * _smooth((ax - 5.8) / 0.6)
+    s = s * (1 - w_ear) + 0.55 * w_ear
+    return s
+
+
+def poisson_half(points: np.ndarray, dirs: np.ndarray, radius: np.ndarray,
+                 keep_out: np.ndarray) -> np.ndarray:
+    """Greedy Poisson-disc selection among candidate surface points on the right half (x < 0).
+
+    A candidate is taken unless an earlier taken point, or the mirror image of one, lies closer
+    than the candidate's spacing. Candidates in ``keep_out`` (feature loops own that area) and
+    within half a spacing of the midline are never taken. Order is fixed (by candidate index
+    through a seeded permutation), so the result is deterministic.
+    """
+    rng = np.random.default_rng(20030101)
+    order = rng.permutation(len(points))
+    tree = cKDTree(points)
+    alive = ~keep_out & (points[:, 0] < -0.5 * radius)
+    taken = []
+    mirror = points * np.array([-1.0, 1.0, 1.0])
+    for i in order:
+        if not alive[i]:
+            continue
+        taken.append(i)
+        r = 0.9 * radius[i]
+        for j in tree.query_ball_point(points[i], r):
+            alive[j] = False
+        for j in tree.query_ball_point(mirror[i], r):
+            alive[j] = False
+    return np.array(sorted(taken), dtype=int)

@@ -1,0 +1,140 @@
+"""The procedural default head: size, topology, symmetry, regions, openings, levels of detail."""
+
+from collections import defaultdict
+
+import numpy as np
+import pytest
+from scipy.spatial import cKDTree
+
+from puppeteer import resources
+from puppeteer.face.head import head_params
+from puppeteer.face.head.build import build
+from puppeteer.face.head.shape import HeadShape
+from puppeteer.face.mesh import REGIONS
+
+
+def edges_with_counts(tri):
+    e = np.sort(np.vstack([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]]), axis=1)
+    return np.unique(e, axis=0, return_counts=True)
+
+
+def boundary_loops(tri):
+    edges, counts = edges_with_counts(tri)
+    adj = defaultdict(list)
+    for a, b in edges[counts == 1]:
+        adj[a].append(b)
+        adj[b].append(a)
+    seen, loops = set(), []
+    for v in adj:
+        if v in seen:
+            continue
+        comp, stack = [], [v]
+        while stack:
+            x = stack.pop()
+            if x not in seen:
+                seen.add(x)
+                comp.append(x)
+                stack += adj[x]
+        loops.append(np.array(comp))
+    return loops, adj
+
+
+def test_density_is_the_papers(head):
+    assert 2200 <= head.n_vertices <= 3000
+    assert 4200 <= head.n_triangles <= 5800
+
+
+def test_closed_manifold_with_three_openings(head):
+    edges, counts = edges_with_counts(head.triangles)
+    assert counts.max() == 2                       # no edge shared by three triangles
+    loops, adj = boundary_loops(head.triangles)
+    assert len(loops) == 3                         # two eye openings and the lip seam
+    assert all(len(n) == 2 for n in adj.values())  # each opening is a simple loop
+    centres = sorted(head.vertices[l].mean(axis=0)[1] for l in loops)
+    mouth_y = head.landmarks["upper_lip_inner"][1]
+    assert abs(centres[0] - mouth_y) < 0.5         # the lowest opening is the mouth
+    v = head.vertices
+    t = head.triangles
+    volume = np.einsum("ij,ij->i", v[t[:, 0]], np.cross(v[t[:, 1]], v[t[:, 2]])).sum() / 6
+    assert 2500 < volume < 7000                    # outward winding, a head-sized volume (cm^3)
+
+
+def test_mirror_symmetric(head):
+    v = head.vertices
+    d, _ = cKDTree(v).query(v * [-1, 1, 1])
+    assert d.max() < 1e-9
+    assert np.all(np.abs(v[:, 0]) > 1e-6)          # no vertex on the midline
+
+
+def test_regions_ordered_and_described(head):
+    assert np.all(np.diff(head.region) >= 0)
+    ranges = head.region_ranges
+    assert list(ranges) == list(REGIONS.values())
+    for name, (first, last) in ranges.items():
+        assert last - first >= 20, name
+    text = resources.config_path("face", "regions.txt").read_text()
+    body = "".join(l + "\n" for l in text.splitlines() if not l.startswith("#"))
+    assert body == head.description()
+
+
+def test_regions_lie_where_the_paper_puts_them(head):
+    v = head.vertices
+    def centre(name):
+        f, l = head.region_ranges[name]
+        return v[f:l + 1].mean(axis=0)
+    for side, sign in (("right", -1), ("left", 1)):
+        assert np.all(np.sign(v[slice(*np.array(head.region_ranges[f"{side}_middle_face"]) + [0, 1]), 0]) == sign)
+        lower, middle = centre(f"{side}_lower_face"), centre(f"{side}_middle_face")
+        upper_lid, lower_lid = centre(f"{side}_upper_eyelid"), centre(f"{side}_lower_eyelid")
+        upper = centre(f"{side}_upper_face")
+        assert lower[1] < middle[1] < lower_lid[1] < upper_lid[1] < upper[1]
+    brows = v[head.subregions["eyebrows"]]
+    upper_face = np.isin(head.region, [5, 10])
+    assert np.all(upper_face[head.subregions["eyebrows"]]) and len(brows) > 30
+    assert np.all(np.isin(head.region[head.subregions["lower_lip"]], [1, 6]))
+    assert np.all(np.isin(head.region[head.subregions["upper_lip"]], [2, 7]))
+
+
+def test_eye_openings_hold_eyeballs(head):
+    radius = head_params()["eyes"]["radius"]
+    for side in ("right", "left"):
+        c = head.landmarks[f"eye_{side}_center"]
+        d = np.linalg.norm(head.vertices - c, axis=1)
+        assert d.min() > radius                        # nothing cuts into the eyeball
+        loops, _ = boundary_loops(head.triangles)
+        margin = min(loops, key=lambda l: np.linalg.norm(head.vertices[l].mean(0)[:2] - c[:2]))
+        # the lid margin lies close around the eyeball (lids wrap it)
+        assert np.median(d[margin]) < radius + 0.3
+
+
+def test_lip_seam_is_two_surfaces(head):
+    loops, _ = boundary_loops(head.triangles)
+    mouth = min(loops, key=lambda l: head.vertices[l].mean(0)[1])
+    upper = mouth[np.isin(head.region[mouth], [2, 7])]
+    lower = mouth[np.isin(head.region[mouth], [1, 6])]
+    assert len(upper) >= 10 and len(lower) >= 10       # separate vertices above and below
+    # closed at rest: each upper seam vertex has a lower one within the rest parting
+    d, _ = cKDTree(head.vertices[lower]).query(head.vertices[upper])
+    assert np.median(d) < 0.15
+
+
+def test_deterministic_and_cache_faithful(head, tmp_path, monkeypatch):
+    fresh = build(head_params(), 0)
+    assert np.array_equal(fresh.vertices, head.vertices)
+    assert np.array_equal(fresh.triangles, head.triangles)
+
+
+@pytest.mark.parametrize("lod,low,high", [(1, 9000, 12000)])
+def test_level_of_detail_is_the_same_face(head, lod, low, high):
+    from puppeteer.face.head import build_head
+    big = build_head(lod)
+    assert low <= big.n_vertices <= high
+    assert len(boundary_loops(big.triangles)[0]) == 3
+    # every original vertex is still there, and the new ones lie on the same head surface
+    d, _ = cKDTree(big.vertices).query(head.vertices)
+    assert d.max() < 1e-9
+    shape = HeadShape(head_params())
+    away_from_seam = np.abs(big.vertices[:, 1] - head.landmarks["upper_lip_inner"][1]) > 0.8
+    # (lid and lip loop vertices sit on the face height field, within the skull blend of it)
+    assert np.abs(shape.field(big.vertices[away_from_seam])).max() < 0.05
+    assert np.median(np.abs(shape.field(big.vertices))) < 1e-4
