@@ -11,11 +11,30 @@ import scipy.sparse as sp
 
 
 def face_normals(vertices: np.ndarray, triangles: np.ndarray, unit: bool = True) -> np.ndarray:
-    """(M, 3) normals of the triangles; unnormalised ones have length twice the area."""
-    a = vertices[triangles[:, 0]]
-    n = np.cross(vertices[triangles[:, 1]] - a, vertices[triangles[:, 2]] - a)
+    """(M, 3) normals of the triangles; unnormalised ones have length twice the area.
+
+    Coordinates are gathered as (3, 3, M) planes in one ``take`` and the cross product is written
+    out per component: about three times faster than fancy indexing plus ``np.cross`` per frame.
+    """
+    g = np.ascontiguousarray(vertices.T).take(triangles.T, axis=1)   # (coordinate, corner, M)
+    e1 = g[:, 1] - g[:, 0]
+    e2 = g[:, 2] - g[:, 0]
+    n = np.empty((len(triangles), 3), dtype=np.result_type(vertices.dtype, np.float32))
+    np.subtract(e1[1] * e2[2], e1[2] * e2[1], out=n[:, 0])
+    np.subtract(e1[2] * e2[0], e1[0] * e2[2], out=n[:, 1])
+    np.subtract(e1[0] * e2[1], e1[1] * e2[0], out=n[:, 2])
     if unit:
-        n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-20)
+        _normalise(n)
+    return n
+
+
+def _normalise(n: np.ndarray) -> np.ndarray:
+    """Scale the rows of ``n`` to unit length in place (zero rows stay zero)."""
+    length = np.einsum("ij,ij->i", n, n)
+    np.maximum(length, 1e-40, out=length)
+    np.sqrt(length, out=length)
+    np.divide(1.0, length, out=length)
+    n *= length[:, None]
     return n
 
 
@@ -32,6 +51,4 @@ def vertex_normals(vertices: np.ndarray, triangles: np.ndarray,
     """(N, 3) unit vertex normals, area-weighted; pass a cached incidence matrix in hot loops."""
     if incidence_matrix is None:
         incidence_matrix = incidence(len(vertices), triangles)
-    n = incidence_matrix @ face_normals(vertices, triangles, unit=False)
-    n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-20)
-    return n
+    return _normalise(incidence_matrix @ face_normals(vertices, triangles, unit=False))

@@ -1,0 +1,111 @@
+"""The face rig: a mesh, its muscles and every per-rig precomputation, and one call to pose it.
+
+``FaceRig.solve`` is what a frame costs: levels in, vertices out, a pure function (nothing is
+carried from one call to the next; only derived, level-independent data is cached). The rig holds
+the cached derived data of paper 5: the candidate (muscle, vertex) pairs and the vertex-triangle
+incidence matrix for the normals.
+
+More deformation stages (lip surface, jaw, eyelids, wrinkles) join the same parallel loop: build
+them as ``puppeteer.face.solver.Stage`` subclasses and pass them as ``stages``; their controls are
+appended to the rig's controls and their motion bounds widen the muscles' candidate pairs.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from functools import cache
+
+import numpy as np
+
+from puppeteer.errors import UserError, unknown_name
+from puppeteer.face import geometry
+from puppeteer.face.controls import FaceState
+from puppeteer.face.mesh import FaceMesh
+from puppeteer.face.muscles import MuscleSet, default_muscles
+from puppeteer.face import solver
+from puppeteer.face.solver import DEFAULT_DC, Stage
+from puppeteer.face.waters import MuscleStage
+
+Levels = FaceState | Mapping[str, float] | Sequence[float] | np.ndarray
+
+
+class FaceRig:
+    """Mesh + muscles (+ later stages) with their precomputed pairs and incidence matrix."""
+
+    def __init__(self, mesh: FaceMesh, muscles: MuscleSet, stages: Sequence[Stage] = ()) -> None:
+        self.mesh = mesh
+        self.muscles = muscles
+        extra = sum((s.motion_bound() for s in stages), np.zeros(mesh.n_vertices))
+        self.muscle_stage = MuscleStage(muscles, mesh.vertices, mesh.region, extra)
+        self.stages: tuple[Stage, ...] = (self.muscle_stage, *stages)
+        self.controls: tuple[str, ...] = tuple(n for s in self.stages for n in s.names)
+        if len(set(self.controls)) != len(self.controls):
+            raise ValueError("two stages drive a control of the same name")
+        self.index = {name: i for i, name in enumerate(self.controls)}
+        self.low = np.concatenate([s.low for s in self.stages])
+        self.high = np.concatenate([s.high for s in self.stages])
+        bounds = np.cumsum([0] + [len(s.names) for s in self.stages])
+        self._blocks = [slice(a, b) for a, b in zip(bounds[:-1], bounds[1:])]
+        self.incidence = geometry.incidence(mesh.n_vertices, mesh.triangles)
+        self._space_map: tuple[object, np.ndarray] | None = None
+
+    @property
+    def n_pairs(self) -> int:
+        """How many (muscle, vertex) pairs a step evaluates (after the cut-off)."""
+        return self.muscle_stage.n_pairs
+
+    def levels(self, state: Levels) -> np.ndarray:
+        """(C,) levels in the order of ``controls``, validated (UserError for bad names or values)."""
+        if isinstance(state, FaceState):
+            if self._space_map is None or self._space_map[0] is not state.space:
+                idx = np.array([state.space.index.get(n, -1) for n in self.controls], dtype=np.intp)
+                self._space_map = (state.space, idx)
+            idx = self._space_map[1]
+            values = np.where(idx >= 0, state.levels[idx] if len(idx) else 0.0, 0.0)
+        elif isinstance(state, Mapping):
+            values = np.zeros(len(self.controls))
+            for name, level in state.items():
+                if name not in self.index:
+                    raise unknown_name("control", name, self.controls)
+                values[self.index[name]] = self._number(name, level)
+        else:
+            values = np.asarray(state, dtype=np.float64)
+            if values.shape != (len(self.controls),):
+                raise UserError(f"expected {len(self.controls)} levels (one per control), got shape {values.shape}")
+        bad = ~((values >= self.low) & (values <= self.high))
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            raise UserError(f"level {values[i]:g} for {self.controls[i]} is outside "
+                            f"[{self.low[i]:g}, {self.high[i]:g}]")
+        return values
+
+    @staticmethod
+    def _number(name: str, level: object) -> float:
+        if isinstance(level, bool) or not isinstance(level, (int, float, np.floating, np.integer)) \
+                or not math.isfinite(level):
+            raise UserError(f"level {level!r} for {name} is not a number")
+        return float(level)
+
+    def solve(self, state: Levels, combine: str = "parallel", dc: float = DEFAULT_DC,
+              out: np.ndarray | None = None) -> np.ndarray:
+        """(N, 3) float64 posed vertices for a FaceState, {name: level} or (C,) levels.
+
+        ``out`` (N, 3) float64 may be given to reuse an array in a render loop.
+        """
+        solver.check_combine(combine, dc)
+        values = self.levels(state)
+        return solver.combine(self.mesh.vertices, self.stages, [values[b] for b in self._blocks],
+                              combine, dc, out)
+
+    def normals(self, vertices: np.ndarray) -> np.ndarray:
+        """(N, 3) unit area-weighted vertex normals of posed ``vertices``."""
+        return geometry.vertex_normals(vertices, self.mesh.triangles, self.incidence)
+
+
+
+@cache
+def default_rig(lod: int = 0) -> FaceRig:
+    """The procedural default head at level of detail ``lod`` with configs/face/muscles.toml."""
+    from puppeteer.face.head import build_head
+    return FaceRig(build_head(lod), default_muscles())

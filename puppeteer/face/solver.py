@@ -1,0 +1,122 @@
+"""Combine face deformations the paper's way (parallel, 3.1) or Waters' and Wang's, for comparison.
+
+Everything that moves skin is a *stage*: a block of controls (the vector muscles now; the lip
+surface, the jaw, the eyelids and the wrinkles can follow) that can say how far it moves the
+vertices for a small increment of its controls, evaluated at the vertices' current positions.
+``combine`` runs the stages under one of three schemes:
+
+- ``parallel`` (the paper): contractions advance together in steps of ``dc``. In step s every
+  control whose level is not yet reached advances by min(dc, what remains); all stages evaluate
+  their displacements at the current positions, the displacements are summed and then applied.
+  Repeat until every level is reached.
+- ``sequential`` (Waters): one control after another, each taken to its level in the same steps of
+  dc, starting from the positions the previous ones left (stage order, then control order).
+- ``sum`` (Wang): every control taken to its level on its own, from rest, and the displacements
+  summed.
+
+The step ``dc`` is shared by all three schemes on purpose: a vertex that only one muscle reaches
+then ends up in the same place whatever the scheme, so the schemes differ exactly where the paper
+says they do, where zones of influence overlap. With ``dc >= 1`` every control takes one step,
+which is literally Waters' (sequential) and Wang's (sum) formulation; parallel then equals sum.
+
+The step schedule is a function of the levels alone: a control at level l takes
+n = ceil(l / dc) steps (to 1e-9), dc each and l - (n - 1) dc in the last. No state is carried from
+one call to the next, so the same levels give the same vertices bit for bit.
+
+The Waters vector muscles are the stage of ``puppeteer.face.waters``. Extension point for later
+stages: subclass ``Stage`` (names, ranges, motion_bound, add_displacement). A stage that moves vertices must report a motion bound so the muscle stage can
+widen its candidate pairs (a jaw opening can carry a chin vertex into a muscle's zone).
+"""
+
+from __future__ import annotations
+
+import math
+from abc import ABC, abstractmethod
+from collections.abc import Sequence
+
+import numpy as np
+
+from puppeteer.errors import UserError
+
+COMBINE = ("parallel", "sequential", "sum")
+DEFAULT_DC = 0.2
+_STEP_EPS = 1e-9
+
+
+def check_combine(scheme: str, dc: float) -> None:
+    """Reject an unknown scheme or a step that is not a positive number (UserError)."""
+    if scheme not in COMBINE:
+        raise UserError(f"unknown combination scheme {scheme!r}; valid: {', '.join(COMBINE)}")
+    if not (isinstance(dc, (int, float)) and math.isfinite(dc) and dc > 0.0):
+        raise UserError(f"step dc {dc!r} must be a number greater than 0 (the paper uses 0.2)")
+
+
+def schedule(levels: np.ndarray, dc: float) -> np.ndarray:
+    """(S, C) increments per step for (C,) signed levels: |increment| <= dc, rows sum to levels."""
+    levels = np.asarray(levels, dtype=np.float64)
+    size = np.abs(levels)
+    steps = np.ceil(size / dc - _STEP_EPS).astype(np.int64)
+    steps[size == 0.0] = 0
+    n = int(steps.max()) if len(steps) else 0
+    done = np.arange(n)[:, None] * dc
+    amounts = np.clip(size[None, :] - done, 0.0, dc)
+    amounts[np.arange(n)[:, None] >= steps[None, :]] = 0.0
+    return amounts * np.sign(levels)[None, :]
+
+
+class Stage(ABC):
+    """A block of face controls that displaces vertices in small increments.
+
+    Subclasses set ``names`` (their controls, in the order of every ``amounts`` array) and
+    ``low``/``high`` (valid levels, (C,) arrays), and implement the two methods below.
+    """
+
+    names: tuple[str, ...]
+    low: np.ndarray
+    high: np.ndarray
+
+    @abstractmethod
+    def motion_bound(self) -> np.ndarray:
+        """(N,) the farthest, in cm, this stage can move each vertex over a whole solve."""
+
+    @abstractmethod
+    def add_displacement(self, positions: np.ndarray, amounts: np.ndarray, delta: np.ndarray,
+                         only: int | None = None) -> None:
+        """Add into ``delta`` (N, 3) the displacement caused by increments ``amounts`` (C,).
+
+        ``positions`` (N, 3) are the current vertex positions (read only). ``only`` = j promises
+        that every amount but the j-th is zero, so the stage may skip the others.
+        """
+
+
+def combine(rest: np.ndarray, stages: Sequence[Stage], levels: Sequence[np.ndarray],
+            scheme: str = "parallel", dc: float = DEFAULT_DC, out: np.ndarray | None = None) -> np.ndarray:
+    """(N, 3) vertices for per-stage ``levels`` from ``rest`` (N, 3) under ``scheme``."""
+    check_combine(scheme, dc)
+    out = np.empty_like(rest) if out is None else out
+    out[...] = rest
+    delta = np.empty_like(rest)
+    if scheme == "parallel":
+        plans = [schedule(lv, dc) for lv in levels]
+        for s in range(max((len(p) for p in plans), default=0)):
+            delta.fill(0.0)
+            for stage, plan in zip(stages, plans):
+                if s < len(plan):
+                    stage.add_displacement(out, plan[s], delta)
+            out += delta
+        return out
+    moved = np.zeros_like(rest) if scheme == "sum" else None
+    for stage, lv in zip(stages, levels):
+        for j in np.flatnonzero(lv):
+            own = rest.copy() if scheme == "sum" else out
+            amounts = np.zeros(len(lv))
+            for a in schedule(lv[j:j + 1], dc)[:, 0]:
+                amounts[j] = a
+                delta.fill(0.0)
+                stage.add_displacement(own, amounts, delta, only=int(j))
+                own += delta
+            if moved is not None:
+                moved += own - rest
+    if moved is not None:
+        out += moved
+    return out
