@@ -73,6 +73,9 @@ class FaceRig:
             values = np.asarray(state, dtype=np.float64)
             if values.shape != (len(self.controls),):
                 raise UserError(f"expected {len(self.controls)} levels (one per control), got shape {values.shape}")
+        if not np.all(np.isfinite(values)):
+            i = int(np.flatnonzero(~np.isfinite(values))[0])
+            raise UserError(f"level {float(values[i])} for {self.controls[i]} is not a number")
         bad = ~((values >= self.low) & (values <= self.high))
         if bad.any():
             i = int(np.flatnonzero(bad)[0])

@@ -88,7 +88,8 @@ def flagged_pairs(muscles: MuscleSet, region: np.ndarray) -> tuple[np.ndarray, n
 
 
 def candidate_pairs(muscles: MuscleSet, vertices: np.ndarray, region: np.ndarray,
-                    extra_motion: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                    extra_motion: np.ndarray | None = None,
+                    distance_cut: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The (vertex, muscle) pairs that can ever be in a zone, sorted by vertex then muscle, and B.
 
     After the region cut-off, a distance cut at rest that stays safe while vertices move: a vertex
@@ -98,7 +99,8 @@ def candidate_pairs(muscles: MuscleSet, vertices: np.ndarray, region: np.ndarray
     vertex never leaves the ball of radius B around its rest position (by induction over the
     steps), and a pair is needed only if its zone comes within B. B is found by iterating down from
     the sum over all flagged muscles; it only decreases, so this ends after a few rounds.
-    ``extra_motion`` (N,) is how far other stages can move each vertex. Returns pv, pm, B (N,).
+    ``extra_motion`` (N,) is how far other stages can move each vertex. ``distance_cut=False``
+    keeps every flagged pair (to check that the cut changes nothing). Returns pv, pm, B (N,).
     """
     n = len(vertices)
     extra = np.zeros(n) if extra_motion is None else np.asarray(extra_motion, dtype=np.float64)
@@ -112,6 +114,8 @@ def candidate_pairs(muscles: MuscleSet, vertices: np.ndarray, region: np.ndarray
         if np.array_equal(new, bound):
             break
         bound = new
+    if not distance_cut:
+        near = np.ones(len(pv), dtype=bool)
     order = np.lexsort((pm[near], pv[near]))
     return pv[near][order], pm[near][order], bound
 
@@ -284,12 +288,13 @@ class MuscleStage(Stage):
     """The Waters vector muscles of a MuscleSet as one solver stage."""
 
     def __init__(self, muscles: MuscleSet, vertices: np.ndarray, region: np.ndarray,
-                 extra_motion: np.ndarray | None = None) -> None:
+                 extra_motion: np.ndarray | None = None, distance_cut: bool = True) -> None:
         self.muscles = muscles
         self.names = muscles.names
         self.low = np.zeros(len(muscles))
         self.high = np.ones(len(muscles))
-        self.pv, self.pm, bound = candidate_pairs(muscles, vertices, region, extra_motion)
+        self.pv, self.pm, bound = candidate_pairs(muscles, vertices, region, extra_motion,
+                                                    distance_cut)
         self._own_bound = bound - (0.0 if extra_motion is None else extra_motion)
         self._table = muscle_table(muscles)
         self._cuts = region_ranges(region, muscles.regions.shape[1])[:, 0]
