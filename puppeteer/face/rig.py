@@ -21,8 +21,8 @@ import numpy as np
 from puppeteer.errors import UserError, unknown_name
 from puppeteer.face import geometry
 from puppeteer.face.controls import FaceState
-from puppeteer.face.mesh import FaceMesh
-from puppeteer.face.muscles import MuscleSet, default_muscles
+from puppeteer.face.mesh import REGION_NUMBER, FaceMesh
+from puppeteer.face.muscles import MuscleSet, default_muscles, muscles_from_dict
 from puppeteer.face import solver
 from puppeteer.face.solver import DEFAULT_DC, Stage
 from puppeteer.face.waters import MuscleStage
@@ -112,3 +112,54 @@ def default_rig(lod: int = 0) -> FaceRig:
     """The procedural default head at level of detail ``lod`` with configs/face/muscles.toml."""
     from puppeteer.face.head import build_head
     return FaceRig(build_head(lod), default_muscles())
+
+
+# --- the rig as a JSON document (schema: docs/rig-json.md) --------------------------------------
+
+RIG_FORMAT = "puppeteer-rig"
+RIG_VERSION = 1
+
+
+def rig_document(rig: FaceRig) -> dict:
+    """The rig's mesh, regions and muscles as plain JSON-ready data (docs/rig-json.md)."""
+    mesh = rig.mesh
+    return {
+        "format": RIG_FORMAT,
+        "version": RIG_VERSION,
+        "units": "cm",
+        "axes": {"up": "+y", "out_of_face": "+z", "subject_right": "-x"},
+        "mesh": {
+            "lod": int(mesh.lod),
+            "vertices": mesh.vertices.tolist(),
+            "triangles": mesh.triangles.tolist(),
+            "winding": "counter-clockwise seen from outside",
+        },
+        "regions": [{"number": REGION_NUMBER[name], "name": name, "first": first, "last": last,
+                     "count": last - first + 1} for name, (first, last) in mesh.region_ranges.items()],
+        "subregions": {name: np.flatnonzero(mask).tolist() for name, mask in mesh.subregions.items()},
+        "landmarks": {name: np.asarray(p, dtype=float).tolist() for name, p in mesh.landmarks.items()},
+        "muscles": rig.muscles.as_dicts(),
+        "solver": {"combine": list(solver.COMBINE), "default_combine": "parallel", "dc": DEFAULT_DC},
+    }
+
+
+def rig_from_document(doc: dict, source: str = "<rig json>") -> FaceRig:
+    """Rebuild a FaceRig from ``rig_document`` output (for tools and for checking the export)."""
+    if not isinstance(doc, dict) or doc.get("format") != RIG_FORMAT:
+        raise UserError(f"{source}: not a {RIG_FORMAT} document")
+    if doc.get("version") != RIG_VERSION:
+        raise UserError(f"{source}: rig version {doc.get('version')!r} is not supported; valid: {RIG_VERSION}")
+    vertices = np.array(doc["mesh"]["vertices"], dtype=np.float64).reshape(-1, 3)
+    region = np.zeros(len(vertices), dtype=np.int8)
+    for entry in doc["regions"]:
+        region[entry["first"]:entry["last"] + 1] = entry["number"]
+    subregions = {}
+    for name, idx in doc.get("subregions", {}).items():
+        subregions[name] = np.zeros(len(vertices), dtype=bool)
+        subregions[name][np.array(idx, dtype=np.intp)] = True
+    mesh = FaceMesh(vertices=vertices, triangles=np.array(doc["mesh"]["triangles"], dtype=np.int32).reshape(-1, 3),
+                    region=region, subregions=subregions, tint=np.zeros((len(vertices), 2), np.float32),
+                    landmarks={k: np.array(v, dtype=np.float64) for k, v in doc.get("landmarks", {}).items()},
+                    lod=int(doc["mesh"].get("lod", 0)))
+    table = {m["name"]: {k: v for k, v in m.items() if k != "name"} for m in doc["muscles"]}
+    return FaceRig(mesh, muscles_from_dict({"muscle": table}, source))

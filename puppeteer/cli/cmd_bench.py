@@ -1,0 +1,61 @@
+"""``puppeteer bench [--json] [--repeat N]``: solver timings and the paper's Table 1 as ratios.
+
+See puppeteer.bench for what each row measures. Timings are medians with the p10-p90 spread over
+``--repeat`` runs (Table 1 uses a quarter as many, its first rows are slow); all variants of a
+table run interleaved in one process, so compare rows within one run rather than across runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from puppeteer import bench
+from puppeteer.cli.cmd_info import LODS
+from puppeteer.errors import UserError
+from puppeteer.face import rig as face_rig
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument("--repeat", type=int, default=200, metavar="N", help="timed runs per measurement (default 200)")
+    parser.add_argument("--lod", type=int, action="append", choices=LODS, metavar="N",
+                        help=f"levels of detail to time (repeatable; default all of {', '.join(map(str, LODS))})")
+
+
+def print_text(report: dict) -> None:
+    m = report["machine"]
+    print(f"puppeteer bench: {m['cpus']} cpus, Python {m['python']}, numpy {m['numpy']}; "
+          f"all muscles at {report['level']}, {report['combine']} scheme, dc {report['dc']}, "
+          f"{report['repeat']} runs")
+    print("full solve including vertex normals, per level of detail:")
+    print(f"  {'lod':>3} {'vertices':>8} {'triangles':>9} {'pairs':>7} {'median ms':>9} {'p10-p90 ms':>15}"
+          f" {'solve':>7} {'normals':>7} {'us/vertex':>9}")
+    for r in report["solve"]:
+        print(f"  {r['lod']:>3} {r['vertices']:>8} {r['triangles']:>9} {r['pairs']:>7} {r['median_ms']:>9.3f}"
+              f" {r['p10_ms']:>7.3f}-{r['p90_ms']:<7.3f} {r['solve_median_ms']:>7.3f} {r['normals_median_ms']:>7.3f}"
+              f" {r['us_per_vertex']:>9.4f}")
+    t = report["table1"]
+    print(f"paper's Table 1 on the default head ({t['vertices']} vertices, {t['corners']} triangle corners), "
+          f"deformation + normals only:")
+    print(f"  {'':58} {'median ms':>9} {'p10-p90 ms':>15} {'fps':>8} {'ratio':>6}   paper")
+    for r in t["rows"]:
+        paper = f"{r['paper_fps']:.1f} fps, {r['paper_ratio']:.2f}" if "paper_fps" in r else ""
+        print(f"  {r['label']:<58} {r['median_ms']:>9.3f} {r['p10_ms']:>7.3f}-{r['p90_ms']:<7.3f}"
+              f" {r['fps']:>8.0f} {r['ratio']:>6.2f}   {paper}")
+    print(f"  (b), (c) and (d) compute the same face to {t['agreement_cm']:.1e} cm; (a), without the cut-off,"
+          f" differs by up to {t['before_differs_cm']:.2g} cm where zones reach past their flagged regions")
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.repeat < 1:
+        raise UserError(f"--repeat {args.repeat} must be at least 1")
+    lods = sorted(set(args.lod or LODS))
+    rigs = [face_rig.default_rig(lod) for lod in lods]
+    table_rig = rigs[0] if lods[0] == 0 else face_rig.default_rig(0)
+    report = bench.run(rigs, args.repeat, table_rig)
+    if args.json:
+        print(json.dumps(report, indent=2))
+    else:
+        print_text(report)
+    return 0
