@@ -1,0 +1,119 @@
+"""Where drawing goes, kept apart from what is drawn: a headless GL context and offscreen targets.
+
+The renderers in this package take a moderngl context and a framebuffer from their caller and
+never create either, so the same drawing code serves an EGL context without a display (tests,
+``puppeteer render``, batch export) and a GLFW window (``window.py``, the live app).
+
+``OffscreenTarget`` is the multisampled framebuffer the renderers draw into: colour and depth
+renderbuffers with ``samples`` samples per pixel, resolved into a plain framebuffer that can be
+read back (or blitted into a window's framebuffer). A resolve can be limited to a rectangle, which
+is what lets ``frame.py`` pay for multisampling only where the face is.
+"""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+from PIL import Image
+
+from puppeteer.errors import UserError
+
+Rect = tuple[int, int, int, int]  # x, y, width, height in pixels, origin bottom-left (GL)
+
+
+class RenderUnavailable(UserError):
+    """OpenGL could not be set up on this machine (no EGL, no Mesa, no display)."""
+
+
+def headless_context(require: tuple[int, int] = (3, 3)) -> moderngl.Context:
+    """A standalone OpenGL core context through EGL: no window, no display needed.
+
+    Mesa's llvmpipe provides this on machines without a GPU. Raises RenderUnavailable with one
+    line (what failed and which packages provide it) when EGL or GL is missing.
+    """
+    version = require[0] * 100 + require[1] * 10
+    try:
+        ctx = moderngl.create_standalone_context(require=version, backend="egl")
+    except Exception as exc:  # moderngl raises bare Exception for every loader failure
+        reason = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise RenderUnavailable(
+            f"headless OpenGL {require[0]}.{require[1]} unavailable through EGL ({reason}); "
+            "install Mesa's EGL and GL drivers (Debian: libegl1 libgl1-mesa-dri)") from None
+    return ctx
+
+
+def check_samples(ctx: moderngl.Context, samples: int) -> int:
+    """Validate a multisample count against what the context supports (0 or 1: none)."""
+    if samples in (0, 1):
+        return 0
+    if samples < 0 or samples & (samples - 1) or samples > ctx.max_samples:
+        valid = ", ".join(str(s) for s in (0, 2, 4, 8, 16) if s <= ctx.max_samples)
+        raise UserError(f"unsupported MSAA sample count {samples}; valid: {valid}")
+    return samples
+
+
+class OffscreenTarget:
+    """A multisampled colour+depth framebuffer and the plain one it resolves into.
+
+    Draw into ``fbo``; ``resolve()`` averages the samples into ``resolved`` (or into another
+    framebuffer of the same size, e.g. a window's); ``read_image()`` resolves and reads back.
+    With ``samples`` 0 or 1 there is no multisampling and ``fbo`` is ``resolved`` itself.
+    """
+
+    def __init__(self, ctx: moderngl.Context, size: tuple[int, int], samples: int = 4) -> None:
+        width, height = int(size[0]), int(size[1])
+        if width < 1 or height < 1:
+            raise UserError(f"image size {width}x{height} must be at least 1x1")
+        self.ctx = ctx
+        self.size = (width, height)
+        self.samples = check_samples(ctx, samples)
+        self._owned: list = []
+        self.resolved = self._framebuffer(0)
+        self.fbo = self._framebuffer(self.samples) if self.samples else self.resolved
+
+    def _framebuffer(self, samples: int) -> moderngl.Framebuffer:
+        colour = self.ctx.renderbuffer(self.size, 4, samples=samples)
+        depth = self.ctx.depth_renderbuffer(self.size, samples=samples)
+        fbo = self.ctx.framebuffer(colour, depth)
+        self._owned += [fbo, colour, depth]
+        return fbo
+
+    def resolve(self, dst: moderngl.Framebuffer | None = None, rect: Rect | None = None) -> None:
+        """Average the samples of ``fbo`` into ``dst`` (default ``resolved``), inside ``rect``.
+
+        The blit honours the scissor box, so a rectangle costs in proportion to its area.
+        """
+        dst = self.resolved if dst is None else dst
+        if dst is self.fbo:
+            return
+        # The scissor box is global GL state, set by whichever framebuffer is bound: bind dst.
+        dst.use()
+        old = dst.scissor
+        dst.scissor = rect
+        self.ctx.copy_framebuffer(dst, self.fbo)
+        dst.scissor = old
+
+    def read_pixels(self, resolve: bool = True) -> np.ndarray:
+        """(height, width, 3) uint8 RGB of the resolved image, top row first.
+
+        ``resolve=False`` reads what an earlier (e.g. rectangle-limited) resolve left there.
+        """
+        if resolve:
+            self.resolve()
+        data = self.resolved.read(components=3, alignment=1)
+        return np.frombuffer(data, np.uint8).reshape(self.size[1], self.size[0], 3)[::-1].copy()
+
+    def read_image(self, resolve: bool = True) -> Image.Image:
+        """The resolved image as a PIL RGB image (top row first, as image files expect)."""
+        return Image.fromarray(self.read_pixels(resolve), "RGB")
+
+    def release(self) -> None:
+        for obj in self._owned:
+            obj.release()
+        self._owned.clear()
+
+    def __enter__(self) -> "OffscreenTarget":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.release()

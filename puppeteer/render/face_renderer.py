@@ -1,0 +1,87 @@
+"""Draws the face mesh with the skin shader.
+
+The triangles (an index buffer) and the per-vertex lip/brow tint are uploaded once; each frame
+``update`` writes the solver's vertices and normals into one dynamic float32 buffer, interleaved
+so the upload is a single write. Culling is off on purpose: the back faces are the inside of the
+head seen through the mouth and eye openings, and the skin shader paints them as the mouth
+interior (``gl_FrontFacing``), so the background never shows through the head.
+"""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+
+from puppeteer.face.geometry import incidence, vertex_normals
+from puppeteer.face.mesh import FaceMesh
+from puppeteer.render.camera import Camera, gl
+from puppeteer.render.lights import Studio, srgb_to_linear
+from puppeteer.render.programs import load_program, set_uniforms
+
+# Skin look, in sRGB (converted to linear for the shader). A light-medium skin tone.
+SKIN = (0.86, 0.66, 0.55)
+LIP = (0.72, 0.42, 0.42)
+BROW = (0.30, 0.22, 0.17)
+INTERIOR = (0.20, 0.07, 0.06)
+WRAP = (0.55, 0.28, 0.20)       # red light wraps furthest into the shadow
+ROUGHNESS = 0.5
+SPECULAR = 0.28
+RIM = 0.35
+
+
+class FaceRenderer:
+    """The face mesh on the GPU: static triangles and tint, dynamic positions and normals."""
+
+    def __init__(self, ctx: moderngl.Context, mesh: FaceMesh, studio: Studio | None = None) -> None:
+        self.ctx = ctx
+        self.studio = studio or Studio()
+        self.n_vertices = mesh.n_vertices
+        self.triangles = np.asarray(mesh.triangles)
+        self._incidence = None
+        self.program = load_program(ctx, "skin.vert", "skin.frag")
+        self._dynamic = np.zeros((self.n_vertices, 6), dtype=np.float32)
+        self.vbo = ctx.buffer(reserve=self._dynamic.nbytes, dynamic=True)
+        tint = np.asarray(mesh.tint, dtype=np.float32).reshape(self.n_vertices, 2)
+        self.tint = ctx.buffer(np.ascontiguousarray(tint).tobytes())
+        self.ibo = ctx.buffer(np.ascontiguousarray(mesh.triangles, dtype=np.int32).tobytes())
+        self.vao = ctx.vertex_array(
+            self.program,
+            [(self.vbo, "3f 3f", "in_position", "in_normal"), (self.tint, "2f", "in_tint")],
+            index_buffer=self.ibo, index_element_size=4)
+        set_uniforms(self.program,
+                     u_skin=srgb_to_linear(SKIN), u_lip=srgb_to_linear(LIP),
+                     u_brow=srgb_to_linear(BROW), u_interior=srgb_to_linear(INTERIOR),
+                     u_wrap=WRAP, u_roughness=ROUGHNESS, u_specular=SPECULAR, u_rim=RIM)
+        self.lo = self.hi = None
+        self.update(mesh.vertices, None)
+
+    def update(self, vertices: np.ndarray, normals: np.ndarray | None) -> None:
+        """Upload this frame's (N, 3) vertices and unit normals (computed here if None)."""
+        vertices = np.asarray(vertices)
+        if vertices.shape != (self.n_vertices, 3):
+            raise ValueError(f"vertices must be ({self.n_vertices}, 3), got {vertices.shape}")
+        if normals is None:
+            normals = self._normals(vertices)
+        self._dynamic[:, :3] = vertices
+        self._dynamic[:, 3:] = normals
+        self.vbo.write(self._dynamic)
+        self.lo, self.hi = vertices.min(axis=0), vertices.max(axis=0)
+
+    def draw(self, camera: Camera, fbo: moderngl.Framebuffer) -> None:
+        """Draw the skin into ``fbo`` (depth test on, no culling)."""
+        fbo.use()
+        set_uniforms(self.program, u_view_proj=gl(camera.view_projection()),
+                     **self.studio.uniforms(camera))
+        self.ctx.enable(moderngl.DEPTH_TEST)
+        self.ctx.disable(moderngl.CULL_FACE)
+        self.vao.render(moderngl.TRIANGLES)
+
+    def _normals(self, vertices: np.ndarray) -> np.ndarray:
+        """Vertex normals for callers that only have positions (incidence matrix cached)."""
+        if self._incidence is None:
+            self._incidence = incidence(self.n_vertices, self.triangles)
+        return vertex_normals(np.asarray(vertices, np.float64), self.triangles, self._incidence)
+
+    def release(self) -> None:
+        for obj in (self.vao, self.vbo, self.tint, self.ibo, self.program):
+            obj.release()

@@ -1,0 +1,101 @@
+"""Headless rendering for the command line and for batches: mesh in, PIL image out.
+
+``OffscreenRenderer`` keeps one EGL context, scene and target alive across frames (exports,
+docs renders, tests); ``render_image`` is the one-call form for ``puppeteer render``.
+"""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+from PIL import Image
+
+from puppeteer.errors import UserError
+from puppeteer.face.eyes import GazePose
+from puppeteer.face.mesh import FaceMesh
+from puppeteer.render.camera import VIEWS, Camera
+from puppeteer.render.context import headless_context
+from puppeteer.render.frame import FrameRenderer
+from puppeteer.render.scene import FaceScene
+
+MAX_SIDE = 8192
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    """'WxH' (e.g. '1280x720') -> (W, H); UserError naming the bad value otherwise."""
+    m = re.fullmatch(r"\s*(\d+)\s*[xX]\s*(\d+)\s*", str(text))
+    if not m or not (1 <= int(m.group(1)) <= MAX_SIDE and 1 <= int(m.group(2)) <= MAX_SIDE):
+        raise UserError(f"bad image size {text!r}; expected WxH with sides 1..{MAX_SIDE}, e.g. 800x800")
+    return int(m.group(1)), int(m.group(2))
+
+
+class OffscreenRenderer:
+    """Renders frames of one mesh at one size without a display.
+
+    Args:
+        mesh: the face mesh (rest vertices frame the camera presets).
+        size: (width, height) in pixels.
+        samples: MSAA samples per pixel (4; 0 turns multisampling off).
+        iris: iris colour name from configs/face/eyes.toml.
+        ctx: an existing moderngl context to draw with; a headless EGL one is created if None.
+    """
+
+    def __init__(self, mesh: FaceMesh, size: tuple[int, int] = (800, 800), samples: int = 4,
+                 iris: str | None = None, ctx=None) -> None:
+        self._own_ctx = ctx is None
+        self.ctx = headless_context() if ctx is None else ctx
+        self.mesh = mesh
+        self.size = (int(size[0]), int(size[1]))
+        self.scene = FaceScene(self.ctx, mesh, iris=iris)
+        self.frames = FrameRenderer(self.ctx, self.size, samples)
+
+    def camera(self, view: str = "front") -> Camera:
+        """The preset camera ``view`` (one of VIEWS) framing the rest mesh at this size."""
+        return Camera.preset(view, self.mesh.vertices, aspect=self.size[0] / self.size[1])
+
+    def pose(self, gaze=(0.0, 0.0), look_at=None) -> GazePose | None:
+        """A GazePose from (gaze_x, gaze_y) controls, a look-at point, or a GazePose as is."""
+        if isinstance(gaze, GazePose):
+            return gaze
+        if self.scene.eyes is None:
+            return None
+        gx, gy = gaze
+        return self.scene.eyes.pose(gx, gy, look_at)
+
+    def render(self, vertices: np.ndarray | None = None, normals: np.ndarray | None = None,
+               view: str | Camera = "front", gaze=(0.0, 0.0), look_at=None) -> Image.Image:
+        """One frame: posed vertices (rest if None), normals (computed if None), a view name or
+        a Camera, and the gaze as controls, a GazePose, or a look-at point (cm)."""
+        if vertices is None:
+            vertices = self.mesh.vertices
+        self.scene.update(vertices, normals)
+        camera = view if isinstance(view, Camera) else self.camera(view)
+        self.frames.render(self.scene, camera, self.pose(gaze, look_at))
+        return self.frames.read_image()
+
+    def release(self) -> None:
+        self.frames.release()
+        self.scene.release()
+        if self._own_ctx:
+            self.ctx.release()
+
+    def __enter__(self) -> "OffscreenRenderer":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.release()
+
+
+def render_image(mesh: FaceMesh, vertices: np.ndarray | None = None, normals: np.ndarray | None = None,
+                 size: tuple[int, int] = (800, 800), view: str = "front", gaze=(0.0, 0.0),
+                 look_at=None, iris: str | None = None, samples: int = 4) -> Image.Image:
+    """Render one frame headless and return it as a PIL RGB image (see OffscreenRenderer.render).
+
+    ``view`` is one of VIEWS ("front", "three-quarter", "side"); an unknown name, iris colour
+    or sample count raises UserError with the valid choices.
+    """
+    if not isinstance(view, Camera) and view not in VIEWS:
+        Camera.preset(view, mesh.vertices)  # raises the UserError naming the views
+    with OffscreenRenderer(mesh, size, samples, iris) as renderer:
+        return renderer.render(vertices, normals, view, gaze, look_at)

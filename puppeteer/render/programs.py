@@ -1,0 +1,51 @@
+"""Build GL programs from the GLSL files in shaders/, with a minimal ``#include``.
+
+Shaders live in files (``shaders/``) so they can be read and edited as GLSL; this module is the
+only place that turns them into programs. A line ``#include "name.glsl"`` is replaced by that
+file's text (once per program), which keeps shared code such as the sRGB encoding and the light
+rig in one place instead of copied into every shader.
+"""
+
+from __future__ import annotations
+
+import re
+
+import moderngl
+
+from puppeteer import resources
+
+_INCLUDE = re.compile(r'^\s*#include\s+"([^"]+)"\s*$', re.MULTILINE)
+
+
+def expand(filename: str, _seen: set[str] | None = None) -> str:
+    """Text of shaders/<filename> with its ``#include`` lines expanded (each file once)."""
+    seen = set() if _seen is None else _seen
+    seen.add(filename)
+
+    def include(match: re.Match) -> str:
+        name = match.group(1)
+        if name in seen:
+            return f"// {name} already included"
+        return expand(name, seen)
+
+    return _INCLUDE.sub(include, resources.shader(filename))
+
+
+def load_program(ctx: moderngl.Context, vertex: str, fragment: str) -> moderngl.Program:
+    """Compile and link shaders/<vertex> and shaders/<fragment> into a program."""
+    return ctx.program(vertex_shader=expand(vertex), fragment_shader=expand(fragment))
+
+
+def set_uniforms(program: moderngl.Program, **values) -> None:
+    """Write uniforms by name, skipping those the compiler optimised away.
+
+    Values may be numbers, tuples, or numpy arrays (matrices as float32 bytes, column-major).
+    """
+    for name, value in values.items():
+        if name not in program:
+            continue
+        uniform = program[name]
+        if isinstance(value, (bytes, bytearray)):
+            uniform.write(value)
+        else:
+            uniform.value = value
