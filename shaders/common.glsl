@@ -3,15 +3,21 @@
 
 uniform vec3 u_light_dir[3];     // key, fill, back: world directions towards the lights
 uniform vec3 u_light_colour[3];  // linear colour times intensity
+uniform vec3 u_light_half[3];    // half vectors of each light with the camera's direction
 uniform vec3 u_sky;              // hemisphere ambient from above
 uniform vec3 u_ground;           // and from below
 uniform vec3 u_camera_pos;       // world position of the camera
 
 const float PI = 3.14159265;
 
+// Linear to sRGB without pow (three square roots, within half an 8-bit step of the exact
+// curve; Ian Taylor's fit): pow costs llvmpipe a few ms per frame at 1280x720.
 vec3 encode_srgb(vec3 linear) {
     vec3 c = clamp(linear, 0.0, 1.0);
-    return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(0.0031308, c));
+    vec3 s1 = sqrt(c);
+    vec3 s2 = sqrt(s1);
+    vec3 s3 = sqrt(s2);
+    return clamp(0.662002687 * s1 + 0.684122060 * s2 - 0.323583601 * s3 - 0.0225411470 * c, 0.0, 1.0);
 }
 
 // Gentle shoulder so bright highlights roll off instead of clipping to flat white.

@@ -2,9 +2,17 @@
 
 The triangles (an index buffer) and the per-vertex lip/brow tint are uploaded once; each frame
 ``update`` writes the solver's vertices and normals into one dynamic float32 buffer, interleaved
-so the upload is a single write. Culling is off on purpose: the back faces are the inside of the
-head seen through the mouth and eye openings, and the skin shader paints them as the mouth
-interior (``gl_FrontFacing``), so the background never shows through the head.
+so the upload is a single write.
+
+The inside of the head, seen through the mouth and eye openings, must show as a dark mouth
+interior and never as the background: the skin shader paints back faces (``gl_FrontFacing``)
+that way. Drawing every back face costs as much as drawing the skin again, and a closed head
+shows them only through its openings, so ``draw`` makes two passes: the front faces everywhere,
+then the back faces inside the screen rectangles of the openings (``openings.py``), with the
+cheap interior program (the skin program also shades back faces, should anyone draw it with
+culling off). For an open
+mesh (a mask) the rectangle of its outline covers it, so the result is the same as drawing with
+culling off, only cheaper for a closed head.
 """
 
 from __future__ import annotations
@@ -16,6 +24,7 @@ from puppeteer.face.geometry import incidence, vertex_normals
 from puppeteer.face.mesh import FaceMesh
 from puppeteer.render.camera import Camera, gl
 from puppeteer.render.lights import Studio, srgb_to_linear
+from puppeteer.render.openings import boundary_loops, intersect, opening_rects
 from puppeteer.render.programs import load_program, set_uniforms
 
 # Skin look, in sRGB (converted to linear for the shader). A light-medium skin tone.
@@ -24,8 +33,7 @@ LIP = (0.72, 0.42, 0.42)
 BROW = (0.30, 0.22, 0.17)
 INTERIOR = (0.20, 0.07, 0.06)
 WRAP = (0.55, 0.28, 0.20)       # red light wraps furthest into the shadow
-ROUGHNESS = 0.5
-SPECULAR = 0.28
+SPECULAR = 1.0                  # times skin's F0 (0.028)
 RIM = 0.35
 
 
@@ -37,21 +45,28 @@ class FaceRenderer:
         self.studio = studio or Studio()
         self.n_vertices = mesh.n_vertices
         self.triangles = np.asarray(mesh.triangles)
+        self.loops = boundary_loops(self.triangles, self.n_vertices)
         self._incidence = None
         self.program = load_program(ctx, "skin.vert", "skin.frag")
         self._dynamic = np.zeros((self.n_vertices, 6), dtype=np.float32)
         self.vbo = ctx.buffer(reserve=self._dynamic.nbytes, dynamic=True)
         tint = np.asarray(mesh.tint, dtype=np.float32).reshape(self.n_vertices, 2)
         self.tint = ctx.buffer(np.ascontiguousarray(tint).tobytes())
-        self.ibo = ctx.buffer(np.ascontiguousarray(mesh.triangles, dtype=np.int32).tobytes())
+        self.ibo = ctx.buffer(np.ascontiguousarray(self.triangles, dtype=np.int32).tobytes())
         self.vao = ctx.vertex_array(
             self.program,
             [(self.vbo, "3f 3f", "in_position", "in_normal"), (self.tint, "2f", "in_tint")],
             index_buffer=self.ibo, index_element_size=4)
+        self.interior = load_program(ctx, "interior.vert", "interior.frag")
+        self.interior_vao = ctx.vertex_array(
+            self.interior, [(self.vbo, "3f 3f", "in_position", "in_normal")],
+            index_buffer=self.ibo, index_element_size=4)
+        set_uniforms(self.interior, u_interior=srgb_to_linear(INTERIOR))
         set_uniforms(self.program,
                      u_skin=srgb_to_linear(SKIN), u_lip=srgb_to_linear(LIP),
                      u_brow=srgb_to_linear(BROW), u_interior=srgb_to_linear(INTERIOR),
-                     u_wrap=WRAP, u_roughness=ROUGHNESS, u_specular=SPECULAR, u_rim=RIM)
+                     u_wrap=WRAP, u_specular=SPECULAR, u_rim=RIM)
+        self.vertices = np.asarray(mesh.vertices, dtype=np.float64)
         self.lo = self.hi = None
         self.update(mesh.vertices, None)
 
@@ -65,16 +80,35 @@ class FaceRenderer:
         self._dynamic[:, :3] = vertices
         self._dynamic[:, 3:] = normals
         self.vbo.write(self._dynamic)
+        self.vertices = vertices
         self.lo, self.hi = vertices.min(axis=0), vertices.max(axis=0)
 
     def draw(self, camera: Camera, fbo: moderngl.Framebuffer) -> None:
-        """Draw the skin into ``fbo`` (depth test on, no culling)."""
+        """Draw the skin into ``fbo``: front faces, then back faces where openings show them.
+
+        Depth testing is on; the framebuffer's scissor box (if any) is kept and restored.
+        """
         fbo.use()
         set_uniforms(self.program, u_view_proj=gl(camera.view_projection()),
                      **self.studio.uniforms(camera))
-        self.ctx.enable(moderngl.DEPTH_TEST)
-        self.ctx.disable(moderngl.CULL_FACE)
+        self.ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        self.ctx.front_face = "ccw"
+        self.ctx.cull_face = "back"
         self.vao.render(moderngl.TRIANGLES)
+        self.ctx.cull_face = "front"
+        set_uniforms(self.interior, u_view_proj=gl(camera.view_projection()),
+                     u_camera_pos=tuple(camera.position))
+        outer = fbo.scissor
+        try:
+            for rect in opening_rects(camera, self.vertices, self.loops, fbo.size):
+                clipped = intersect(rect, outer)
+                if clipped is not None:
+                    fbo.scissor = clipped
+                    self.interior_vao.render(moderngl.TRIANGLES)
+        finally:
+            fbo.scissor = outer
+            self.ctx.cull_face = "back"
+            self.ctx.disable(moderngl.CULL_FACE)
 
     def _normals(self, vertices: np.ndarray) -> np.ndarray:
         """Vertex normals for callers that only have positions (incidence matrix cached)."""
@@ -83,5 +117,6 @@ class FaceRenderer:
         return vertex_normals(np.asarray(vertices, np.float64), self.triangles, self._incidence)
 
     def release(self) -> None:
-        for obj in (self.vao, self.vbo, self.tint, self.ibo, self.program):
+        for obj in (self.vao, self.interior_vao, self.vbo, self.tint, self.ibo, self.program,
+                    self.interior):
             obj.release()

@@ -50,11 +50,14 @@ class Studio:
 
     def uniforms(self, camera: Camera) -> dict:
         """Uniform values shared by the skin and eye shaders for this camera."""
-        dirs = [tuple(camera.to_view(light.direction)) for light in self.lights]
+        dirs = [camera.to_view(light.direction) for light in self.lights]
+        view = camera.axes()[2]
+        halves = [(d + view) / max(np.linalg.norm(d + view), 1e-9) for d in dirs]
         cols = [tuple(np.asarray(light.colour) * light.intensity) for light in self.lights]
         return {
             "u_light_dir": np.asarray(dirs, dtype=np.float32).tobytes(),
             "u_light_colour": np.asarray(cols, dtype=np.float32).tobytes(),
+            "u_light_half": np.asarray(halves, dtype=np.float32).tobytes(),
             "u_sky": self.sky,
             "u_ground": self.ground,
             "u_camera_pos": tuple(camera.position),

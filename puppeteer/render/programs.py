@@ -46,6 +46,7 @@ def set_uniforms(program: moderngl.Program, **values) -> None:
             continue
         uniform = program[name]
         if isinstance(value, (bytes, bytearray)):
-            uniform.write(value)
+            # The compiler may shorten an array to the elements the shader reads: write those.
+            uniform.write(value[:uniform.array_length * uniform.dimension * 4])
         else:
             uniform.value = value
