@@ -6,7 +6,7 @@ import pytest
 from puppeteer.inputs.events import ControlEvent
 from puppeteer.mapping.engine import MappingEngine
 from puppeteer.mapping.loader import parse_mapping
-from tests.conftest import cc_event, note_event
+from tests.inputs_support import cc_event, note_event
 
 NANO = "nanoKONTROL2 (test)"
 
