@@ -1,0 +1,51 @@
+"""``puppeteer render``: one offscreen frame of the posed face to a PNG.
+
+Runs headless (EGL through Mesa's llvmpipe works without a GPU or a display), so it is the
+command to check a pose, make documentation images or file a bug report from any machine.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from puppeteer.cli import options
+from puppeteer.cli.cmd_info import LODS
+from puppeteer.errors import UserError
+from puppeteer.face import controls as face_controls
+from puppeteer.face import rig as face_rig
+from puppeteer.render.camera import VIEWS
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--out", type=Path, required=True, metavar="FILE.png", help="where to write the image")
+    parser.add_argument("--size", default="800x800", metavar="WxH", help="image size in pixels (default 800x800)")
+    parser.add_argument("--view", default="front", metavar="|".join(VIEWS),
+                        help="camera preset (default front)")
+    parser.add_argument("--lod", type=int, default=0, choices=LODS, help="level of detail (default 0)")
+    parser.add_argument("--iris", default=None, metavar="COLOUR", help="iris colour from configs/face/eyes.toml")
+    options.add_pose_arguments(parser)
+
+
+def run(args: argparse.Namespace) -> int:
+    from puppeteer.render.offscreen import parse_size, render_image
+
+    size = parse_size(args.size)
+    if args.view not in VIEWS:
+        raise UserError(f"unknown view {args.view!r}; valid: {', '.join(VIEWS)}")
+    if args.out.suffix.lower() != ".png":
+        raise UserError(f"--out {str(args.out)!r} must name a .png file")
+    options.check_combine_argument(args.combine)
+    state = options.state_from_items(args.sets, face_controls.default_space())
+    rig = face_rig.default_rig(args.lod)
+    vertices = rig.solve(state, args.combine, dc=args.dc)
+    options.note_undriven(state, rig.controls + ("gaze_x", "gaze_y"))
+    gaze = (state.get("gaze_x"), state.get("gaze_y"))
+    image = render_image(rig.mesh, vertices, rig.normals(vertices), size=size, view=args.view,
+                         gaze=gaze, iris=args.iris)
+    try:
+        image.save(args.out)
+    except OSError as exc:
+        raise UserError(f"cannot write {args.out}: {exc.strerror or exc}") from None
+    print(f"wrote {args.out} ({size[0]}x{size[1]}, {args.view})")
+    return 0
