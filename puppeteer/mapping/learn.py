@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Callable
 
 import tomlkit
+import tomlkit.exceptions
 
 from puppeteer.errors import UserError, unknown_name
 from puppeteer.inputs import profiles
@@ -118,7 +119,10 @@ class Learner:
         control = name or address
         text = path.read_text(encoding="utf-8") if path.exists() else (
             "# Mapping written by MIDI learn. Format: docs/mappings.md.\n")
-        doc = tomlkit.parse(text)
+        try:
+            doc = tomlkit.parse(text)
+        except tomlkit.exceptions.ParseError as exc:
+            raise UserError(f"{path}:{exc.line}: TOML syntax error: {str(exc).split(' at line')[0]}") from None
         write_binding(doc, device, control, target, action)
         _atomic_write(path, tomlkit.dumps(doc))
         self.engine.load(path)
