@@ -50,6 +50,7 @@ class MidiSource(InputSource):
     """Reads all MIDI inputs whose name ``selector`` picks (see puppeteer.inputs.select)."""
 
     rescan_interval = 1.0
+    max_backlog = 65536   # messages waiting for the reader; beyond it the oldest are dropped
 
     def __init__(self, queue: EventQueue, selector: str = "", backend_name: str | None = None,
                  feedback: bool = True, name: str | None = None) -> None:
@@ -63,7 +64,7 @@ class MidiSource(InputSource):
         self._retired_ignored: Counter[str] = Counter()
         self._ports: dict[str, _Port] = {}
         self._status: dict[str, str] = {}
-        self._incoming: deque = deque()
+        self._incoming: deque = deque(maxlen=self.max_backlog)
         self._outgoing: deque = deque(maxlen=8192)
         self._cv = threading.Condition()
         self._next_scan = 0.0
@@ -185,6 +186,8 @@ class MidiSource(InputSource):
     def _on_message(self, port_name: str, msg) -> None:
         """Backend callback thread: stamp and hand over, nothing else."""
         with self._cv:
+            if len(self._incoming) == self.max_backlog:
+                self._own_bad["overrun"] += 1   # a flood faster than we decode: drop the oldest
             self._incoming.append((port_name, msg, time.monotonic()))
             self._cv.notify()
 
