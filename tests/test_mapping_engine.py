@@ -191,3 +191,18 @@ def test_a_bad_reload_keeps_the_previous_mapping(state, tmp_path):
     assert error.startswith(f"{path}:3:") and "jaw_open" in error
     e.step([cc_event("cc:1:0", 127)], 1.0)
     assert state.get("jaw_open") == 1.0
+
+
+def test_several_files_play_together_and_conflicts_are_refused(state, tmp_path):
+    a, b, c = (tmp_path / n for n in ("a.toml", "b.toml", "c.toml"))
+    a.write_text('device = "nanokontrol2"\n[[map]]\ncontrol = "fader1"\ntarget = "jaw_open"\n')
+    b.write_text('device = "midimix"\n[[map]]\ncontrol = "fader1"\ntarget = "mentalis"\ncombine = "max"\n')
+    c.write_text('[[map]]\ncontrol = "cc:1:9"\ntarget = "mentalis"\ncombine = "sum"\n')
+    e = MappingEngine(state)
+    e.load(a, b)
+    assert e.mapping.files == (a, b)
+    e.step([cc_event(e.bindings[0].spec.address, 127, device=NANO),
+            cc_event(e.bindings[1].spec.address, 64, device="MIDI Mix")], 1.0)
+    assert state.get("jaw_open") == 1.0 and state.get("mentalis") == pytest.approx(64 / 127)
+    error = e.try_load(a, b, c)
+    assert error.startswith(f"{c}:1:") and f"in {b}:2" in error and e.mapping.files == (a, b)

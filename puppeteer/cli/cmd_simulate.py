@@ -11,7 +11,6 @@ from __future__ import annotations
 import argparse
 import time
 
-from puppeteer import resources
 from puppeteer.errors import UserError
 from puppeteer.face.controls import FaceState
 from puppeteer.inputs import profiles
@@ -51,7 +50,7 @@ def run(args: argparse.Namespace) -> int:
     name, script = _pattern_args(args.pattern)
     if args.rate <= 0 or args.fps <= 0:
         raise UserError("--rate and --fps must be positive")
-    mapping = args.mapping or (resources.config_path("mappings", profile.mapping) if profile.mapping else None)
+    mapping = args.mapping or profile.mapping_path()
     if mapping is None:
         raise UserError(f"profile {profile.name} has no default mapping; give one with --mapping FILE")
     state = FaceState(mapping_space())

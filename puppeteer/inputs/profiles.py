@@ -59,6 +59,10 @@ class Profile:
     path: Path | None = None
     data: dict = field(default_factory=dict, repr=False, compare=False)
 
+    def mapping_path(self) -> Path | None:
+        """The profile's default mapping in configs/mappings/, if it names one."""
+        return resources.config_path("mappings", self.mapping) if self.mapping else None
+
     def matches(self, port_name: str) -> bool:
         low = port_name.lower()
         return any(fnmatch.fnmatchcase(low, p.lower()) for p in self.ports)

@@ -11,6 +11,12 @@ the connection state and the counters; a subclass implements only
 The thread reconnects after a loss every ``reconnect_interval`` seconds, so unplugging and
 replugging a controller mid-show needs nothing from the performer. Junk from a device is the
 subclass's to count in ``self.bad`` (never raise for it). Nothing here blocks the main loop.
+
+Optional overrides: ``device_status()`` for a source that reads several devices (all MIDI ports
+matching a pattern), so the mapping layer can hold or ease exactly the lost device's controls;
+``send_feedback()`` for devices that can show values. ``wait_until(predicate, timeout)`` lets
+tests and headless tools wait for a status without sleeping; subclasses call ``_notify()``
+when something a caller may wait for changes.
 """
 
 from __future__ import annotations

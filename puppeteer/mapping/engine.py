@@ -28,7 +28,7 @@ from puppeteer.inputs.select import selects
 from puppeteer.mapping.binding import Binding, target_range
 from puppeteer.mapping.combine import combine
 from puppeteer.mapping.feedback import Feedback
-from puppeteer.mapping.loader import Mapping, load_mapping
+from puppeteer.mapping.loader import Mapping, load_mapping, merge
 
 log = logging.getLogger(__name__)
 ActionCallback = Callable[[str | None, ControlEvent], None]
@@ -61,16 +61,17 @@ class MappingEngine:
             self.use(mapping)
 
     # -- configuration ---------------------------------------------------------------------
-    def load(self, path: Path | str) -> Mapping:
-        """Load and use a mapping file; UserError (and the old mapping kept) if it is bad."""
-        mapping = load_mapping(path, self.state.space)
+    def load(self, *paths: Path | str) -> Mapping:
+        """Load and use one or more mapping files (played together); UserError, and the old
+        mapping kept, if any of them is bad."""
+        mapping = merge([load_mapping(p, self.state.space) for p in paths])
         self.use(mapping)
         return mapping
 
-    def try_load(self, path: Path | str) -> str | None:
+    def try_load(self, *paths: Path | str) -> str | None:
         """Like ``load`` but returns the error line instead of raising (hot reload)."""
         try:
-            self.load(path)
+            self.load(*paths)
         except UserError as exc:
             log.warning("%s", exc)
             return str(exc)

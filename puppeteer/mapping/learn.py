@@ -68,7 +68,8 @@ class Learner:
         elif action.partition(":")[0] not in ACTIONS:
             raise unknown_name("action", action.partition(":")[0], ACTIONS)
         if self._file() is None:
-            raise UserError("learn needs a mapping file to write to (none is loaded)")
+            raise UserError("learn needs a mapping file to write to (none is loaded, or several are: "
+                            "give Learner(engine, path))")
         with self._lock:
             self.armed_for = (target, action)
             self._baseline.clear()
@@ -107,7 +108,9 @@ class Learner:
         if self.path is not None:
             return self.path
         mapping = self.engine.mapping
-        return mapping.path if mapping is not None else None
+        if mapping is None or len(mapping.files) != 1:
+            return None  # nothing loaded, or several files: the caller must say which to edit
+        return mapping.path
 
     def bind(self, ev: ControlEvent, target: str | None, action: str | None) -> Learned:
         """Write the binding for ``ev``'s control and reload the engine."""
@@ -125,7 +128,8 @@ class Learner:
             raise UserError(f"{path}:{exc.line}: TOML syntax error: {str(exc).split(' at line')[0]}") from None
         write_binding(doc, device, control, target, action)
         _atomic_write(path, tomlkit.dumps(doc))
-        self.engine.load(path)
+        files = self.engine.mapping.files if self.engine.mapping else ()
+        self.engine.load(*(files if path in files else (*files, path)))
         return Learned(device, control, target, action, path)
 
 

@@ -34,6 +34,31 @@ class Mapping:
     title: str
     device: str | None
     bindings: tuple[BindingSpec, ...]
+    paths: tuple[Path, ...] = ()   # every file a merged mapping came from (see merge)
+
+    @property
+    def files(self) -> tuple[Path, ...]:
+        return self.paths or (self.path,)
+
+
+def merge(mappings: list[Mapping]) -> Mapping:
+    """Several mapping files played together (one per controller, say); the first names it.
+
+    Entries keep their own devices; a target that two files combine differently is refused.
+    """
+    if len(mappings) == 1:
+        return mappings[0]
+    seen: dict[str, tuple[str, Path, int]] = {}
+    for m in mappings:
+        for b in m.bindings:
+            for t in b.targets:
+                mode, path, line = seen.setdefault(t, (b["combine"], m.path, b.line))
+                if mode != b["combine"]:
+                    raise UserError(f"{m.path}:{b.line}: target {t!r} combines by {b['combine']!r} here "
+                                    f"but by {mode!r} in {path}:{line}")
+    bindings = tuple(b for m in mappings for b in m.bindings)
+    return Mapping(mappings[0].path, " + ".join(m.title for m in mappings), None, bindings,
+                   tuple(p for m in mappings for p in m.files))
 
 
 class _Lines:

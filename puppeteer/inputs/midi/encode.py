@@ -1,8 +1,8 @@
-"""Values back to MIDI messages, for feedback to controllers that can show them.
+"""Values to MIDI messages: feedback to controllers that can show values, and the simulator.
 
 LED rings, button LEDs and motor faders display what they receive on the address they send on,
 so feedback is the inverse of decoding: a control address and a 0..1 value become the messages
-that would have produced that value. Buttons and pads light with the profile's ``on`` value (127
+that would have produced that value. The simulator plays a device with the same encoding. Buttons and pads light with the profile's ``on`` value (127
 by default) above one half and ``off`` below. Kinds that cannot be shown (program change,
 aftertouch) give no messages.
 """
