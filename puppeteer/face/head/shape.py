@@ -137,6 +137,8 @@ class HeadShape:
         h = self.profile(y) - self.recess(y) * (1 - np.sqrt(1 - 0.985 * uc ** 2))
         sink = np.clip((u - f["sink_from"]) / (1.0 - f["sink_from"]), 0, None)
         h = h - f["sink_depth"] * sink ** 2
+        ch_, cr_, cy0_, cy1_ = f["central"]
+        h = h + ch_ * np.exp(-(x / cr_) ** 2) * np.clip((y - cy0_) / 2.0, 0, 1) * np.clip((cy1_ - y) / 2.0, 0, 1)
         ax = np.abs(x)
 
         # nose
@@ -245,10 +247,11 @@ class HeadShape:
         nx, nz = v["neck_centre"]
         rx, rz = v["neck_radii"]
         rr = np.sqrt(((x - nx) / rx) ** 2 + ((z - nz) / rz) ** 2)
-        neck = (rr - 1) * min(rx, rz)
-        neck = np.maximum(neck, np.maximum(v["neck_bottom"] - y, y - v["neck_top"] - 2.0))
+        taper = 1.0 + 0.012 * np.clip(v["neck_top"] - y, 0, None)
+        neck = (rr / taper - 1) * min(rx, rz)
+        neck = -smooth_union(-neck, -(v["neck_bottom"] - y), 1.2)       # rounded bottom edge
+        neck = np.maximum(neck, y - v["neck_top"] - 2.0)
         body = smooth_union(smooth_union(skull, jaw, v["blend"]), neck, v["blend"])
-        body = np.maximum(body, v["neck_bottom"] - y)
         # ears
         e = self.params["ears"]
         ex, ey, ez = e["centre"]
