@@ -91,32 +91,38 @@ class Profile:
 
 
 def parse_profile(path: Path, data: dict) -> Profile:
-    """Build a profile from parsed TOML; UserError naming the file for anything wrong."""
-    def need(key: str, kind: type):
-        if not isinstance(data.get(key), kind):
-            raise UserError(f"{path}: profile needs {key!r} ({kind.__name__})")
-        return data[key]
+    """Build a profile from parsed TOML; UserError naming the file for anything wrong.
 
-    name = need("name", str)
+    MIDI profiles are checked strictly (every control needs a valid address and type). Profiles
+    of other kinds belong to their adapters: their controls are kept as far as they fit
+    (a control without an address is addressed by its name) and the rest stays in ``data``.
+    """
+    if not isinstance(data.get("name"), str):
+        raise UserError(f"{path}: profile needs 'name' (str)")
     kind = data.get("kind", "midi")
-    ports = tuple(data.get("ports", ()))
+    strict = kind == "midi"
+    table = data.get("controls", {} if not strict else None)
+    if not isinstance(table, dict):
+        raise UserError(f"{path}: profile needs 'controls' (a table of control names)")
     controls: dict[str, ProfileControl] = {}
-    for cname, spec in need("controls", dict).items():
-        spec = {"address": spec} if isinstance(spec, str) else dict(spec)
+    for cname, spec in table.items():
+        spec = {"address": spec} if isinstance(spec, str) else dict(spec) if isinstance(spec, dict) else {}
         ctype = spec.get("type", "fader")
-        if ctype not in TYPES:
+        if strict and ctype not in TYPES:
             raise unknown_name(f"control type in {path} ({cname})", ctype, TYPES)
-        if "address" not in spec:
+        if strict and "address" not in spec:
             raise UserError(f"{path}: control {cname!r} has no address")
-        if kind == "midi":
+        if strict:
             try:
                 midi_address.parse(spec["address"])
             except ValueError as exc:
                 raise UserError(f"{path}: control {cname!r}: {exc}") from None
-        controls[cname] = ProfileControl(cname, spec["address"], ctype, bool(spec.get("feedback", False)),
-                                         spec.get("encoding"), int(spec.get("on", 127)), int(spec.get("off", 0)))
-    return Profile(name, data.get("title", name), kind, ports, tuple(data.get("output_ports", ports)),
-                   data.get("mapping"), controls, path, data)
+        controls[cname] = ProfileControl(cname, str(spec.get("address", cname)), str(ctype),
+                                         bool(spec.get("feedback", False)), spec.get("encoding"),
+                                         int(spec.get("on", 127)), int(spec.get("off", 0)))
+    ports = tuple(data.get("ports", ()))
+    return Profile(data["name"], data.get("title", data["name"]), kind, ports,
+                   tuple(data.get("output_ports", ports)), data.get("mapping"), controls, path, data)
 
 
 def load_profile(path: Path) -> Profile:
