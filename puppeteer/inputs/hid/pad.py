@@ -1,0 +1,108 @@
+"""One pad's state: from report bytes to ControlEvents for the controls that changed.
+
+``PadModel`` joins the pieces: the descriptor (what is in a report), the decoder (raw
+integers), the profile (names, sticks, triggers, inversion, calibration) and the shaping
+functions (dead zones, 0..1). It keeps the last normalised value of every control, so a pad
+streaming identical reports at 250 Hz costs the main loop nothing, and a report that cannot be
+used changes nothing: the last good values hold.
+"""
+
+from __future__ import annotations
+
+import time
+
+from puppeteer.inputs.events import ControlEvent
+from puppeteer.inputs.hid.decode import PadControl, ReportDecoder, pad_controls
+from puppeteer.inputs.hid.descriptor import Descriptor, parse
+from puppeteer.inputs.hid.profile import PadProfile, generic_profile
+from puppeteer.inputs.hid.shaping import (HAT_DIRECTIONS, AxisCalibration, hat_buttons,
+                                          radial_dead_zone)
+
+
+class PadModel:
+    """Decode and shape the reports of one pad; see the module docstring."""
+
+    def __init__(self, device: str, descriptor: bytes | Descriptor,
+                 profile: PadProfile | None = None) -> None:
+        self.device = device
+        self.descriptor = parse(descriptor) if isinstance(descriptor, (bytes, bytearray)) else descriptor
+        self.profile = profile or generic_profile(device)
+        generic = pad_controls(self.descriptor)
+        self.controls: dict[str, PadControl] = {self.profile.friendly(c.name): c for c in generic}
+        self.decoder = ReportDecoder(self.descriptor, generic)
+        self._friendly = {c.name: self.profile.friendly(c.name) for c in generic}
+        self.calibration: dict[str, AxisCalibration] = {
+            name: self.profile.calibration.get(name, AxisCalibration.from_range(c.low, c.high))
+            for name, c in self.controls.items() if c.kind == "axis"}
+        self.sticks = [s for s in self.profile.sticks if s.x in self.calibration and s.y in self.calibration]
+        self._in_stick = {n for s in self.sticks for n in (s.x, s.y)}
+        self.raw: dict[str, int] = {}
+        self.values: dict[str, float] = {}
+
+    @property
+    def bad(self):
+        return self.decoder.bad
+
+    def names(self) -> list[str]:
+        """Every control name this pad can send (hats as their four directions)."""
+        out = []
+        for name, c in self.controls.items():
+            out.extend([f"{name}_{d}" for d in HAT_DIRECTIONS] if c.kind == "hat" else [name])
+        return out
+
+    def set_centre(self) -> None:
+        """Take the current raw stick and axis values as their rest positions."""
+        for name, cal in self.calibration.items():
+            if name in self.raw and name not in self.profile.triggers:
+                cal.centre = min(max(float(self.raw[name]), cal.minimum), cal.maximum)
+
+    def feed(self, report, timestamp: float | None = None) -> list[ControlEvent]:
+        """Events for every control whose normalised value changed with this report."""
+        raw = self.decoder.decode(report)
+        if not raw:
+            return []
+        now = time.monotonic() if timestamp is None else timestamp
+        named = {self._friendly[k]: v for k, v in raw.items()}
+        self.raw.update(named)
+        out = []
+        for name, kind, value, raw_value in self._shape(named):
+            if self.values.get(name) != value:
+                self.values[name] = value
+                out.append(ControlEvent(self.device, name, float(raw_value), value, now,
+                                        kind=kind, velocity=value if kind == "button" else 0.0))
+        return out
+
+    def _shape(self, named: dict[str, int]):
+        """(name, kind, normalised value, raw value) for every control in the report."""
+        signed: dict[str, float] = {}
+        for name, raw in named.items():
+            c = self.controls[name]
+            if c.kind == "button":
+                yield name, "button", float(1 if raw else 0), raw
+            elif c.kind == "hat":
+                positions = c.high - c.low + 1
+                pos = raw - c.low if raw >= c.low else -1
+                for direction, on in zip(HAT_DIRECTIONS, hat_buttons(pos, positions)):
+                    yield f"{name}_{direction}", "button", float(on), raw
+            elif name in self.profile.triggers:
+                v = self.calibration[name].unit(raw)
+                v = 0.0 if v <= self.profile.trigger_dead_zone else v
+                yield name, "axis", v, raw
+            else:
+                s = self.calibration[name].signed(raw)
+                signed[name] = -s if name in self.profile.invert else s
+        for stick in self.sticks:
+            if stick.x in signed or stick.y in signed:
+                x = signed.get(stick.x, self._signed_from_raw(stick.x))
+                y = signed.get(stick.y, self._signed_from_raw(stick.y))
+                x, y = radial_dead_zone(x, y, stick.dead_zone)
+                signed[stick.x], signed[stick.y] = x, y
+        for name, s in signed.items():
+            yield name, "axis", 0.5 + 0.5 * s, named.get(name, self.raw.get(name, 0))
+
+    def _signed_from_raw(self, name: str) -> float:
+        """The signed position of a stick axis this report did not carry (from its last raw)."""
+        if name not in self.raw:
+            return 0.0
+        s = self.calibration[name].signed(self.raw[name])
+        return -s if name in self.profile.invert else s
