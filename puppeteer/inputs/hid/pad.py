@@ -15,8 +15,7 @@ from puppeteer.inputs.events import ControlEvent
 from puppeteer.inputs.hid.decode import PadControl, ReportDecoder, pad_controls
 from puppeteer.inputs.hid.descriptor import Descriptor, parse
 from puppeteer.inputs.hid.profile import PadProfile, generic_profile
-from puppeteer.inputs.hid.shaping import (HAT_DIRECTIONS, AxisCalibration, hat_buttons,
-                                          radial_dead_zone)
+from puppeteer.inputs.hid.shaping import HAT_DIRECTIONS, AxisCalibration, hat_buttons, radial_dead_zone
 
 
 class PadModel:
@@ -35,7 +34,9 @@ class PadModel:
             name: self.profile.calibration.get(name, AxisCalibration.from_range(c.low, c.high))
             for name, c in self.controls.items() if c.kind == "axis"}
         self.sticks = [s for s in self.profile.sticks if s.x in self.calibration and s.y in self.calibration]
-        self._in_stick = {n for s in self.sticks for n in (s.x, s.y)}
+        self._hat_names = {self.profile.friendly(c.name): [self.profile.friendly(f"{c.name}_{d}")
+                                                           for d in HAT_DIRECTIONS]
+                           for c in generic if c.kind == "hat"}
         self.raw: dict[str, int] = {}
         self.values: dict[str, float] = {}
 
@@ -47,7 +48,7 @@ class PadModel:
         """Every control name this pad can send (hats as their four directions)."""
         out = []
         for name, c in self.controls.items():
-            out.extend([f"{name}_{d}" for d in HAT_DIRECTIONS] if c.kind == "hat" else [name])
+            out.extend(self._hat_names[name] if c.kind == "hat" else [name])
         return out
 
     def set_centre(self) -> None:
@@ -82,8 +83,8 @@ class PadModel:
             elif c.kind == "hat":
                 positions = c.high - c.low + 1
                 pos = raw - c.low if raw >= c.low else -1
-                for direction, on in zip(HAT_DIRECTIONS, hat_buttons(pos, positions)):
-                    yield f"{name}_{direction}", "button", float(on), raw
+                for direction, on in zip(self._hat_names[name], hat_buttons(pos, positions)):
+                    yield direction, "button", float(on), raw
             elif name in self.profile.triggers:
                 v = self.calibration[name].unit(raw)
                 v = 0.0 if v <= self.profile.trigger_dead_zone else v

@@ -1,11 +1,14 @@
 """HID pad profiles: friendly names, sticks, triggers and calibration for known pads.
 
-A profile is a TOML file in ``devices/`` whose ``[device]`` table has ``kind = "hid"`` and names
-the pads it fits by vendor and product ID (``ids = ["054c:09cc", ...]``, hex as lsusb prints). It renames the generic controls the descriptor gives
-(``x``, ``rz``, ``button_2``) to what is printed on the pad (``left_stick_x``, ``cross``), says
-which axes form a stick (radial dead zone), which are triggers (0..1 from rest), which to invert
-(HID's Y grows downwards; profiles invert it so that up is 1), and optional calibration. A pad
-with no profile gets ``generic_profile``: generic names, (x, y) and (z, rz) as sticks.
+A profile is a TOML file in ``devices/`` with ``kind = "hid"``, in the common profile format of
+``devices/`` (top-level ``name``, ``title``, ``kind``, a ``[controls]`` table of
+``name = { address = ..., type = ... }``). For a pad the address is the generic name the report
+descriptor gives (``x``, ``rz``, ``button_2``, ``hat_up``) and the control name is what is printed
+on the pad (``left_stick_x``, ``cross``, ``dpad_up``). HID keys: ``ids`` (``"054c:09cc"``, hex as
+lsusb prints them), ``[sticks.<name>]`` (two axes that get a radial dead zone), ``triggers``
+(axes read 0..1 from rest), ``invert`` (HID's Y grows downwards; profiles invert it so that up
+is 1) and optional ``[calibration.<control>]``. A pad with no profile gets ``generic_profile``:
+generic names, with (x, y) and (z, rz) as sticks.
 """
 
 from __future__ import annotations
@@ -81,21 +84,20 @@ def load_profile(path: Path) -> PadProfile | None:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as exc:
         raise UserError(f"{path}: {exc}") from None
-    device = data.get("device", {})
-    if device.get("kind") != "hid":
+    if data.get("kind") != "hid":
         return None
     try:
         sticks = [Stick(s["x"], s["y"], float(s.get("dead_zone", DEFAULT_DEAD_ZONE)))
                   for s in data.get("sticks", {}).values()]
+        names = {str(spec["address"]): str(control) for control, spec in data["controls"].items()}
         profile = PadProfile(
-            name=str(device["name"]), ids=tuple(_vid_pid(path, i) for i in device["ids"]),
-            names={str(k): str(v) for k, v in data.get("controls", {}).items()},
-            sticks=sticks, triggers=[str(t) for t in data.get("triggers", [])],
+            name=str(data["name"]), ids=tuple(_vid_pid(path, i) for i in data["ids"]),
+            names=names, sticks=sticks, triggers=[str(t) for t in data.get("triggers", [])],
             invert=[str(t) for t in data.get("invert", [])],
             trigger_dead_zone=float(data.get("trigger_dead_zone", 0.02)), path=path)
     except (KeyError, TypeError, ValueError) as exc:
-        raise UserError(f"{path}: bad or missing HID profile entry {exc}; a profile needs "
-                        f"device.name and device.ids") from None
+        raise UserError(f"{path}: bad or missing HID profile entry {exc}; a HID profile needs "
+                        f"name, ids and [controls] of name = {{ address = ..., type = ... }}") from None
     for s in sticks:
         if not 0.0 <= s.dead_zone < 1.0:
             raise UserError(f"{path}: stick dead_zone {s.dead_zone} outside 0..1")
