@@ -1,0 +1,117 @@
+"""The framed binary slider protocol (docs/serial-protocol.md), for boxes that send fast.
+
+A text line costs up to 5 bytes per slider and a parser that cannot tell a cut line from a
+short one; a frame costs 2 bytes per slider plus 3, says how long it is and carries a checksum,
+so the reader can resynchronise on the next sync byte after any garbage. Frame layout:
+
+    0xA5  N  v1_lo v1_hi  ...  vN_lo vN_hi  CRC
+
+``N`` is the channel count (1..32), each value an unsigned 16-bit little-endian integer in
+0..``maximum`` (1023 for an Arduino's 10-bit ADC), and CRC the CRC-8 (polynomial 0x07, initial
+value 0, no reflection: "CRC-8/SMBUS") of every byte from ``N`` to the last value byte.
+``encode`` builds frames (for the simulator and tests); ``FramedPacketizer`` reads them.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+
+SYNC = 0xA5
+MAX_CHANNELS = 32
+
+
+def crc8(data: bytes | bytearray) -> int:
+    """CRC-8/SMBUS: polynomial x^8 + x^2 + x + 1, initial 0 (the Arduino sketch computes the same)."""
+    crc = 0
+    for byte in data:
+        crc ^= byte
+        for _ in range(8):
+            crc = ((crc << 1) ^ 0x07) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
+    return crc
+
+
+def encode(values: list[int]) -> bytes:
+    """One frame carrying ``values`` (raw integers 0..65535)."""
+    if not 1 <= len(values) <= MAX_CHANNELS:
+        raise ValueError(f"a frame carries 1..{MAX_CHANNELS} channels, not {len(values)}")
+    body = bytearray([len(values)])
+    for v in values:
+        if not 0 <= v <= 0xFFFF:
+            raise ValueError(f"value {v} does not fit 16 bits")
+        body += bytes((v & 0xFF, v >> 8))
+    return bytes([SYNC]) + bytes(body) + bytes([crc8(body)])
+
+
+class FramedPacketizer:
+    """Find frames in a byte stream; count and skip everything else.
+
+    ``feed`` returns a list of frames, each a list of values normalised by ``maximum``. A frame
+    with a bad checksum, an impossible channel count, a channel count other than the configured
+    one, or a value above ``maximum`` is counted in ``bad`` and skipped by moving one byte past its
+    sync byte, so a real frame hiding behind a false sync byte is still found.
+    """
+
+    name = "framed"
+
+    def __init__(self, channels: int | None = None, maximum: int = 1023) -> None:
+        self.channels = channels
+        self.maximum = maximum
+        self.bad: Counter[str] = Counter()
+        self.frames = 0
+        self.reset()
+
+    def reset(self) -> None:
+        self._buffer = bytearray()
+
+    def greeting(self) -> bytes:
+        return b""
+
+    def feed(self, data: bytes) -> list[list[float]]:
+        out: list[list[float]] = []
+        buf = self._buffer
+        buf += data
+        while buf:
+            start = buf.find(SYNC)
+            if start < 0:
+                self.bad["garbage_bytes"] += len(buf)
+                buf.clear()
+                break
+            if start:
+                self.bad["garbage_bytes"] += start
+                del buf[:start]
+            if len(buf) < 2:
+                break
+            n = buf[1]
+            if not 1 <= n <= MAX_CHANNELS:
+                self._skip("bad_length")
+                continue
+            size = 3 + 2 * n
+            if len(buf) < size:
+                break
+            frame = self._check(bytes(buf[1:size - 1]), buf[size - 1], n)
+            if frame is None:
+                del buf[:1]
+                continue
+            del buf[:size]
+            self.frames += 1
+            out.append(frame)
+        return out
+
+    def _skip(self, reason: str) -> None:
+        self.bad[reason] += 1
+        del self._buffer[:1]
+
+    def _check(self, body: bytes, crc: int, n: int) -> list[float] | None:
+        if crc8(body) != crc:
+            self.bad["bad_checksum"] += 1
+            return None
+        if self.channels is None:
+            self.channels = n
+        if n != self.channels:
+            self.bad["field_count"] += 1
+            return None
+        values = [body[1 + 2 * i] | body[2 + 2 * i] << 8 for i in range(n)]
+        if any(v > self.maximum for v in values):
+            self.bad["out_of_range"] += 1
+            return None
+        return [v / self.maximum for v in values]

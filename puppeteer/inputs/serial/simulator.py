@@ -1,0 +1,160 @@
+"""A simulated slider box on a pseudo-terminal, opened by the adapter exactly like a real port.
+
+``SliderBoxSimulator`` creates a pty pair (``os.openpty``), writes frames of its protocol on
+the master side, and publishes the slave side under a stable path: a symlink (like the
+/dev/serial/by-id links udev makes) that the adapter opens with pyserial as it would open
+/dev/ttyACM0. ``unplug`` closes the pty, so the adapter's reads fail with EIO as they do when a
+USB cable is pulled; ``replug`` makes a new pty and points the link at it.
+
+Patterns: ``sweep`` (each slider a triangle wave, phase-shifted), ``random`` (a random walk),
+``script`` (a text file of frames, one line of values 0..1 per frame, looped), or none (the
+caller sends frames with ``send`` / ``write``).
+"""
+
+from __future__ import annotations
+
+import os
+import random
+import tempfile
+import threading
+import tty
+from pathlib import Path
+
+from puppeteer.errors import UserError
+from puppeteer.inputs.serial.framed import encode
+
+PATTERNS = ("sweep", "random", "script")
+
+
+def frame_bytes(protocol: str, values: list[float], maximum: int = 1023) -> bytes:
+    """One frame of ``values`` (0..1) in ``protocol`` (deej, numbers or framed)."""
+    raw = [max(0, min(maximum, round(v * maximum))) for v in values]
+    if protocol == "framed":
+        return encode(raw)
+    if protocol == "deej":
+        return ("|".join(str(v) for v in raw) + "\r\n").encode()
+    if protocol == "numbers":
+        return (", ".join(str(v) for v in raw) + "\n").encode()
+    raise UserError(f"the slider simulator speaks deej, numbers or framed, not {protocol!r}")
+
+
+def load_script(path: str | Path, channels: int) -> list[list[float]]:
+    frames = []
+    for number, line in enumerate(Path(path).read_text(encoding="utf-8").splitlines(), 1):
+        line = line.split("#")[0].strip()
+        if not line:
+            continue
+        try:
+            values = [float(v) for v in line.replace(",", " ").split()]
+        except ValueError:
+            raise UserError(f"{path}:{number}: expected {channels} numbers 0..1") from None
+        if len(values) != channels or not all(0.0 <= v <= 1.0 for v in values):
+            raise UserError(f"{path}:{number}: expected {channels} numbers 0..1, got {line!r}")
+        frames.append(values)
+    if not frames:
+        raise UserError(f"{path}: no frames")
+    return frames
+
+
+class SliderBoxSimulator:
+    """See the module docstring. Use as a context manager, or call start/stop."""
+
+    def __init__(self, protocol: str = "framed", channels: int = 8, pattern: str | None = "sweep",
+                 rate: float = 100.0, script: str | Path | None = None, link: str | Path | None = None,
+                 seed: int = 0) -> None:
+        if pattern is not None and pattern not in PATTERNS:
+            from puppeteer.errors import unknown_name  # noqa: PLC0415
+            raise unknown_name("simulator pattern", pattern, PATTERNS)
+        frame_bytes(protocol, [0.0] * channels)  # validates the protocol
+        self.protocol, self.channels, self.pattern, self.rate = protocol, channels, pattern, rate
+        self.frames = load_script(script, channels) if pattern == "script" else []
+        self._dir = None if link else tempfile.TemporaryDirectory(prefix="puppeteer-sim-")
+        self.path = str(link) if link else os.path.join(self._dir.name, "sliderbox")
+        self._rng = random.Random(seed)
+        self._values = [0.5] * channels
+        self._lock = threading.Lock()
+        self._master: int | None = None
+        self._slave: int | None = None
+        self._stop = threading.Event()
+        self._thread: threading.Thread | None = None
+        self.sent = 0
+        self.dropped = 0
+
+    # -- the cable ------------------------------------------------------------------------
+    def plug(self) -> None:
+        with self._lock:
+            master, slave = os.openpty()
+            tty.setraw(slave)  # no echo, no line editing before the adapter configures the port
+            os.set_blocking(master, False)  # a full line drops frames, as a real UART does
+            self._master, self._slave = master, slave
+            tmp = self.path + ".new"
+            if os.path.lexists(tmp):
+                os.unlink(tmp)
+            os.symlink(os.ttyname(slave), tmp)
+            os.replace(tmp, self.path)
+
+    def unplug(self) -> None:
+        with self._lock:
+            for fd in (self._master, self._slave):
+                if fd is not None:
+                    os.close(fd)
+            self._master = self._slave = None
+            if os.path.lexists(self.path):
+                os.unlink(self.path)
+
+    replug = plug
+
+    @property
+    def plugged(self) -> bool:
+        return self._master is not None
+
+    # -- sending --------------------------------------------------------------------------
+    def write(self, data: bytes) -> None:
+        """Write raw bytes (frames or junk) to the line; nothing when unplugged."""
+        with self._lock:
+            if self._master is not None:
+                try:
+                    os.write(self._master, data)
+                except (BlockingIOError, OSError):
+                    self.dropped += 1
+
+    def send(self, values: list[float]) -> None:
+        self.write(frame_bytes(self.protocol, values))
+        self.sent += 1
+
+    def next_values(self, step: int) -> list[float]:
+        if self.pattern == "script":
+            return self.frames[step % len(self.frames)]
+        if self.pattern == "random":
+            self._values = [min(1.0, max(0.0, v + self._rng.uniform(-0.05, 0.05))) for v in self._values]
+            return list(self._values)
+        period = max(2, int(self.rate * 4))  # a full sweep every four seconds
+        return [abs(((step + i * period // max(1, self.channels)) % period) / (period / 2) - 1.0)
+                for i in range(self.channels)]
+
+    def _run(self) -> None:
+        step = 0
+        while not self._stop.wait(1.0 / self.rate):
+            self.send(self.next_values(step))
+            step += 1
+
+    def start(self) -> "SliderBoxSimulator":
+        self.plug()
+        if self.pattern is not None:
+            self._thread = threading.Thread(target=self._run, name="sim:sliders", daemon=True)
+            self._thread.start()
+        return self
+
+    def stop(self) -> None:
+        self._stop.set()
+        if self._thread is not None:
+            self._thread.join(1.0)
+        self.unplug()
+        if self._dir is not None:
+            self._dir.cleanup()
+
+    def __enter__(self) -> "SliderBoxSimulator":
+        return self.start()
+
+    def __exit__(self, *exc) -> None:
+        self.stop()
