@@ -85,6 +85,11 @@ class FramedPacketizer:
             if not 1 <= n <= MAX_CHANNELS:
                 self._skip("bad_length")
                 continue
+            if self.channels is not None and n != self.channels:
+                # reject at once rather than wait for a frame of the wrong size, so a false sync
+                # byte in front of a real frame does not hold that frame back
+                self._skip("field_count")
+                continue
             size = 3 + 2 * n
             if len(buf) < size:
                 break
