@@ -1,0 +1,97 @@
+"""The OSC input source: a UDP server (python-osc's packet parser) bound to 127.0.0.1.
+
+Why localhost by default: an OSC port drives the face with no authentication, so it listens
+only on the loopback interface unless the user passes another host explicitly (``host=`` here,
+``osc:9000?host=0.0.0.0`` as a URL) to accept a phone or tablet on the network.
+
+``OscSource`` is an InputSource whose ``_read`` waits at most ``read_timeout`` for a datagram
+and then takes whatever else is queued without blocking. Each datagram is parsed with
+``pythonosc.osc_packet.OscPacket`` (messages and nested bundles); a datagram that does not
+parse is dropped and counted in ``bad['malformed']``, arguments that are not finite numbers in
+``bad['non_numeric']``. Events carry the address as the control name (see ``addresses``).
+"""
+
+from __future__ import annotations
+
+import socket
+import threading
+import time
+
+from puppeteer.inputs.events import ControlEvent, EventQueue
+from puppeteer.inputs.osc.addresses import control_names, normalise, numeric
+from puppeteer.inputs.osc.packet import parse_datagram
+from puppeteer.inputs.source import DeviceUnavailable, InputSource
+from puppeteer.inputs.waitable import WaitableStatus
+
+DEFAULT_PORT = 9000
+DEFAULT_HOST = "127.0.0.1"
+MAX_DATAGRAM = 65535
+DRAIN_LIMIT = 512
+
+
+class OscSource(WaitableStatus, InputSource):
+    """Events from OSC messages on a UDP port; see the module docstring."""
+
+    def __init__(self, queue: EventQueue, port: int = DEFAULT_PORT, host: str = DEFAULT_HOST,
+                 name: str = "osc") -> None:
+        super().__init__(name, queue)
+        self.host, self.port = host, port
+        self.bound = threading.Event()
+        self.address: tuple[str, int] | None = None
+        self.messages = 0
+        self._sock: socket.socket | None = None
+
+    def _open(self) -> None:
+        try:
+            family = socket.AF_INET6 if ":" in self.host else socket.AF_INET
+            sock = socket.socket(family, socket.SOCK_DGRAM)
+            sock.bind((self.host, self.port))
+        except OSError as exc:
+            raise DeviceUnavailable(f"cannot listen for OSC on {self.host}:{self.port}: "
+                                    f"{exc.strerror or exc}") from None
+        self._sock = sock
+        self.address = sock.getsockname()[:2]
+        self.bound.set()
+
+    def _read(self, timeout: float) -> list[ControlEvent]:
+        sock = self._sock
+        out: list[ControlEvent] = []
+        sock.settimeout(timeout)
+        for _ in range(DRAIN_LIMIT):
+            try:
+                data, _ = sock.recvfrom(MAX_DATAGRAM)
+            except (socket.timeout, BlockingIOError):
+                break
+            except OSError:
+                break  # e.g. ICMP port unreachable echoes; a UDP server has no peer to lose
+            out.extend(self.events_from(data))
+            sock.settimeout(0.0)
+        return out
+
+    def events_from(self, data: bytes, now: float | None = None) -> list[ControlEvent]:
+        """The events one datagram carries (bad ones counted)."""
+        messages = parse_datagram(data)
+        if messages is None:
+            self.bad["malformed"] += 1
+            return []
+        now = time.monotonic() if now is None else now
+        out = []
+        for address, params in messages:
+            self.messages += 1
+            values = [numeric(p) for p in params]
+            if not values or any(v is None for v in values):
+                self.bad["non_numeric"] += 1
+                values = [v for v in values if v is not None]
+                if not values:
+                    continue
+            kind = "button" if all(isinstance(p, bool) for p in params) else "osc"
+            for control, raw in zip(control_names(address, len(values)), values):
+                out.append(ControlEvent(self.name, control, raw, normalise(control, raw), now,
+                                        kind=kind, velocity=1.0 if kind == "button" and raw else 0.0))
+        return out
+
+    def _close(self) -> None:
+        self.bound.clear()
+        if self._sock is not None:
+            sock, self._sock = self._sock, None
+            sock.close()
