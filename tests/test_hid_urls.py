@@ -1,0 +1,45 @@
+"""Source URLs for HID: replayed takes and the simulated game pad."""
+
+from pathlib import Path
+
+import pytest
+
+from puppeteer.errors import UserError
+from puppeteer.inputs.events import EventQueue
+from puppeteer.inputs.hid.urls import open_replay, open_sim_gamepad
+from puppeteer.inputs.osc.urls import open_osc
+
+DATA = Path(__file__).parent / "data" / "hid"
+
+
+def test_hidreplay_url_replays_a_take():
+    queue = EventQueue()
+    with open_replay(f"{DATA / 'saitek.txt'}?speed=0&pad=06a3:ff0d", queue) as src:
+        assert queue.wait(2.0)
+        assert src.wait_status("connected") and src.model.profile.name == "saitek-pad"
+
+
+def test_sim_gamepad_loops_the_shipped_demo_take():
+    queue = EventQueue()
+    seen = set()
+    with open_sim_gamepad("gamepad?speed=20", queue) as src:
+        while not {"left_stick_x", "right_trigger", "cross", "dpad_left"} <= seen and queue.wait(2.0):
+            seen.update(e.control for e in queue.drain() if e.value > 0.6)
+        assert src.model.profile.name == "dualshock4"
+    assert {"left_stick_x", "right_trigger", "cross", "dpad_left"} <= seen
+
+
+@pytest.mark.parametrize("call, problem", [
+    (lambda: open_replay("?speed=1", EventQueue()), "needs a file"),
+    (lambda: open_replay(f"{DATA / 'saitek.txt'}?speed=quick", EventQueue()), "bad speed"),
+    (lambda: open_osc("ninethousand", EventQueue()), "bad OSC port"),
+    (lambda: open_osc("70000", EventQueue()), "outside"),
+])
+def test_bad_urls(call, problem):
+    with pytest.raises(UserError, match=problem):
+        call()
+
+
+def test_osc_url_defaults_to_loopback():
+    assert open_osc("9001", EventQueue()).host == "127.0.0.1"
+    assert open_osc("9001?host=0.0.0.0", EventQueue()).host == "0.0.0.0"

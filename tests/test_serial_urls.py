@@ -1,0 +1,41 @@
+"""Source URLs for serial boxes and the simulated slider box."""
+
+import pytest
+
+from puppeteer.errors import UserError
+from puppeteer.inputs.events import EventQueue
+from puppeteer.inputs.serial.urls import open_serial, open_sim_sliders
+
+
+def test_port_urls_take_options_and_profiles():
+    src = open_serial("/dev/ttyUSB1?baud=57600&protocol=numbers&range=-1,1&channels=3", EventQueue())
+    assert (src.port, src.profile.baud, src.profile.protocol) == ("/dev/ttyUSB1", 57600, "numbers")
+    assert (src.profile.low, src.profile.high, src.profile.channels) == (-1.0, 1.0, 3)
+    boxed = open_serial("/dev/ttyACM0?profile=sliderbox8", EventQueue())
+    assert boxed.profile.protocol == "framed" and boxed.name == "sliderbox8"
+    found = open_serial("sliderbox8?serial=A1", EventQueue())
+    assert found.port is None and found.serial_number == "A1"
+    assert open_serial("socket://localhost:7000?baud=9600", EventQueue()).port == "socket://localhost:7000"
+
+
+@pytest.mark.parametrize("spec, problem", [
+    ("", "needs a port"),
+    ("/dev/ttyACM0?protocol=midi", "unknown serial protocol 'midi'"),
+    ("/dev/ttyACM0?baud=fast", "baud and channels are integers"),
+    ("/dev/ttyACM0?profile=nope", "unknown serial device profile 'nope'"),
+])
+def test_bad_urls_are_one_line_user_errors(spec, problem):
+    with pytest.raises(UserError, match=problem):
+        open_serial(spec, EventQueue())
+
+
+def test_sim_sliders_sweeps_through_the_adapter():
+    queue = EventQueue()
+    src = open_sim_sliders("sliders?pattern=sweep&rate=200&protocol=deej", queue)
+    seen = {}
+    with src:
+        while len(seen) < 8 and queue.wait(2.0):
+            seen.update({e.control: e.value for e in queue.drain()})
+        assert src.device_path == src.simulator.path
+    assert set(seen) == {f"slider{i}" for i in range(1, 9)}
+    assert not src.simulator.plugged  # stopped with its source
