@@ -19,7 +19,7 @@ def test_right_trigger_smiles_and_left_stick_looks(face_driver):
     assert driver.state.get("zygomatic_major_left") == 0.0
     levels, gaze, blinks = [], [], []
     with HidSource(queue, "054c:09cc", backend=ReplayBackend(DATA / "dualshock4.txt", speed=0)):
-        while queue.wait(1.0) and not (levels and max(levels) == 1.0 and max(blinks) == 1.0):
+        while not (levels and max(levels) == 1.0 and max(blinks) == 1.0) and queue.wait(1.0):
             for event in queue.drain():   # one at a time: the face state after every event
                 driver.apply([event])
                 levels.append(driver.state.get("zygomatic_major_left"))
