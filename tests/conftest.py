@@ -1,44 +1,38 @@
-"""Shared fixtures: where the test recordings live."""
+"""Shared fixtures for the input and mapping tests: simulated MIDI, control space, fake clock."""
 
-from pathlib import Path
+from __future__ import annotations
 
 import pytest
 
-DATA = Path(__file__).parent / "data"
+from puppeteer.face.controls import FaceState
+from puppeteer.inputs.events import ControlEvent
+from puppeteer.inputs.midi import simbackend
+from puppeteer.mapping.space import mapping_space
 
 
 @pytest.fixture
-def hid_data() -> Path:
-    return DATA / "hid"
-
-
-class FaceDriver:
-    """A stand-in for the mapping layer in integration tests: routes controls to face targets.
-
-    ``routes`` maps (device, control) to a target; a routed event sets the target to the event's
-    normalised value scaled to the target's range. Unknown targets are counted, as the mapping
-    layer does, rather than raised.
-    """
-
-    def __init__(self, routes: dict[tuple[str, str], str]) -> None:
-        from puppeteer.face.controls import FaceState
-        self.state = FaceState()
-        self.routes = routes
-        self.unknown = 0
-
-    def apply(self, events) -> None:
-        from puppeteer.errors import UserError
-        for e in events:
-            target = self.routes.get((e.device, e.control))
-            if target is None:
-                continue
-            low = self.state.space.control(target).low if ":" not in target else 0.0
-            try:
-                self.state.set(target, low + e.value * (1.0 - low))
-            except UserError:
-                self.unknown += 1
+def sim():
+    """The simulated MIDI backend, emptied before and after each test."""
+    simbackend.reset()
+    yield simbackend
+    simbackend.reset()
 
 
 @pytest.fixture
-def face_driver():
-    return FaceDriver
+def space():
+    return mapping_space()
+
+
+@pytest.fixture
+def state(space):
+    return FaceState(space)
+
+
+def cc_event(control: str, value7: int, t: float = 0.0, device: str = "dev") -> ControlEvent:
+    """A 7-bit CC event as the decoder makes it."""
+    return ControlEvent(device, control, value7, value7 / 127.0, t, "cc")
+
+
+def note_event(control: str, velocity7: int, t: float = 0.0, device: str = "dev") -> ControlEvent:
+    v = velocity7 / 127.0
+    return ControlEvent(device, control, velocity7, v, t, "note", velocity=v)

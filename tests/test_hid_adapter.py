@@ -13,23 +13,32 @@ from puppeteer.errors import UserError
 DATA = Path(__file__).parent / "data" / "hid"
 
 
-def drain_until(queue: EventQueue, predicate, timeout: float = 2.0):
+class Named:
+    """An event with its control's friendly name (events carry the device address)."""
+
+    def __init__(self, event, src):
+        self.event, self.control = event, src.model.name_of(event.control)
+        self.value, self.kind, self.device, self.address = event.value, event.kind, event.device, event.control
+
+
+def drain_until(queue: EventQueue, predicate, src, timeout: float = 2.0):
     """Collect events until ``predicate(events)`` holds; waits on the queue, never sleeps."""
     events = []
     while not predicate(events):
         if not queue.wait(timeout):
             break
-        events.extend(queue.drain())
+        events.extend(Named(e, src) for e in queue.drain())
     return events
 
 
 def test_replayed_dualshock4_sends_named_events():
     queue = EventQueue()
     with HidSource(queue, "054c:09cc", backend=ReplayBackend(DATA / "dualshock4.txt", speed=0)) as src:
-        events = drain_until(queue, lambda ev: any(e.control == "touchpad" and e.value for e in ev))
+        events = drain_until(queue, lambda ev: any(e.control == "touchpad" and e.value for e in ev), src)
         assert src.status == "connected" and src.info["product_id"] == 0x09CC
     assert {e.device for e in events} == {"dualshock4"}
     pressed = [e.control for e in events if e.kind == "button" and e.value == 1.0]
+    assert [e.address for e in events if e.kind == "button" and e.value == 1.0][:2] == ["button_2", "hat_up"]
     assert pressed == ["cross", "dpad_up", "dpad_right", "dpad_down", "square", "touchpad"]
     x = [e.value for e in events if e.control == "left_stick_x"]
     assert x[0] == 0.5 and max(x) == 1.0
@@ -39,8 +48,8 @@ def test_replayed_dualshock4_sends_named_events():
 def test_first_game_pad_is_found_without_a_selector_and_unknown_pads_get_generic_names():
     queue = EventQueue()
     backend = ReplayBackend(DATA / "sixaxis.txt", speed=0)
-    with HidSource(queue, "*", backend=backend, profiles=[]):
-        events = drain_until(queue, lambda ev: any(e.control == "button_17" for e in ev))
+    with HidSource(queue, "*", backend=backend, profiles=[]) as src:
+        events = drain_until(queue, lambda ev: any(e.control == "button_17" for e in ev), src)
     assert {"x", "y", "z", "rz", "button_15", "button_17"} <= {e.control for e in events}
     assert {e.device for e in events} == {"Sony PLAYSTATION(R)3 Controller"}
 
@@ -52,7 +61,7 @@ def test_unplug_marks_lost_holds_values_and_reconnects():
     src.reconnect_interval = 0.01
     with src:
         assert src.wait_status("connected")
-        drain_until(queue, lambda ev: any(e.control == "touchpad" for e in ev))
+        drain_until(queue, lambda ev: any(e.control == "touchpad" for e in ev), src)
         backend.unplug()
         assert src.wait_status("lost") and src.wait_losses(1)
         held = dict(src.model.values)
@@ -62,7 +71,7 @@ def test_unplug_marks_lost_holds_values_and_reconnects():
         assert "unplugged" in src.message or "no HID pad" in src.message
         backend.replug()
         assert src.wait_status("connected")
-        again = drain_until(queue, lambda ev: any(e.control == "cross" for e in ev))
+        again = drain_until(queue, lambda ev: any(e.control == "cross" for e in ev), src)
         assert any(e.control == "cross" for e in again)
         assert src.losses == 1 and src.model.values.keys() == held.keys()
 

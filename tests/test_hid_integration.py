@@ -1,30 +1,54 @@
-"""A replayed DualShock 4 moves face controls through the real adapter code path."""
+"""A replayed DualShock 4, opened by URL, moves the face through the mapping layer."""
 
 from pathlib import Path
 
 import pytest
 
+from puppeteer.face.controls import FaceState
 from puppeteer.inputs.events import EventQueue
-from puppeteer.inputs.hid.adapter import HidSource
-from puppeteer.inputs.hid.replay import ReplayBackend
+from puppeteer.inputs.open import open_source
+from puppeteer.mapping.engine import MappingEngine
+from puppeteer.mapping.space import mapping_space
 
 DATA = Path(__file__).parent / "data" / "hid"
 
+MAPPING = """
+title = "pad test rig"
+device = "dualshock4"
 
-def test_right_trigger_smiles_and_left_stick_looks(face_driver):
-    driver = face_driver({("dualshock4", "right_trigger"): "zygomatic_major_left",
-                          ("dualshock4", "left_stick_x"): "gaze_x",
-                          ("dualshock4", "cross"): "blink"})
+[[map]]
+control = "right_trigger"          # a friendly name from devices/dualshock4.toml
+target = "zygomatic_major_left"
+
+[[map]]
+control = "left_stick_x"
+target = "gaze_x"
+
+[[map]]
+control = "cross"
+target = "blink"
+"""
+
+
+def test_right_trigger_smiles_stick_looks_cross_blinks(tmp_path):
+    (tmp_path / "pad.toml").write_text(MAPPING)
+    engine = MappingEngine(FaceState(mapping_space()))
+    engine.load(tmp_path / "pad.toml")
+    state = engine.state
     queue = EventQueue()
-    assert driver.state.get("zygomatic_major_left") == 0.0
-    levels, gaze, blinks = [], [], []
-    with HidSource(queue, "054c:09cc", backend=ReplayBackend(DATA / "dualshock4.txt", speed=0)):
-        while not (levels and max(levels) == 1.0 and max(blinks) == 1.0) and queue.wait(1.0):
-            for event in queue.drain():   # one at a time: the face state after every event
-                driver.apply([event])
-                levels.append(driver.state.get("zygomatic_major_left"))
-                gaze.append(driver.state.get("gaze_x"))
-                blinks.append(driver.state.get("blink"))
-    assert max(levels) == pytest.approx(1.0)   # R2 fully pressed in the recording
-    assert max(gaze) == pytest.approx(1.0)     # left stick pushed fully right
-    assert max(blinks) == 1.0 and driver.unknown == 0
+    source = open_source(f"hidreplay:{DATA / 'dualshock4.txt'}?speed=0&pad=054c:09cc", queue)
+    engine.attach(source)
+    smile, gaze, blink = [], [], []
+    with source:
+        now = 0.0
+        while not (smile and max(smile) == 1.0 and max(blink) == 1.0) and queue.wait(2.0):
+            for event in queue.drain():   # one frame per event: the face after every change
+                now += 0.01
+                engine.step([event], now)
+                smile.append(state.get("zygomatic_major_left"))
+                gaze.append(state.get("gaze_x"))
+                blink.append(state.get("blink"))
+    assert smile[0] == 0.0 and max(smile) == pytest.approx(1.0)   # R2 fully pressed in the take
+    assert max(gaze) == pytest.approx(1.0)                          # left stick fully right
+    assert max(blink) == 1.0
+    assert engine.stats["writes"] > 0

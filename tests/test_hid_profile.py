@@ -72,16 +72,16 @@ def report(x=0x80, y=0x80, l2=0, hat=8, buttons=0):
 def test_up_is_one_after_inversion_and_triggers_are_zero_to_one():
     model, _ = dualshock4_model()
     model.feed(report())
-    up = {e.control: e.value for e in model.feed(report(y=0x00))}
+    up = {model.name_of(e.control): e.value for e in model.feed(report(y=0x00))}
     assert up["left_stick_y"] == pytest.approx(1.0) and model.values["left_stick_x"] == 0.5
-    half = {e.control: e.value for e in model.feed(report(l2=0x80))}
+    half = {model.name_of(e.control): e.value for e in model.feed(report(l2=0x80))}
     assert half["left_trigger"] == pytest.approx(128 / 255)
 
 
 def test_only_changes_are_sent_and_bad_reports_hold_the_last_values():
     model, _ = dualshock4_model()
     first = model.feed(report(x=0xFF))
-    assert {e.control for e in first} >= {"left_stick_x", "cross", "dpad_up"}
+    assert {model.name_of(e.control) for e in first} >= {"left_stick_x", "cross", "dpad_up"}
     assert model.feed(report(x=0xFF)) == []
     before = dict(model.values)
     assert model.feed(b"\x01\x02") == [] and model.feed(b"\x99" * 64) == []
@@ -97,12 +97,12 @@ def test_small_stick_noise_is_inside_the_dead_zone_and_set_centre_recentres():
     assert model.values["left_stick_x"] > 0.55
     model.set_centre()
     events = model.feed(report(x=0xA1))
-    assert {e.control: e.value for e in events}.get("left_stick_x", model.values["left_stick_x"]) == 0.5
+    assert {model.name_of(e.control): e.value for e in events}.get("left_stick_x", model.values["left_stick_x"]) == 0.5
 
 
 def test_buttons_carry_velocity_and_hat_becomes_four_buttons():
     model, _ = dualshock4_model()
-    events = {e.control: e for e in model.feed(report(hat=2, buttons=0b10))}
+    events = {model.name_of(e.control): e for e in model.feed(report(hat=2, buttons=0b10))}
     assert events["cross"].value == 1.0 and events["cross"].velocity == 1.0
     assert events["cross"].kind == "button"
     assert events["dpad_right"].value == 1.0 and events["dpad_up"].value == 0.0

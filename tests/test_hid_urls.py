@@ -24,7 +24,7 @@ def test_sim_gamepad_loops_the_shipped_demo_take():
     seen = set()
     with open_sim_gamepad("gamepad?speed=20", queue) as src:
         while not {"left_stick_x", "right_trigger", "cross", "dpad_left"} <= seen and queue.wait(2.0):
-            seen.update(e.control for e in queue.drain() if e.value > 0.6)
+            seen.update(src.model.name_of(e.control) for e in queue.drain() if e.value > 0.6)
         assert src.model.profile.name == "dualshock4"
     assert {"left_stick_x", "right_trigger", "cross", "dpad_left"} <= seen
 

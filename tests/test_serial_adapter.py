@@ -10,13 +10,13 @@ from puppeteer.inputs.serial.profile import SerialProfile, get, load_profiles, m
 from puppeteer.inputs.serial.simulator import SliderBoxSimulator
 
 
-def collect(queue, predicate, timeout=2.0):
-    """Events until ``predicate(latest values by control)`` holds; waits on the queue."""
+def collect(queue, predicate, src, timeout=2.0):
+    """Events until ``predicate(latest values by channel name)`` holds; waits on the queue."""
     latest = {}
     while not predicate(latest):
         if not queue.wait(timeout):
             break
-        latest.update({e.control: e.value for e in queue.drain()})
+        latest.update({src.name_of(e.control): e.value for e in queue.drain()})
     return latest
 
 
@@ -37,7 +37,7 @@ def test_frames_from_the_pty_become_slider_events(box):
     with open_source(queue, box) as src:
         assert src.wait_status("connected")
         box.send([i / 7 for i in range(8)])
-        latest = collect(queue, lambda v: len(v) == 8)
+        latest = collect(queue, lambda v: len(v) == 8, src)
     assert latest == pytest.approx({f"slider{i + 1}": round(i / 7 * 1023) / 1023 for i in range(8)})
     assert src.device_path == box.path
 
@@ -47,10 +47,10 @@ def test_junk_on_the_line_is_counted_and_the_last_good_values_hold(box):
     with open_source(queue, box) as src:
         assert src.wait_status("connected")
         box.send([0.25] * 8)
-        collect(queue, lambda v: v.get("slider8") == pytest.approx(0.25, abs=1e-3))
+        collect(queue, lambda v: v.get("slider8") == pytest.approx(0.25, abs=1e-3), src)
         box.write(b"\xa5\x08" + bytes(range(40)) + b"hello\n\xa5\x30")
         box.send([0.75] + [0.25] * 7)
-        latest = collect(queue, lambda v: "slider1" in v)
+        latest = collect(queue, lambda v: "slider1" in v, src)
         assert latest == {"slider1": pytest.approx(0.75, abs=1e-3)}   # only the change is sent
         assert src.values[7] == pytest.approx(0.25, abs=1e-3)
         assert sum(src.bad.values()) > 0 and src.status == "connected"
@@ -61,7 +61,7 @@ def test_unplug_marks_lost_holds_values_and_reconnects_on_replug(box):
     with open_source(queue, box) as src:
         assert src.wait_status("connected")
         box.send([0.5] * 8)
-        collect(queue, lambda v: len(v) == 8)
+        collect(queue, lambda v: len(v) == 8, src)
         held = dict(src.values)
         box.unplug()
         assert src.wait_losses(1) and src.status == "lost"
@@ -70,7 +70,7 @@ def test_unplug_marks_lost_holds_values_and_reconnects_on_replug(box):
         box.replug()
         assert src.wait_status("connected")
         box.send([0.9] * 8)
-        latest = collect(queue, lambda v: len(v) == 8)
+        latest = collect(queue, lambda v: len(v) == 8, src)
         assert latest["slider3"] == pytest.approx(0.9, abs=1e-3) and src.losses == 1
 
 
@@ -83,7 +83,7 @@ def test_deej_box_on_the_same_path():
             sim.write(b"12|")              # the tail of a line sent before we listened
             sim.send([0.0, 0.25, 0.5, 0.75, 1.0])
             sim.send([0.0, 0.25, 0.5, 0.75, 1.0])
-            latest = collect(queue, lambda v: len(v) == 5)
+            latest = collect(queue, lambda v: len(v) == 5, src)
     assert latest["channel5"] == 1.0 and latest["channel3"] == pytest.approx(512 / 1023)
 
 

@@ -1,38 +1,60 @@
-"""A simulated 8-slider box on a pty moves face controls, survives junk and an unplug."""
+"""A simulated 8-slider box on a pty, opened by path like /dev/ttyACM0, moves the face through
+the mapping layer, and holds it while the box is unplugged."""
 
 import pytest
 
+from puppeteer.face.controls import FaceState
 from puppeteer.inputs.events import EventQueue
-from puppeteer.inputs.serial.adapter import SerialSource
-from puppeteer.inputs.serial.profile import get
+from puppeteer.inputs.open import open_source
 from puppeteer.inputs.serial.simulator import SliderBoxSimulator
+from puppeteer.mapping.engine import MappingEngine
+from puppeteer.mapping.space import mapping_space
+
+MAPPING = """
+title = "slider test rig"
+device = "sliderbox8"
+
+[[map]]
+control = "slider1"
+target = "jaw_open"
+
+[[map]]
+control = "slider2"
+targets = ["frontalis_inner_left", "frontalis_inner_right"]
+"""
 
 
-def run_until(queue, driver, target, wanted, timeout=2.0):
-    while abs(driver.state.get(target) - wanted) > 1e-3:
+def settle(engine, queue, target, wanted, clock, timeout=2.0):
+    while abs(engine.state.get(target) - wanted) > 1e-3:
         if not queue.wait(timeout):
             break
-        driver.apply(queue.drain())
-    return driver.state.get(target)
+        clock[0] += 0.02
+        engine.step(queue.drain(), clock[0])
+    return engine.state.get(target)
 
 
-def test_slider_drives_the_jaw_through_unplug_and_junk(face_driver):
-    driver = face_driver({("sliderbox8", "slider1"): "jaw_open",
-                          ("sliderbox8", "slider2"): "frontalis_inner_left"})
-    queue = EventQueue()
+def test_sliders_drive_the_face_through_junk_and_an_unplug(tmp_path):
+    (tmp_path / "box.toml").write_text(MAPPING)
+    engine = MappingEngine(FaceState(mapping_space()))
+    engine.load(tmp_path / "box.toml")
+    queue, clock = EventQueue(), [0.0]
     with SliderBoxSimulator(pattern=None) as box:
-        src = SerialSource(queue, box.path, get("sliderbox8"))
-        src.reconnect_interval = 0.01
-        with src:
-            assert src.wait_status("connected")
+        source = open_source(f"serial:{box.path}?profile=sliderbox8", queue)
+        source.reconnect_interval = 0.01
+        engine.attach(source)
+        with source:
+            assert source.wait_status("connected")
             box.send([0.6, 0.3] + [0.0] * 6)
-            assert run_until(queue, driver, "jaw_open", 0.6) == pytest.approx(0.6, abs=1e-3)
-            assert driver.state.get("frontalis_inner_left") == pytest.approx(0.3, abs=1e-3)
+            assert settle(engine, queue, "jaw_open", 0.6, clock) == pytest.approx(0.6, abs=1e-3)
+            assert engine.state.get("frontalis_inner_right") == pytest.approx(0.3, abs=1e-3)
             box.write(b"\xa5\x08\x00garbage\n" * 3)
             box.unplug()
-            assert src.wait_losses(1)
-            assert driver.state.get("jaw_open") == pytest.approx(0.6, abs=1e-3)  # held
+            assert source.wait_losses(1)
+            clock[0] += 1.0
+            engine.step(queue.drain(), clock[0])
+            assert engine.state.get("jaw_open") == pytest.approx(0.6, abs=1e-3)  # on_lost = hold
             box.replug()
-            assert src.wait_status("connected")
+            assert source.wait_status("connected")
             box.send([0.2, 0.3] + [0.0] * 6)
-            assert run_until(queue, driver, "jaw_open", 0.2) == pytest.approx(0.2, abs=1e-3)
+            assert settle(engine, queue, "jaw_open", 0.2, clock) == pytest.approx(0.2, abs=1e-3)
+    assert sum(source.bad.values()) > 0

@@ -35,7 +35,7 @@ def test_sim_sliders_sweeps_through_the_adapter():
     seen = {}
     with src:
         while len(seen) < 8 and queue.wait(2.0):
-            seen.update({e.control: e.value for e in queue.drain()})
+            seen.update({src.name_of(e.control): e.value for e in queue.drain()})
         assert src.device_path == src.simulator.path
     assert set(seen) == {f"slider{i}" for i in range(1, 9)}
     assert not src.simulator.plugged  # stopped with its source

@@ -51,6 +51,7 @@ class InputSource:
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
         self._status_lock = threading.Lock()
+        self._changed = threading.Condition()
 
     # -- public API ------------------------------------------------------------------------
     def start(self) -> "InputSource":
@@ -76,6 +77,20 @@ class InputSource:
     def alive(self) -> bool:
         return self._thread is not None and self._thread.is_alive()
 
+    def device_status(self) -> dict[str, str]:
+        """Status of each device this source reads, by the name its events carry in ``device``.
+
+        A source that reads several devices (all MIDI ports matching a pattern) reports each one,
+        so the mapping layer can hold or ease exactly the controls of a device that was lost.
+        """
+        return {self.name: self.status}
+
+    def send_feedback(self, device: str, control: str, value: float) -> bool:
+        """Show ``value`` (0..1) on ``control`` of ``device`` if the source can (LED rings,
+        motor faders). Must never block the caller; returns False when the source has no way to
+        show values. The default source cannot."""
+        return False
+
     def emit(self, event: ControlEvent) -> None:
         """Queue one event (subclasses may call this from ``_read`` instead of returning)."""
         self.events += 1
@@ -99,6 +114,20 @@ class InputSource:
                     self.losses += 1
                 self.status, self.message = status, message
                 log.info("input %s: %s %s", self.name, status, message)
+        self._notify()
+
+    def _notify(self) -> None:
+        """Wake ``wait_until`` callers: status, device status or counters changed."""
+        with self._changed:
+            self._changed.notify_all()
+
+    def wait_until(self, predicate, timeout: float) -> bool:
+        """Block until ``predicate()`` is true (re-checked on every change) or ``timeout``.
+
+        For tests and headless tools that must wait for 'connected' or 'lost' without sleeping.
+        """
+        with self._changed:
+            return self._changed.wait_for(predicate, timeout)
 
     def _run(self) -> None:
         opened = False

@@ -1,5 +1,9 @@
 """One pad's state: from report bytes to ControlEvents for the controls that changed.
 
+Events name controls by their device address, the generic name the descriptor gives (``ry``,
+``button_2``, ``hat_up``), like every other source; profiles give the friendly names
+(``right_trigger``, ``cross``, ``dpad_up``) that mapping files use and ``name_of`` returns.
+
 ``PadModel`` joins the pieces: the descriptor (what is in a report), the decoder (raw
 integers), the profile (names, sticks, triggers, inversion, calibration) and the shaping
 functions (dead zones, 0..1). It keeps the last normalised value of every control, so a pad
@@ -30,6 +34,9 @@ class PadModel:
         self.controls: dict[str, PadControl] = {self.profile.friendly(c.name): c for c in generic}
         self.decoder = ReportDecoder(self.descriptor, generic)
         self._friendly = {c.name: self.profile.friendly(c.name) for c in generic}
+        # events carry the device address (the generic name), as every source does; the
+        # profile's friendly names are for mapping files, which the mapping layer resolves
+        self._address = {friendly: generic for generic, friendly in self._friendly.items()}
         self.calibration: dict[str, AxisCalibration] = {
             name: self.profile.calibration.get(name, AxisCalibration.from_range(c.low, c.high))
             for name, c in self.controls.items() if c.kind == "axis"}
@@ -37,12 +44,20 @@ class PadModel:
         self._hat_names = {self.profile.friendly(c.name): [self.profile.friendly(f"{c.name}_{d}")
                                                            for d in HAT_DIRECTIONS]
                            for c in generic if c.kind == "hat"}
+        for c in generic:
+            if c.kind == "hat":
+                self._address.update({self.profile.friendly(f"{c.name}_{d}"): f"{c.name}_{d}"
+                                      for d in HAT_DIRECTIONS})
         self.raw: dict[str, int] = {}
         self.values: dict[str, float] = {}
 
     @property
     def bad(self):
         return self.decoder.bad
+
+    def name_of(self, address: str) -> str:
+        """The friendly name of an event's control (the address itself without a profile)."""
+        return self._friendly.get(address) or self.profile.friendly(address)
 
     def names(self) -> list[str]:
         """Every control name this pad can send (hats as their four directions)."""
@@ -69,7 +84,7 @@ class PadModel:
         for name, kind, value, raw_value in self._shape(named):
             if self.values.get(name) != value:
                 self.values[name] = value
-                out.append(ControlEvent(self.device, name, float(raw_value), value, now,
+                out.append(ControlEvent(self.device, self._address[name], float(raw_value), value, now,
                                         kind=kind, velocity=value if kind == "button" else 0.0))
         return out
 

@@ -53,5 +53,6 @@ def open_sim_gamepad(spec: str, queue: EventQueue) -> HidSource:
     return HidSource(queue, "*", backend=backend, name="sim:gamepad")
 
 
-SCHEMES = {"hid": open_hid, "hidreplay": open_replay}
-SIMULATORS = {"gamepad": open_sim_gamepad}
+SCHEMES = {"hid": (open_hid, "hid:[VID:PID|*|path=/dev/hidrawN][?serial=S&index=N]"),
+           "hidreplay": (open_replay, "hidreplay:FILE[?speed=1&loop=1&pad=VID:PID]")}
+SIMULATORS = {"gamepad": (open_sim_gamepad, "sim:gamepad[?speed=1&recording=FILE]")}

@@ -22,4 +22,4 @@ def open_osc(spec: str, queue: EventQueue) -> OscSource:
     return OscSource(queue, port, query.get("host", DEFAULT_HOST))
 
 
-SCHEMES = {"osc": open_osc}
+SCHEMES = {"osc": (open_osc, "osc:[PORT][?host=127.0.0.1]")}

@@ -4,7 +4,8 @@
 pyserial URL such as ``loop://``, or a USB vendor/product ID through ``ports.find_port``), opens
 it with ``serial.serial_for_url`` at the profile's baud rate and sends the protocol's greeting.
 ``_read`` waits at most ``read_timeout`` for bytes, feeds them to the protocol's packetizer and
-emits an event for every channel whose value changed. Junk is the packetizer's to count (its
+emits an event for every channel whose value changed. Events name a channel by its address,
+its number from 0 (the profile's ``[controls]`` give the names, ``slider1`` ...; ``name_of``). Junk is the packetizer's to count (its
 ``bad`` is this source's ``bad``); a failing read (cable pulled: EIO) is a lost device, reopened
 by the base class when the port is back, with the last values held in between.
 """
@@ -36,6 +37,9 @@ class SerialSource(WaitableStatus, InputSource):
         self.values: dict[int, float] = {}
         self.device_path = ""
         self._serial: serial.SerialBase | None = None
+
+    def name_of(self, address: str) -> str:
+        return self.profile.channel_name(int(address))
 
     def _resolve(self) -> str:
         if self.port:
@@ -83,8 +87,7 @@ class SerialSource(WaitableStatus, InputSource):
                     self.values[index] = value
                     raw = value * self.profile.high if self.profile.protocol != "numbers" else \
                         self.profile.low + value * (self.profile.high - self.profile.low)
-                    out.append(ControlEvent(self.name, self.profile.channel_name(index), raw, value,
-                                            now, kind="slider"))
+                    out.append(ControlEvent(self.name, str(index), raw, value, now, kind="slider"))
         return out
 
     def _close(self) -> None:

@@ -90,5 +90,7 @@ def open_sim_sliders(spec: str, queue: EventQueue) -> SimulatedSliderSource:
     return SimulatedSliderSource(queue, sim, profile)
 
 
-SCHEMES = {"serial": open_serial}
-SIMULATORS = {"sliders": open_sim_sliders}
+SCHEMES = {"serial": (open_serial, "serial:PORT|PROFILE[?profile=P&baud=N&protocol=deej|numbers|framed|firmata"
+                                   "&channels=N&range=LOW,HIGH&serial=USB_SERIAL]")}
+SIMULATORS = {"sliders": (open_sim_sliders, "sim:sliders[?protocol=framed|deej|numbers&pattern=sweep|random|script"
+                                            "&script=FILE&rate=100&channels=8]")}
