@@ -43,3 +43,32 @@ def test_bad_urls(call, problem):
 def test_osc_url_defaults_to_loopback():
     assert open_osc("9001", EventQueue()).host == "127.0.0.1"
     assert open_osc("9001?host=0.0.0.0", EventQueue()).host == "0.0.0.0"
+
+
+def test_simulate_gamepad_command_maps_the_demo_take(capsys):
+    from puppeteer.cli.main import main
+    assert main(["simulate", "gamepad", "--seconds", "1.5", "--fps", "10"]) == 0
+    out = capsys.readouterr().out
+    assert "simulating Sony DualShock 4" in out and "gaze_x=" in out and "bad frames: none" in out
+
+
+def test_devices_command_says_why_there_are_no_pads(capsys):
+    from puppeteer.cli.main import main
+    assert main(["devices"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert any(line.startswith("HID: no game pads (") for line in lines)
+
+
+def test_hid_lister_on_the_replay_backend_names_profile_and_url():
+    from puppeteer.inputs.hid.listing import list_hid
+    from puppeteer.inputs.hid.replay import ReplayBackend
+    (found,) = list_hid(ReplayBackend(DATA / "dualshock4.txt"))
+    assert (found.kind, found.profile, found.url) == ("hid", "dualshock4", "hid:054c:09cc")
+
+
+def test_default_pad_mapping_loads():
+    from puppeteer import resources
+    from puppeteer.mapping.loader import load_mapping
+    from puppeteer.mapping.space import mapping_space
+    mapping = load_mapping(resources.config_path("mappings", "dualshock4.toml"), mapping_space())
+    assert mapping.device == "dualshock4" and len(mapping.bindings) >= 10

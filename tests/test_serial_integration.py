@@ -48,13 +48,15 @@ def test_sliders_drive_the_face_through_junk_and_an_unplug(tmp_path):
             assert settle(engine, queue, "jaw_open", 0.6, clock) == pytest.approx(0.6, abs=1e-3)
             assert engine.state.get("frontalis_inner_right") == pytest.approx(0.3, abs=1e-3)
             box.write(b"\xa5\x08\x00garbage\n" * 3)
+            box.send([0.5, 0.3] + [0.0] * 6)        # the line recovers after the junk
+            assert settle(engine, queue, "jaw_open", 0.5, clock) == pytest.approx(0.5, abs=1e-3)
+            assert sum(source.bad.values()) > 0
             box.unplug()
             assert source.wait_losses(1)
             clock[0] += 1.0
             engine.step(queue.drain(), clock[0])
-            assert engine.state.get("jaw_open") == pytest.approx(0.6, abs=1e-3)  # on_lost = hold
+            assert engine.state.get("jaw_open") == pytest.approx(0.5, abs=1e-3)  # on_lost = hold
             box.replug()
             assert source.wait_status("connected")
             box.send([0.2, 0.3] + [0.0] * 6)
             assert settle(engine, queue, "jaw_open", 0.2, clock) == pytest.approx(0.2, abs=1e-3)
-    assert sum(source.bad.values()) > 0

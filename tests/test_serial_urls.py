@@ -39,3 +39,18 @@ def test_sim_sliders_sweeps_through_the_adapter():
         assert src.device_path == src.simulator.path
     assert set(seen) == {f"slider{i}" for i in range(1, 9)}
     assert not src.simulator.plugged  # stopped with its source
+
+
+def test_simulate_sliders_command_maps_the_sweep(capsys):
+    from puppeteer.cli.main import main
+    assert main(["simulate", "sliders", "--seconds", "2.5", "--fps", "4", "--rate", "100"]) == 0
+    out = capsys.readouterr().out
+    assert "simulating 8-slider serial box on /" in out and "jaw_open=" in out
+
+
+def test_default_slider_mapping_loads():
+    from puppeteer import resources
+    from puppeteer.mapping.loader import load_mapping
+    from puppeteer.mapping.space import mapping_space
+    mapping = load_mapping(resources.config_path("mappings", "sliderbox8.toml"), mapping_space())
+    assert mapping.device == "sliderbox8" and len(mapping.bindings) == 8

@@ -25,7 +25,8 @@ def run(args: argparse.Namespace) -> int:
         if not found:
             print(f"{kind.upper()}: no devices")
         for f in found:
-            match = f"profile {f.profile}" if f.profile else "no profile (use addresses such as cc:1:7)"
+            hint = {"hid": "x, rz, button_1", "serial": "0, 1, 2", "osc": "/1/fader1"}.get(f.kind, "cc:1:7")
+            match = f"profile {f.profile}" if f.profile else f"no profile (use addresses such as {hint})"
             print(f"{kind.upper()}: {f.name}  [{f.direction}]  {match}  -> {f.url}")
     if args.profiles:
         for p in profiles.profiles().values():

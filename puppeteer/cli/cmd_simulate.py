@@ -24,7 +24,8 @@ from puppeteer.mapping.spec import ACTIONS
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("profile", help="device profile, e.g. nanokontrol2, midimix, xtouch_mini")
+    parser.add_argument("profile", help="device profile, e.g. nanokontrol2, midimix, xtouch_mini; "
+                                        "or gamepad, sliders")
     parser.add_argument("--pattern", nargs="+", default=["sweep"], metavar="NAME",
                         help="sweep, random, or script FILE (default sweep)")
     parser.add_argument("--seconds", type=float, default=None,
@@ -46,7 +47,47 @@ def _pattern_args(words: list[str]) -> tuple[str, str | None]:
     return name, rest[0] if rest else None
 
 
+#: simulators of other input kinds: name -> the profile whose default mapping they use
+OTHER_SIMULATORS = {"gamepad": "dualshock4", "sliders": "sliderbox8"}
+
+
+def _run_other(args: argparse.Namespace) -> int:
+    """``simulate gamepad`` (the demo DualShock 4 take, or ``--pattern script TAKE.txt``, a
+    hid-recorder file) and ``simulate sliders`` (a slider box on a pseudo-terminal): the real HID
+    and serial adapters read them, the profile's default mapping maps them."""
+    from urllib.parse import urlencode
+
+    from puppeteer.inputs.open import open_source
+    name, script = _pattern_args(args.pattern)
+    profile = profiles.get(OTHER_SIMULATORS[args.profile])
+    if args.profile == "gamepad":
+        if name == "random":
+            raise UserError("simulate gamepad replays a take: --pattern sweep (the demo) or script TAKE.txt")
+        options = {"recording": script} if script else {}
+    else:
+        if args.rate <= 0:
+            raise UserError("--rate must be positive")
+        options = {"pattern": name, "rate": args.rate, **({"script": script} if script else {})}
+    mapping = args.mapping or resources.config_path("mappings", profile.mapping)
+    engine = MappingEngine(FaceState(mapping_space()))
+    engine.load(mapping)
+    for action in ACTIONS:
+        engine.on_action(action, lambda arg, ev, a=action: print(f"  action {a}  (from {ev.control})"))
+    queue = EventQueue()
+    source = open_source(f"sim:{args.profile}" + (f"?{urlencode(options)}" if options else ""), queue)
+    engine.attach(source)
+    seconds = 5.0 if args.seconds is None else args.seconds
+    where = f" on {source.simulator.path}" if hasattr(source, "simulator") else ""
+    print(f"simulating {profile.title}{where}, mapping {mapping}, {seconds:g} s")
+    _loop(engine, source, queue, seconds, 1.0 / args.fps)
+    print(f"done: {source.events} events, bad frames: {dict(source.bad) or 'none'}, "
+          f"state writes: {engine.stats['writes']}")
+    return 0
+
+
 def run(args: argparse.Namespace) -> int:
+    if args.profile in OTHER_SIMULATORS:
+        return _run_other(args)
     profile = profiles.get(args.profile)
     name, script = _pattern_args(args.pattern)
     if args.rate <= 0 or args.fps <= 0:

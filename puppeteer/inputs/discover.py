@@ -48,3 +48,17 @@ def list_midi(backend_name: str | None = None) -> list[Found]:
 
 
 register_lister("midi", list_midi)
+
+
+def _list_hid() -> list[Found]:
+    from puppeteer.inputs.hid.listing import list_hid
+    return list_hid()
+
+
+def _list_serial() -> list[Found]:
+    from puppeteer.inputs.serial.ports import list_serial_found
+    return list_serial_found()
+
+
+register_lister("hid", _list_hid)
+register_lister("serial", _list_serial)

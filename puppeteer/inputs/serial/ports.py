@@ -49,3 +49,18 @@ def profile_of(port: PortInfo, profiles: list[SerialProfile]) -> SerialProfile |
         if (port.vid, port.pid) in profile.ids:
             return profile
     return None
+
+
+def list_serial_found() -> list:
+    """Serial ports as ``discover.Found`` rows for ``puppeteer devices``."""
+    from puppeteer.inputs.discover import Found  # noqa: PLC0415 - discover imports nothing of ours
+    from puppeteer.inputs.serial.profile import load_profiles  # noqa: PLC0415
+
+    profiles = load_profiles()
+    out = []
+    for port in list_serial():
+        profile = profile_of(port, profiles)
+        name = f"{port.device} {port.usb_id} {port.description}".strip()
+        url = f"serial:{port.device}" + (f"?profile={profile.name}" if profile else "")
+        out.append(Found("serial", name, "in", profile.name if profile else None, url))
+    return out

@@ -64,7 +64,7 @@ class SimulatedSliderSource(SerialSource):
     """A SerialSource that owns the simulated box it reads (started and stopped with it)."""
 
     def __init__(self, queue: EventQueue, simulator: SliderBoxSimulator, profile: SerialProfile) -> None:
-        super().__init__(queue, simulator.path, profile, name="sim:sliders")
+        super().__init__(queue, simulator.path, profile)  # events carry the profile name
         self.simulator = simulator
 
     def start(self):
