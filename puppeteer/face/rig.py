@@ -1,0 +1,165 @@
+"""The face rig: a mesh, its muscles and every per-rig precomputation, and one call to pose it.
+
+``FaceRig.solve`` is what a frame costs: levels in, vertices out, a pure function (nothing is
+carried from one call to the next; only derived, level-independent data is cached). The rig holds
+the cached derived data of paper 5: the candidate (muscle, vertex) pairs and the vertex-triangle
+incidence matrix for the normals.
+
+More deformation stages (lip surface, jaw, eyelids, wrinkles) join the same parallel loop: build
+them as ``puppeteer.face.solver.Stage`` subclasses and pass them as ``stages``; their controls are
+appended to the rig's controls and their motion bounds widen the muscles' candidate pairs.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from functools import cache
+
+import numpy as np
+
+from puppeteer.errors import UserError, unknown_name
+from puppeteer.face import geometry
+from puppeteer.face.controls import FaceState
+from puppeteer.face.mesh import REGION_NUMBER, FaceMesh
+from puppeteer.face.muscles import MuscleSet, default_muscles, muscles_from_dict
+from puppeteer.face import solver
+from puppeteer.face.solver import DEFAULT_DC, Stage
+from puppeteer.face.waters import MuscleStage
+
+Levels = FaceState | Mapping[str, float] | Sequence[float] | np.ndarray
+
+
+class FaceRig:
+    """Mesh + muscles (+ later stages) with their precomputed pairs and incidence matrix."""
+
+    def __init__(self, mesh: FaceMesh, muscles: MuscleSet, stages: Sequence[Stage] = ()) -> None:
+        self.mesh = mesh
+        self.muscles = muscles
+        extra = sum((s.motion_bound() for s in stages), np.zeros(mesh.n_vertices))
+        self.muscle_stage = MuscleStage(muscles, mesh.vertices, mesh.region, extra)
+        self.stages: tuple[Stage, ...] = (self.muscle_stage, *stages)
+        self.controls: tuple[str, ...] = tuple(n for s in self.stages for n in s.names)
+        if len(set(self.controls)) != len(self.controls):
+            raise ValueError("two stages drive a control of the same name")
+        self.index = {name: i for i, name in enumerate(self.controls)}
+        self.low = np.concatenate([s.low for s in self.stages])
+        self.high = np.concatenate([s.high for s in self.stages])
+        bounds = np.cumsum([0] + [len(s.names) for s in self.stages])
+        self._blocks = [slice(a, b) for a, b in zip(bounds[:-1], bounds[1:])]
+        self.incidence = geometry.incidence(mesh.n_vertices, mesh.triangles)
+        self._space_map: tuple[object, np.ndarray] | None = None
+
+    @property
+    def n_pairs(self) -> int:
+        """How many (muscle, vertex) pairs a step evaluates (after the cut-off)."""
+        return self.muscle_stage.n_pairs
+
+    def levels(self, state: Levels) -> np.ndarray:
+        """(C,) levels in the order of ``controls``, validated (UserError for bad names or values)."""
+        if isinstance(state, FaceState):
+            if self._space_map is None or self._space_map[0] is not state.space:
+                idx = np.array([state.space.index.get(n, -1) for n in self.controls], dtype=np.intp)
+                self._space_map = (state.space, idx)
+            idx = self._space_map[1]
+            values = np.where(idx >= 0, state.levels[idx] if len(idx) else 0.0, 0.0)
+        elif isinstance(state, Mapping):
+            values = np.zeros(len(self.controls))
+            for name, level in state.items():
+                if name not in self.index:
+                    raise unknown_name("control", name, self.controls)
+                values[self.index[name]] = self._number(name, level)
+        else:
+            values = np.asarray(state, dtype=np.float64)
+            if values.shape != (len(self.controls),):
+                raise UserError(f"expected {len(self.controls)} levels (one per control), got shape {values.shape}")
+        if not np.all(np.isfinite(values)):
+            i = int(np.flatnonzero(~np.isfinite(values))[0])
+            raise UserError(f"level {float(values[i])} for {self.controls[i]} is not a number")
+        bad = ~((values >= self.low) & (values <= self.high))
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            raise UserError(f"level {values[i]:g} for {self.controls[i]} is outside "
+                            f"[{self.low[i]:g}, {self.high[i]:g}]")
+        return values
+
+    @staticmethod
+    def _number(name: str, level: object) -> float:
+        if isinstance(level, bool) or not isinstance(level, (int, float, np.floating, np.integer)) \
+                or not math.isfinite(level):
+            raise UserError(f"level {level!r} for {name} is not a number")
+        return float(level)
+
+    def solve(self, state: Levels, combine: str = "parallel", dc: float = DEFAULT_DC,
+              out: np.ndarray | None = None) -> np.ndarray:
+        """(N, 3) float64 posed vertices for a FaceState, {name: level} or (C,) levels.
+
+        ``out`` (N, 3) float64 may be given to reuse an array in a render loop.
+        """
+        solver.check_combine(combine, dc)
+        values = self.levels(state)
+        return solver.combine(self.mesh.vertices, self.stages, [values[b] for b in self._blocks],
+                              combine, dc, out)
+
+    def normals(self, vertices: np.ndarray) -> np.ndarray:
+        """(N, 3) unit area-weighted vertex normals of posed ``vertices``."""
+        return geometry.vertex_normals(vertices, self.mesh.triangles, self.incidence)
+
+
+
+@cache
+def default_rig(lod: int = 0) -> FaceRig:
+    """The procedural default head at level of detail ``lod`` with configs/face/muscles.toml."""
+    from puppeteer.face.head import build_head
+    return FaceRig(build_head(lod), default_muscles())
+
+
+# --- the rig as a JSON document (schema: docs/rig-json.md) --------------------------------------
+
+RIG_FORMAT = "puppeteer-rig"
+RIG_VERSION = 1
+
+
+def rig_document(rig: FaceRig) -> dict:
+    """The rig's mesh, regions and muscles as plain JSON-ready data (docs/rig-json.md)."""
+    mesh = rig.mesh
+    return {
+        "format": RIG_FORMAT,
+        "version": RIG_VERSION,
+        "units": "cm",
+        "axes": {"up": "+y", "out_of_face": "+z", "subject_right": "-x"},
+        "mesh": {
+            "lod": int(mesh.lod),
+            "vertices": mesh.vertices.tolist(),
+            "triangles": mesh.triangles.tolist(),
+            "winding": "counter-clockwise seen from outside",
+        },
+        "regions": [{"number": REGION_NUMBER[name], "name": name, "first": first, "last": last,
+                     "count": last - first + 1} for name, (first, last) in mesh.region_ranges.items()],
+        "subregions": {name: np.flatnonzero(mask).tolist() for name, mask in mesh.subregions.items()},
+        "landmarks": {name: np.asarray(p, dtype=float).tolist() for name, p in mesh.landmarks.items()},
+        "muscles": rig.muscles.as_dicts(),
+        "solver": {"combine": list(solver.COMBINE), "default_combine": "parallel", "dc": DEFAULT_DC},
+    }
+
+
+def rig_from_document(doc: dict, source: str = "<rig json>") -> FaceRig:
+    """Rebuild a FaceRig from ``rig_document`` output (for tools and for checking the export)."""
+    if not isinstance(doc, dict) or doc.get("format") != RIG_FORMAT:
+        raise UserError(f"{source}: not a {RIG_FORMAT} document")
+    if doc.get("version") != RIG_VERSION:
+        raise UserError(f"{source}: rig version {doc.get('version')!r} is not supported; valid: {RIG_VERSION}")
+    vertices = np.array(doc["mesh"]["vertices"], dtype=np.float64).reshape(-1, 3)
+    region = np.zeros(len(vertices), dtype=np.int8)
+    for entry in doc["regions"]:
+        region[entry["first"]:entry["last"] + 1] = entry["number"]
+    subregions = {}
+    for name, idx in doc.get("subregions", {}).items():
+        subregions[name] = np.zeros(len(vertices), dtype=bool)
+        subregions[name][np.array(idx, dtype=np.intp)] = True
+    mesh = FaceMesh(vertices=vertices, triangles=np.array(doc["mesh"]["triangles"], dtype=np.int32).reshape(-1, 3),
+                    region=region, subregions=subregions, tint=np.zeros((len(vertices), 2), np.float32),
+                    landmarks={k: np.array(v, dtype=np.float64) for k, v in doc.get("landmarks", {}).items()},
+                    lod=int(doc["mesh"].get("lod", 0)))
+    table = {m["name"]: {k: v for k, v in m.items() if k != "name"} for m in doc["muscles"]}
+    return FaceRig(mesh, muscles_from_dict({"muscle": table}, source))
