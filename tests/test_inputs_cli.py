@@ -12,7 +12,8 @@ def test_devices_without_alsa_is_one_line_and_success(monkeypatch, capsys):
     monkeypatch.delenv("MIDO_BACKEND", raising=False)
     assert main(["devices"]) == 0
     out, err = capsys.readouterr()
-    assert out.splitlines() == [backend.NO_ALSA.format(path="/nonexistent/seq")] and err == ""
+    midi = [line for line in out.splitlines() if not line.startswith(("HID", "SERIAL"))]  # other kinds list too
+    assert midi == [backend.NO_ALSA.format(path="/nonexistent/seq")] and err == ""
 
 
 def test_devices_lists_ports_with_their_profile(sim, monkeypatch, capsys):
