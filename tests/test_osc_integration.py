@@ -1,5 +1,5 @@
 """OSC over loopback UDP drives the face: a free address through the mapping layer, and the
-/puppeteer/ address space straight to its targets."""
+/puppeteer/ address space straight to its targets; the solved mesh and the frame follow."""
 
 import pytest
 from pythonosc.udp_client import SimpleUDPClient
@@ -11,6 +11,8 @@ from puppeteer.inputs.open import open_source
 from puppeteer.inputs.osc.addresses import direct_target
 from puppeteer.mapping.engine import MappingEngine
 from puppeteer.mapping.space import mapping_space
+
+from face_support import assert_mesh_and_frame_move
 
 MAPPING = """
 title = "TouchOSC test layout"
@@ -58,3 +60,4 @@ def test_free_addresses_map_and_puppeteer_addresses_drive_directly(tmp_path):
     assert state.get("zygomatic_major_right") == pytest.approx(0.7)
     assert (state.get("gaze_x"), state.get("gaze_y")) == pytest.approx((-0.5, 0.25))
     assert unknown == 1
+    assert_mesh_and_frame_move(state)

@@ -1,5 +1,6 @@
 """A simulated 8-slider box on a pty, opened by path like /dev/ttyACM0, moves the face through
-the mapping layer, and holds it while the box is unplugged."""
+the mapping layer (face state, solved mesh, offscreen frame), and holds it while the box is
+unplugged."""
 
 import pytest
 
@@ -9,6 +10,8 @@ from puppeteer.inputs.open import open_source
 from puppeteer.inputs.serial.simulator import SliderBoxSimulator
 from puppeteer.mapping.engine import MappingEngine
 from puppeteer.mapping.space import mapping_space
+
+from face_support import assert_mesh_and_frame_move
 
 MAPPING = """
 title = "slider test rig"
@@ -47,6 +50,7 @@ def test_sliders_drive_the_face_through_junk_and_an_unplug(tmp_path):
             box.send([0.6, 0.3] + [0.0] * 6)
             assert settle(engine, queue, "jaw_open", 0.6, clock) == pytest.approx(0.6, abs=1e-3)
             assert engine.state.get("frontalis_inner_right") == pytest.approx(0.3, abs=1e-3)
+            assert_mesh_and_frame_move(engine.state)
             box.write(b"\xa5\x08\x00garbage\n" * 3)
             box.send([0.5, 0.3] + [0.0] * 6)        # the line recovers after the junk
             assert settle(engine, queue, "jaw_open", 0.5, clock) == pytest.approx(0.5, abs=1e-3)
