@@ -142,3 +142,10 @@ def test_fuzz_good_frames_between_garbage_are_recovered(frames, junk, split):
     # junk can fake a frame only by matching a CRC; every real frame still comes through in order
     it = iter(got)
     assert all(any(g == e for g in it) for e in expected)
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.binary(max_size=70))
+def test_table_crc_equals_the_bitwise_crc_the_sketch_computes(data):
+    from puppeteer.inputs.serial.framed import _crc8_bitwise
+    assert crc8(data) == _crc8_bitwise(data)

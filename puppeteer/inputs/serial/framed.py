@@ -20,13 +20,24 @@ SYNC = 0xA5
 MAX_CHANNELS = 32
 
 
-def crc8(data: bytes | bytearray) -> int:
-    """CRC-8/SMBUS: polynomial x^8 + x^2 + x + 1, initial 0 (the Arduino sketch computes the same)."""
+def _crc8_bitwise(data: bytes | bytearray) -> int:
     crc = 0
     for byte in data:
         crc ^= byte
         for _ in range(8):
             crc = ((crc << 1) ^ 0x07) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
+    return crc
+
+
+_TABLE = [_crc8_bitwise(bytes([i])) for i in range(256)]
+
+
+def crc8(data: bytes | bytearray) -> int:
+    """CRC-8/SMBUS: polynomial x^8 + x^2 + x + 1, initial 0 (the Arduino sketch computes the same
+    bit by bit; a table gives the same result 8 times faster)."""
+    crc = 0
+    for byte in data:
+        crc = _TABLE[crc ^ byte]
     return crc
 
 
@@ -70,41 +81,41 @@ class FramedPacketizer:
         out: list[list[float]] = []
         buf = self._buffer
         buf += data
-        while buf:
-            start = buf.find(SYNC)
+        i, end = 0, len(buf)   # consume by index, trim the buffer once at the end
+        while i < end:
+            start = buf.find(SYNC, i)
             if start < 0:
-                self.bad["garbage_bytes"] += len(buf)
-                buf.clear()
+                self.bad["garbage_bytes"] += end - i
+                i = end
                 break
-            if start:
-                self.bad["garbage_bytes"] += start
-                del buf[:start]
-            if len(buf) < 2:
+            if start > i:
+                self.bad["garbage_bytes"] += start - i
+                i = start
+            if end - i < 2:
                 break
-            n = buf[1]
+            n = buf[i + 1]
             if not 1 <= n <= MAX_CHANNELS:
-                self._skip("bad_length")
+                self.bad["bad_length"] += 1
+                i += 1
                 continue
             if self.channels is not None and n != self.channels:
                 # reject at once rather than wait for a frame of the wrong size, so a false sync
                 # byte in front of a real frame does not hold that frame back
-                self._skip("field_count")
+                self.bad["field_count"] += 1
+                i += 1
                 continue
             size = 3 + 2 * n
-            if len(buf) < size:
+            if end - i < size:
                 break
-            frame = self._check(bytes(buf[1:size - 1]), buf[size - 1], n)
+            frame = self._check(bytes(buf[i + 1:i + size - 1]), buf[i + size - 1], n)
             if frame is None:
-                del buf[:1]
+                i += 1
                 continue
-            del buf[:size]
+            i += size
             self.frames += 1
             out.append(frame)
+        del buf[:i]
         return out
-
-    def _skip(self, reason: str) -> None:
-        self.bad[reason] += 1
-        del self._buffer[:1]
 
     def _check(self, body: bytes, crc: int, n: int) -> list[float] | None:
         if crc8(body) != crc:
