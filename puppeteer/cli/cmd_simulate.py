@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import time
 
+from puppeteer import resources
 from puppeteer.errors import UserError
 from puppeteer.face.controls import FaceState
 from puppeteer.inputs import profiles
