@@ -111,7 +111,9 @@ class FaceRig:
 def default_rig(lod: int = 0) -> FaceRig:
     """The procedural default head at level of detail ``lod`` with configs/face/muscles.toml."""
     from puppeteer.face.head import build_head
-    return FaceRig(build_head(lod), default_muscles())
+    from puppeteer.face.stages import default_stages
+    mesh = build_head(lod)
+    return FaceRig(mesh, default_muscles(), default_stages(mesh))
 
 
 # --- the rig as a JSON document (schema: docs/rig-json.md) --------------------------------------

@@ -1,0 +1,21 @@
+"""The deformation stages of the default rig besides the vector muscles, in solve order.
+
+Each entry builds one ``puppeteer.face.solver.Stage`` for a mesh (lip surface and Orbicularis
+Oris, jaw, eyelids and Orbicularis Oculi, ...). Keeping the list here, apart from FaceRig, lets
+each stage live in its own module and lets a rig for an imported mesh choose its own stages.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from puppeteer.face.mesh import FaceMesh
+from puppeteer.face.solver import Stage
+
+#: factories, each ``(mesh) -> Stage``; appended to by the stage modules' registration below
+FACTORIES: list[Callable[[FaceMesh], Stage]] = []
+
+
+def default_stages(mesh: FaceMesh) -> list[Stage]:
+    """The stages of the default rig for ``mesh``, in the order they are combined."""
+    return [factory(mesh) for factory in FACTORIES]
