@@ -141,8 +141,8 @@ def muscle_table(muscles: MuscleSet) -> dict[str, np.ndarray]:
 
 
 # Cost model for splitting a grid into segments, in grid cells: one more segment costs about as
-# much as this many cells (some forty numpy calls of ~1.5 us against ~8 ns per cell, measured).
-SEGMENT_OVERHEAD_CELLS = 7000
+# much as this many cells (some 45 numpy calls, ~30 us, against ~7 ns per cell, measured).
+SEGMENT_OVERHEAD_CELLS = 4000
 
 
 def plan_segments(counts: np.ndarray, cuts: np.ndarray) -> list[tuple[int, int]]:
