@@ -135,11 +135,12 @@ def synthetic_face(nx: int = 16, ny: int = 14, width: float = 14.0, height: floa
 
 
 def random_muscles(rng: np.random.Generator, mesh: FaceMesh, count: int, spread: float = 1.0,
-                   flags: str = "reach") -> MuscleSet:
+                   flags: str = "reach", names: list[str] | None = None) -> MuscleSet:
     """``count`` random muscles over ``mesh``: attachments behind the surface, pulling along it.
 
     ``flags="reach"`` flags every region that has a vertex within rf + sum(k) of the attachment
     (a correct cut-off); ``"random"`` flags random regions (the solvers must still agree).
+    ``names`` (default muscle_0, muscle_1, ...) lets a random set stand in for a real one.
     """
     centre = mesh.vertices.mean(axis=0)
     extent = mesh.vertices.max(axis=0) - mesh.vertices.min(axis=0)
@@ -157,7 +158,8 @@ def random_muscles(rng: np.random.Generator, mesh: FaceMesh, count: int, spread:
             regions[m, np.unique(mesh.region[near]) - 1] = True
     else:
         regions = rng.random((count, len(REGIONS))) < 0.5
-    return MuscleSet(names=tuple(f"muscle_{m}" for m in range(count)), v1=v1, v2=v2, omega=omega,
+    names = tuple(names) if names is not None else tuple(f"muscle_{m}" for m in range(count))
+    return MuscleSet(names=names, v1=v1, v2=v2, omega=omega,
                      rs=rs, rf=rf, k=k, regions=regions, au=tuple(("AU12",) for _ in range(count)),
                      doc=tuple("" for _ in range(count)), wrinkle_height=np.zeros(count),
                      wrinkle_count=np.zeros(count, dtype=np.int64), source="<random>")
