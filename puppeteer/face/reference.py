@@ -135,18 +135,26 @@ def synthetic_face(nx: int = 16, ny: int = 14, width: float = 14.0, height: floa
 
 
 def random_muscles(rng: np.random.Generator, mesh: FaceMesh, count: int, spread: float = 1.0,
-                   flags: str = "reach", names: list[str] | None = None) -> MuscleSet:
+                   flags: str = "reach", names: list[str] | None = None, under_skin: bool = False) -> MuscleSet:
     """``count`` random muscles over ``mesh``: attachments behind the surface, pulling along it.
 
-    ``flags="reach"`` flags every region that has a vertex within rf + sum(k) of the attachment
-    (a correct cut-off); ``"random"`` flags random regions (the solvers must still agree).
-    ``names`` (default muscle_0, muscle_1, ...) lets a random set stand in for a real one.
+    By default the attachments lie on a plane behind the patch (for ``synthetic_face``);
+    ``under_skin=True`` puts each one 1.5 cm inside a random face vertex, pointing outwards (for a
+    closed head). ``flags="reach"`` flags every region that has a vertex within rf + sum(k) of the
+    attachment (a correct cut-off); ``"random"`` flags random regions (the solvers must still
+    agree). ``names`` (default muscle_0, muscle_1, ...) lets a random set stand in for a real one.
     """
     centre = mesh.vertices.mean(axis=0)
     extent = mesh.vertices.max(axis=0) - mesh.vertices.min(axis=0)
-    v1 = centre + (rng.random((count, 3)) - 0.5) * extent * [0.8, 0.8, 0.0] * spread
-    v1[:, 2] = mesh.vertices[:, 2].min() - 0.5
-    v2 = v1 + np.column_stack([rng.normal(0, 2, count), rng.normal(0, 2, count), rng.uniform(1, 3, count)])
+    if under_skin:
+        skin = mesh.vertices[rng.choice(np.flatnonzero(mesh.region != 11), count)]
+        outward = (skin - centre) / np.linalg.norm(skin - centre, axis=1, keepdims=True)
+        v1 = skin - 1.5 * outward
+        v2 = v1 + 3.0 * outward + rng.normal(0, 1.5, (count, 3))
+    else:
+        v1 = centre + (rng.random((count, 3)) - 0.5) * extent * [0.8, 0.8, 0.0] * spread
+        v1[:, 2] = mesh.vertices[:, 2].min() - 0.5
+        v2 = v1 + np.column_stack([rng.normal(0, 2, count), rng.normal(0, 2, count), rng.uniform(1, 3, count)])
     omega = np.radians(rng.uniform(20, 80, count))
     rs = rng.uniform(1.0, 4.0, count)
     rf = rs + rng.uniform(1.0, 5.0, count)
