@@ -91,7 +91,7 @@ def solve_rows(rigs: list[FaceRig], repeat: int) -> list[dict]:
         times = time_interleaved({"frame": frame, "solve": lambda: rig.solve(levels, out=out),
                                   "normals": lambda: rig.normals(posed)}, repeat)
         row = {"lod": int(rig.mesh.lod), "vertices": rig.mesh.n_vertices, "triangles": rig.mesh.n_triangles,
-               "muscles": len(rig.muscles), "pairs": rig.n_pairs, "cells": rig.muscle_stage.full.cells,
+               "muscles": len(rig.muscles), "pairs": rig.n_pairs,
                **spread(times["frame"]),
                "solve_median_ms": float(np.median(times["solve"]) * 1e3),
                "normals_median_ms": float(np.median(times["normals"]) * 1e3)}

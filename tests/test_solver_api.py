@@ -101,3 +101,10 @@ def test_schedule_sums_to_levels_in_steps_of_at_most_dc(dc):
         assert np.all(np.abs(steps[: max(n - 1, 0)]) == pytest.approx(dc))  # full steps, then the rest
         assert np.all(np.sign(steps[:n]) == np.sign(level))
     assert schedule(np.zeros(4), dc).shape == (0, 4)
+
+
+def test_out_must_be_a_contiguous_float64_array():
+    for bad in (np.empty((3, len(MESH.vertices))).T, np.empty(MESH.vertices.shape, np.float32),
+                np.empty((4, 3))):
+        with pytest.raises(ValueError, match="C-contiguous float64"):
+            RIG.solve(np.full(3, 0.5), out=bad)

@@ -11,7 +11,7 @@ from puppeteer.face import reference
 from puppeteer.face.mesh import FaceMesh
 from puppeteer.face.muscles import muscles_from_dict
 from puppeteer.face.rig import FaceRig
-from puppeteer.face.waters import plan_segments, zone_distance
+from puppeteer.face.waters import zone_distance
 
 OMEGA, RS, RF, K, LEVEL = 40.0, 2.0, 5.0, 1.0, 0.5
 MUSCLE = muscles_from_dict({"muscle": {"m": {
@@ -110,17 +110,3 @@ def test_zone_distance_against_samples_of_the_zone():
     assert np.all(got >= nearest - 0.35)           # and close to the sampled nearest point
     inside = size(points) > 0
     assert np.all(got[inside] == 0.0)
-
-
-def test_plan_segments_splits_where_padding_costs_more_than_a_segment():
-    counts = np.r_[np.full(3000, 10), np.full(3000, 2), np.full(500, 0), np.full(3000, 9)]
-    cuts = np.array([3000, 6000, 6500])
-    segments = plan_segments(counts, cuts)
-    covered = np.zeros(len(counts), bool)
-    for a, b in segments:
-        covered[a:b] = True
-    assert np.all(covered[counts > 0])
-    assert (6000, 6500) not in segments            # an empty stretch is never evaluated
-    assert len(segments) >= 2
-    one = plan_segments(np.full(1000, 4), np.array([300, 600]))
-    assert one == [(0, 1000)]                      # uniform counts: one pass is cheapest

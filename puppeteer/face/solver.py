@@ -91,11 +91,17 @@ class Stage(ABC):
 
 def combine(rest: np.ndarray, stages: Sequence[Stage], levels: Sequence[np.ndarray],
             scheme: str = "parallel", dc: float = DEFAULT_DC, out: np.ndarray | None = None) -> np.ndarray:
-    """(N, 3) vertices for per-stage ``levels`` from ``rest`` (N, 3) under ``scheme``."""
+    """(N, 3) vertices for per-stage ``levels`` from ``rest`` (N, 3) under ``scheme``.
+
+    Stages always see C-contiguous float64 (N, 3) positions and deltas.
+    """
     check_combine(scheme, dc)
-    out = np.empty_like(rest) if out is None else out
+    if out is None:
+        out = np.empty(rest.shape)
+    elif out.shape != rest.shape or out.dtype != np.float64 or not out.flags.c_contiguous:
+        raise ValueError(f"out must be a C-contiguous float64 array of shape {rest.shape}")
     out[...] = rest
-    delta = np.empty_like(rest)
+    delta = np.empty(rest.shape)
     if scheme == "parallel":
         plans = [schedule(lv, dc) for lv in levels]
         for s in range(max((len(p) for p in plans), default=0)):

@@ -15,14 +15,14 @@ shape near the axis and reaches zero, with a finite slope, exactly at the edge.
 
 Speed (paper 5): the cut-off (a muscle only meets vertices of its flagged regions, which are
 contiguous index ranges) and a safe distance cut are applied once, when the stage is built
-(``candidate_pairs``). The surviving (muscle, vertex) pairs are laid out vertex-major in a dense
-(L, U) grid, slot j of vertex i holding its j-th muscle and empty slots padded with a zone that
-contains nothing (``DenseBlock``). A step then gathers one contiguous slice of positions, runs a
-fixed sequence of about forty array operations over the grid (zone test with squared lengths and
-no division, then the fall-off factors), sums over the slots and adds one contiguous slice back:
-no Python loop per muscle or vertex and no scattered writes. The fall-off factors are computed in
-float32 (float32 trigonometry is SIMD in numpy and about fifteen times faster than float64; the
-positions themselves stay float64), which agrees with the float64 reference to well under 1e-5 cm.
+(``candidate_pairs``). The surviving (muscle, vertex) pairs are stored as flat per-pair arrays of
+the constants a step needs, layered so that summing per vertex is a few slice additions
+(``PairBlock``). A step is one gather of positions, a fixed sequence of about fifty array
+operations over all pairs at once (zone test with squared lengths and no division, then the
+fall-off factors), the per-vertex sums and one scatter: no Python loop per muscle or per vertex.
+The fall-off factors are computed in float32 (float32 trigonometry is SIMD in numpy and about
+fifteen times faster than float64); positions and p -> v1 are formed in float64, and the result
+agrees with the float64 reference to well under 1e-5 cm.
 """
 
 from __future__ import annotations
@@ -121,94 +121,79 @@ def candidate_pairs(muscles: MuscleSet, vertices: np.ndarray, region: np.ndarray
 
 
 def muscle_table(muscles: MuscleSet) -> dict[str, np.ndarray]:
-    """Per-muscle constants in the form a step uses, float32, with an extra padding row K.
+    """Per-muscle constants in the form a step uses (float32, v1 float64).
 
     rf2 = Rf^2, cos2 = cos^2(Omega), nfin = -(pi/2)/Rs, fout = (pi/2)/(Rf - Rs), ang = (pi/2)/Omega,
     axis = the unit vector v2 -> v1 (negated, so that (p -> v1).axis is (v1 -> p).(v1 -> v2)/|v1 v2|).
-    The padding row has Rf^2 = -1 and k = 0, so an empty slot is never in its zone and adds nothing.
     """
-    def pad(values: np.ndarray, fill: float) -> np.ndarray:
-        return np.concatenate([values, [fill]]).astype(F32)
     rs, rf, om = muscles.rs, muscles.rf, muscles.omega
-    table = {
-        "rf2": pad(rf * rf, -1.0), "cos2": pad(np.cos(om) ** 2, 1.0), "rs": pad(rs, 1.0),
-        "nfin": pad(-(np.pi / 2) / rs, -1.0), "fout": pad((np.pi / 2) / (rf - rs), 1.0),
-        "ang": pad((np.pi / 2) / om, 1.0), "k": pad(muscles.k, 0.0),
-    }
-    table["v1"] = np.concatenate([muscles.v1, np.zeros((1, 3))]).astype(F32)
-    table["axis"] = np.concatenate([-unit_axes(muscles), np.zeros((1, 3))]).astype(F32)
+    table = {"rf2": rf * rf, "cos2": np.cos(om) ** 2, "rs": rs, "nfin": -(np.pi / 2) / rs,
+             "fout": (np.pi / 2) / (rf - rs), "ang": (np.pi / 2) / om, "k": muscles.k, "axis": -unit_axes(muscles)}
+    table = {name: values.astype(F32) for name, values in table.items()}
+    table["v1"] = muscles.v1.astype(np.float64)
     return table
 
 
-# Cost model for splitting a grid into segments, in grid cells: one more segment costs about as
-# much as this many cells (some 45 numpy calls, ~30 us, against ~7 ns per cell, measured).
-SEGMENT_OVERHEAD_CELLS = 4000
+class PairBlock:
+    """A set of (muscle, vertex) pairs laid out for the vectorised step, with its scratch buffers.
 
-
-def plan_segments(counts: np.ndarray, cuts: np.ndarray) -> list[tuple[int, int]]:
-    """Split [0, len(counts)) at some of ``cuts`` to minimise padded cells plus per-segment cost.
-
-    ``counts`` (U,) pairs per vertex; a segment's grid has max(counts) rows over its vertices, so a
-    region with few muscles next to one with many wastes cells unless it gets its own segment.
-    Cuts are region starts (at most a dozen), so an exhaustive dynamic programme is instant.
-    """
-    points = sorted({0, len(counts), *[int(c) for c in cuts if 0 < c < len(counts)]})
-    best = {0: (0.0, [])}
-    for j in range(1, len(points)):
-        options = []
-        for i in range(j):
-            a, b = points[i], points[j]
-            cells = int(counts[a:b].max()) * (b - a)
-            if cells == 0:
-                options.append((best[i][0], best[i][1]))
-                continue
-            options.append((best[i][0] + cells + SEGMENT_OVERHEAD_CELLS, best[i][1] + [(a, b)]))
-        best[j] = min(options, key=lambda o: o[0])
-    return best[len(points) - 1][1]
-
-
-class Segment:
-    """Pairs laid out vertex-major over one contiguous vertex range [first, stop).
-
-    ``slots`` (L, U) holds the muscle of slot j of vertex first + i (K = empty); every per-pair
-    constant is gathered into the same layout once, so a step reads only contiguous arrays.
+    Layout: the U vertices that have pairs are sorted by how many they have, most first (then by
+    index); layer j holds the j-th muscle of every vertex with more than j, so layer j covers the
+    first n_j sorted vertices (n_0 >= n_1 >= ...). The layers are stored one after another in
+    flat (P,) arrays of per-pair constants, so every operation of a step runs over exactly the P
+    pairs with no padding; a step gathers the U positions once, and both forming p -> v1 and
+    summing per vertex are one slice operation per layer. Buffers are allocated once; a lock
+    makes concurrent solves of one rig safe.
     """
 
-    def __init__(self, table: dict[str, np.ndarray], pv: np.ndarray, pm: np.ndarray,
-                 first: int, stop: int) -> None:
-        n_muscles = len(table["rs"]) - 1
-        self.first, self.stop = first, stop
-        local = pv - first
-        counts = np.bincount(local, minlength=stop - first)
-        starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
-        slot = np.arange(len(pv)) - starts[local]
-        self.slots = np.full((int(counts.max()), stop - first), n_muscles, dtype=np.intp)
-        self.slots[slot, local] = pm
+    def __init__(self, table: dict[str, np.ndarray], pv: np.ndarray, pm: np.ndarray) -> None:
+        self.size = len(pv)
+        self._lock = threading.Lock()
+        if not self.size:
+            return
+        vertices, first, counts = np.unique(pv, return_index=True, return_counts=True)
+        order = np.argsort(-counts, kind="stable")
+        self.vertices = vertices[order]
+        counts, first = counts[order], first[order]
+        self.widths = [int(np.count_nonzero(counts > j)) for j in range(int(counts[0]))]
+        self.offsets = np.concatenate([[0], np.cumsum(self.widths)]).astype(int).tolist()
+        pair = np.concatenate([first[:n] + j for j, n in enumerate(self.widths)])
+        muscle = pm[pair]
         for name in _CONSTANTS:
-            setattr(self, name, table[name][self.slots])
-        self.k = table["k"][self.slots]
-        self.v1 = np.ascontiguousarray(np.moveaxis(table["v1"][self.slots], 2, 0))
-        self.axis = np.ascontiguousarray(np.moveaxis(table["axis"][self.slots], 2, 0))
-        shape = self.slots.shape
-        self._p = np.empty((3, shape[1]), F32)
-        self._d = np.empty((3, *shape), F32)
-        self._f = [np.empty(shape, F32) for _ in range(7)]
-        self._m = [np.empty(shape, bool) for _ in range(2)]
-        self._s = np.empty((3, shape[1]), F32)
+            setattr(self, name, table[name][muscle])
+        self.k = table["k"][muscle]
+        self._k_of = muscle
+        self.v1 = np.ascontiguousarray(table["v1"][muscle].T)
+        self.axis = np.ascontiguousarray(table["axis"][muscle].T)
+        self._flat = (3 * self.vertices[None, :] + np.arange(3)[:, None]).astype(np.intp)  # (3, U)
+        self._p = np.empty((3, len(self.vertices)))
+        self._d = np.empty((3, self.size), F32)
+        self._f = [np.empty(self.size, F32) for _ in range(7)]
+        self._m = [np.empty(self.size, bool) for _ in range(2)]
+        self._s = np.empty((3, len(self.vertices)), F32)
 
-    @property
-    def cells(self) -> int:
-        return self.slots.size
+    def add_displacement(self, positions: np.ndarray, amounts: np.ndarray | float, delta: np.ndarray) -> None:
+        """Add into ``delta`` (N, 3) the displacement for the increments ``amounts``.
 
-    def step(self, positions: np.ndarray, amounts: np.ndarray | float, delta: np.ndarray) -> None:
-        """Add into ``delta`` the displacement for increments ``amounts`` ((K + 1,) or one for all)."""
+        ``amounts`` is (K,) per muscle, or one number when every muscle of the block advances by
+        the same increment (the common case, no gather). ``positions`` and ``delta`` are
+        C-contiguous float64 (N, 3).
+        """
+        if not self.size:
+            return
+        with self._lock:
+            self._step(positions, amounts, delta)
+
+    def _step(self, positions: np.ndarray, amounts: np.ndarray | float, delta: np.ndarray) -> None:
         d, (d2, dot, t1, t2, t3, inv, w), (mask, m2) = self._d, self._f, self._m
-        np.copyto(self._p, positions[self.first:self.stop].T, casting="same_kind")
-        for c in range(3):
-            np.subtract(self.v1[c], self._p[c], out=d[c])                # p -> v1
+        p, widths, offsets = self._p, self.widths, self.offsets
+        positions.reshape(-1).take(self._flat, out=p)                       # (3, U) sorted vertices
+        for j, n in enumerate(widths):                                      # p -> v1, layer by layer
+            np.subtract(self.v1[:, offsets[j]:offsets[j + 1]], p[:, :n], out=d[:, offsets[j]:offsets[j + 1]],
+                        casting="same_kind")
         np.multiply(d[0], d[0], out=d2)
-        np.multiply(d[0], self.axis[0], out=dot)                          # (v1 -> p).axis, with the
-        for c in (1, 2):                                                  # axis stored negated
+        np.multiply(d[0], self.axis[0], out=dot)                            # (v1 -> p).axis, with
+        for c in (1, 2):                                                    # the axis stored negated
             np.multiply(d[c], d[c], out=t1)
             d2 += t1
             np.multiply(d[c], self.axis[c], out=t1)
@@ -226,62 +211,30 @@ class Segment:
         np.divide(_ONE, inv, out=inv)
         cos_a = np.multiply(dot, inv, out=dot)
         np.clip(cos_a, -_ONE, _ONE, out=cos_a)
-        angular = np.arccos(cos_a, out=t1)                                # alpha
+        angular = np.arccos(cos_a, out=t1)                                  # alpha
         angular *= self.ang
         np.cos(angular, out=angular)
-        angular *= cos_a                                                  # A
-        x = np.subtract(dist, self.rs, out=t2)                            # R = cos(|t|) with t the
-        np.multiply(x, self.fout, out=t3)                                 # fall-off argument of
-        np.multiply(x, self.nfin, out=x)                                  # whichever side D is on
-        radial = np.maximum(x, t3, out=x)
+        angular *= cos_a                                                    # A
+        x = np.subtract(dist, self.rs, out=t2)                              # R = cos(|t|) with t
+        np.multiply(x, self.fout, out=t3)                                   # the fall-off argument
+        np.multiply(x, self.nfin, out=x)                                    # of whichever side D
+        radial = np.maximum(x, t3, out=x)                                   # is on
         np.cos(radial, out=radial)
         if isinstance(amounts, np.ndarray):
-            amounts.take(self.slots, out=w)
-            w *= self.k
+            np.multiply(amounts.astype(F32)[self._k_of], self.k, out=w)
         else:
             np.multiply(self.k, F32(amounts), out=w)
         w *= angular
         w *= radial
         w *= inv
         w *= mask
-        for c in range(3):
-            d[c] *= w
-        np.sum(d, axis=1, out=self._s)
-        delta[self.first:self.stop] += self._s.T
-
-
-class DenseBlock:
-    """A set of pairs as grid segments (split at region starts where that saves work).
-
-    Scratch buffers are allocated once per segment; a lock makes concurrent solves of one rig safe.
-    """
-
-    def __init__(self, table: dict[str, np.ndarray], pv: np.ndarray, pm: np.ndarray,
-                 cuts: np.ndarray) -> None:
-        self.size = len(pv)
-        self.segments: list[Segment] = []
-        if len(pv):
-            first, stop = int(pv.min()), int(pv.max()) + 1
-            counts = np.bincount(pv - first, minlength=stop - first)
-            for a, b in plan_segments(counts, np.asarray(cuts) - first):
-                keep = (pv >= first + a) & (pv < first + b)
-                self.segments.append(Segment(table, pv[keep], pm[keep], first + a, first + b))
-        self._lock = threading.Lock()
-
-    @property
-    def cells(self) -> int:
-        """Grid cells evaluated per step (pairs plus padding)."""
-        return sum(s.cells for s in self.segments)
-
-    def add_displacement(self, positions: np.ndarray, amounts: np.ndarray | float, delta: np.ndarray) -> None:
-        """Add into ``delta`` (N, 3) the displacement for the increments ``amounts``.
-
-        ``amounts`` is (K + 1,) float32 per muscle (last entry 0, the padding), or one number when
-        every muscle of the block advances by the same increment (the common case; no gather).
-        """
-        with self._lock:
-            for segment in self.segments:
-                segment.step(positions, amounts, delta)
+        d *= w
+        s = self._s
+        np.copyto(s, d[:, : widths[0]])
+        for j in range(1, len(widths)):
+            s[:, : widths[j]] += d[:, offsets[j]:offsets[j + 1]]
+        flat = delta.reshape(-1)
+        flat[self._flat] += s
 
 
 class MuscleStage(Stage):
@@ -297,9 +250,9 @@ class MuscleStage(Stage):
                                                     distance_cut)
         self._own_bound = bound - (0.0 if extra_motion is None else extra_motion)
         self._table = muscle_table(muscles)
-        self._cuts = region_ranges(region, muscles.regions.shape[1])[:, 0]
-        self.full = DenseBlock(self._table, self.pv, self.pm, self._cuts)
-        self._blocks: dict[bytes, DenseBlock] = {}
+        self.full = PairBlock(self._table, self.pv, self.pm)
+        self._blocks: dict[bytes, PairBlock] = {}
+        self._blocks_lock = threading.Lock()
 
     @property
     def n_pairs(self) -> int:
@@ -308,18 +261,19 @@ class MuscleStage(Stage):
     def motion_bound(self) -> np.ndarray:
         return self._own_bound
 
-    def block(self, active: np.ndarray) -> DenseBlock:
+    def block(self, active: np.ndarray) -> PairBlock:
         """The pairs of the ``active`` (K,) muscles; cached by the set (derived data, not results)."""
         if active.all():
             return self.full
         key = active.tobytes()
-        found = self._blocks.get(key)
-        if found is None:
-            keep = active[self.pm]
-            found = DenseBlock(self._table, self.pv[keep], self.pm[keep], self._cuts)
-            if sum(b.cells for b in self._blocks.values()) + found.cells > 4 * max(self.full.cells, 1):
-                self._blocks.clear()
-            self._blocks[key] = found
+        with self._blocks_lock:
+            found = self._blocks.get(key)
+            if found is None:
+                keep = active[self.pm]
+                found = PairBlock(self._table, self.pv[keep], self.pm[keep])
+                if sum(b.size for b in self._blocks.values()) + found.size > 4 * max(self.full.size, 1):
+                    self._blocks.clear()
+                self._blocks[key] = found
         return found
 
     def add_displacement(self, positions: np.ndarray, amounts: np.ndarray, delta: np.ndarray,
@@ -331,9 +285,5 @@ class MuscleStage(Stage):
         if not active.any():
             return
         moving = amounts[active]
-        if np.all(moving == moving[0]):
-            step: np.ndarray | float = float(moving[0])
-        else:
-            step = np.zeros(len(amounts) + 1, F32)
-            step[:-1] = amounts
+        step = float(moving[0]) if np.all(moving == moving[0]) else amounts
         self.block(active).add_displacement(positions, step, delta)
