@@ -35,6 +35,15 @@ def print_text(report: dict) -> None:
         print(f"  {r['lod']:>3} {r['vertices']:>8} {r['triangles']:>9} {r['pairs']:>7} {r['median_ms']:>9.3f}"
               f" {r['p10_ms']:>7.3f}-{r['p90_ms']:<7.3f} {r['solve_median_ms']:>7.3f} {r['normals_median_ms']:>7.3f}"
               f" {r['us_per_vertex']:>9.4f}")
+    rows = report["solve"]
+    first = next((r for r in rows if r["lod"] == 0), None)
+    if first is not None:
+        verdict = "met" if first["median_ms"] <= 1.0 else "NOT met"
+        print(f"  target, full solve of the default head at or under 1 ms median: {verdict} ({first['median_ms']:.3f} ms)")
+    if len(rows) > 1:
+        growth = rows[-1]["us_per_vertex"] / rows[0]["us_per_vertex"]
+        shape = "falls: sub-linear" if growth < 0.95 else "flat: linear" if growth <= 1.25 else "grows: super-linear"
+        print(f"  cost per vertex from lod {rows[0]['lod']} to lod {rows[-1]['lod']}: x{growth:.2f} ({shape})")
     t = report["table1"]
     print(f"paper's Table 1 on the default head ({t['vertices']} vertices, {t['corners']} triangle corners), "
           f"deformation + normals only:")

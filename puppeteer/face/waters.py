@@ -164,11 +164,15 @@ class PairBlock:
         self.k = table["k"][muscle]
         self._k_of = muscle
         self.v1 = np.ascontiguousarray(table["v1"][muscle].T)
-        self.axis = np.ascontiguousarray(table["axis"][muscle].T)
+        # _da[0] is p -> v1, rewritten every step; _da[1] the muscle axis, constant. One product
+        # _da[0] * _da and two additions give D^2 and the axial projection together.
+        self._da = np.empty((2, 3, self.size), F32)
+        self._da[1] = table["axis"][muscle].T
+        self._products = np.empty((2, 3, self.size), F32)
+        self._sums = np.empty((2, self.size), F32)
         self._flat = (3 * self.vertices[None, :] + np.arange(3)[:, None]).astype(np.intp)  # (3, U)
         self._p = np.empty((3, len(self.vertices)))
-        self._d = np.empty((3, self.size), F32)
-        self._f = [np.empty(self.size, F32) for _ in range(7)]
+        self._f = [np.empty(self.size, F32) for _ in range(5)]
         self._m = [np.empty(self.size, bool) for _ in range(2)]
         self._s = np.empty((3, len(self.vertices)), F32)
 
@@ -185,24 +189,22 @@ class PairBlock:
             self._step(positions, amounts, delta)
 
     def _step(self, positions: np.ndarray, amounts: np.ndarray | float, delta: np.ndarray) -> None:
-        d, (d2, dot, t1, t2, t3, inv, w), (mask, m2) = self._d, self._f, self._m
+        d, (t1, t2, t3, inv, w), (mask, m2) = self._da[0], self._f, self._m
         p, widths, offsets = self._p, self.widths, self.offsets
         positions.reshape(-1).take(self._flat, out=p)                       # (3, U) sorted vertices
         for j, n in enumerate(widths):                                      # p -> v1, layer by layer
             np.subtract(self.v1[:, offsets[j]:offsets[j + 1]], p[:, :n], out=d[:, offsets[j]:offsets[j + 1]],
                         casting="same_kind")
-        np.multiply(d[0], d[0], out=d2)
-        np.multiply(d[0], self.axis[0], out=dot)                            # (v1 -> p).axis, with
-        for c in (1, 2):                                                    # the axis stored negated
-            np.multiply(d[c], d[c], out=t1)
-            d2 += t1
-            np.multiply(d[c], self.axis[c], out=t1)
-            dot += t1
-        # In the zone: D^2 <= Rf^2 and alpha <= Omega as dot >= 0 and dot^2 >= cos^2(Omega) D^2.
+        products, sums = self._products, self._sums
+        np.multiply(d, self._da, out=products)
+        np.add(products[:, 0], products[:, 1], out=sums)
+        sums += products[:, 2]
+        d2, dot = sums                                  # D^2 and (v1 -> p).axis (axis stored negated)
+        # In the zone: D^2 <= Rf^2 and alpha <= Omega, i.e. dot >= 0 and dot^2 >= cos^2(Omega) D^2,
+        # tested together as dot |dot| >= cos^2(Omega) D^2 (the right side is never negative).
         np.less_equal(d2, self.rf2, out=mask)
-        np.greater_equal(dot, 0.0, out=m2)
-        mask &= m2
-        np.multiply(dot, dot, out=t1)
+        np.abs(dot, out=t1)
+        t1 *= dot
         np.multiply(self.cos2, d2, out=t2)
         np.greater_equal(t1, t2, out=m2)
         mask &= m2
