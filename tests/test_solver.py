@@ -151,7 +151,7 @@ def test_motion_bound_holds():
         bound = rig.muscle_stage.motion_bound()
         for scheme in COMBINE:
             shift = np.linalg.norm(rig.solve(np.ones(6), scheme) - MESH.vertices, axis=1)
-            assert np.all(shift <= bound + 1e-9)
+            assert np.all(shift <= bound * (1 + 1e-6))
         pv, pm = flagged_pairs(muscles, MESH.region)
         trivial = np.bincount(pv, muscles.k[pm], minlength=len(bound))
         assert np.all(bound <= trivial) and np.any(bound < trivial)  # the iteration tightened it

@@ -24,8 +24,10 @@ n = ceil(l / dc) steps (to 1e-9), dc each and l - (n - 1) dc in the last. No sta
 one call to the next, so the same levels give the same vertices bit for bit.
 
 The Waters vector muscles are the stage of ``puppeteer.face.waters``. Extension point for later
-stages: subclass ``Stage`` (names, ranges, motion_bound, add_displacement). A stage that moves vertices must report a motion bound so the muscle stage can
-widen its candidate pairs (a jaw opening can carry a chin vertex into a muscle's zone).
+stages: subclass ``Stage`` (names, low/high ranges, motion_bound, add_displacement) and pass it
+to ``FaceRig(..., stages=[...])``; its controls then advance in the same parallel loop. A stage
+must report how far it can move each vertex, so that the muscle stage widens its candidate pairs
+(a jaw opening can carry a chin vertex into a muscle's zone).
 """
 
 from __future__ import annotations

@@ -109,7 +109,7 @@ def candidate_pairs(muscles: MuscleSet, vertices: np.ndarray, region: np.ndarray
                         muscles.rf[pm])
     bound = extra + np.bincount(pv, muscles.k[pm], minlength=n)
     while True:
-        near = gap <= bound[pv] * (1.0 + 1e-9) + 1e-9
+        near = gap <= bound[pv] * (1.0 + 1e-6) + 1e-6     # slack for the float32 step
         new = extra + np.bincount(pv, muscles.k[pm] * near, minlength=n)
         if np.array_equal(new, bound):
             break
@@ -143,7 +143,7 @@ class PairBlock:
     flat (P,) arrays of per-pair constants, so every operation of a step runs over exactly the P
     pairs with no padding; a step gathers the U positions once, and both forming p -> v1 and
     summing per vertex are one slice operation per layer. Buffers are allocated once; a lock
-    makes concurrent solves of one rig safe.
+    makes concurrent solves of one rig safe. ``pv``, ``pm`` must be sorted by vertex, then muscle.
     """
 
     def __init__(self, table: dict[str, np.ndarray], pv: np.ndarray, pm: np.ndarray) -> None:
@@ -162,7 +162,7 @@ class PairBlock:
         for name in _CONSTANTS:
             setattr(self, name, table[name][muscle])
         self.k = table["k"][muscle]
-        self._k_of = muscle
+        self.muscle_of = muscle
         self.v1 = np.ascontiguousarray(table["v1"][muscle].T)
         # _da[0] is p -> v1, rewritten every step; _da[1] the muscle axis, constant. One product
         # _da[0] * _da and two additions give D^2 and the axial projection together.
@@ -223,7 +223,7 @@ class PairBlock:
         radial = np.maximum(x, t3, out=x)                                   # is on
         np.cos(radial, out=radial)
         if isinstance(amounts, np.ndarray):
-            np.multiply(amounts.astype(F32)[self._k_of], self.k, out=w)
+            np.multiply(amounts.astype(F32)[self.muscle_of], self.k, out=w)
         else:
             np.multiply(self.k, F32(amounts), out=w)
         w *= angular
