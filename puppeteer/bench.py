@@ -118,7 +118,6 @@ class PlainFrames:
         self.order = np.argsort(mesh.region[corner_vertex], kind="stable")
         self.corner_vertex = corner_vertex[self.order]
         self.corner_rest = mesh.vertices[self.corner_vertex]
-        self.corner_triangle = np.repeat(np.arange(len(tri)), 3)[self.order]
         self.corner_ranges = region_ranges(mesh.region[self.corner_vertex], ms.regions.shape[1])
         self.vertex_ranges = region_ranges(mesh.region, ms.regions.shape[1])
         # Corner normals averaged per corner: corner c sums the normals of all triangles of its vertex.

@@ -108,3 +108,8 @@ def test_out_must_be_a_contiguous_float64_array():
                 np.empty((4, 3))):
         with pytest.raises(ValueError, match="C-contiguous float64"):
             RIG.solve(np.full(3, 0.5), out=bad)
+
+
+def test_levels_that_are_not_numbers():
+    with pytest.raises(UserError, match="levels must be numbers"):
+        RIG.solve(["a", "b", "c"])

@@ -19,11 +19,10 @@ from functools import cache
 import numpy as np
 
 from puppeteer.errors import UserError, unknown_name
-from puppeteer.face import geometry
+from puppeteer.face import geometry, solver
 from puppeteer.face.controls import FaceState
 from puppeteer.face.mesh import REGION_NUMBER, FaceMesh
 from puppeteer.face.muscles import MuscleSet, default_muscles, muscles_from_dict
-from puppeteer.face import solver
 from puppeteer.face.solver import DEFAULT_DC, Stage
 from puppeteer.face.waters import MuscleStage
 
@@ -70,7 +69,10 @@ class FaceRig:
                     raise unknown_name("control", name, self.controls)
                 values[self.index[name]] = self._number(name, level)
         else:
-            values = np.asarray(state, dtype=np.float64)
+            try:
+                values = np.asarray(state, dtype=np.float64)
+            except (TypeError, ValueError):
+                raise UserError(f"levels must be numbers, got {state!r}") from None
             if values.shape != (len(self.controls),):
                 raise UserError(f"expected {len(self.controls)} levels (one per control), got shape {values.shape}")
         if not np.all(np.isfinite(values)):
@@ -94,7 +96,10 @@ class FaceRig:
               out: np.ndarray | None = None) -> np.ndarray:
         """(N, 3) float64 posed vertices for a FaceState, {name: level} or (C,) levels.
 
-        ``out`` (N, 3) float64 may be given to reuse an array in a render loop.
+        A pure function of its arguments: the same levels give the same vertices bit for bit,
+        whatever was solved before. ``combine`` is "parallel" (the paper's), "sequential" or
+        "sum", ``dc`` the contraction step; ``out`` (N, 3) float64 may be given to reuse an array
+        in a render loop. Unknown names and levels outside a control's range raise UserError.
         """
         solver.check_combine(combine, dc)
         values = self.levels(state)
@@ -104,7 +109,6 @@ class FaceRig:
     def normals(self, vertices: np.ndarray) -> np.ndarray:
         """(N, 3) unit area-weighted vertex normals of posed ``vertices``."""
         return geometry.vertex_normals(vertices, self.mesh.triangles, self.incidence)
-
 
 
 @cache
