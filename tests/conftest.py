@@ -1,9 +1,32 @@
-"""Shared fixtures. The head is built once per session (and cached on disk between runs)."""
+"""Shared fixtures. The head is built once per session (and cached on disk between runs).
+The input and mapping tests get the simulated MIDI backend, the control space and a face state."""
 
 import pytest
+
+from puppeteer.face.controls import FaceState
+from puppeteer.inputs.midi import simbackend
+from puppeteer.mapping.space import mapping_space
 
 
 @pytest.fixture(scope="session")
 def head():
     from puppeteer.face.head import build_head
     return build_head(0)
+
+
+@pytest.fixture
+def sim():
+    """The simulated MIDI backend, emptied before and after each test."""
+    simbackend.reset()
+    yield simbackend
+    simbackend.reset()
+
+
+@pytest.fixture
+def space():
+    return mapping_space()
+
+
+@pytest.fixture
+def state(space):
+    return FaceState(space)
