@@ -60,7 +60,7 @@ def egg_head(rings: int = 64, segments: int = 96, eyeball_radius: float = 1.2) -
     brow = front * np.exp(-(((np.abs(x) - EYE_X) / 1.6) ** 4) - ((y - EYE_Y - 1.6) / 0.35) ** 2)
     tint = np.stack([lip, brow], -1).astype(np.float32)
     n = len(vertices)
-    eye_z = surface_z(EYE_X, EYE_Y) - eyeball_radius - 0.15
+    eye_z = surface_z(EYE_X, EYE_Y) - eyeball_radius - 0.45   # wholly inside the curved shell
     landmarks = {
         "eye_right_center": np.array([-EYE_X, EYE_Y, eye_z]),
         "eye_left_center": np.array([EYE_X, EYE_Y, eye_z]),
@@ -84,3 +84,28 @@ def gl_ctx():
 @pytest.fixture(scope="session")
 def head() -> FaceMesh:
     return egg_head()
+
+
+def backdrop(ctx, size) -> np.ndarray:
+    """(H, W, 3) uint8 image of the studio background alone, for telling the head apart."""
+    from puppeteer.render.background import Background
+    from puppeteer.render.context import OffscreenTarget
+
+    bg = Background(ctx)
+    with OffscreenTarget(ctx, size, samples=0) as target:
+        bg.draw(target.fbo)
+        pixels = target.read_pixels()
+    bg.release()
+    return pixels
+
+
+def foreground(image, background: np.ndarray, tolerance: int = 4) -> np.ndarray:
+    """(H, W) bool mask of pixels that are not the background (beyond its one-step dither)."""
+    a = np.asarray(image, dtype=np.int16)
+    return np.abs(a - background.astype(np.int16)).max(axis=2) > tolerance
+
+
+def to_image_xy(camera, points, size) -> np.ndarray:
+    """(N, 2) pixel column and row (row 0 at the top, as in images) of world points."""
+    p = camera.project(np.asarray(points, float).reshape(-1, 3), size)
+    return np.c_[p[:, 0], size[1] - p[:, 1]]

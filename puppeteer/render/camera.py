@@ -6,8 +6,9 @@ The camera sits on a sphere around ``target``: ``azimuth`` 0 is straight in fron
 left, so the left cheek turns towards the viewer) and "side" (90 degrees, the left profile).
 Both angled views go to the same side so a series of renders reads as one turn of the head.
 
-``framed`` computes the distance at which the mesh's bounding box fits the image with a margin,
-so the presets frame whatever mesh they are given rather than a hard-coded head size. The live
+``preset`` aims at the centre of the mesh's bounding box and ``framed`` computes the distance at
+which every vertex fits the image with a margin, so the presets frame whatever mesh they are
+given rather than a hard-coded head size. The live
 app moves the camera with ``orbit`` and ``zoom``; the projection's near and far planes follow
 the distance so depth precision stays good at any zoom.
 
@@ -96,26 +97,31 @@ class Camera:
     @classmethod
     def preset(cls, view: str, points: np.ndarray, aspect: float = 1.0, fov_y: float = 20.0,
                margin: float = 1.12, elevation: float = 0.0) -> "Camera":
-        """The named view (see VIEWS) framing the points (e.g. mesh vertices) with a margin."""
+        """The named view (see VIEWS) of the points (e.g. mesh vertices), framed with a margin.
+
+        The camera looks at the centre of the points' bounding box and stands back just far
+        enough for every point to fit, so each view is as tight as its silhouette allows.
+        """
         if view not in VIEWS:
             raise unknown_name("view", view, VIEWS)
         lo, hi = bounds_of(points)
         cam = cls(target=(lo + hi) / 2.0, azimuth=VIEWS[view], elevation=elevation,
                   fov_y=fov_y, aspect=aspect, radius=float(np.linalg.norm(hi - lo) / 2.0))
-        return cam.framed(lo, hi, margin)
+        return cam.framed(points, margin)
 
-    def framed(self, lo: np.ndarray, hi: np.ndarray, margin: float = 1.12) -> "Camera":
-        """A copy at the distance where the box lo..hi fits the image, ``margin`` >= 1 to spare.
+    def framed(self, points: np.ndarray, margin: float = 1.12) -> "Camera":
+        """A copy at the distance where all points fit the image, ``margin`` >= 1 to spare.
 
-        For each box corner r (relative to the target) with camera axes right u, up v and the
-        direction b from target to camera, the corner's depth is d - r.b and it is inside the
-        frustum when |r.u| <= (d - r.b) tan(fov_x/2) / margin (likewise for v): the smallest d
-        meeting that for every corner is exact for the box, whatever the view direction.
+        For a point r (relative to the target) with camera axes right u, up v and the direction
+        b from target to camera, its depth is d - r.b and it is inside the frustum when
+        |r.u| <= (d - r.b) tan(fov_x/2) / margin (likewise for v): the smallest d meeting that
+        for every point is exact, whatever the view direction. Pass a box's corners to frame
+        the box.
         """
         tan_v = math.tan(math.radians(self.fov_y) / 2.0)
         tan_h = tan_v * self.aspect
         right, up, back = self.axes()
-        r = box_corners(np.asarray(lo, float), np.asarray(hi, float)) - self.target
+        r = np.asarray(points, dtype=np.float64).reshape(-1, 3) - self.target
         need_h = r @ back + np.abs(r @ right) * margin / tan_h
         need_v = r @ back + np.abs(r @ up) * margin / tan_v
         distance = float(max(need_h.max(), need_v.max()))
