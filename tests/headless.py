@@ -109,3 +109,43 @@ def to_image_xy(camera, points, size) -> np.ndarray:
     """(N, 2) pixel column and row (row 0 at the top, as in images) of world points."""
     p = camera.project(np.asarray(points, float).reshape(-1, 3), size)
     return np.c_[p[:, 0], size[1] - p[:, 1]]
+
+
+@pytest.fixture(scope="session")
+def xvfb_display():
+    """A private Xvfb server on a free display, DISPLAY pointing at it for the session.
+
+    Xvfb picks the display itself (-displayfd) and writes its number once it accepts
+    connections, so the fixture waits on that pipe instead of sleeping. A missing Xvfb fails
+    the tests that use this (CI installs it), it is never a skip.
+    """
+    import os
+    import select
+    import subprocess
+
+    read_fd, write_fd = os.pipe()
+    server = subprocess.Popen(
+        ["Xvfb", "-displayfd", str(write_fd), "-screen", "0", "640x480x24", "-nolisten", "tcp"],
+        pass_fds=(write_fd,), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    os.close(write_fd)
+    text = b""
+    try:
+        while not text.endswith(b"\n"):
+            ready, _, _ = select.select([read_fd], [], [], 20.0)
+            chunk = os.read(read_fd, 32) if ready else b""
+            if not chunk:
+                raise RuntimeError(f"Xvfb did not report a display (exit status {server.poll()})")
+            text += chunk
+    finally:
+        os.close(read_fd)
+    old = os.environ.get("DISPLAY")
+    os.environ["DISPLAY"] = ":" + text.decode().strip()
+    try:
+        yield os.environ["DISPLAY"]
+    finally:
+        if old is None:
+            os.environ.pop("DISPLAY", None)
+        else:
+            os.environ["DISPLAY"] = old
+        server.terminate()
+        server.wait(timeout=10)

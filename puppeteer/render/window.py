@@ -7,10 +7,16 @@ into the window's framebuffer) and calls ``swap()``. The default framebuffer its
 multisampled, so the picture is the same in a window and in a PNG, whatever visuals the display
 offers. Input polling is explicit (``poll_events``), never hidden inside ``swap``.
 
-Works on a real display and under Xvfb (the tests open windows there).
+Works on a real display and under Xvfb (the tests open windows there). One process draws
+either into windows or headless, not both on one thread: libglvnd refuses to make a GLX context
+current while an EGL one is current on the same thread, and Xlib then ends the process; the
+window checks for that first and says so in one line instead.
 """
 
 from __future__ import annotations
+
+import ctypes
+import ctypes.util
 
 import glfw
 import moderngl
@@ -26,6 +32,17 @@ def _remember_error(code: int, description) -> None:
     _last_error = description.decode() if isinstance(description, bytes) else str(description)
 
 
+def egl_context_current() -> bool:
+    """True when an EGL context (e.g. ``headless_context()``) is current on this thread."""
+    name = ctypes.util.find_library("EGL") or "libEGL.so.1"
+    try:
+        egl = ctypes.CDLL(name)
+    except OSError:
+        return False
+    egl.eglGetCurrentContext.restype = ctypes.c_void_p
+    return bool(egl.eglGetCurrentContext())
+
+
 class GlfwWindow:
     """An on-screen window and its moderngl context.
 
@@ -39,6 +56,9 @@ class GlfwWindow:
     def __init__(self, size: tuple[int, int] = (1280, 720), title: str = "puppeteer",
                  vsync: bool = True, visible: bool = True) -> None:
         global _open_windows
+        if egl_context_current():
+            raise RenderUnavailable("cannot open a window on a thread with a current headless (EGL) "
+                                    "context; draw windows and headless frames in separate processes")
         glfw.set_error_callback(_remember_error)
         if not glfw.init():
             raise RenderUnavailable(f"cannot open a window: GLFW failed to initialise "
