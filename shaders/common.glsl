@@ -3,7 +3,6 @@
 
 uniform vec3 u_light_dir[3];     // key, fill, back: world directions towards the lights
 uniform vec3 u_light_colour[3];  // linear colour times intensity
-uniform vec3 u_light_half[3];    // half vectors of each light with the camera's direction
 uniform vec3 u_sky;              // hemisphere ambient from above
 uniform vec3 u_ground;           // and from below
 uniform vec3 u_camera_pos;       // world position of the camera

@@ -1,10 +1,15 @@
 #version 330 core
-// Skin, lit per vertex for the slowly varying terms: hemisphere ambient, per-channel wrap
-// diffuse for key, fill and back light (red light wraps furthest into the shadow: a cheap
-// subsurface look with a reddish terminator) and the rim. These change little across a
-// triangle of the head, and computing them here leaves the fragment shader only the specular,
-// which is what keeps 1280x720 with 4x MSAA fast on llvmpipe. Positions and normals arrive in
-// world space (the solver's output); the tint is static.
+// Skin, lit per vertex in linear RGB: hemisphere ambient; per-channel wrap diffuse for the key
+// and fill lights (red light wraps furthest into the shadow: a cheap subsurface look with a
+// reddish terminator); the back light where it grazes the edges, and a rim; a broad, weak GGX
+// specular (roughness ~0.5, skin's F0 0.028, Schlick Fresnel), glossier on the lips, matte on
+// the brows. The fragment shader only tone-maps and encodes sRGB.
+//
+// Why per vertex: on llvmpipe the cost of a 4x MSAA frame at 1280x720 is dominated by per-
+// triangle setup and per-pixel work, both of which grow with what the fragment stage needs;
+// the head's ~2,700 vertices make every lighting term here nearly free, and one interpolated
+// colour keeps the live app above 120 fps. The terms are smooth over a triangle of the head
+// (the specular lobe is broad), so Gouraud interpolation shows no facets.
 
 #include "common.glsl"
 
@@ -17,33 +22,47 @@ uniform vec3 u_skin;        // linear albedos
 uniform vec3 u_lip;
 uniform vec3 u_brow;
 uniform vec3 u_wrap;        // per-channel wrap, red widest
+uniform float u_roughness;  // GGX roughness of skin
 uniform float u_specular;   // specular strength
 uniform float u_rim;        // rim strength
 
-out vec3 v_normal;
-out vec3 v_diffuse;     // linear radiance of everything but the specular
-out float v_specular;   // specular weight: strength, lip gloss, brow matte, Fresnel
-out float v_facing;     // |n.v|, shades the inside of the head when seen through an opening
+out vec4 v_shade;       // rgb: linear radiance; a: |n.v| (shades the inside of the head)
+
+float ggx_specular(vec3 n, vec3 v, vec3 l, float rough) {
+    float n_dot_l = max(dot(n, l), 0.0);
+    float n_dot_v = max(dot(n, v), 1e-3);
+    vec3 h = normalize(l + v);
+    float n_dot_h = max(dot(n, h), 0.0);
+    float a = rough * rough;
+    float a2 = a * a;
+    float d = n_dot_h * n_dot_h * (a2 - 1.0) + 1.0;
+    float k = (rough + 1.0) * (rough + 1.0) / 8.0;
+    float g = n_dot_l / (n_dot_l * (1.0 - k) + k) * n_dot_v / (n_dot_v * (1.0 - k) + k);
+    float e = 1.0 - max(dot(h, v), 0.0);
+    float fresnel = 0.028 + 0.972 * e * e * e * e * e;
+    return a2 / (PI * d * d) * g * fresnel / (4.0 * n_dot_v) ;  // times n.l / (4 n.l n.v)
+}
 
 void main() {
     vec3 n = normalize(in_normal);
     vec3 v = normalize(u_camera_pos - in_position);
     vec3 albedo = mix(mix(u_skin, u_lip, in_tint.x), u_brow, in_tint.y);
+    float rough = mix(mix(u_roughness, 0.35, in_tint.x), 0.8, in_tint.y);
+    float spec = u_specular * (1.0 + 0.6 * in_tint.x - 0.8 * in_tint.y);
+
     vec3 colour = albedo * hemisphere(n);
-    for (int i = 0; i < 3; ++i) {
-        vec3 wrapped = clamp((vec3(dot(n, u_light_dir[i])) + u_wrap) / (1.0 + u_wrap), 0.0, 1.0);
-        colour += u_light_colour[i] * albedo * wrapped * wrapped;
+    for (int i = 0; i < 2; ++i) {   // key and fill wrap around the terminator
+        vec3 l = u_light_dir[i];
+        vec3 wrapped = clamp((vec3(dot(n, l)) + u_wrap) / (1.0 + u_wrap), 0.0, 1.0);
+        colour += u_light_colour[i] * (albedo * wrapped * wrapped + spec * ggx_specular(n, v, l, rough));
     }
-    float n_dot_v = clamp(dot(n, v), 0.0, 1.0);
-    float edge = 1.0 - n_dot_v;
-    float back = clamp(dot(n, u_light_dir[2]) + 0.4, 0.0, 1.0);
+    // The back light only grazes the edges it can reach (plain Lambert), plus the rim.
+    vec3 lb = u_light_dir[2];
+    colour += u_light_colour[2] * (albedo * max(dot(n, lb), 0.0) + spec * ggx_specular(n, v, lb, rough));
+    float edge = 1.0 - clamp(dot(n, v), 0.0, 1.0);
+    float back = clamp(dot(n, lb) + 0.4, 0.0, 1.0);
     colour += u_rim * edge * edge * edge * back * u_light_colour[2] * mix(vec3(1.0), 2.0 * albedo, 0.4);
 
-    float e2 = edge * edge;
-    float fresnel = 0.028 + 0.972 * e2 * e2 * edge;
-    v_specular = u_specular * (fresnel / 0.028) * (1.0 + 0.8 * in_tint.x - 0.7 * in_tint.y);
-    v_diffuse = colour;
-    v_facing = abs(dot(n, v));
-    v_normal = in_normal;
+    v_shade = vec4(colour, abs(dot(n, v)));
     gl_Position = u_view_proj * vec4(in_position, 1.0);
 }

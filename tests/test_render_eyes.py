@@ -22,7 +22,7 @@ def closeup(gl_ctx, head):
 
 def eye_camera(head, side="left"):
     centre = head.landmarks[f"eye_{side}_center"]
-    return Camera(target=centre + [0.0, 0.0, 1.0], distance=14.0, fov_y=14.0, radius=3.0)
+    return Camera(target=centre + [0.0, 0.0, 1.0], distance=14.0, fov_y=14.0, radius=15.0)
 
 
 def iris_centroid(renderer, head, gaze, side="left"):

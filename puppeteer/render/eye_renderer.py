@@ -19,12 +19,12 @@ from puppeteer.render.camera import Camera, gl
 from puppeteer.render.lights import Studio, srgb_to_linear
 from puppeteer.render.programs import load_program, set_uniforms
 
-SCLERA = (0.93, 0.92, 0.92)   # sRGB; the shader tints it pink towards the edge
+SCLERA = (0.86, 0.84, 0.83)   # sRGB; the shader tints it pink towards the edge
 CORNEA_RADIUS = 0.65          # cornea sphere radius in eyeball radii (7.8 mm on a 12 mm ball)
 SEEDS = {"right": 3.7, "left": 11.3}
 
 
-def uv_sphere(rings: int = 24, segments: int = 48) -> tuple[np.ndarray, np.ndarray]:
+def uv_sphere(rings: int = 16, segments: int = 32) -> tuple[np.ndarray, np.ndarray]:
     """(V, 3) float32 unit-sphere points with poles on +-y, and (T, 3) int32 triangles (CCW out)."""
     theta = np.linspace(0.0, math.pi, rings + 1)            # from +y down to -y
     phi = np.linspace(0.0, 2.0 * math.pi, segments + 1)     # around y, seam duplicated

@@ -28,12 +28,13 @@ from puppeteer.render.openings import boundary_loops, intersect, opening_rects
 from puppeteer.render.programs import load_program, set_uniforms
 
 # Skin look, in sRGB (converted to linear for the shader). A light-medium skin tone.
-SKIN = (0.86, 0.66, 0.55)
+SKIN = (0.80, 0.62, 0.54)
 LIP = (0.72, 0.42, 0.42)
 BROW = (0.30, 0.22, 0.17)
 INTERIOR = (0.20, 0.07, 0.06)
-WRAP = (0.55, 0.28, 0.20)       # red light wraps furthest into the shadow
-SPECULAR = 1.0                  # times skin's F0 (0.028)
+WRAP = (0.32, 0.14, 0.09)       # red light wraps furthest into the shadow
+ROUGHNESS = 0.5                 # GGX roughness: a broad, soft sheen
+SPECULAR = 1.0                  # specular strength (skin's F0 0.028 is in the shader)
 RIM = 0.35
 
 
@@ -65,7 +66,7 @@ class FaceRenderer:
         set_uniforms(self.program,
                      u_skin=srgb_to_linear(SKIN), u_lip=srgb_to_linear(LIP),
                      u_brow=srgb_to_linear(BROW), u_interior=srgb_to_linear(INTERIOR),
-                     u_wrap=WRAP, u_specular=SPECULAR, u_rim=RIM)
+                     u_wrap=WRAP, u_roughness=ROUGHNESS, u_specular=SPECULAR, u_rim=RIM)
         self.vertices = np.asarray(mesh.vertices, dtype=np.float64)
         self.lo = self.hi = None
         self.update(mesh.vertices, None)

@@ -1,18 +1,21 @@
-"""One frame into a multisampled target, paying for multisampling only where the face is.
+"""One frame into a destination framebuffer, paying for multisampling only where the face is.
 
-On llvmpipe the cost of 4x MSAA is per sample and dominated by clearing and resolving the whole
-multisampled buffer (at 1280x720 about 3 ms to clear and 5.5 ms to resolve, more than the face
-itself). The face covers a third of the frame, so the frame is composed instead as:
+On llvmpipe the cost of 4x MSAA is per sample: clearing, drawing into and resolving a whole
+1280x720 multisampled buffer costs more than shading the face. The face covers a third of the
+frame, so a frame is composed instead:
 
 1. the backdrop, drawn once per size into a plain framebuffer, is copied into the destination
-   (a plain blit, about 0.1 ms);
-2. inside the scissor rectangle around the face's projected bounding box (a conservative bound:
-   the screen box of the projected corners contains the projection of everything inside), the
-   multisampled buffer is cleared and the backdrop, skin and eyes are drawn;
-3. only that rectangle is resolved into the destination.
+   (a plain blit, well under a millisecond);
+2. inside the scissor rectangle around the face's projected bounding box (conservative: the
+   screen box of the projected corners holds the projection of everything inside), the
+   multisampled buffer is cleared to transparent and the skin and eyes are drawn;
+3. only that rectangle is resolved, into a plain layer whose alpha is the face's coverage of
+   each pixel, and the layer is blended over the backdrop (premultiplied: ONE,
+   ONE_MINUS_SRC_ALPHA).
 
-The backdrop is a function of pixel position alone, so the inside and outside of the rectangle
-meet without a seam, and edges inside it blend against the same backdrop colours.
+Blending the resolved layer over the backdrop gives the same pixel as resolving samples of face
+and backdrop together (both are the coverage-weighted mean), so silhouettes are antialiased
+against the real backdrop, without drawing it into the multisampled buffer at all.
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ import numpy as np
 from puppeteer.face.eyes import GazePose
 from puppeteer.render.camera import Camera, box_corners
 from puppeteer.render.context import OffscreenTarget, Rect
+from puppeteer.render.programs import load_program
 from puppeteer.render.scene import FaceScene
 
 PAD = 2  # pixels around the projected box: covers the MSAA edge filter and rounding
@@ -58,6 +62,11 @@ class FrameRenderer:
         self.size = self.target.size
         self._backdrop: OffscreenTarget | None = None
         self._backdrop_of = None
+        self._layer = ctx.texture(self.size, 4)
+        self._layer_fbo = ctx.framebuffer(self._layer)
+        self._composite = load_program(ctx, "background.vert", "composite.frag")
+        self._composite["u_layer"].value = 0
+        self._composite_vao = ctx.vertex_array(self._composite, [])
 
     def _backdrop_for(self, scene: FaceScene) -> moderngl.Framebuffer:
         if self._backdrop is None:
@@ -74,20 +83,42 @@ class FrameRenderer:
         Returns the multisampled rectangle (None when the face is off screen).
         """
         dst = self.target.resolved if dst is None else dst
+        if not self.target.samples:
+            dst.use()
+            dst.clear(depth=1.0)
+            scene.draw(camera, dst, pose)
+            return (0, 0, *self.size)
         rect = screen_rect(camera, *scene.bounds(), self.size)
         self.ctx.copy_framebuffer(dst, self._backdrop_for(scene))
         if rect is None:
             return None
-        fbo = self.target.fbo if self.target.samples else dst
+        fbo = self.target.fbo
         fbo.use()
         fbo.scissor = rect
         try:
-            fbo.clear(depth=1.0)
-            scene.draw(camera, fbo, pose)
+            fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+            scene.draw(camera, fbo, pose, background=False)
         finally:
             fbo.scissor = None
-        self.target.resolve(dst, rect)
+        self.target.resolve(self._layer_fbo, rect)
+        self._over(dst, rect)
         return rect
+
+    def _over(self, dst: moderngl.Framebuffer, rect: Rect) -> None:
+        """Blend the resolved layer over ``dst`` inside ``rect`` (premultiplied alpha)."""
+        dst.use()
+        old = dst.scissor
+        dst.scissor = rect
+        self._layer.use(0)
+        self.ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        self.ctx.enable(moderngl.BLEND)
+        self.ctx.blend_func = moderngl.ONE, moderngl.ONE_MINUS_SRC_ALPHA
+        try:
+            self._composite_vao.render(moderngl.TRIANGLES, vertices=3)
+        finally:
+            self.ctx.disable(moderngl.BLEND)
+            self.ctx.blend_func = moderngl.DEFAULT_BLENDING
+            dst.scissor = old
 
     def read_image(self):
         """The last frame rendered into the target's own resolved framebuffer, as a PIL image."""
@@ -97,3 +128,5 @@ class FrameRenderer:
         self.target.release()
         if self._backdrop is not None:
             self._backdrop.release()
+        for obj in (self._composite_vao, self._composite, self._layer_fbo, self._layer):
+            obj.release()

@@ -36,11 +36,11 @@ class Light:
 class Studio:
     """The light rig and the background of every render."""
 
-    key: Light = Light((-0.55, 0.55, 0.62), (1.0, 0.96, 0.90), 2.6)
-    fill: Light = Light((0.75, -0.05, 0.65), (0.82, 0.90, 1.0), 0.75)
-    back: Light = Light((0.35, 0.55, -0.75), (1.0, 0.97, 0.92), 1.6)
-    sky: tuple[float, float, float] = (0.16, 0.17, 0.19)
-    ground: tuple[float, float, float] = (0.07, 0.06, 0.055)
+    key: Light = Light((-0.72, 0.50, 0.48), (1.0, 0.95, 0.88), 1.6)
+    fill: Light = Light((0.72, -0.05, 0.69), (0.85, 0.92, 1.0), 0.22)
+    back: Light = Light((0.35, 0.45, -0.82), (1.0, 0.97, 0.92), 1.2)
+    sky: tuple[float, float, float] = (0.05, 0.055, 0.065)
+    ground: tuple[float, float, float] = (0.022, 0.02, 0.018)
     background_top: tuple[float, float, float] = field(default=(0.30, 0.32, 0.35))     # sRGB
     background_bottom: tuple[float, float, float] = field(default=(0.10, 0.105, 0.115))  # sRGB
 
@@ -51,13 +51,10 @@ class Studio:
     def uniforms(self, camera: Camera) -> dict:
         """Uniform values shared by the skin and eye shaders for this camera."""
         dirs = [camera.to_view(light.direction) for light in self.lights]
-        view = camera.axes()[2]
-        halves = [(d + view) / max(np.linalg.norm(d + view), 1e-9) for d in dirs]
         cols = [tuple(np.asarray(light.colour) * light.intensity) for light in self.lights]
         return {
             "u_light_dir": np.asarray(dirs, dtype=np.float32).tobytes(),
             "u_light_colour": np.asarray(cols, dtype=np.float32).tobytes(),
-            "u_light_half": np.asarray(halves, dtype=np.float32).tobytes(),
             "u_sky": self.sky,
             "u_ground": self.ground,
             "u_camera_pos": tuple(camera.position),

@@ -30,6 +30,23 @@ def parse_size(text: str) -> tuple[int, int]:
     return int(m.group(1)), int(m.group(2))
 
 
+def portrait_points(mesh: FaceMesh, below_chin: float = 0.15) -> np.ndarray:
+    """The rest vertices a portrait frames: the head down to a little below the chin.
+
+    A head that comes with a neck would otherwise be framed neck and all, leaving the face
+    small; with a ``chin`` landmark the frame ends ``below_chin`` of the chin-to-crown height
+    under the chin (the neck runs out of the picture as in a portrait photograph). Without
+    one, every vertex is framed.
+    """
+    vertices = np.asarray(mesh.vertices, dtype=np.float64)
+    chin = mesh.landmarks.get("chin")
+    if chin is None:
+        return vertices
+    top = vertices[:, 1].max()
+    keep = vertices[:, 1] >= chin[1] - below_chin * (top - chin[1])
+    return vertices[keep] if keep.sum() >= 4 else vertices
+
+
 class OffscreenRenderer:
     """Renders frames of one mesh at one size without a display.
 
@@ -51,8 +68,8 @@ class OffscreenRenderer:
         self.frames = FrameRenderer(self.ctx, self.size, samples)
 
     def camera(self, view: str = "front") -> Camera:
-        """The preset camera ``view`` (one of VIEWS) framing the rest mesh at this size."""
-        return Camera.preset(view, self.mesh.vertices, aspect=self.size[0] / self.size[1])
+        """The preset camera ``view`` (one of VIEWS) framing the rest head at this size."""
+        return Camera.preset(view, portrait_points(self.mesh), aspect=self.size[0] / self.size[1])
 
     def pose(self, gaze=(0.0, 0.0), look_at=None) -> GazePose | None:
         """A GazePose from (gaze_x, gaze_y) controls, a look-at point, or a GazePose as is."""
