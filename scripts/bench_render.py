@@ -3,6 +3,8 @@
 Measures what a live frame costs on the GL side: upload of the posed vertices and normals, then
 backdrop + skin + eyes composed by FrameRenderer and resolved, with glFinish so the GPU (here
 llvmpipe) work is inside the timing. Uses the default head when it exists, else the test head.
+Besides wall-clock times it reports the process CPU time per frame (llvmpipe's threads
+included): on a shared machine the wall time depends on what else runs, the CPU time much less.
 
     PYTHONPATH=. python3 scripts/bench_render.py [--size 1280x720] [--samples 4] [--frames 200] [--json]
 """
@@ -22,6 +24,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from puppeteer.face.geometry import incidence, vertex_normals  # noqa: E402
 from puppeteer.render import Camera, FaceScene, FrameRenderer, headless_context, parse_size  # noqa: E402
+from puppeteer.render.offscreen import portrait_points  # noqa: E402
 
 
 def load_mesh():
@@ -47,26 +50,29 @@ def main() -> int:
     ctx = headless_context()
     scene = FaceScene(ctx, mesh)
     frames = FrameRenderer(ctx, size, args.samples)
-    camera = Camera.preset(args.view, mesh.vertices, aspect=size[0] / size[1])
+    camera = Camera.preset(args.view, portrait_points(mesh), aspect=size[0] / size[1])
     inc = incidence(mesh.n_vertices, mesh.triangles)
     rng = np.random.default_rng(0)
     posed = [mesh.vertices + rng.normal(0, 0.02, mesh.vertices.shape) for _ in range(4)]
     normals = [vertex_normals(v, mesh.triangles, inc) for v in posed]
-    times = []
+    times, cpu = [], []
     for i in range(args.frames + 10):
         pose = scene.eyes.gaze_rotations(np.sin(i * 0.1), np.cos(i * 0.07)) if scene.eyes else None
-        t0 = time.perf_counter()
+        c0, t0 = time.process_time(), time.perf_counter()
         scene.update(posed[i % 4], normals[i % 4])
         rect = frames.render(scene, camera, pose)
         ctx.finish()
         if i >= 10:
             times.append(time.perf_counter() - t0)
+            cpu.append(time.process_time() - c0)
     ms = [t * 1000.0 for t in times]
+    cpu_ms = [t * 1000.0 for t in cpu]
     q = statistics.quantiles(ms, n=20)
     result = {"mesh": name, "vertices": mesh.n_vertices, "triangles": mesh.n_triangles,
               "size": list(size), "samples": frames.target.samples, "view": args.view,
               "msaa_rect": list(rect) if rect else None, "frames": len(ms),
-              "median_ms": statistics.median(ms), "p5_ms": q[0], "p95_ms": q[-1],
+              "median_ms": statistics.median(ms), "p5_ms": q[0], "p95_ms": q[-1], "min_ms": min(ms),
+              "cpu_median_ms": statistics.median(cpu_ms),
               "fps_at_median": 1000.0 / statistics.median(ms), "renderer": ctx.info["GL_RENDERER"]}
     if args.json:
         print(json.dumps(result, indent=2))
@@ -74,7 +80,8 @@ def main() -> int:
         print(f"{name} ({mesh.n_vertices} vertices, {mesh.n_triangles} triangles), "
               f"{size[0]}x{size[1]}, {frames.target.samples}x MSAA, {args.view}, {result['renderer']}")
         print(f"median {result['median_ms']:.2f} ms ({result['fps_at_median']:.0f} fps), "
-              f"p5 {q[0]:.2f} ms, p95 {q[-1]:.2f} ms over {len(ms)} frames; MSAA rect {rect}")
+              f"p5 {q[0]:.2f} ms, p95 {q[-1]:.2f} ms, min {min(ms):.2f} ms over {len(ms)} frames; "
+              f"CPU {result['cpu_median_ms']:.2f} ms/frame (median); MSAA rect {rect}")
     return 0
 
 

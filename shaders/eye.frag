@@ -9,10 +9,10 @@
 #include "common.glsl"
 
 in vec3 v_local;
-in vec3 v_world;
-in vec3 v_normal;
 
-uniform mat3 u_rotation;
+uniform mat3 u_rotation;       // gaze rotation (head space)
+uniform vec3 u_centre;         // eye centre, cm
+uniform float u_radius;        // eyeball radius, cm
 uniform float u_iris_sin;      // iris radius / eyeball radius
 uniform float u_pupil;         // pupil radius / iris radius
 uniform float u_cornea_z;      // cornea sphere centre on the local z axis (eyeball radii)
@@ -35,8 +35,8 @@ float pow1024(float x) {
 
 void main() {
     vec3 p = normalize(v_local);
-    vec3 n = normalize(v_normal);
-    vec3 v = normalize(u_camera_pos - v_world);
+    vec3 n = u_rotation * p;
+    vec3 v = normalize(u_camera_pos - (u_centre + u_radius * n));
     float front = step(0.0, p.z);
 
     // Iris coordinates: rho 0 at the centre, 1 at the limbus; ring the direction around the axis.

@@ -9,13 +9,10 @@ uniform mat3 u_rotation;   // gaze rotation (head space)
 uniform vec3 u_centre;     // eye centre, cm
 uniform float u_radius;    // eyeball radius, cm
 
-out vec3 v_local;
-out vec3 v_world;
-out vec3 v_normal;
+out vec3 v_local;      // the only varying: world position and normal follow from it
 
 void main() {
     v_local = in_position;
-    v_normal = u_rotation * in_position;
-    v_world = u_centre + u_radius * v_normal;
-    gl_Position = u_view_proj * vec4(v_world, 1.0);
+    vec3 world = u_centre + u_radius * (u_rotation * in_position);
+    gl_Position = u_view_proj * vec4(world, 1.0);
 }

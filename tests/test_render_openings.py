@@ -8,7 +8,7 @@ import pytest
 
 from puppeteer.render.camera import gl
 from puppeteer.render.frame import FrameRenderer
-from puppeteer.render.openings import boundary_loops, intersect, opening_rects
+from puppeteer.render.openings import boundary_loops, intersect, merge_rects, opening_rects
 from puppeteer.render.programs import set_uniforms
 from puppeteer.render.scene import FaceScene
 from tests.headless import egg_head, gl_ctx, head  # noqa: F401
@@ -56,6 +56,13 @@ def test_rectangles_hold_the_projected_loops(head):
             continue
         assert any(x <= p[:, 0].min() and p[:, 0].max() <= x + w and y <= p[:, 1].min()
                    and p[:, 1].max() <= y + h for x, y, w, h in rects)
+    merged = merge_rects(rects, slack=10**9)
+    assert len(merged) == 1
+    for x, y, w, h in rects:
+        mx, my, mw, mh = merged[0]
+        assert mx <= x and my <= y and x + w <= mx + mw and y + h <= my + mh
+    assert len(merge_rects([(0, 0, 10, 10), (1000, 1000, 10, 10)], slack=100)) == 2
+    assert merge_rects([(0, 0, 10, 10), (10, 0, 10, 10)], slack=100) == [(0, 0, 20, 10)]
     assert intersect((0, 0, 10, 10), (5, 5, 10, 10)) == (5, 5, 5, 5)
     assert intersect((0, 0, 10, 10), (20, 0, 5, 5)) is None
 

@@ -24,7 +24,7 @@ CORNEA_RADIUS = 0.65          # cornea sphere radius in eyeball radii (7.8 mm on
 SEEDS = {"right": 3.7, "left": 11.3}
 
 
-def uv_sphere(rings: int = 16, segments: int = 32) -> tuple[np.ndarray, np.ndarray]:
+def uv_sphere(rings: int = 12, segments: int = 24) -> tuple[np.ndarray, np.ndarray]:
     """(V, 3) float32 unit-sphere points with poles on +-y, and (T, 3) int32 triangles (CCW out)."""
     theta = np.linspace(0.0, math.pi, rings + 1)            # from +y down to -y
     phi = np.linspace(0.0, 2.0 * math.pi, segments + 1)     # around y, seam duplicated

@@ -24,7 +24,7 @@ from puppeteer.face.geometry import incidence, vertex_normals
 from puppeteer.face.mesh import FaceMesh
 from puppeteer.render.camera import Camera, gl
 from puppeteer.render.lights import Studio, srgb_to_linear
-from puppeteer.render.openings import boundary_loops, intersect, opening_rects
+from puppeteer.render.openings import boundary_loops, intersect, merge_rects, opening_rects
 from puppeteer.render.programs import load_program, set_uniforms
 
 # Skin look, in sRGB (converted to linear for the shader). A light-medium skin tone.
@@ -101,7 +101,7 @@ class FaceRenderer:
                      u_camera_pos=tuple(camera.position))
         outer = fbo.scissor
         try:
-            for rect in opening_rects(camera, self.vertices, self.loops, fbo.size):
+            for rect in merge_rects(opening_rects(camera, self.vertices, self.loops, fbo.size)):
                 clipped = intersect(rect, outer)
                 if clipped is not None:
                     fbo.scissor = clipped

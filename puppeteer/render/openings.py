@@ -60,6 +60,32 @@ def opening_rects(camera: Camera, vertices: np.ndarray, loops: list[np.ndarray],
     return rects
 
 
+def union(a: Rect, b: Rect) -> Rect:
+    """The smallest rectangle holding both."""
+    x0, y0 = min(a[0], b[0]), min(a[1], b[1])
+    x1, y1 = max(a[0] + a[2], b[0] + b[2]), max(a[1] + a[3], b[1] + b[3])
+    return (x0, y0, x1 - x0, y1 - y0)
+
+
+def merge_rects(rects: list[Rect], slack: int = 40_000) -> list[Rect]:
+    """Fewer, larger rectangles covering the same pixels, for fewer draw passes.
+
+    Each back-face pass re-processes the whole mesh, which on llvmpipe costs more than
+    rasterising a few tens of thousands of extra pixels, so two rectangles are merged when
+    their union adds fewer than ``slack`` pixels to their areas (greedily, smallest cost first).
+    """
+    out = list(rects)
+    area = lambda r: r[2] * r[3]  # noqa: E731
+    while len(out) > 1:
+        cost, i, j = min((area(union(a, b)) - area(a) - area(b), i, j)
+                         for i, a in enumerate(out) for j, b in enumerate(out) if i < j)
+        if cost >= slack:
+            break
+        merged = union(out[i], out[j])
+        out = [r for k, r in enumerate(out) if k not in (i, j)] + [merged]
+    return out
+
+
 def intersect(a: Rect, b: Rect) -> Rect | None:
     """The overlap of two rectangles, None if they do not overlap."""
     x0, y0 = max(a[0], b[0]), max(a[1], b[1])
