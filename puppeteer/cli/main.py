@@ -22,6 +22,7 @@ COMMANDS: dict[str, str] = {
     "bench": "measure the solver and reproduce the paper's Table 1",
     "simulate": "play a simulated controller through the real MIDI adapter and print the face",
     "devices": "list the MIDI ports (and other controllers) and the profile each matches",
+    "live": "perform the face live with controllers in a window (or --offscreen)",
 }
 
 

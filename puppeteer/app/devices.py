@@ -1,0 +1,124 @@
+"""The show's input devices: opened from their URLs, watched, and swapped on a show reload.
+
+Each ``[[device]]`` of a show becomes one InputSource (``open_source(url, queue)``) feeding the
+loop's single EventQueue and attached to the mapping engine (device status, feedback). Sources
+run their own reader threads and reconnect by themselves; this class only opens and closes
+them, turns status changes into overlay messages ("nanokontrol2 lost: ..."), and on a reload
+keeps every source whose URL is unchanged (a performer's controller is not reset because a
+preset was edited), stops the removed ones and opens the new ones.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+
+from puppeteer.app.show import DeviceSpec
+from puppeteer.errors import UserError
+from puppeteer.inputs.events import EventQueue
+from puppeteer.inputs.open import open_source
+
+log = logging.getLogger(__name__)
+
+
+@dataclass
+class Device:
+    spec: DeviceSpec
+    source: object
+    last_status: str = "connecting"
+
+
+class DeviceSet:
+    def __init__(self, queue: EventQueue, engine, messages) -> None:
+        self.queue = queue
+        self.engine = engine
+        self.messages = messages
+        self.devices: list[Device] = []
+
+    def open(self, specs: tuple[DeviceSpec, ...]) -> None:
+        """Open every spec's source (raises UserError for a bad URL before any is started)."""
+        opened = [Device(spec, open_source(spec.url, self.queue)) for spec in specs]
+        for device in opened:
+            self._start(device)
+        self.devices.extend(opened)
+
+    def _start(self, device: Device) -> None:
+        self.engine.attach(device.source)
+        device.source.start()
+
+    def replace(self, specs: tuple[DeviceSpec, ...]) -> None:
+        """Make the open devices those of ``specs``: keep unchanged URLs, open new, stop gone."""
+        keep = {d.spec.url: d for d in self.devices}
+        fresh: list[Device] = []
+        new: list[Device] = []
+        for spec in specs:
+            if spec.url in keep:
+                device = keep.pop(spec.url)
+                device.spec = spec
+                fresh.append(device)
+            else:
+                device = Device(spec, open_source(spec.url, self.queue))
+                new.append(device)
+                fresh.append(device)
+        for device in keep.values():
+            self._stop(device)
+        for device in new:
+            self._start(device)
+        self.devices = fresh
+
+    def _stop(self, device: Device) -> None:
+        try:
+            device.source.stop()
+        except Exception:  # a device failing to close must not stop the show
+            log.exception("closing %s failed", device.spec.url)
+        if device.source in self.engine.sources:
+            self.engine.sources.remove(device.source)
+        self.messages.clear(f"device:{device.spec.url}")
+
+    def check(self) -> None:
+        """Turn status changes into overlay messages (call once per frame; cheap)."""
+        for device in self.devices:
+            source = device.source
+            status = source.status
+            if status == device.last_status:
+                continue
+            key = f"device:{device.spec.url}"
+            label = device.spec.label
+            reason = f": {source.message}" if source.message else ""
+            if status == "lost":
+                self.messages.say(f"{label} lost{reason}; reconnecting", "error", key=key, sticky=True)
+            elif status == "connected" and device.last_status == "lost":
+                self.messages.say(f"{label} reconnected", "info", key=key)
+            elif status == "connecting" and source.message:
+                self.messages.say(f"{label} not found{reason}; still looking", "warning", key=key, sticky=True)
+            elif status == "connected":
+                self.messages.clear(key)
+            device.last_status = status
+
+    def wait_connected(self, timeout: float) -> list[str]:
+        """Block until every device is connected (or ``timeout`` s); labels still missing."""
+        missing = []
+        for device in self.devices:
+            source = device.source
+            if not source.wait_until(lambda s=source: s.status == "connected", timeout):
+                missing.append(device.spec.label)
+        return missing
+
+    def rows(self) -> list[tuple[str, str, int, int, int]]:
+        """(label, status, events, losses, bad) per device, for the overlay."""
+        return [(d.spec.label, d.source.status, d.source.events, d.source.losses, sum(d.source.bad.values()))
+                for d in self.devices]
+
+    def close(self) -> None:
+        for device in self.devices:
+            self._stop(device)
+        self.devices = []
+
+
+def check_urls(specs: tuple[DeviceSpec, ...]) -> None:
+    """Fail early, in one line, for URLs that no scheme can open (before a window opens)."""
+    from puppeteer.inputs.open import SCHEMES, parse_url
+    for spec in specs:
+        scheme, _, _ = parse_url(spec.url)
+        if scheme not in SCHEMES:
+            raise UserError(f"unknown input scheme {scheme!r} in {spec.url!r}")

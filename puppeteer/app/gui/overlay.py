@@ -1,0 +1,119 @@
+"""The overlay: what a performer glances at mid-show, in the top-left corner over the face.
+
+Title, frame time and fps, a REC badge; each device with its state (connected / lost /
+connecting), event count, losses and junk counters; the physical controls moved in the last
+few seconds with their value; the face targets away from rest with their level; and the
+messages (device lost, bad config, recording, learn). It takes no mouse input, so dragging
+over it still orbits the camera. The help overlay lists the keys and mouse gestures.
+"""
+
+from __future__ import annotations
+
+from imgui_bundle import imgui
+
+GREEN = imgui.ImVec4(0.45, 0.9, 0.45, 1.0)
+RED = imgui.ImVec4(1.0, 0.4, 0.35, 1.0)
+AMBER = imgui.ImVec4(1.0, 0.8, 0.3, 1.0)
+GREY = imgui.ImVec4(0.75, 0.75, 0.75, 1.0)
+STATUS_COLOUR = {"connected": GREEN, "lost": RED, "connecting": AMBER, "closed": GREY}
+LEVEL_COLOUR = {"error": RED, "warning": AMBER, "info": GREY}
+RECENT = 3.0          # seconds a moved control stays listed
+MAX_CONTROLS = 8
+MAX_TARGETS = 10
+BAR = imgui.ImVec2(110.0, 0.0)
+
+PASSIVE = (imgui.WindowFlags_.no_decoration | imgui.WindowFlags_.always_auto_resize
+           | imgui.WindowFlags_.no_inputs | imgui.WindowFlags_.no_saved_settings
+           | imgui.WindowFlags_.no_focus_on_appearing | imgui.WindowFlags_.no_nav)
+
+
+def draw_overlay(app) -> None:
+    imgui.set_next_window_pos(imgui.ImVec2(10.0, 10.0))
+    imgui.set_next_window_bg_alpha(0.55)
+    imgui.begin("##overlay", None, PASSIVE)
+    ms = app.stats.recent_frame_ms()
+    fps = 1000.0 / ms if ms > 0 else 0.0
+    imgui.text(f"{app.show.title}")
+    imgui.text(f"frame {ms:5.2f} ms  {fps:5.1f} fps")
+    if app.record.recording:
+        imgui.same_line()
+        imgui.text_colored(RED, "  REC")
+    rows = app.devices.rows()
+    imgui.separator()
+    if rows:
+        for label, status, events, losses, bad in rows:
+            imgui.text_colored(STATUS_COLOUR.get(status, GREY), f"{status:>10}")
+            imgui.same_line()
+            extra = f"  lost {losses}x" if losses else ""
+            extra += f"  junk {bad}" if bad else ""
+            imgui.text(f"{label}  {events} ev{extra}")
+    else:
+        imgui.text_colored(AMBER, "no devices: play the face with the panel (P)")
+    _controls(app)
+    _targets(app)
+    lines = app.messages.lines()
+    if lines:
+        imgui.separator()
+        for m in lines:
+            imgui.text_colored(LEVEL_COLOUR[m.level], m.text)
+    imgui.text_colored(GREY, "H: help")
+    imgui.end()
+
+
+def _controls(app) -> None:
+    engine = app.engine
+    if engine is None or not engine.activity:
+        return
+    now = app.clock.now
+    shown = 0
+    for (device, control), (value, stamp) in reversed(engine.activity.items()):
+        if now - stamp > RECENT or shown >= MAX_CONTROLS:
+            break
+        if shown == 0:
+            imgui.separator()
+        imgui.progress_bar(min(1.0, max(0.0, float(value))), BAR, f"{value:.2f}")
+        imgui.same_line()
+        imgui.text(f"{control}  ({device})")
+        shown += 1
+
+
+def _targets(app) -> None:
+    active = app.state.as_dict()
+    if not active:
+        return
+    imgui.separator()
+    items = sorted(active.items(), key=lambda kv: -abs(kv[1]))[:MAX_TARGETS]
+    space = app.state.space
+    for name, level in items:
+        low, high = (space.control(name).low, space.control(name).high) if name in space.index else (0.0, 1.0)
+        fraction = (level - low) / (high - low) if high > low else 0.0
+        imgui.progress_bar(min(1.0, max(0.0, fraction)), BAR, f"{level:.2f}")
+        imgui.same_line()
+        imgui.text(name)
+    if len(active) > MAX_TARGETS:
+        imgui.text_colored(GREY, f"... and {len(active) - MAX_TARGETS} more")
+
+
+def draw_help(app) -> None:
+    width, height = app.surface.window_size
+    imgui.set_next_window_pos(imgui.ImVec2(width * 0.5, height * 0.5), imgui.Cond_.always, imgui.ImVec2(0.5, 0.5))
+    imgui.set_next_window_bg_alpha(0.85)
+    imgui.begin("Keys and mouse", None, imgui.WindowFlags_.always_auto_resize | imgui.WindowFlags_.no_saved_settings
+                | imgui.WindowFlags_.no_collapse)
+    if imgui.begin_table("keys", 2):
+        for keys, what in app.keys.help_rows():
+            imgui.table_next_row()
+            imgui.table_next_column()
+            imgui.text_colored(AMBER, keys)
+            imgui.table_next_column()
+            imgui.text(what)
+        for keys, what in (("left drag", "orbit the camera"), ("wheel", "zoom"),
+                           ("panel sliders", "play any control with the mouse"),
+                           ("learn button", "MIDI learn: click, then move a control")):
+            imgui.table_next_row()
+            imgui.table_next_column()
+            imgui.text_colored(AMBER, keys)
+            imgui.table_next_column()
+            imgui.text(what)
+        imgui.end_table()
+    imgui.end()

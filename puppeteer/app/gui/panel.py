@@ -1,0 +1,106 @@
+"""The control panel: a slider for every face control and every expression, each with a learn
+button, so the face can be played with the mouse alone and bound to a controller in two moves.
+
+A slider writes the face state directly; the mapping engine notices the change and takes over
+again by each binding's soft-takeover mode, so the fader and the mouse never fight. "learn"
+arms MIDI learn (``Learner``) for that target: the next control that clearly moves is written
+into the show's learn file and plays at once. When a take is playing, a transport bar sits on
+top (play/pause, position, loop, speed).
+"""
+
+from __future__ import annotations
+
+from imgui_bundle import imgui
+
+from puppeteer.app.gui.overlay import AMBER, GREY
+
+WIDTH = 380.0
+GROUPS = (("vector", "Muscles"), ("lips", "Mouth"), ("jaw", "Mouth"), ("gaze", "Eyes"),
+          ("eyelid", "Eyes"), ("sphincter", "Eyes"), ("blink", "Eyes"))
+
+
+def groups(space) -> list[tuple[str, list]]:
+    """Controls grouped for the panel, in the control space's order within a group."""
+    titles = dict(GROUPS)
+    out: dict[str, list] = {}
+    for control in space.controls:
+        out.setdefault(titles.get(control.kind, "Other"), []).append(control)
+    return list(out.items())
+
+
+def draw_panel(app) -> None:
+    width, height = app.surface.window_size
+    imgui.set_next_window_pos(imgui.ImVec2(width - WIDTH - 10.0, 10.0), imgui.Cond_.always)
+    imgui.set_next_window_size(imgui.ImVec2(WIDTH, height - 20.0), imgui.Cond_.always)
+    imgui.set_next_window_bg_alpha(0.8)
+    imgui.begin("Controls", None, imgui.WindowFlags_.no_saved_settings | imgui.WindowFlags_.no_collapse
+                | imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_resize)
+    if app.transport is not None:
+        _transport(app.transport)
+    if imgui.button("Neutral"):
+        app.act("neutral")
+    for name in app.presets.names():
+        imgui.same_line()
+        if imgui.button(name):
+            app.act(f"preset:{name}")
+    learner = app.learner
+    armed = learner.armed_for[0] if learner is not None and learner.armed else None
+    state = app.state
+    for title, controls in groups(state.space):
+        if imgui.collapsing_header(title, imgui.TreeNodeFlags_.default_open if title != "Muscles" else 0):
+            for control in controls:
+                _slider(app, control.name, control.low, control.high, armed)
+    expressions = state.space.expressions
+    if expressions and imgui.collapsing_header("Expressions", imgui.TreeNodeFlags_.default_open):
+        for name in expressions:
+            _slider(app, f"expression:{name}", 0.0, 1.0, armed, label=name)
+    aus = state.space.action_units
+    if aus and imgui.collapsing_header("Action units"):
+        for name in aus:
+            _slider(app, f"au:{name}", 0.0, 1.0, armed, label=name)
+    imgui.end()
+
+
+def _slider(app, target: str, low: float, high: float, armed: str | None, label: str | None = None) -> None:
+    imgui.push_id(target)
+    if app.learner is not None:
+        if armed == target:
+            imgui.push_style_color(imgui.Col_.button, AMBER)
+            pressed = imgui.small_button("move!")
+            imgui.pop_style_color()
+            if pressed:
+                app.cancel_learn()
+        elif imgui.small_button("learn"):
+            app.learn(target)
+        imgui.same_line()
+    imgui.set_next_item_width(WIDTH * 0.42)
+    value = app.state.get(target)
+    changed, value = imgui.slider_float("##v", value, low, high, "%.2f")
+    if changed:
+        app.set_from_panel(target, value)
+    if imgui.is_item_activated():
+        app.selected = target
+    imgui.same_line()
+    imgui.text(label or target)
+    imgui.pop_id()
+
+
+def _transport(transport) -> None:
+    if imgui.button("Pause" if transport.playing else "Play"):
+        transport.toggle()
+    imgui.same_line()
+    imgui.set_next_item_width(WIDTH * 0.5)
+    changed, position = imgui.slider_float("##pos", transport.position, 0.0, max(transport.length, 1e-3),
+                                           "%.1f s")
+    if changed:
+        transport.seek(position)
+    imgui.same_line()
+    _, transport.loop = imgui.checkbox("loop", transport.loop)
+    for speed in transport.speeds:
+        if speed != transport.speeds[0]:
+            imgui.same_line()
+        label = f"{speed:g}x"
+        if imgui.radio_button(label, abs(transport.speed - speed) < 1e-9):
+            transport.set_speed(speed)
+    imgui.text_colored(GREY, f"{transport.position:.1f} / {transport.length:.1f} s")
+    imgui.separator()

@@ -1,0 +1,256 @@
+"""``LiveApp``: the live performance put together: a show, its devices and mappings, the frame
+loop, the overlay and panel, keys, hot reload and recording.
+
+What each part does lives in its own module; this one only wires them and owns the few
+decisions that span them:
+
+- the show file and every mapping file are watched; an edit is applied between two frames, a
+  broken file keeps the running configuration and says why on screen until it is fixed;
+- the MIDI learn file: the show's ``[learn] mapping``, else its only mapping file when that is
+  the show's own (never a shipped default), else ``learned.toml`` beside the show (without a
+  show: ``~/.config/puppeteer/learned.toml``);
+- the GUI is not even started while overlay, panel and help are all hidden, so a clean stream
+  output costs nothing for it.
+
+Other commands reuse it: ``puppeteer play`` builds a LiveApp with a take as a state source
+(``app.loop.sources``), sets ``app.transport`` for the panel and keys, and may pass a
+``FixedClock``; the take recorder plugs in through ``puppeteer.app.recording``.
+"""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+
+from puppeteer import resources
+from puppeteer.app.actions import Actions
+from puppeteer.app.blinker import BlinkTrigger
+from puppeteer.app.clock import WallClock
+from puppeteer.app.devices import DeviceSet
+from puppeteer.app.gaze import CursorGaze
+from puppeteer.app.input import InputRouter
+from puppeteer.app.keys import KeyMap
+from puppeteer.app.loop import FrameLoop
+from puppeteer.app.messages import Messages
+from puppeteer.app.presets import PresetPlayer
+from puppeteer.app.recording import RecordControl
+from puppeteer.app.reload import FileWatcher
+from puppeteer.app.show import Show, load_show
+from puppeteer.app.stats import LatencyStats
+from puppeteer.errors import UserError
+from puppeteer.face.controls import FaceState
+from puppeteer.inputs.events import EventQueue
+from puppeteer.mapping.engine import MappingEngine
+from puppeteer.mapping.space import mapping_space
+
+log = logging.getLogger(__name__)
+
+
+def learn_file(show: Show) -> Path:
+    if show.learn_mapping is not None:
+        return show.learn_mapping
+    if show.path is None:
+        return Path.home() / ".config" / "puppeteer" / "learned.toml"
+    shipped = resources.folder("configs").resolve()
+    own = [p for p in show.mapping_files() if shipped not in p.resolve().parents]
+    if len(show.mapping_files()) == 1 and own:
+        return own[0]
+    return show.path.parent / "learned.toml"
+
+
+class LiveApp:
+    """A running show. ``run(frames)`` performs; ``close()`` releases everything.
+
+    Args:
+        show: the validated show (``load_show`` or the auto-detected one).
+        surface: WindowSurface or OffscreenSurface.
+        clock: defaults to a WallClock paced to ``show.fps`` offscreen (vsync paces windows).
+        rig: defaults to the default head's rig.
+        samples: MSAA samples (default the show's).
+    """
+
+    def __init__(self, show: Show, surface, clock=None, rig=None, samples: int | None = None,
+                 messages: Messages | None = None) -> None:
+        from puppeteer.face.rig import default_rig
+        self.show = show
+        self.surface = surface
+        self.messages = messages or Messages()
+        self.rig = rig or default_rig(0)
+        self.state = FaceState(mapping_space())
+        self.queue = EventQueue()
+        self.engine = MappingEngine(self.state)
+        self.learn_path = learn_file(show)
+        files = self.mapping_files(show)
+        if files:
+            self.engine.load(*files)          # at start a bad mapping is the user's error: exit 2
+        self.clock = clock or WallClock(None if surface.is_window else show.fps)
+        self.stats = LatencyStats()
+        self.loop = FrameLoop(surface, self.rig, self.state, self.engine, self.queue, self.clock,
+                              show.msaa if samples is None else samples, show.view, self.stats)
+        self.loop.on_error = lambda where, exc: self.messages.say(f"{where}: {exc}", "error", key=where)
+        self.devices = DeviceSet(self.queue, self.engine, self.messages)
+        self.presets = PresetPlayer(show.presets, show.preset_ease)
+        self.blink = BlinkTrigger()
+        self.gaze = CursorGaze(self.loop.eyes, show.follow_cursor)
+        self.loop.sources += [self.presets, self.blink, self.gaze]
+        self.record = RecordControl(self, self.messages)
+        self.loop.hooks.append(self.record)
+        self.transport = None
+        self.keys = KeyMap(show.keys, self.presets.names())
+        self.act = Actions(self)
+        self.selected: str | None = None
+        self.overlay_visible, self.panel_visible, self.help_visible = show.overlay, show.panel, show.help
+        self.gui = None
+        self.learner = None
+        self._quit = False
+        self.watcher = FileWatcher(self.watched(show))
+        from puppeteer.mapping.spec import ACTIONS
+        for name in ACTIONS:
+            self.engine.on_action(name, lambda arg, ev, n=name: self.act(f"{n}:{arg}" if arg else n, "device"))
+        self.loop.before.append(self._between_frames)
+        self.loop.layers.append(self._draw_gui)
+        self.input = InputRouter(self)
+        surface.set_input_handler(self.input)
+        self.devices.open(show.devices)
+
+    # -- configuration ---------------------------------------------------------------------
+    def mapping_files(self, show: Show) -> tuple[Path, ...]:
+        files = list(show.mapping_files())
+        if self.learn_path.exists() and self.learn_path not in files:
+            files.append(self.learn_path)
+        return tuple(files)
+
+    def watched(self, show: Show) -> list[Path]:
+        return ([show.path] if show.path else []) + list(self.mapping_files(show)) + (
+            [self.learn_path] if self.learn_path not in self.mapping_files(show) else [])
+
+    def _between_frames(self) -> None:
+        changed = self.watcher.changed()
+        if changed:
+            if self.show.path is not None and self.show.path in changed:
+                self.reload_show()
+            else:
+                self.reload_mappings()
+        self.devices.check()
+        self.gaze.camera = self.loop.camera
+        self.gaze.size = self.surface.window_size
+
+    def reload_show(self) -> bool:
+        """Apply the edited show file; on a mistake keep the running show and say why."""
+        try:
+            new = load_show(self.show.path, self.state.space)
+            files = self.mapping_files(new)
+            if files:
+                from puppeteer.mapping.loader import load_mapping, merge
+                mapping = merge([load_mapping(p, self.state.space) for p in files])
+            self.devices.replace(new.devices)
+        except UserError as exc:
+            self.messages.say(f"{exc}; keeping the previous show", "error", key="show", sticky=True)
+            return False
+        old, self.show = self.show, new
+        if files:
+            self.engine.use(mapping)
+        self.messages.clear("show")
+        self.messages.clear("mapping")
+        self.presets.presets, self.presets.ease = dict(new.presets), new.preset_ease
+        self.keys = KeyMap(new.keys, self.presets.names())
+        for attr, field in (("overlay_visible", "overlay"), ("panel_visible", "panel"), ("help_visible", "help")):
+            if getattr(old, field) != getattr(new, field):
+                setattr(self, attr, getattr(new, field))
+        if old.follow_cursor != new.follow_cursor:
+            self.gaze.enabled = new.follow_cursor and self.gaze.eyes is not None
+        self.learn_path = learn_file(new)
+        if self.learner is not None:
+            self.learner.path = self.learn_path
+        self.watcher.watch(self.watched(new))
+        self.messages.say(f"show reloaded: {new.title}", key="reload", ttl=2.0)
+        return True
+
+    def reload_mappings(self) -> bool:
+        files = self.mapping_files(self.show)
+        if not files:
+            return True
+        error = self.engine.try_load(*files)
+        if error:
+            self.messages.say(f"{error}; keeping the previous mapping", "error", key="mapping", sticky=True)
+            return False
+        self.messages.clear("mapping")
+        self.messages.say("mapping reloaded", key="reload", ttl=2.0)
+        return True
+
+    # -- the panel's side ------------------------------------------------------------------
+    def set_from_panel(self, target: str, value: float) -> None:
+        self.state.set(target, value)
+        self.selected = target
+
+    def _learner(self):
+        if self.learner is None:
+            from puppeteer.mapping.learn import Learner
+            self.learner = Learner(self.engine, self.learn_path)
+            self.learner.on_learned(self._learned)
+        return self.learner
+
+    def learn(self, target: str) -> None:
+        learner = self._learner()
+        learner.arm(target)
+        self.selected = target
+        self.messages.say(f"learn: move a control for {target}", "warning", key="learn", sticky=True)
+
+    def cancel_learn(self) -> None:
+        if self.learner is not None:
+            self.learner.cancel()
+        self.messages.clear("learn")
+
+    def _learned(self, learned) -> None:
+        self.messages.say(f"learned {learned.device} {learned.control} -> {learned.target or learned.action} "
+                          f"({learned.path.name})", key="learn")
+        self.watcher.watch(self.watched(self.show))
+        self.watcher.touch(learned.path)
+
+    # -- GUI ---------------------------------------------------------------------------------
+    @property
+    def gui_visible(self) -> bool:
+        return self.overlay_visible or self.panel_visible or self.help_visible
+
+    def _draw_gui(self, loop, dt: float) -> None:
+        if self.learner is not None and self.learner.error:
+            self.messages.say(f"learn failed: {self.learner.error}", "error", key="learn")
+            self.learner.error = None
+        if not self.gui_visible:
+            return
+        if self.gui is None:
+            from puppeteer.app.gui.context import Gui
+            self.gui = Gui(self.surface.ctx, scale=max(1.0, self.surface.window_size[1] / 900.0))
+        from puppeteer.app.gui.overlay import draw_help, draw_overlay
+        from puppeteer.app.gui.panel import draw_panel
+        with self.gui.frame(dt, self.surface.window_size, self.surface.fbo):
+            if self.overlay_visible:
+                draw_overlay(self)
+            if self.panel_visible:
+                draw_panel(self)
+            if self.help_visible:
+                draw_help(self)
+
+    # -- running -----------------------------------------------------------------------------
+    def quit(self) -> None:
+        self._quit = True
+
+    def run(self, frames: int | None = None, screenshot: Path | None = None) -> int:
+        """Perform until quit, the window closes, or ``frames`` frames ran (the last one then
+        written to ``screenshot``). Returns the number of frames drawn."""
+        if frames is None:
+            return self.loop.run(None, lambda: self._quit)
+        ran = self.loop.run(max(0, frames - 1), lambda: self._quit)
+        if ran == frames - 1 and not self._quit and not self.surface.should_close:
+            if screenshot is not None:
+                self.loop.request_screenshot(screenshot)
+            self.loop.step()
+            ran += 1
+        return ran
+
+    def close(self) -> None:
+        self.devices.close()
+        self.loop.close()
+        if self.gui is not None:
+            self.gui.release()
+            self.gui = None

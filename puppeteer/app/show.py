@@ -1,0 +1,321 @@
+"""The show file: which devices a performance uses, their mappings, presets, keys and the window.
+
+A show is a TOML file (format in ``docs/live.md``); ``load_show`` validates all of it before
+anything is used and fails with one line, ``file:line: what is wrong``, with the valid choices
+for names. The live app hot-reloads it: a show that fails to load leaves the running one in
+place (see ``live.py``). Relative paths are relative to the show file; a mapping name that is
+not a file there is looked up in ``configs/mappings/`` (so ``mapping = "nanokontrol2.toml"``
+means the shipped default).
+"""
+
+from __future__ import annotations
+
+import re
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from puppeteer import resources
+from puppeteer.errors import UserError, unknown_name
+from puppeteer.face.controls import ControlSpace
+from puppeteer.render.offscreen import parse_size
+
+_AT_LINE = re.compile(r"\s*\(at line (\d+), column (\d+)\)")
+TOP = ("title", "doc", "mappings", "window", "device", "presets", "keys", "overlay", "gaze",
+       "learn", "record", "screenshot", "preset_ease")
+WINDOW = ("size", "fullscreen", "monitor", "msaa", "vsync", "fps", "title", "view")
+DEVICE = ("url", "mapping", "label")
+OVERLAY = ("visible", "panel", "help")
+GAZE = ("follow_cursor",)
+LEARN = ("mapping",)
+FOLDER = ("folder",)
+MAX_FILE = 1 << 20       # a show file is a page of text; anything bigger is not one
+
+
+@dataclass(frozen=True)
+class DeviceSpec:
+    url: str
+    mapping: Path | None          # None: no mapping of its own
+    label: str
+
+
+@dataclass(frozen=True)
+class Show:
+    """A validated show file (or the auto-detected stand-in for one, with ``path`` None)."""
+
+    path: Path | None
+    title: str = "puppeteer live"
+    size: tuple[int, int] = (1280, 720)
+    fullscreen: bool = False
+    monitor: int = 0
+    msaa: int = 4
+    vsync: bool = True
+    fps: float | None = None
+    view: str = "front"
+    devices: tuple[DeviceSpec, ...] = ()
+    mappings: tuple[Path, ...] = ()           # extra mapping files played with the devices'
+    presets: dict[str, dict[str, float]] = field(default_factory=dict)
+    keys: dict[str, str] = field(default_factory=dict)
+    overlay: bool = True
+    panel: bool = False
+    help: bool = False
+    follow_cursor: bool = False
+    preset_ease: float = 0.3                  # seconds a preset or neutral takes
+    learn_mapping: Path | None = None
+    record_folder: Path = Path("takes")
+    screenshot_folder: Path = Path(".")
+
+    def mapping_files(self) -> tuple[Path, ...]:
+        """Every mapping file the show plays, each once, devices' first."""
+        seen: list[Path] = []
+        for p in [d.mapping for d in self.devices if d.mapping is not None] + list(self.mappings):
+            if p not in seen:
+                seen.append(p)
+        return tuple(seen)
+
+
+class _Where:
+    """Finds the line of a key inside a table of the show text, for error messages."""
+
+    def __init__(self, text: str, path: Path) -> None:
+        self.lines = text.splitlines()
+        self.path = path
+
+    def line(self, key: str | None = None, table: str | None = None, index: int = 0) -> int:
+        start = 0
+        if table is not None:
+            header = re.compile(rf"^\s*\[\[?\s*{re.escape(table)}\s*\]\]?")
+            hits = [i for i, line in enumerate(self.lines) if header.match(line)]
+            if hits:
+                start = hits[min(index, len(hits) - 1)]
+        if key is not None:
+            pat = re.compile(rf"^\s*\"?{re.escape(key)}\"?\s*=")
+            for i in range(start, len(self.lines)):
+                if i > start and table is not None and self.lines[i].lstrip().startswith("["):
+                    break
+                if pat.match(self.lines[i]):
+                    return i + 1
+        return start + 1
+
+    def error(self, message: str, key: str | None = None, table: str | None = None, index: int = 0) -> UserError:
+        return UserError(f"{self.path}:{self.line(key, table, index)}: {message}")
+
+
+def _read(path: Path) -> tuple[str, dict]:
+    try:
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise UserError(f"{path}: cannot read show file ({exc.strerror or exc})") from None
+    if len(raw) > MAX_FILE:
+        raise UserError(f"{path}: {len(raw)} bytes is too big for a show file (at most {MAX_FILE})")
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = raw[: exc.start].count(b"\n") + 1
+        raise UserError(f"{path}:{line}: not UTF-8 text (byte {exc.start}); a show file is TOML") from None
+    if not text.strip():
+        raise UserError(f"{path}:1: empty show file; it needs at least one [[device]] or mappings = [...]")
+    try:
+        return text, tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        message = str(exc)
+        m = _AT_LINE.search(message)
+        line = m.group(1) if m else "1"
+        raise UserError(f"{path}:{line}: TOML syntax error: {_AT_LINE.sub('', message)}") from None
+
+
+def _keys(table: dict, allowed: tuple[str, ...], where: _Where, name: str | None, index: int = 0) -> None:
+    for key in table:
+        if key not in allowed:
+            what = f"key in [{name}]" if name else "top-level key"
+            raise where.error(str(unknown_name(what, key, allowed)), key, name, index)
+
+
+def _typed(value: Any, kind, what: str, where: _Where, key: str, table: str | None, index: int = 0):
+    ok = isinstance(value, kind) and not (kind is not bool and isinstance(value, bool))
+    if not ok:
+        names = {str: "a string", bool: "true or false", int: "an integer", (int, float): "a number",
+                 list: "a list", dict: "a table"}
+        raise where.error(f"{what} must be {names.get(kind, kind)}, got {value!r}", key, table, index)
+    return value
+
+
+def resolve_mapping(name: str, base: Path) -> Path:
+    """A mapping path from a show: relative to the show's folder, else a shipped default."""
+    path = Path(name).expanduser()
+    if not path.is_absolute():
+        local = base / path
+        if local.exists() or path.parent != Path("."):
+            return local
+        shipped = resources.config_path("mappings", name)
+        return shipped if shipped.exists() else local
+    return path
+
+
+def default_mapping_for(url: str) -> Path | None:
+    """The shipped default mapping of the device a URL names (``sim:nanokontrol2``,
+    ``midi:nanokontrol2``, ``sim:gamepad``), or None if no profile is known for it."""
+    from puppeteer.inputs import profiles
+    scheme, _, rest = url.partition(":")
+    name = rest.split("?", 1)[0]
+    sim_profiles = {"gamepad": "dualshock4", "sliders": "sliderbox8"}
+    name = sim_profiles.get(name, name) if scheme == "sim" else name
+    try:
+        profile = profiles.get(name)
+    except UserError:
+        profile = profiles.match_port(name) if name else None
+        if profile is None:
+            for kind in ("hid", "serial"):
+                try:
+                    profile = profiles.match_port(name, kind) if name else None
+                except Exception:  # a kind without port matching
+                    profile = None
+                if profile is not None:
+                    break
+    if profile is None:
+        return None
+    path = profile.mapping_path()
+    return path if path is not None and path.exists() else None
+
+
+def load_show(path: Path | str, space: ControlSpace | None = None) -> Show:
+    """Read and validate a show file; UserError with ``file:line`` for the first problem."""
+    from puppeteer.inputs.open import parse_url
+    from puppeteer.mapping.space import mapping_space
+    path = Path(path)
+    space = space or mapping_space()
+    text, data = _read(path)
+    where = _Where(text, path)
+    base = path.parent
+    _keys(data, TOP, where, None)
+    out: dict[str, Any] = {}
+    if "title" in data:
+        out["title"] = _typed(data["title"], str, "title", where, "title", None)
+
+    window = _typed(data.get("window", {}), dict, "[window]", where, "window", None)
+    _keys(window, WINDOW, where, "window")
+    if "size" in window:
+        size = _typed(window["size"], str, "size", where, "size", "window")
+        try:
+            out["size"] = parse_size(size)
+        except UserError as exc:
+            raise where.error(str(exc), "size", "window") from None
+    for key, kind in (("fullscreen", bool), ("vsync", bool)):
+        if key in window:
+            out[key] = _typed(window[key], kind, key, where, key, "window")
+    if "monitor" in window:
+        out["monitor"] = _typed(window["monitor"], int, "monitor", where, "monitor", "window")
+        if out["monitor"] < 0:
+            raise where.error(f"monitor must be 0 or more, got {out['monitor']}", "monitor", "window")
+    if "msaa" in window:
+        msaa = _typed(window["msaa"], int, "msaa", where, "msaa", "window")
+        if msaa not in (0, 1, 2, 4, 8, 16):
+            raise where.error(f"msaa {msaa} is not a sample count; valid: 0, 2, 4, 8, 16", "msaa", "window")
+        out["msaa"] = msaa
+    if "fps" in window:
+        fps = _typed(window["fps"], (int, float), "fps", where, "fps", "window")
+        if not 1 <= fps <= 1000:
+            raise where.error(f"fps {fps} is out of range 1..1000", "fps", "window")
+        out["fps"] = float(fps)
+    if "title" in window:
+        out["title"] = _typed(window["title"], str, "title", where, "title", "window")
+    if "view" in window:
+        from puppeteer.render.camera import VIEWS
+        view = _typed(window["view"], str, "view", where, "view", "window")
+        if view not in VIEWS:
+            raise where.error(str(unknown_name("view", view, VIEWS)), "view", "window")
+        out["view"] = view
+
+    devices = []
+    raw_devices = data.get("device", [])
+    if not isinstance(raw_devices, list):
+        raise where.error("device must be written [[device]] (a list of tables)", None, "device")
+    for i, dev in enumerate(raw_devices):
+        _typed(dev, dict, "[[device]]", where, "device", None)
+        _keys(dev, DEVICE, where, "device", i)
+        if "url" not in dev:
+            raise where.error("[[device]] needs url = \"...\" (e.g. \"sim:nanokontrol2\", \"midi:nanokontrol2\")",
+                              None, "device", i)
+        url = _typed(dev["url"], str, "url", where, "url", "device", i)
+        try:
+            parse_url(url)
+        except UserError as exc:
+            raise where.error(str(exc), "url", "device", i) from None
+        if "mapping" in dev:
+            name = _typed(dev["mapping"], str, "mapping", where, "mapping", "device", i)
+            mapping = None if name == "none" else resolve_mapping(name, base)
+        else:
+            mapping = default_mapping_for(url)
+        if mapping is not None and not mapping.exists():
+            raise where.error(f"mapping file {str(mapping)!r} does not exist", "mapping", "device", i)
+        label = _typed(dev.get("label", url.split("?", 1)[0]), str, "label", where, "label", "device", i)
+        devices.append(DeviceSpec(url, mapping, label))
+    out["devices"] = tuple(devices)
+
+    if "mappings" in data:
+        names = _typed(data["mappings"], list, "mappings", where, "mappings", None)
+        paths = []
+        for name in names:
+            _typed(name, str, "each of mappings", where, "mappings", None)
+            p = resolve_mapping(name, base)
+            if not p.exists():
+                raise where.error(f"mapping file {str(p)!r} does not exist", "mappings", None)
+            paths.append(p)
+        out["mappings"] = tuple(paths)
+
+    presets = _typed(data.get("presets", {}), dict, "[presets]", where, "presets", None)
+    out["presets"] = {}
+    for name, levels in presets.items():
+        table = f"presets.{name}"
+        _typed(levels, dict, f"preset {name!r}", where, name, "presets")
+        checked = {}
+        for target, level in levels.items():
+            try:
+                space.check_target(target)
+            except UserError as exc:
+                raise where.error(f"preset {name!r}: {exc}", target, table) from None
+            _typed(level, (int, float), f"preset {name!r} level of {target}", where, target, table)
+            low, high = (space.control(target).low, space.control(target).high) if ":" not in target else (0.0, 1.0)
+            if not low <= level <= high:
+                raise where.error(f"preset {name!r}: level {level} of {target} is outside [{low:g}, {high:g}]",
+                                  target, table)
+            checked[target] = float(level)
+        out["presets"][name] = checked
+
+    keys = _typed(data.get("keys", {}), dict, "[keys]", where, "keys", None)
+    out["keys"] = {}
+    from puppeteer.app.keys import check_binding
+    for key, action in keys.items():
+        _typed(action, str, f"action of key {key!r}", where, key, "keys")
+        try:
+            check_binding(key, action, out["presets"])
+        except UserError as exc:
+            raise where.error(str(exc), key, "keys") from None
+        out["keys"][key] = action
+
+    for table, allowed, fields in (("overlay", OVERLAY, {"visible": "overlay", "panel": "panel", "help": "help"}),
+                                   ("gaze", GAZE, {"follow_cursor": "follow_cursor"})):
+        section = _typed(data.get(table, {}), dict, f"[{table}]", where, table, None)
+        _keys(section, allowed, where, table)
+        for key, attr in fields.items():
+            if key in section:
+                out[attr] = _typed(section[key], bool, key, where, key, table)
+    if "preset_ease" in data:
+        ease = _typed(data["preset_ease"], (int, float), "preset_ease", where, "preset_ease", None)
+        if not 0 <= ease <= 10:
+            raise where.error(f"preset_ease {ease} s is out of range 0..10", "preset_ease", None)
+        out["preset_ease"] = float(ease)
+
+    learn = _typed(data.get("learn", {}), dict, "[learn]", where, "learn", None)
+    _keys(learn, LEARN, where, "learn")
+    if "mapping" in learn:
+        out["learn_mapping"] = base / Path(_typed(learn["mapping"], str, "mapping", where, "mapping", "learn")).expanduser()
+    for table, attr in (("record", "record_folder"), ("screenshot", "screenshot_folder")):
+        section = _typed(data.get(table, {}), dict, f"[{table}]", where, table, None)
+        _keys(section, FOLDER, where, table)
+        if "folder" in section:
+            out[attr] = base / Path(_typed(section["folder"], str, "folder", where, "folder", table)).expanduser()
+    if not out["devices"] and "mappings" not in out and not out["presets"]:
+        raise where.error("the show has no [[device]], no mappings and no presets: nothing to perform with")
+    return Show(path=path, **out)

@@ -1,0 +1,127 @@
+"""Frame-time and input-latency statistics: what ``--stats`` prints and the overlay shows.
+
+Latency is measured from an event's timestamp (``time.monotonic()`` when the input adapter
+received it) to the swap of the first frame that shows it: the loop drains the queue at the
+start of a frame, so every event drained for frame k is in frame k, and ``Frame.swap_time`` is
+taken right after the buffer swap (offscreen: after ``glFinish``). Frame time is the interval
+between consecutive swaps. Samples go into preallocated rings, so the hook allocates nothing per
+frame; medians and percentiles are computed only when asked.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from puppeteer.app.frame import Frame
+
+
+class Ring:
+    """The last ``size`` float samples, without allocating per sample."""
+
+    def __init__(self, size: int) -> None:
+        self.data = np.zeros(size, dtype=np.float64)
+        self.count = 0
+
+    def add(self, value: float) -> None:
+        self.data[self.count % len(self.data)] = value
+        self.count += 1
+
+    def values(self) -> np.ndarray:
+        return self.data[: min(self.count, len(self.data))]
+
+    def last(self, n: int) -> np.ndarray:
+        """The newest ``n`` samples (fewer if there are not that many), oldest first."""
+        n = min(n, self.count, len(self.data))
+        end = self.count % len(self.data)
+        if n <= end:
+            return self.data[end - n:end]
+        return np.concatenate([self.data[len(self.data) - (n - end):], self.data[:end]])
+
+    def __len__(self) -> int:
+        return min(self.count, len(self.data))
+
+
+@dataclass(frozen=True)
+class Summary:
+    frames: int
+    seconds: float
+    fps: float
+    frame_median_ms: float
+    frame_p99_ms: float
+    latency_events: int
+    latency_median_ms: float
+    latency_p99_ms: float
+    phases_ms: dict[str, float]
+
+    def lines(self) -> list[str]:
+        out = [f"frames {self.frames} in {self.seconds:.2f} s: {self.fps:.1f} fps; frame time "
+               f"median {self.frame_median_ms:.2f} ms, p99 {self.frame_p99_ms:.2f} ms"]
+        if self.latency_events:
+            out.append(f"event-to-swap latency over {self.latency_events} events: median "
+                       f"{self.latency_median_ms:.2f} ms, p99 {self.latency_p99_ms:.2f} ms")
+        else:
+            out.append("event-to-swap latency: no input events")
+        if self.phases_ms:
+            out.append("median per frame: " + ", ".join(f"{k} {v:.2f} ms" for k, v in self.phases_ms.items()))
+        return out
+
+
+class LatencyStats:
+    """A FrameHook that records frame intervals, event latencies and per-phase times."""
+
+    def __init__(self, frames: int = 1 << 16, events: int = 1 << 20, warmup: int = 0) -> None:
+        self.frame_times = Ring(frames)
+        self.latencies = Ring(events)
+        self.phases: dict[str, Ring] = {}
+        self.warmup = warmup
+        self._frames = frames
+        self._last_swap: float | None = None
+        self._first_swap: float | None = None
+        self.frames = 0
+
+    def on_frame(self, frame: Frame) -> None:
+        swap = frame.swap_time
+        if swap is None:
+            return
+        self.frames += 1
+        if self.frames <= self.warmup:
+            self._last_swap = swap
+            return
+        if self._first_swap is None:
+            self._first_swap = self._last_swap if self._last_swap is not None else swap
+        if self._last_swap is not None:
+            self.frame_times.add(swap - self._last_swap)
+        self._last_swap = swap
+        for ev in frame.events:
+            self.latencies.add(swap - ev.timestamp)
+
+    def add_phase(self, name: str, seconds: float) -> None:
+        ring = self.phases.get(name)
+        if ring is None:
+            ring = self.phases[name] = Ring(self._frames)
+        ring.add(seconds)
+
+    def recent_frame_ms(self, n: int = 60) -> float:
+        """Mean frame time of the last ``n`` frames (for the overlay), 0 before two frames."""
+        recent = self.frame_times.last(n)
+        return float(recent.mean() * 1000.0) if len(recent) else 0.0
+
+    def summary(self) -> Summary:
+        ft = self.frame_times.values()
+        lat = self.latencies.values()
+        seconds = (self._last_swap - self._first_swap) if self._first_swap is not None else 0.0
+        counted = len(ft)
+
+        def pct(a: np.ndarray, q: float) -> float:
+            return float(np.percentile(a, q) * 1000.0) if len(a) else 0.0
+
+        return Summary(
+            frames=self.frames, seconds=seconds, fps=counted / seconds if seconds > 0 else 0.0,
+            frame_median_ms=pct(ft, 50), frame_p99_ms=pct(ft, 99),
+            latency_events=len(lat), latency_median_ms=pct(lat, 50), latency_p99_ms=pct(lat, 99),
+            phases_ms={k: pct(r.values(), 50) for k, r in self.phases.items() if len(r)})
+
+    def close(self) -> None:
+        pass

@@ -1,0 +1,129 @@
+"""``puppeteer live``: perform the face with controllers in a window (or offscreen).
+
+    puppeteer live [--config SHOW.toml] [--size WxH] [--fullscreen] [--monitor N]
+                   [--offscreen] [--frames N --screenshot FILE] [--stats] [--msaa N] [--no-vsync]
+
+Without ``--config`` the devices plugged in are found and mapped with their profiles' default
+mappings; each input subsystem that cannot work here gets one line. Without a display the
+command says so in one line and suggests ``--offscreen``, which runs the same loop into a
+headless EGL context (servers, tests, streaming pipelines). ``--frames N --screenshot FILE``
+draws N frames and writes the last one, overlay included; ``--stats`` prints frame time and
+event-to-swap latency (median and p99) on exit. The show file format is in docs/live.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+from pathlib import Path
+
+from puppeteer.errors import UserError
+
+WAIT_DEVICES = 5.0   # seconds a fixed-length run waits for its devices before the first frame
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--config", metavar="SHOW.toml", help="show file (devices, mappings, presets, keys)")
+    parser.add_argument("--size", metavar="WxH", help="window or frame size (default the show's, 1280x720)")
+    parser.add_argument("--fullscreen", action="store_true", help="start fullscreen")
+    parser.add_argument("--monitor", type=int, default=None, metavar="N", help="monitor for fullscreen (0 primary)")
+    parser.add_argument("--offscreen", action="store_true", help="no window: draw into a headless EGL context")
+    parser.add_argument("--frames", type=int, default=None, metavar="N", help="draw N frames, then exit")
+    parser.add_argument("--screenshot", metavar="FILE.png", help="with --frames: write the last frame here")
+    parser.add_argument("--stats", action="store_true", help="print frame time and input latency on exit")
+    parser.add_argument("--msaa", type=int, default=None, metavar="N", help="MSAA samples (0, 2, 4, 8; default the show's, 4)")
+    parser.add_argument("--no-vsync", action="store_true", help="do not wait for the display (measure raw speed)")
+    parser.add_argument("--fps", type=float, default=None, help="pace an --offscreen run to this frame rate")
+    parser.add_argument("--no-overlay", action="store_true", help="start with the overlay hidden")
+    parser.add_argument("--panel", action="store_true", help="start with the control panel open")
+
+
+def _show(args: argparse.Namespace):
+    from puppeteer.app.detect import DEMO_HINT, detect, detected_show
+    from puppeteer.app.show import load_show
+    if args.config:
+        show = load_show(args.config)
+        notes: list[str] = []
+    else:
+        found = detect()
+        show = detected_show(found)
+        notes = list(found.missing) + list(found.ignored)
+        if not found.devices:
+            notes.append(f"no controllers found: the control panel is open; {DEMO_HINT}")
+    changes = {}
+    if args.size:
+        from puppeteer.render.offscreen import parse_size
+        changes["size"] = parse_size(args.size)
+    if args.fullscreen:
+        changes["fullscreen"] = True
+    if args.monitor is not None:
+        if args.monitor < 0:
+            raise UserError(f"--monitor must be 0 or more, got {args.monitor}")
+        changes["monitor"] = args.monitor
+    if args.msaa is not None:
+        if args.msaa not in (0, 1, 2, 4, 8, 16):
+            raise UserError(f"--msaa {args.msaa} is not a sample count; valid: 0, 2, 4, 8, 16")
+        changes["msaa"] = args.msaa
+    if args.no_vsync:
+        changes["vsync"] = False
+    if args.fps is not None:
+        if not 1 <= args.fps <= 1000:
+            raise UserError(f"--fps {args.fps:g} is out of range 1..1000")
+        changes["fps"] = args.fps
+    if args.no_overlay:
+        changes["overlay"] = False
+    if args.panel:
+        changes["panel"] = True
+    return dataclasses.replace(show, **changes), notes
+
+
+def _surface(args: argparse.Namespace, show):
+    from puppeteer.app.surface import OffscreenSurface, WindowSurface, display_available
+    if args.offscreen:
+        return OffscreenSurface(show.size)
+    if not display_available():
+        raise UserError("no display (DISPLAY is not set): cannot open a window; "
+                        "run with --offscreen to draw into a headless context")
+    from puppeteer.render.context import RenderUnavailable
+    try:
+        return WindowSurface(show.size, title=show.title, vsync=show.vsync,
+                             fullscreen=show.fullscreen, monitor=show.monitor)
+    except RenderUnavailable as exc:
+        raise UserError(f"{exc}; or run with --offscreen") from None
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.frames is not None and args.frames < 1:
+        raise UserError(f"--frames must be at least 1, got {args.frames}")
+    if args.screenshot and args.frames is None:
+        raise UserError("--screenshot needs --frames N (the last of N frames is written)")
+    show, notes = _show(args)
+    for line in notes:
+        print(f"puppeteer live: {line}", file=sys.stderr)
+    surface = _surface(args, show)
+    from puppeteer.app.live import LiveApp
+    app = None
+    try:
+        app = LiveApp(show, surface)
+        for line in notes:
+            app.messages.say(line, "warning", key=f"note:{line}", ttl=10.0)
+        if args.frames is not None and app.devices.devices:
+            missing = app.devices.wait_connected(WAIT_DEVICES)
+            for label in missing:
+                print(f"puppeteer live: {label} did not connect within {WAIT_DEVICES:g} s", file=sys.stderr)
+        screenshot = Path(args.screenshot) if args.screenshot else None
+        if screenshot is not None and screenshot.parent and not screenshot.parent.exists():
+            raise UserError(f"cannot write screenshot {str(screenshot)!r}: folder {str(screenshot.parent)!r} does not exist")
+        app.run(args.frames, screenshot)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        if app is not None:
+            summary = app.stats.summary()
+            app.close()
+        surface.close()
+    if args.stats and app is not None:
+        for line in summary.lines():
+            print(line)
+    return 0
