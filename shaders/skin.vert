@@ -15,10 +15,11 @@
 
 in vec3 in_position;
 in vec3 in_normal;
-in vec2 in_tint;        // lip weight, brow weight (FaceMesh.tint)
+in vec3 in_tint;        // lip weight, brow weight (FaceMesh.tint), flush weight (complexion.py)
 
 uniform mat4 u_view_proj;
 uniform vec3 u_skin;        // linear albedos
+uniform vec3 u_flush;       // redder skin of cheeks, nose, ears
 uniform vec3 u_lip;
 uniform vec3 u_brow;
 uniform vec3 u_wrap;        // per-channel wrap, red widest
@@ -46,7 +47,7 @@ float ggx_specular(vec3 n, vec3 v, vec3 l, float rough) {
 void main() {
     vec3 n = normalize(in_normal);
     vec3 v = normalize(u_camera_pos - in_position);
-    vec3 albedo = mix(mix(u_skin, u_lip, in_tint.x), u_brow, in_tint.y);
+    vec3 albedo = mix(mix(mix(u_skin, u_flush, in_tint.z), u_lip, in_tint.x), u_brow, in_tint.y);
     float rough = mix(mix(u_roughness, 0.35, in_tint.x), 0.8, in_tint.y);
     float spec = u_specular * (1.0 + 0.6 * in_tint.x - 0.8 * in_tint.y);
 

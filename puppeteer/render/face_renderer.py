@@ -1,18 +1,18 @@
 """Draws the face mesh with the skin shader.
 
-The triangles (an index buffer) and the per-vertex lip/brow tint are uploaded once; each frame
-``update`` writes the solver's vertices and normals into one dynamic float32 buffer, interleaved
-so the upload is a single write.
+The triangles (an index buffer) and the static per-vertex tint (the mesh's lip and brow weights
+plus the flush of ``complexion.py``) are uploaded once; each frame ``update`` writes the
+solver's vertices and normals into one dynamic float32 buffer, interleaved so the upload is a
+single write.
 
 The inside of the head, seen through the mouth and eye openings, must show as a dark mouth
-interior and never as the background: the skin shader paints back faces (``gl_FrontFacing``)
-that way. Drawing every back face costs as much as drawing the skin again, and a closed head
-shows them only through its openings, so ``draw`` makes two passes: the front faces everywhere,
-then the back faces inside the screen rectangles of the openings (``openings.py``), with the
-cheap interior program (the skin program also shades back faces, should anyone draw it with
-culling off). For an open
-mesh (a mask) the rectangle of its outline covers it, so the result is the same as drawing with
-culling off, only cheaper for a closed head.
+interior and never as the background; back faces are painted that way (``gl_FrontFacing``).
+Drawing every back face costs as much as drawing the skin again, and a closed head shows them
+only through its openings, so ``draw`` makes two passes: the front faces everywhere, then the
+back faces, with the cheap interior program, inside the screen rectangles of the openings
+(``openings.py``). The picture is the one culling off gives (the skin program shades back faces
+the same way, should anyone draw it so); for an open mesh (a mask) the rectangle of its outline
+covers it, so only a closed head gets cheaper.
 """
 
 from __future__ import annotations
@@ -23,12 +23,14 @@ import numpy as np
 from puppeteer.face.geometry import incidence, vertex_normals
 from puppeteer.face.mesh import FaceMesh
 from puppeteer.render.camera import Camera, gl
+from puppeteer.render.complexion import flush_weights
 from puppeteer.render.lights import Studio, srgb_to_linear
 from puppeteer.render.openings import boundary_loops, intersect, merge_rects, opening_rects
 from puppeteer.render.programs import load_program, set_uniforms
 
 # Skin look, in sRGB (converted to linear for the shader). A light-medium skin tone.
 SKIN = (0.80, 0.62, 0.54)
+FLUSH = (0.78, 0.50, 0.46)      # the redder tone of cheeks, nose and ears (complexion.py)
 LIP = (0.72, 0.42, 0.42)
 BROW = (0.30, 0.22, 0.17)
 INTERIOR = (0.20, 0.07, 0.06)
@@ -52,11 +54,12 @@ class FaceRenderer:
         self._dynamic = np.zeros((self.n_vertices, 6), dtype=np.float32)
         self.vbo = ctx.buffer(reserve=self._dynamic.nbytes, dynamic=True)
         tint = np.asarray(mesh.tint, dtype=np.float32).reshape(self.n_vertices, 2)
-        self.tint = ctx.buffer(np.ascontiguousarray(tint).tobytes())
+        flush = flush_weights(mesh.vertices, mesh.landmarks)
+        self.tint = ctx.buffer(np.ascontiguousarray(np.c_[tint, flush], dtype=np.float32).tobytes())
         self.ibo = ctx.buffer(np.ascontiguousarray(self.triangles, dtype=np.int32).tobytes())
         self.vao = ctx.vertex_array(
             self.program,
-            [(self.vbo, "3f 3f", "in_position", "in_normal"), (self.tint, "2f", "in_tint")],
+            [(self.vbo, "3f 3f", "in_position", "in_normal"), (self.tint, "3f", "in_tint")],
             index_buffer=self.ibo, index_element_size=4)
         self.interior = load_program(ctx, "interior.vert", "interior.frag")
         self.interior_vao = ctx.vertex_array(
@@ -64,7 +67,8 @@ class FaceRenderer:
             index_buffer=self.ibo, index_element_size=4)
         set_uniforms(self.interior, u_interior=srgb_to_linear(INTERIOR))
         set_uniforms(self.program,
-                     u_skin=srgb_to_linear(SKIN), u_lip=srgb_to_linear(LIP),
+                     u_skin=srgb_to_linear(SKIN), u_flush=srgb_to_linear(FLUSH),
+                     u_lip=srgb_to_linear(LIP),
                      u_brow=srgb_to_linear(BROW), u_interior=srgb_to_linear(INTERIOR),
                      u_wrap=WRAP, u_roughness=ROUGHNESS, u_specular=SPECULAR, u_rim=RIM)
         self.vertices = np.asarray(mesh.vertices, dtype=np.float64)

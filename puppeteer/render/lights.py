@@ -2,9 +2,11 @@
 
 Lights are given in camera space (x right, y up, z towards the viewer) and turned into world
 directions each frame, so the rig travels with the camera like a photographer's lights: every
-preset and every orbit of the live app gets the same modelling (key high on the camera's left,
-a weaker cool fill low on the right, a back light behind the head for the rim). Colours are
-linear RGB; the shaders light in linear space and encode sRGB at the very end.
+preset and every orbit of the live app gets the same modelling: a warm key high on the camera's
+left, a weak cool fill from the right (about 1:7, so the face keeps its shape), and a back light
+behind and above the head for the rim. The ambient is a dim sky/ground hemisphere. Colours are
+linear RGB; the shaders light in linear space and encode sRGB at the very end, which is why the
+numbers look small (linear 0.05 is sRGB 0.25).
 """
 
 from __future__ import annotations
