@@ -24,8 +24,10 @@ n = ceil(l / dc) steps (to 1e-9), dc each and l - (n - 1) dc in the last. No sta
 one call to the next, so the same levels give the same vertices bit for bit.
 
 The Waters vector muscles are the stage of ``puppeteer.face.waters``. Extension point for later
-stages: subclass ``Stage`` (names, ranges, motion_bound, add_displacement). A stage that moves vertices must report a motion bound so the muscle stage can
-widen its candidate pairs (a jaw opening can carry a chin vertex into a muscle's zone).
+stages: subclass ``Stage`` (names, low/high ranges, motion_bound, add_displacement) and pass it
+to ``FaceRig(..., stages=[...])``; its controls then advance in the same parallel loop. A stage
+must report how far it can move each vertex, so that the muscle stage widens its candidate pairs
+(a jaw opening can carry a chin vertex into a muscle's zone).
 """
 
 from __future__ import annotations
@@ -91,11 +93,17 @@ class Stage(ABC):
 
 def combine(rest: np.ndarray, stages: Sequence[Stage], levels: Sequence[np.ndarray],
             scheme: str = "parallel", dc: float = DEFAULT_DC, out: np.ndarray | None = None) -> np.ndarray:
-    """(N, 3) vertices for per-stage ``levels`` from ``rest`` (N, 3) under ``scheme``."""
+    """(N, 3) vertices for per-stage ``levels`` from ``rest`` (N, 3) under ``scheme``.
+
+    Stages always see C-contiguous float64 (N, 3) positions and deltas.
+    """
     check_combine(scheme, dc)
-    out = np.empty_like(rest) if out is None else out
+    if out is None:
+        out = np.empty(rest.shape)
+    elif out.shape != rest.shape or out.dtype != np.float64 or not out.flags.c_contiguous:
+        raise ValueError(f"out must be a C-contiguous float64 array of shape {rest.shape}")
     out[...] = rest
-    delta = np.empty_like(rest)
+    delta = np.empty(rest.shape)
     if scheme == "parallel":
         plans = [schedule(lv, dc) for lv in levels]
         for s in range(max((len(p) for p in plans), default=0)):
