@@ -73,16 +73,26 @@ def egg_head(rings: int = 64, segments: int = 96, eyeball_radius: float = 1.2) -
                     tint=tint, landmarks=landmarks)
 
 
-@pytest.fixture(scope="session")
-def gl_ctx():
-    """One headless EGL context for the whole session (creating one takes tens of ms)."""
-    ctx = headless_context()
-    yield ctx
-    ctx.release()
+_GL_CTX = pytest.StashKey()
 
 
 @pytest.fixture(scope="session")
-def head() -> FaceMesh:
+def gl_ctx(request):
+    """One headless EGL context for the whole session (creating one takes tens of ms).
+
+    Each test module imports this fixture, which would give each module its own context; the
+    context is kept in the session's stash instead, so all modules share one.
+    """
+    stash = request.config.stash
+    if _GL_CTX not in stash:
+        stash[_GL_CTX] = headless_context()
+        request.config.add_cleanup(stash[_GL_CTX].release)
+    return stash[_GL_CTX]
+
+
+@pytest.fixture(scope="session")
+def egg() -> FaceMesh:
+    """The ellipsoid test head (the real head is conftest's ``head``)."""
     return egg_head()
 
 

@@ -9,15 +9,15 @@ from puppeteer.render.camera import VIEWS, Camera
 from puppeteer.render.lights import Studio
 from puppeteer.render.offscreen import OffscreenRenderer, parse_size, render_image
 from puppeteer.errors import UserError
-from tests.headless import (EYE_X, EYE_Y, MOUTH_Y, backdrop, foreground, gl_ctx, head,  # noqa: F401
+from tests.headless import (EYE_X, EYE_Y, MOUTH_Y, backdrop, foreground, gl_ctx, egg,  # noqa: F401
                             surface_z, to_image_xy)
 
 SIZE = (160, 200)
 
 
 @pytest.fixture(scope="module")
-def renderer(gl_ctx, head):
-    r = OffscreenRenderer(head, SIZE, ctx=gl_ctx)
+def renderer(gl_ctx, egg):
+    r = OffscreenRenderer(egg, SIZE, ctx=gl_ctx)
     yield r
     r.release()
 
@@ -31,7 +31,7 @@ def background(gl_ctx):
 def test_head_is_in_frame_and_centred(renderer, background, view):
     mask = foreground(renderer.render(view=view), background)
     rows, cols = np.nonzero(mask)
-    assert mask.mean() > 0.2                                   # a head, not a speck
+    assert mask.mean() > 0.2                                   # a egg, not a speck
     assert rows.min() > 0 and cols.min() > 0                   # nothing cut by the frame
     assert rows.max() < SIZE[1] - 1 and cols.max() < SIZE[0] - 1
     centre = np.array([cols.mean() / SIZE[0], rows.mean() / SIZE[1]])
@@ -41,16 +41,16 @@ def test_head_is_in_frame_and_centred(renderer, background, view):
     assert extent.max() > 0.75
 
 
-def test_image_differs_only_where_vertices_moved(renderer, head):
-    moved = head.vertices.copy()
-    cheek = (head.vertices[:, 0] > 4.5) & (head.vertices[:, 2] > 0) & (np.abs(head.vertices[:, 1] + 1) < 2)
-    moved[cheek] += head.vertices[cheek] * [0.0, 0.0, 0.12]      # the left cheek swells
+def test_image_differs_only_where_vertices_moved(renderer, egg):
+    moved = egg.vertices.copy()
+    cheek = (egg.vertices[:, 0] > 4.5) & (egg.vertices[:, 2] > 0) & (np.abs(egg.vertices[:, 1] + 1) < 2)
+    moved[cheek] += egg.vertices[cheek] * [0.0, 0.0, 0.12]      # the left cheek swells
     camera = renderer.camera("front")
-    a = np.asarray(renderer.render(head.vertices, view=camera), dtype=np.int16)
+    a = np.asarray(renderer.render(egg.vertices, view=camera), dtype=np.int16)
     b = np.asarray(renderer.render(moved, view=camera), dtype=np.int16)
     changed = np.abs(a - b).max(axis=2) > 2
     assert changed.sum() > 30
-    xy = to_image_xy(camera, head.vertices[cheek], SIZE)
+    xy = to_image_xy(camera, egg.vertices[cheek], SIZE)
     rows, cols = np.nonzero(changed)
     # Every changed pixel lies near the moved vertices (their one-ring adds a few pixels).
     assert cols.min() >= xy[:, 0].min() - 12 and rows.min() >= xy[:, 1].min() - 12
@@ -82,10 +82,10 @@ def _edge_mixing(image, background):
     return mixed / total
 
 
-def test_msaa_gives_intermediate_edge_pixels(gl_ctx, head, background):
-    with OffscreenRenderer(head, SIZE, samples=0, ctx=gl_ctx) as plain:
+def test_msaa_gives_intermediate_edge_pixels(gl_ctx, egg, background):
+    with OffscreenRenderer(egg, SIZE, samples=0, ctx=gl_ctx) as plain:
         aliased = _edge_mixing(plain.render(), background)
-    with OffscreenRenderer(head, SIZE, samples=4, ctx=gl_ctx) as msaa:
+    with OffscreenRenderer(egg, SIZE, samples=4, ctx=gl_ctx) as msaa:
         assert msaa.frames.target.samples == 4
         smooth = _edge_mixing(msaa.render(), background)
     assert smooth > 0.4 and smooth > 3 * aliased
@@ -125,19 +125,19 @@ def test_output_is_srgb_encoded(renderer, background):
     assert np.all(pixel > np.asarray(top) * 0.8) and np.all(pixel <= np.asarray(top) + 0.01)
 
 
-def test_render_image_one_call_and_errors(head):
-    image = render_image(head, size=(64, 80), view="side", gaze=(0.5, 0.0))
+def test_render_image_one_call_and_errors(egg):
+    image = render_image(egg, size=(64, 80), view="side", gaze=(0.5, 0.0))
     assert image.size == (64, 80)
     with pytest.raises(UserError, match="front"):
-        render_image(head, size=(64, 80), view="top")
+        render_image(egg, size=(64, 80), view="top")
     assert parse_size("1280x720") == (1280, 720)
     for bad in ("1280", "0x10", "axb", "99999x2"):
         with pytest.raises(UserError, match="WxH"):
             parse_size(bad)
 
 
-def test_update_checks_the_vertex_count(renderer, head):
-    with pytest.raises(ValueError, match=str(head.n_vertices)):
-        renderer.scene.update(head.vertices[:-1])
-    renderer.scene.update(head.vertices)
+def test_update_checks_the_vertex_count(renderer, egg):
+    with pytest.raises(ValueError, match=str(egg.n_vertices)):
+        renderer.scene.update(egg.vertices[:-1])
+    renderer.scene.update(egg.vertices)
     assert isinstance(renderer.camera("side"), Camera)

@@ -11,7 +11,7 @@ from puppeteer.render.frame import FrameRenderer
 from puppeteer.render.openings import boundary_loops, intersect, merge_rects, opening_rects
 from puppeteer.render.programs import set_uniforms
 from puppeteer.render.scene import FaceScene
-from tests.headless import egg_head, gl_ctx, head  # noqa: F401
+from tests.headless import egg_head, gl_ctx, egg  # noqa: F401
 
 CUBE_V = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], float)
 CUBE_QUADS = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
@@ -36,22 +36,22 @@ def test_each_hole_is_one_loop():
     assert sorted(sorted(lp.tolist()) for lp in two) == [[0, 1, 2, 3], [4, 5, 6, 7]]
 
 
-def test_egg_head_has_eye_and_mouth_openings(head):
-    loops = boundary_loops(head.triangles, head.n_vertices)
-    centres = sorted((head.vertices[lp].mean(axis=0) for lp in loops), key=lambda c: c[1])
+def test_egg_head_has_eye_and_mouth_openings(egg):
+    loops = boundary_loops(egg.triangles, egg.n_vertices)
+    centres = sorted((egg.vertices[lp].mean(axis=0) for lp in loops), key=lambda c: c[1])
     assert len(loops) == 3
     assert centres[0][1] < 0 < centres[1][1] and centres[2][1] > 0   # mouth below, eyes above
     assert centres[1][0] * centres[2][0] < 0                          # one eye on each side
 
 
-def test_rectangles_hold_the_projected_loops(head):
+def test_rectangles_hold_the_projected_loops(egg):
     from puppeteer.render.camera import Camera
-    cam = Camera.preset("three-quarter", head.vertices, aspect=1.5)
-    loops = boundary_loops(head.triangles, head.n_vertices)
+    cam = Camera.preset("three-quarter", egg.vertices, aspect=1.5)
+    loops = boundary_loops(egg.triangles, egg.n_vertices)
     size = (300, 200)
-    rects = opening_rects(cam, head.vertices, loops, size)
+    rects = opening_rects(cam, egg.vertices, loops, size)
     for loop in loops:
-        p = cam.project(head.vertices[loop], size)[:, :2]
+        p = cam.project(egg.vertices[loop], size)[:, :2]
         if (p < 0).any() or (p > size).any():
             continue
         assert any(x <= p[:, 0].min() and p[:, 0].max() <= x + w and y <= p[:, 1].min()
@@ -68,13 +68,13 @@ def test_rectangles_hold_the_projected_loops(head):
 
 
 @pytest.mark.parametrize("view", ["front", "three-quarter", "side"])
-def test_two_passes_draw_what_culling_off_draws(gl_ctx, head, view):
+def test_two_passes_draw_what_culling_off_draws(gl_ctx, egg, view):
     """Front faces plus back faces inside the openings equals every face with culling off."""
     from puppeteer.render.camera import Camera
     size = (160, 160)
-    scene = FaceScene(gl_ctx, head)
+    scene = FaceScene(gl_ctx, egg)
     frames = FrameRenderer(gl_ctx, size, samples=4)
-    cam = Camera.preset(view, head.vertices)
+    cam = Camera.preset(view, egg.vertices)
     frames.render(scene, cam)
     fast = np.asarray(frames.read_image(), dtype=int)
 

@@ -18,7 +18,7 @@ import pytest
 from puppeteer.render.camera import Camera
 from puppeteer.render.context import RenderUnavailable
 from puppeteer.render.offscreen import OffscreenRenderer
-from tests.headless import backdrop, foreground, gl_ctx, head, xvfb_display  # noqa: F401
+from tests.headless import backdrop, foreground, gl_ctx, egg, xvfb_display  # noqa: F401
 
 SIZE = (128, 96)
 ROOT = Path(__file__).resolve().parent.parent
@@ -61,7 +61,7 @@ def probe(out: str) -> None:
     np.savez(out, shown=shown, closes=np.array(closes), green=green)
 
 
-def test_window_draws_the_same_frame_as_headless(xvfb_display, head, gl_ctx, tmp_path):
+def test_window_draws_the_same_frame_as_headless(xvfb_display, egg, gl_ctx, tmp_path):
     out = tmp_path / "window.npz"
     result = subprocess.run([sys.executable, "-m", "tests.test_render_window", str(out)], cwd=ROOT,
                             capture_output=True, text=True, timeout=120,
@@ -71,8 +71,8 @@ def test_window_draws_the_same_frame_as_headless(xvfb_display, head, gl_ctx, tmp
     shown = data["shown"].astype(int)
     assert list(data["closes"]) == [False, True]
     assert (data["green"][:, 1] == 255).all() and (data["green"][:, 0] == 0).all()
-    with OffscreenRenderer(head, SIZE, ctx=gl_ctx) as headless:
-        expected = np.asarray(headless.render(view=camera_for(head), gaze=GAZE), dtype=int)
+    with OffscreenRenderer(egg, SIZE, ctx=gl_ctx) as headless:
+        expected = np.asarray(headless.render(view=camera_for(egg), gaze=GAZE), dtype=int)
     assert foreground(shown, backdrop(gl_ctx, SIZE)).mean() > 0.15    # the head is in the window
     assert np.abs(shown - expected).max() <= 2                       # same code, same picture
 
