@@ -1,11 +1,19 @@
 #version 330 core
-// Lays the resolved face layer (premultiplied by coverage: alpha is the fraction of samples the
-// face covered) over the backdrop already in the framebuffer; blending is ONE, ONE_MINUS_SRC_ALPHA.
+// Resolve and composite in one pass: the mean of this pixel's samples of the face (colour
+// premultiplied by coverage, since uncovered samples were cleared to transparent black; alpha
+// the fraction covered), blended over the backdrop already in the framebuffer with
+// ONE, ONE_MINUS_SRC_ALPHA. Same result as resolving face and backdrop samples together.
 
-uniform sampler2D u_layer;
+uniform sampler2DMS u_samples_tex;
+uniform int u_samples;
 
 out vec4 f_colour;
 
 void main() {
-    f_colour = texelFetch(u_layer, ivec2(gl_FragCoord.xy), 0);
+    ivec2 pixel = ivec2(gl_FragCoord.xy);
+    vec4 sum = vec4(0.0);
+    for (int i = 0; i < u_samples; ++i) {
+        sum += texelFetch(u_samples_tex, pixel, i);
+    }
+    f_colour = sum / float(u_samples);
 }

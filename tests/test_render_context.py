@@ -69,3 +69,13 @@ def test_no_multisampling_draws_straight_into_the_resolved_buffer(gl_ctx):
         gl_ctx.clear(0.0, 0.0, 1.0, 1.0)
         assert (target.read_pixels()[..., 2] == 255).all()
         assert isinstance(target.fbo, moderngl.Framebuffer)
+
+
+def test_sampleable_target_exposes_its_samples_and_still_resolves(gl_ctx):
+    with OffscreenTarget(gl_ctx, (16, 8), samples=4, sampleable=True) as target:
+        assert target.colour_texture is not None and target.colour_texture.samples == 4
+        target.fbo.use()
+        gl_ctx.clear(0.0, 0.0, 1.0, 1.0)
+        assert (target.read_pixels()[..., 2] == 255).all()
+    with OffscreenTarget(gl_ctx, (16, 8), samples=4) as plain:
+        assert plain.colour_texture is None

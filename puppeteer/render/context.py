@@ -57,10 +57,13 @@ class OffscreenTarget:
 
     Draw into ``fbo``; ``resolve()`` averages the samples into ``resolved`` (or into another
     framebuffer of the same size, e.g. a window's); ``read_image()`` resolves and reads back.
-    With ``samples`` 0 or 1 there is no multisampling and ``fbo`` is ``resolved`` itself.
+    With ``samples`` 0 or 1 there is no multisampling and ``fbo`` is ``resolved`` itself. With
+    ``sampleable`` the multisampled colour is a texture (``colour_texture``) that a shader can
+    resolve itself (``frame.py`` does, blending as it goes).
     """
 
-    def __init__(self, ctx: moderngl.Context, size: tuple[int, int], samples: int = 4) -> None:
+    def __init__(self, ctx: moderngl.Context, size: tuple[int, int], samples: int = 4,
+                 sampleable: bool = False) -> None:
         width, height = int(size[0]), int(size[1])
         if width < 1 or height < 1:
             raise UserError(f"image size {width}x{height} must be at least 1x1")
@@ -68,15 +71,24 @@ class OffscreenTarget:
         self.size = (width, height)
         self.samples = check_samples(ctx, samples)
         self._owned: list = []
-        self.resolved = self._framebuffer(0)
-        self.fbo = self._framebuffer(self.samples) if self.samples else self.resolved
+        self.resolved, _ = self._framebuffer(0, False)
+        self.colour_texture: moderngl.Texture | None = None
+        if self.samples:
+            self.fbo, self.colour_texture = self._framebuffer(self.samples, sampleable)
+        else:
+            self.fbo = self.resolved
 
-    def _framebuffer(self, samples: int) -> moderngl.Framebuffer:
-        colour = self.ctx.renderbuffer(self.size, 4, samples=samples)
+    def _framebuffer(self, samples: int, sampleable: bool):
+        """A colour+depth framebuffer; with ``sampleable`` the colour is a (multisample) texture
+        that shaders can read sample by sample, else a renderbuffer."""
+        if sampleable:
+            colour = self.ctx.texture(self.size, 4, samples=samples)
+        else:
+            colour = self.ctx.renderbuffer(self.size, 4, samples=samples)
         depth = self.ctx.depth_renderbuffer(self.size, samples=samples)
         fbo = self.ctx.framebuffer(colour, depth)
         self._owned += [fbo, colour, depth]
-        return fbo
+        return fbo, (colour if sampleable else None)
 
     def resolve(self, dst: moderngl.Framebuffer | None = None, rect: Rect | None = None) -> None:
         """Average the samples of ``fbo`` into ``dst`` (default ``resolved``), inside ``rect``.

@@ -9,13 +9,13 @@ frame, so a frame is composed instead:
 2. inside the scissor rectangle around the face's projected bounding box (conservative: the
    screen box of the projected corners holds the projection of everything inside), the
    multisampled buffer is cleared to transparent and the skin and eyes are drawn;
-3. only that rectangle is resolved, into a plain layer whose alpha is the face's coverage of
-   each pixel, and the layer is blended over the backdrop (premultiplied: ONE,
-   ONE_MINUS_SRC_ALPHA).
+3. one shader pass over that rectangle averages each pixel's samples (colour premultiplied by
+   coverage, alpha the fraction of samples the face covered) and blends the result over the
+   backdrop (ONE, ONE_MINUS_SRC_ALPHA): resolve and composite in one go.
 
-Blending the resolved layer over the backdrop gives the same pixel as resolving samples of face
-and backdrop together (both are the coverage-weighted mean), so silhouettes are antialiased
-against the real backdrop, without drawing it into the multisampled buffer at all.
+Blending the averaged samples over the backdrop gives the same pixel as resolving samples of
+face and backdrop together (both are the coverage-weighted mean), so silhouettes are
+antialiased against the real backdrop without drawing it into the multisampled buffer at all.
 """
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ import numpy as np
 from puppeteer.face.eyes import GazePose
 from puppeteer.render.camera import Camera, box_corners
 from puppeteer.render.context import OffscreenTarget, Rect
-from puppeteer.render.programs import load_program
+from puppeteer.render.programs import load_program, set_uniforms
 from puppeteer.render.scene import FaceScene
 
 PAD = 2  # pixels around the projected box: covers the MSAA edge filter and rounding
@@ -58,14 +58,12 @@ class FrameRenderer:
 
     def __init__(self, ctx: moderngl.Context, size: tuple[int, int], samples: int = 4) -> None:
         self.ctx = ctx
-        self.target = OffscreenTarget(ctx, size, samples)
+        self.target = OffscreenTarget(ctx, size, samples, sampleable=True)
         self.size = self.target.size
         self._backdrop: OffscreenTarget | None = None
         self._backdrop_of = None
-        self._layer = ctx.texture(self.size, 4)
-        self._layer_fbo = ctx.framebuffer(self._layer)
         self._composite = load_program(ctx, "background.vert", "composite.frag")
-        self._composite["u_layer"].value = 0
+        set_uniforms(self._composite, u_samples_tex=0, u_samples=max(self.target.samples, 1))
         self._composite_vao = ctx.vertex_array(self._composite, [])
 
     def _backdrop_for(self, scene: FaceScene) -> moderngl.Framebuffer:
@@ -100,16 +98,15 @@ class FrameRenderer:
             scene.draw(camera, fbo, pose, background=False)
         finally:
             fbo.scissor = None
-        self.target.resolve(self._layer_fbo, rect)
-        self._over(dst, rect)
+        self._resolve_over(dst, rect)
         return rect
 
-    def _over(self, dst: moderngl.Framebuffer, rect: Rect) -> None:
-        """Blend the resolved layer over ``dst`` inside ``rect`` (premultiplied alpha)."""
+    def _resolve_over(self, dst: moderngl.Framebuffer, rect: Rect) -> None:
+        """Average the samples inside ``rect`` and blend them over ``dst`` (premultiplied)."""
         dst.use()
         old = dst.scissor
         dst.scissor = rect
-        self._layer.use(0)
+        self.target.colour_texture.use(0)
         self.ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         self.ctx.enable(moderngl.BLEND)
         self.ctx.blend_func = moderngl.ONE, moderngl.ONE_MINUS_SRC_ALPHA
@@ -128,5 +125,5 @@ class FrameRenderer:
         self.target.release()
         if self._backdrop is not None:
             self._backdrop.release()
-        for obj in (self._composite_vao, self._composite, self._layer_fbo, self._layer):
+        for obj in (self._composite_vao, self._composite):
             obj.release()
