@@ -53,8 +53,9 @@ class WallClock:
             wait = self._due - self._monotonic()
             if wait > 0:
                 self._sleep(wait)
-            # A late frame does not make the next ones early (no catch-up bursts).
-            self._due = max(self._due + 1.0 / self.fps, self._monotonic())
+            # The next frame is due one interval after this one starts: a late frame does not
+            # make the next ones early (no catch-up bursts).
+            self._due = max(self._due, self._monotonic()) + 1.0 / self.fps
         self._now = self._monotonic()
         return self._now - self.origin
 

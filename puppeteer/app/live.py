@@ -101,6 +101,7 @@ class LiveApp:
         self.selected: str | None = None
         self.overlay_visible, self.panel_visible, self.help_visible = show.overlay, show.panel, show.help
         self.gui = None
+        self._shown = (False, False, False)
         self.learner = None
         self._quit = False
         self.watcher = FileWatcher(self.watched(show))
@@ -216,20 +217,25 @@ class LiveApp:
         if self.learner is not None and self.learner.error:
             self.messages.say(f"learn failed: {self.learner.error}", "error", key="learn")
             self.learner.error = None
-        if not self.gui_visible:
+        shown = (self.overlay_visible, self.panel_visible, self.help_visible)
+        newly_shown = any(now and not before for now, before in zip(shown, self._shown))
+        self._shown = shown
+        if not any(shown):
             return
         if self.gui is None:
             from puppeteer.app.gui.context import Gui
             self.gui = Gui(self.surface.ctx, scale=max(1.0, self.surface.window_size[1] / 900.0))
+        self.gui.draw(self._build_gui, dt, self.surface.window_size, self.surface.fbo, layout_pass=newly_shown)
+
+    def _build_gui(self) -> None:
         from puppeteer.app.gui.overlay import draw_help, draw_overlay
         from puppeteer.app.gui.panel import draw_panel
-        with self.gui.frame(dt, self.surface.window_size, self.surface.fbo):
-            if self.overlay_visible:
-                draw_overlay(self)
-            if self.panel_visible:
-                draw_panel(self)
-            if self.help_visible:
-                draw_help(self)
+        if self.overlay_visible:
+            draw_overlay(self)
+        if self.panel_visible:
+            draw_panel(self)
+        if self.help_visible:
+            draw_help(self)
 
     # -- running -----------------------------------------------------------------------------
     def quit(self) -> None:

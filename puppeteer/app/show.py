@@ -181,7 +181,7 @@ def default_mapping_for(url: str) -> Path | None:
 
 def load_show(path: Path | str, space: ControlSpace | None = None) -> Show:
     """Read and validate a show file; UserError with ``file:line`` for the first problem."""
-    from puppeteer.inputs.open import parse_url
+    from puppeteer.inputs.open import SCHEMES, parse_url
     from puppeteer.mapping.space import mapping_space
     path = Path(path)
     space = space or mapping_space()
@@ -239,7 +239,9 @@ def load_show(path: Path | str, space: ControlSpace | None = None) -> Show:
                               None, "device", i)
         url = _typed(dev["url"], str, "url", where, "url", "device", i)
         try:
-            parse_url(url)
+            scheme, _, _ = parse_url(url)
+            if scheme not in SCHEMES:
+                raise UserError(f"unknown input scheme {scheme!r} in {url!r}; valid: {', '.join(SCHEMES)}")
         except UserError as exc:
             raise where.error(str(exc), "url", "device", i) from None
         if "mapping" in dev:

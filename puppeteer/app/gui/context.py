@@ -13,7 +13,6 @@ it stays legible on a 1080p stage monitor and in a 720p stream.
 from __future__ import annotations
 
 import os
-from contextlib import contextmanager
 
 import imgui_bundle
 from imgui_bundle import imgui
@@ -107,24 +106,29 @@ class Gui:
         return bool(imgui.get_io().want_text_input)
 
     # -- one frame -------------------------------------------------------------------------
-    @contextmanager
-    def frame(self, dt: float, window_size: tuple[int, int], fbo):
-        """``with gui.frame(dt, size, fbo): <widgets>`` draws them over ``fbo`` at the end."""
+    def draw(self, build, dt: float, window_size: tuple[int, int], fbo, layout_pass: bool = False) -> None:
+        """Run ``build()`` (the widget calls) as one ImGui frame and draw it over ``fbo``.
+
+        ImGui sizes an auto-resizing window on the frame it first appears and shows it from the
+        next one; ``layout_pass`` runs one undrawn frame first, so a window that has just been
+        switched on is in the very frame that follows (a one-frame screenshot has its overlay).
+        """
         imgui.set_current_context(self.context)
         io = imgui.get_io()
         io.display_size = imgui.ImVec2(float(window_size[0]), float(window_size[1]))
         fb_w, fb_h = fbo.size
         io.display_framebuffer_scale = imgui.ImVec2(fb_w / max(1, window_size[0]), fb_h / max(1, window_size[1]))
-        io.delta_time = dt if dt > 0 else 1e-3
-        imgui.new_frame()
-        if self.font is not None:
-            imgui.push_font(self.font, FONT_PX * self.scale)
-        try:
-            yield
-        finally:
+        for passes_left in ((1, 0) if layout_pass else (0,)):
+            io.delta_time = dt if dt > 0 and not passes_left else 1e-3
+            imgui.new_frame()
             if self.font is not None:
-                imgui.pop_font()
-            imgui.render()
+                imgui.push_font(self.font, FONT_PX * self.scale)
+            try:
+                build()
+            finally:
+                if self.font is not None:
+                    imgui.pop_font()
+                imgui.render()
         self.renderer.render(imgui.get_draw_data(), fbo)
 
     def release(self) -> None:

@@ -1,0 +1,172 @@
+"""The live app offscreen, end to end in one process: a simulated controller drives the face
+through the real adapter and mapping, keys fire actions, the overlay and panel draw, hot reload
+keeps the old show on a broken file, MIDI learn writes the mapping."""
+
+import time
+
+import numpy as np
+import pytest
+
+from puppeteer.app.surface import read_image
+from puppeteer.inputs.events import ControlEvent
+from puppeteer.render.window import WindowInput
+from tests.headless import gl_ctx  # noqa: F401
+from tests.live_support import SIZE, make_app, pixels, settle, write_show
+
+
+@pytest.fixture
+def app_factory(gl_ctx, tmp_path, sim):
+    apps = []
+
+    def make(script=None, extra=""):
+        app = make_app(write_show(tmp_path, script, extra), gl_ctx)
+        apps.append(app)
+        assert app.devices.wait_connected(5.0) == []
+        return app
+    yield make
+    for app in apps:
+        app.close()
+        app.surface.close()
+
+
+def key(name, mods=frozenset()):
+    return WindowInput("key", name, "press", mods)
+
+
+def test_simulated_fader_drives_the_mapped_muscle(app_factory):
+    app = app_factory(["0.0 fader1 1.0", "0.05 fader4 0.5"])
+    settle(app, 2)
+    assert app.state.get("zygomatic_major_left") == pytest.approx(1.0)
+    assert app.state.get("jaw_open") == pytest.approx(0.5, abs=0.01)
+    assert app.stats.summary().latency_events >= 2
+    assert app.devices.rows()[0][:2] == ("sim faders", "connected")
+
+
+def test_keys_fire_actions_and_quit_needs_two_presses(app_factory):
+    app = app_factory([])
+    app.loop.step()
+    inject = app.surface.inject
+    inject(key("p"))
+    assert app.panel_visible
+    app.presets.ease = 0.0
+    inject(key("1"))                                     # the first preset
+    app.loop.step()
+    assert app.presets.active == "smile" and app.state.get("zygomatic_major_left") == pytest.approx(0.9)
+    inject(key("0"))
+    app.loop.step()
+    assert app.state.as_dict() == {}
+    inject(key("r"))
+    assert "recording unavailable" in app.messages.get("record").text
+    inject(key("b"))
+    app.loop.step()
+    assert app.blink.count == 1
+    inject(key("escape"))
+    assert not app._quit and "press again" in app.messages.get("quit").text
+    inject(key("escape"))
+    assert app._quit
+
+
+def test_overlay_and_panel_are_drawn_and_toggle(app_factory):
+    app = app_factory([])
+    app.overlay_visible = False
+    app.loop.step()
+    bare = pixels(app)
+    app.surface.inject(key("o"))
+    app.loop.step()
+    with_overlay = pixels(app)
+    changed = np.abs(with_overlay - bare).max(axis=2) > 30
+    rows, cols = np.nonzero(changed)
+    assert changed.sum() > 2000 and cols.mean() < SIZE[0] / 2 and rows.min() < 40   # top left
+    app.surface.inject(key("o"))
+    app.surface.inject(key("p"))
+    app.loop.step()
+    panel = np.abs(pixels(app) - bare).max(axis=2) > 30
+    assert np.nonzero(panel)[1].mean() > SIZE[0] / 2                                  # right side
+
+
+def test_panel_slider_and_learn_write_the_mapping(app_factory, tmp_path):
+    app = app_factory([])
+    app.loop.step()
+    app.set_from_panel("mentalis", 0.7)
+    app.loop.step()
+    assert app.state.get("mentalis") == pytest.approx(0.7)
+    app.learn("mentalis")
+    assert "move a control for mentalis" in app.messages.get("learn").text
+    device = app.devices.devices[0].source.device.name
+    t = time.monotonic()
+    for v in (0.0, 0.6):                                  # knob 6 travels more than the threshold
+        app.queue.put(ControlEvent(device, "cc:1:21", round(v * 127), v, t))
+    app.loop.step()
+    assert app.learn_path == tmp_path / "rig.toml"       # the show's only (own) mapping file
+    text = app.learn_path.read_text()
+    assert 'control = "knob6"' in text and 'target = "mentalis"' in text
+    assert "learned" in app.messages.get("learn").text
+    app.queue.put(ControlEvent(device, "cc:1:21", 127, 1.0, time.monotonic()))
+    app.loop.step()
+    assert app.state.get("mentalis") == pytest.approx(1.0)
+
+
+def test_hot_reload_keeps_the_old_show_on_a_broken_file_and_applies_the_fixed_one(app_factory, tmp_path):
+    app = app_factory([])
+    app.loop.step()
+    show = tmp_path / "show.toml"
+    good = show.read_text()
+    show.write_text(good + "\n[presets.oops]\njaw_opn = 1\n")
+    app.loop.step()
+    message = app.messages.get("show")
+    assert message is not None and message.level == "error"
+    assert f"{show}:" in message.text and "jaw_opn" in message.text and "keeping the previous show" in message.text
+    assert app.presets.names() == ["smile"]
+    app.loop.step()
+    assert app.messages.get("show") is not None                           # stays until fixed
+    show.write_text(good + "\n[presets.wide]\njaw_open = 1\n")
+    app.loop.step()
+    assert app.messages.get("show") is None
+    assert app.presets.names() == ["smile", "wide"] and app.keys.action_for("2") == "preset:wide"
+    assert app.devices.devices[0].source.status == "connected"            # same URL: kept running
+
+
+def test_broken_mapping_keeps_playing_the_old_one(app_factory, tmp_path):
+    app = app_factory([])
+    app.loop.step()
+    (tmp_path / "rig.toml").write_text('[[map]]\ncontrol = "fader1"\ntarget = "zygomatic_majr_left"\n')
+    app.loop.step()
+    assert "zygomatic_majr_left" in app.messages.get("mapping").text
+    assert len(app.engine.bindings) == 3
+
+
+def test_screenshot_key_writes_a_png(app_factory, tmp_path):
+    app = app_factory([], extra=f'\n[screenshot]\nfolder = "{tmp_path / "shots"}"\n')
+    app.loop.step()
+    app.surface.inject(key("s"))
+    app.loop.step()
+    shots = list((tmp_path / "shots").glob("puppeteer-*.png"))
+    assert len(shots) == 1 and "screenshot saved" in app.messages.get("screenshot").text
+    from PIL import Image
+    assert Image.open(shots[0]).size == SIZE
+
+
+def test_device_loss_is_on_screen(app_factory):
+    app = app_factory([])
+    app.loop.step()
+    source = app.devices.devices[0].source
+    source.device.unplug()
+    assert source.wait_until(lambda: source.status == "lost", 5.0)
+    app.loop.step()
+    assert "sim faders lost" in app.messages.get(f"device:{app.devices.devices[0].spec.url}").text
+
+
+def test_mouse_drag_orbits_and_wheel_zooms(app_factory):
+    app = app_factory([])
+    app.loop.step()
+    cam = app.loop.camera
+    az, dist = cam.azimuth, cam.distance
+    inject = app.surface.inject
+    inject(WindowInput("button", "left", "press", x=200.0, y=130.0))
+    inject(WindowInput("cursor", x=260.0, y=130.0))
+    inject(WindowInput("button", "left", "release", x=260.0, y=130.0))
+    assert cam.azimuth == pytest.approx(az - 60 * 0.3)
+    inject(WindowInput("scroll", x=0.0, y=2.0))
+    assert cam.distance < dist
+    inject(key("c"))
+    assert app.loop.camera.azimuth == pytest.approx(az)
