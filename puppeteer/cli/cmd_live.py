@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import logging
 import sys
 from pathlib import Path
 
@@ -79,12 +80,9 @@ def _show(args: argparse.Namespace):
 
 
 def _surface(args: argparse.Namespace, show):
-    from puppeteer.app.surface import OffscreenSurface, WindowSurface, display_available
+    from puppeteer.app.surface import OffscreenSurface, WindowSurface
     if args.offscreen:
         return OffscreenSurface(show.size)
-    if not display_available():
-        raise UserError("no display (DISPLAY is not set): cannot open a window; "
-                        "run with --offscreen to draw into a headless context")
     from puppeteer.render.context import RenderUnavailable
     try:
         return WindowSurface(show.size, title=show.title, vsync=show.vsync,
@@ -93,28 +91,49 @@ def _surface(args: argparse.Namespace, show):
         raise UserError(f"{exc}; or run with --offscreen") from None
 
 
+class _LiveLines(logging.Handler):
+    """The overlay's messages, also as lines on stderr (a headless run keeps the story)."""
+
+    def emit(self, record: logging.LogRecord) -> None:
+        if record.name == "puppeteer.live":
+            print(f"puppeteer live: {record.getMessage()}", file=sys.stderr)
+
+
 def run(args: argparse.Namespace) -> int:
     if args.frames is not None and args.frames < 1:
         raise UserError(f"--frames must be at least 1, got {args.frames}")
     if args.screenshot and args.frames is None:
         raise UserError("--screenshot needs --frames N (the last of N frames is written)")
+    screenshot = Path(args.screenshot) if args.screenshot else None
+    if screenshot is not None and not screenshot.parent.is_dir():
+        raise UserError(f"cannot write screenshot {str(screenshot)!r}: no folder {str(screenshot.parent)!r}")
+    from puppeteer.app.surface import display_available
+    if not args.offscreen and not display_available():
+        raise UserError("no display (DISPLAY is not set): cannot open a window; "
+                        "run with --offscreen to draw into a headless context")
+    logger = logging.getLogger("puppeteer")
+    handler = _LiveLines(logging.WARNING)
+    logger.addHandler(handler)
+    try:
+        return _perform(args, screenshot)
+    finally:
+        logger.removeHandler(handler)
+
+
+def _perform(args: argparse.Namespace, screenshot: Path | None) -> int:
     show, notes = _show(args)
-    for line in notes:
-        print(f"puppeteer live: {line}", file=sys.stderr)
     surface = _surface(args, show)
     from puppeteer.app.live import LiveApp
     app = None
     try:
         app = LiveApp(show, surface)
+        if args.frames is None or args.frames >= 40:
+            app.stats.warmup = 10          # start-up frames (shader compiles, first events) aside
         for line in notes:
             app.messages.say(line, "warning", key=f"note:{line}", ttl=10.0)
         if args.frames is not None and app.devices.devices:
-            missing = app.devices.wait_connected(WAIT_DEVICES)
-            for label in missing:
-                print(f"puppeteer live: {label} did not connect within {WAIT_DEVICES:g} s", file=sys.stderr)
-        screenshot = Path(args.screenshot) if args.screenshot else None
-        if screenshot is not None and screenshot.parent and not screenshot.parent.exists():
-            raise UserError(f"cannot write screenshot {str(screenshot)!r}: folder {str(screenshot.parent)!r} does not exist")
+            for label in app.devices.wait_connected(WAIT_DEVICES):
+                app.messages.say(f"{label} did not connect within {WAIT_DEVICES:g} s", "warning")
         app.run(args.frames, screenshot)
     except KeyboardInterrupt:
         pass

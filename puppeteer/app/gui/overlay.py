@@ -9,6 +9,8 @@ over it still orbits the camera. The help overlay lists the keys and mouse gestu
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 from imgui_bundle import imgui
 
 GREEN = imgui.ImVec4(0.45, 0.9, 0.45, 1.0)
@@ -60,6 +62,20 @@ def draw_overlay(app) -> None:
     imgui.end()
 
 
+@lru_cache(maxsize=1024)
+def control_label(device: str, control: str) -> str:
+    """'fader1 (nanokontrol2)' when a profile knows the port, else the address and port."""
+    from puppeteer.inputs import profiles
+    try:
+        profile = profiles.match_port(device)
+    except Exception:   # a profile folder problem must not take the overlay down
+        profile = None
+    name = profile.name_of(control) if profile is not None else None
+    if name:
+        return f"{name}  ({profile.name})"
+    return f"{control}  ({device[:24]})"
+
+
 def _controls(app) -> None:
     engine = app.engine
     if engine is None or not engine.activity:
@@ -73,7 +89,7 @@ def _controls(app) -> None:
             imgui.separator()
         imgui.progress_bar(min(1.0, max(0.0, float(value))), BAR, f"{value:.2f}")
         imgui.same_line()
-        imgui.text(f"{control}  ({device})")
+        imgui.text(control_label(device, control))
         shown += 1
 
 

@@ -14,7 +14,7 @@ from imgui_bundle import imgui
 
 from puppeteer.app.gui.overlay import AMBER, GREY
 
-WIDTH = 380.0
+WIDTH = 440.0
 GROUPS = (("vector", "Muscles"), ("lips", "Mouth"), ("jaw", "Mouth"), ("gaze", "Eyes"),
           ("eyelid", "Eyes"), ("sphincter", "Eyes"), ("blink", "Eyes"))
 
@@ -47,7 +47,7 @@ def draw_panel(app) -> None:
     armed = learner.armed_for[0] if learner is not None and learner.armed else None
     state = app.state
     for title, controls in groups(state.space):
-        if imgui.collapsing_header(title, imgui.TreeNodeFlags_.default_open if title != "Muscles" else 0):
+        if imgui.collapsing_header(title, imgui.TreeNodeFlags_.default_open):
             for control in controls:
                 _slider(app, control.name, control.low, control.high, armed)
     expressions = state.space.expressions
@@ -63,17 +63,16 @@ def draw_panel(app) -> None:
 
 def _slider(app, target: str, low: float, high: float, armed: str | None, label: str | None = None) -> None:
     imgui.push_id(target)
-    if app.learner is not None:
-        if armed == target:
-            imgui.push_style_color(imgui.Col_.button, AMBER)
-            pressed = imgui.small_button("move!")
-            imgui.pop_style_color()
-            if pressed:
-                app.cancel_learn()
-        elif imgui.small_button("learn"):
-            app.learn(target)
-        imgui.same_line()
-    imgui.set_next_item_width(WIDTH * 0.42)
+    if armed == target:
+        imgui.push_style_color(imgui.Col_.button, AMBER)
+        pressed = imgui.small_button("move!")
+        imgui.pop_style_color()
+        if pressed:
+            app.cancel_learn()
+    elif imgui.small_button("learn"):
+        app.act(f"learn:{target}", "panel")
+    imgui.same_line()
+    imgui.set_next_item_width(WIDTH * 0.36)
     value = app.state.get(target)
     changed, value = imgui.slider_float("##v", value, low, high, "%.2f")
     if changed:

@@ -137,10 +137,11 @@ class ImguiRenderer:
     def _upload(self, commands) -> None:
         vsize = commands.vtx_buffer.size() * imgui.VERTEX_SIZE
         isize = commands.idx_buffer.size() * imgui.INDEX_SIZE
-        if vsize > self.vbo.size:
-            self.vbo.orphan(max(vsize, 2 * self.vbo.size))
-        if isize > self.ibo.size:
-            self.ibo.orphan(max(isize, 2 * self.ibo.size))
+        # Fresh storage for every list: overwriting a buffer that earlier draws of this frame
+        # still read would make the driver finish them first (on llvmpipe: rasterise the whole
+        # frame so far, once per list). Orphaning hands the old storage to those draws instead.
+        self.vbo.orphan(max(vsize, self.vbo.size))
+        self.ibo.orphan(max(isize, self.ibo.size))
         # Straight from ImGui's arrays: a ctypes view of its memory, no Python-side copy.
         self.vbo.write((ctypes.c_char * vsize).from_address(commands.vtx_buffer.data_address()))
         self.ibo.write((ctypes.c_char * isize).from_address(commands.idx_buffer.data_address()))
