@@ -15,7 +15,7 @@
 
 in vec3 in_position;
 in vec3 in_normal;
-in vec3 in_tint;        // lip weight, brow weight (FaceMesh.tint), flush weight (complexion.py)
+in vec4 in_tint;        // lip weight, brow across, brow beyond (FaceMesh.tint), flush weight (complexion.py)
 
 uniform mat4 u_view_proj;
 uniform vec3 u_skin;        // linear albedos
@@ -27,7 +27,9 @@ uniform float u_roughness;  // GGX roughness of skin
 uniform float u_specular;   // specular strength
 uniform float u_rim;        // rim strength
 
-out vec4 v_shade;       // rgb: linear radiance; a: |n.v| (shades the inside of the head)
+out vec4 v_shade;       // rgb: linear radiance of the skin; a: |n.v| (shades the inside of the head)
+out vec3 v_brow_shade;  // linear radiance with the brow's albedo
+out vec2 v_brow;        // brow coordinates: the band is drawn per pixel where their length < 1
 
 float ggx_specular(vec3 n, vec3 v, vec3 l, float rough) {
     float n_dot_l = max(dot(n, l), 0.0);
@@ -47,23 +49,31 @@ float ggx_specular(vec3 n, vec3 v, vec3 l, float rough) {
 void main() {
     vec3 n = normalize(in_normal);
     vec3 v = normalize(u_camera_pos - in_position);
-    vec3 albedo = mix(mix(mix(u_skin, u_flush, in_tint.z), u_lip, in_tint.x), u_brow, in_tint.y);
-    float rough = mix(mix(u_roughness, 0.35, in_tint.x), 0.8, in_tint.y);
-    float spec = u_specular * (1.0 + 0.6 * in_tint.x - 0.8 * in_tint.y);
+    vec3 albedo = mix(mix(u_skin, u_flush, in_tint.w), u_lip, in_tint.x);
+    float brow = 1.0 - smoothstep(0.6, 1.0, length(in_tint.yz));
+    float rough = mix(mix(u_roughness, 0.35, in_tint.x), 0.8, brow);
+    float spec = u_specular * (1.0 + 0.6 * in_tint.x - 0.8 * brow);
 
-    vec3 colour = albedo * hemisphere(n);
+    // Light arriving (diffuse, without albedo) and reflected specularly, so that the skin and
+    // the brow radiance share one evaluation of the lights.
+    vec3 diffuse = hemisphere(n);
+    vec3 specular = vec3(0.0);
     for (int i = 0; i < 2; ++i) {   // key and fill wrap around the terminator
         vec3 l = u_light_dir[i];
         vec3 wrapped = clamp((vec3(dot(n, l)) + u_wrap) / (1.0 + u_wrap), 0.0, 1.0);
-        colour += u_light_colour[i] * (albedo * wrapped * wrapped + spec * ggx_specular(n, v, l, rough));
+        diffuse += u_light_colour[i] * wrapped * wrapped;
+        specular += u_light_colour[i] * ggx_specular(n, v, l, rough);
     }
     // The back light only grazes the edges it can reach (plain Lambert), plus the rim.
     vec3 lb = u_light_dir[2];
-    colour += u_light_colour[2] * (albedo * max(dot(n, lb), 0.0) + spec * ggx_specular(n, v, lb, rough));
+    diffuse += u_light_colour[2] * max(dot(n, lb), 0.0);
+    specular += u_light_colour[2] * ggx_specular(n, v, lb, rough);
     float edge = 1.0 - clamp(dot(n, v), 0.0, 1.0);
     float back = clamp(dot(n, lb) + 0.4, 0.0, 1.0);
-    colour += u_rim * edge * edge * edge * back * u_light_colour[2] * mix(vec3(1.0), 2.0 * albedo, 0.4);
+    vec3 rim = u_rim * edge * edge * edge * back * u_light_colour[2];
 
-    v_shade = vec4(colour, abs(dot(n, v)));
+    v_shade = vec4(albedo * diffuse + spec * specular + rim * mix(vec3(1.0), 2.0 * albedo, 0.4), abs(dot(n, v)));
+    v_brow_shade = u_brow * diffuse + spec * specular + rim * mix(vec3(1.0), 2.0 * u_brow, 0.4);
+    v_brow = in_tint.yz;
     gl_Position = u_view_proj * vec4(in_position, 1.0);
 }

@@ -57,8 +57,9 @@ def egg_head(rings: int = 64, segments: int = 96, eyeball_radius: float = 1.2) -
     x, y, z = vertices.T
     front = z > 0
     lip = front * np.exp(-((x / 2.6) ** 4) - ((y - MOUTH_Y) / 0.8) ** 2)
-    brow = front * np.exp(-(((np.abs(x) - EYE_X) / 1.6) ** 4) - ((y - EYE_Y - 1.6) / 0.35) ** 2)
-    tint = np.stack([lip, brow], -1).astype(np.float32)
+    across = (y - EYE_Y - 1.6) / 0.35                        # brow coordinates (FaceMesh.tint)
+    beyond = np.maximum(np.abs(np.abs(x) - EYE_X) - 1.6, 0) / 0.4 + 4.0 * (1 - front)
+    tint = np.clip(np.stack([lip, across, beyond], -1), -4, 4).astype(np.float32)
     n = len(vertices)
     eye_z = surface_z(EYE_X, EYE_Y) - eyeball_radius - 0.45   # wholly inside the curved shell
     landmarks = {

@@ -134,7 +134,9 @@ def test_level_of_detail_is_the_same_face(head, lod, low, high):
     d, _ = cKDTree(big.vertices).query(head.vertices)
     assert d.max() < 1e-9
     shape = HeadShape(head_params())
-    away_from_seam = np.abs(big.vertices[:, 1] - head.landmarks["upper_lip_inner"][1]) > 0.8
-    # (lid and lip loop vertices sit on the face height field, within the skull blend of it)
-    assert np.abs(shape.field(big.vertices[away_from_seam])).max() < 0.05
+    v = big.vertices[np.abs(big.vertices[:, 1] - head.landmarks["upper_lip_inner"][1]) > 0.8]
+    # each vertex is on the head's implicit surface, or (lid and lip loops) on the face height field
+    on_surface = np.abs(shape.field(v)) < 1e-3
+    on_face = np.abs(v[:, 2] - shape.face_height(v[:, 0], v[:, 1])) < 1e-6
+    assert np.all(on_surface | on_face)
     assert np.median(np.abs(shape.field(big.vertices))) < 1e-4

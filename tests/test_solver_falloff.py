@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from puppeteer.face import reference
-from puppeteer.face.mesh import FaceMesh
+from puppeteer.face.mesh import FaceMesh, plain_tint
 from puppeteer.face.muscles import muscles_from_dict
 from puppeteer.face.rig import FaceRig
 from puppeteer.face.waters import zone_distance
@@ -23,7 +23,7 @@ def point_cloud(points) -> FaceMesh:
     points = np.asarray(points, dtype=np.float64)
     n = len(points)
     return FaceMesh(vertices=points, triangles=np.zeros((0, 3), np.int32), region=np.ones(n, np.int8),
-                    subregions={}, tint=np.zeros((n, 2), np.float32))
+                    subregions={}, tint=plain_tint(n))
 
 
 def displacement(points):

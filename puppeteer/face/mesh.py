@@ -31,6 +31,14 @@ REGIONS: dict[int, str] = {
 }
 REGION_NUMBER: dict[str, int] = {name: n for n, name in REGIONS.items()}
 SUBREGIONS = ("lower_lip", "upper_lip", "eyebrows")
+NO_BROW = 4.0   # a brow coordinate this large is plain skin
+
+
+def plain_tint(n: int) -> np.ndarray:
+    """(n, 3) tint of a mesh with neither lips nor brows marked."""
+    tint = np.zeros((n, 3), dtype=np.float32)
+    tint[:, 1:] = NO_BROW
+    return tint
 
 
 @dataclass(frozen=True)
@@ -42,7 +50,9 @@ class FaceMesh:
         triangles: (M, 3) int32 vertex indices, counter-clockwise from outside.
         region: (N,) int8 region number 1..11 of each vertex, non-decreasing.
         subregions: name -> (N,) bool mask, for "lower_lip", "upper_lip", "eyebrows".
-        tint: (N, 2) float32 lip and brow tint weights in 0..1 for the skin shader.
+        tint: (N, 3) float32 for the skin shader: lip weight in 0..1, and the two brow
+            coordinates (across, beyond the ends; a pixel is brow where their length is < 1,
+            see head/regions.py brow_tint). ``plain_tint(n)`` is skin everywhere.
         landmarks: name -> (3,) float64 named points (eye centres, mouth corners, ...).
         lod: level of detail this mesh was built at (0 is the paper's density).
     """

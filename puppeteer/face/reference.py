@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from puppeteer.face.mesh import REGIONS, FaceMesh, SUBREGIONS
+from puppeteer.face.mesh import REGIONS, FaceMesh, SUBREGIONS, plain_tint
 from puppeteer.face.muscles import MuscleSet
 
 
@@ -130,7 +130,7 @@ def synthetic_face(nx: int = 16, ny: int = 14, width: float = 14.0, height: floa
     subregions = {name: np.zeros(len(order), dtype=bool) for name in SUBREGIONS}
     subregions["lower_lip"] = np.isin(region, (1, 6)) & (pts[order, 1] > ys[1])
     return FaceMesh(vertices=pts[order].astype(np.float64), triangles=new_index[tris].astype(np.int32),
-                    region=region, subregions=subregions, tint=np.zeros((len(order), 2), np.float32),
+                    region=region, subregions=subregions, tint=plain_tint(len(order)),
                     landmarks={}, lod=lod)
 
 

@@ -21,7 +21,7 @@ import numpy as np
 from puppeteer.errors import UserError, unknown_name
 from puppeteer.face import geometry, solver
 from puppeteer.face.controls import FaceState
-from puppeteer.face.mesh import REGION_NUMBER, FaceMesh
+from puppeteer.face.mesh import REGION_NUMBER, FaceMesh, plain_tint
 from puppeteer.face.muscles import MuscleSet, default_muscles, muscles_from_dict
 from puppeteer.face.solver import DEFAULT_DC, Stage
 from puppeteer.face.waters import MuscleStage
@@ -164,7 +164,7 @@ def rig_from_document(doc: dict, source: str = "<rig json>") -> FaceRig:
         subregions[name] = np.zeros(len(vertices), dtype=bool)
         subregions[name][np.array(idx, dtype=np.intp)] = True
     mesh = FaceMesh(vertices=vertices, triangles=np.array(doc["mesh"]["triangles"], dtype=np.int32).reshape(-1, 3),
-                    region=region, subregions=subregions, tint=np.zeros((len(vertices), 2), np.float32),
+                    region=region, subregions=subregions, tint=plain_tint(len(vertices)),
                     landmarks={k: np.array(v, dtype=np.float64) for k, v in doc.get("landmarks", {}).items()},
                     lod=int(doc["mesh"].get("lod", 0)))
     table = {m["name"]: {k: v for k, v in m.items() if k != "name"} for m in doc["muscles"]}

@@ -53,13 +53,13 @@ class FaceRenderer:
         self.program = load_program(ctx, "skin.vert", "skin.frag")
         self._dynamic = np.zeros((self.n_vertices, 6), dtype=np.float32)
         self.vbo = ctx.buffer(reserve=self._dynamic.nbytes, dynamic=True)
-        tint = np.asarray(mesh.tint, dtype=np.float32).reshape(self.n_vertices, 2)
+        tint = np.asarray(mesh.tint, dtype=np.float32).reshape(self.n_vertices, 3)
         flush = flush_weights(mesh.vertices, mesh.landmarks)
         self.tint = ctx.buffer(np.ascontiguousarray(np.c_[tint, flush], dtype=np.float32).tobytes())
         self.ibo = ctx.buffer(np.ascontiguousarray(self.triangles, dtype=np.int32).tobytes())
         self.vao = ctx.vertex_array(
             self.program,
-            [(self.vbo, "3f 3f", "in_position", "in_normal"), (self.tint, "3f", "in_tint")],
+            [(self.vbo, "3f 3f", "in_position", "in_normal"), (self.tint, "4f", "in_tint")],
             index_buffer=self.ibo, index_element_size=4)
         self.interior = load_program(ctx, "interior.vert", "interior.frag")
         self.interior_vao = ctx.vertex_array(

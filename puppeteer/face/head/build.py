@@ -16,6 +16,7 @@ import numpy as np
 from scipy.spatial import ConvexHull, cKDTree
 
 from puppeteer.face.head import loops as L
+from puppeteer.face.head.flips import delaunay_flips
 from puppeteer.face.head.regions import assign_regions, lip_tint, brow_tint
 from puppeteer.face.head.sampling import fibonacci_sphere, poisson_half, spacing
 from puppeteer.face.head.shape import HeadShape
@@ -134,6 +135,7 @@ def build_base(params: dict) -> dict:
     # use the lifted loop positions' xy (the cast keeps them where they were authored)
     tri = _remove_holes(tri, xy, [(is_eye0 & (side < 0), hole_r), (is_eye0 & (side > 0), hole_l),
                                   (is_lens, ml.hole)])
+    tri = delaunay_flips(verts, tri, keep=labels["kind"] > 0)
     return {"shape": shape, "vertices": verts, "dirs": dirs, "triangles": tri, "labels": labels,
             "eye_holes": (hole_r, hole_l), "lens": ml.hole}
 
@@ -202,8 +204,8 @@ def build(params: dict, lod: int = 0) -> FaceMesh:
     param_xy = verts[:, :2].copy()
     verts = close_seam(shape, verts, params)
     region, sub = assign_regions(shape, param_xy, verts, labels, params)
-    tint = np.stack([lip_tint(shape, param_xy, verts, labels, params),
-                     brow_tint(shape, param_xy, verts, params)], axis=1).astype(np.float32)
+    tint = np.column_stack([lip_tint(shape, param_xy, verts, labels, params),
+                            brow_tint(shape, param_xy, verts, params)]).astype(np.float32)
     order = np.lexsort((verts[:, 0], -verts[:, 1], region))
     rank = np.empty_like(order)
     rank[order] = np.arange(len(order))

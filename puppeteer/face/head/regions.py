@@ -14,7 +14,7 @@ import numpy as np
 
 from puppeteer.face.head import loops as L
 from puppeteer.face.head.shape import HeadShape
-from puppeteer.face.mesh import REGION_NUMBER
+from puppeteer.face.mesh import NO_BROW, REGION_NUMBER
 
 
 def _side_number(base: str, x: np.ndarray) -> np.ndarray:
@@ -109,12 +109,21 @@ def lip_tint(shape: HeadShape, xy, verts, labels, params) -> np.ndarray:
 
 
 def brow_tint(shape: HeadShape, xy, verts, params) -> np.ndarray:
-    """Density of brow hair: a band above each eye, thick near the nose, tapering outwards."""
+    """(N, 2) brow coordinates: across the band (0 on its centre line, +-1 at its edges) and
+    beyond its ends (0 along the brow, 1 a taper length past an end).
+
+    Coordinates, not weights, so the shader draws the brow's edge per pixel from their
+    interpolated values (length < 1 is brow): a crisp, smooth edge whatever the vertex spacing,
+    where a per-vertex weight would blur into a zig-zag. Both are continuous everywhere; away from
+    the front of the face ``beyond`` rises to NO_BROW.
+    """
     b = params["brows"]
-    x, y = xy[:, 0], xy[:, 1]
+    x, y, z = xy[:, 0], xy[:, 1], verts[:, 2]
     ax = np.abs(x)
     by = shape.brow_y(np.clip(ax, 0.4, 6.0)) + b["lift"]
-    half = brow_half_thickness(ax, b)
-    across = np.clip(1 - (np.abs(y - by) / np.maximum(half, 1e-3)) ** 2, 0, 1)
-    along = np.clip((ax - b["inner_x"]) / 0.35, 0, 1) * np.clip((b["outer_x"] - ax) / 0.5, 0, 1)
-    return np.sqrt(across) * along * (verts[:, 2] > 0) * b["density"]
+    half = brow_half_thickness(np.clip(ax, b["inner_x"], b["outer_x"]), b)
+    across = (y - by) / np.maximum(half, 1e-3)
+    beyond = np.maximum(np.maximum(b["inner_x"] - ax, 0) / 0.25, np.maximum(ax - b["outer_x"], 0) / 0.45)
+    beyond = np.maximum(beyond, np.clip((1.5 - z) * 2.0, 0, None))
+    out = np.stack([across, beyond], axis=1) / b["density"]
+    return np.clip(out, -NO_BROW, NO_BROW)

@@ -143,8 +143,9 @@ class HeadShape:
 
         # nose
         n = P["nose"]
-        yn = np.clip(y, -1.8, 3.6)
-        inside = (y > -1.8) & (y < 3.6)
+        y_lo, y_hi = self.nose_height.x[0], self.nose_height.x[-1]   # the height is 0 at both ends
+        yn = np.clip(y, y_lo, y_hi)
+        inside = (y > y_lo) & (y < y_hi)
         nw = self.nose_width(yn)
         h = h + np.where(inside, np.maximum(self.nose_height(yn), 0) * np.exp(-(x / nw) ** 2 * 1.4), 0.0)
         tx, ty, th, trx, try_ = n["tip"]
@@ -192,7 +193,7 @@ class HeadShape:
             r_out = np.sqrt((dx / (hl + e["blend_outer"])) ** 2 + (dy / (hv + e["blend_outer"])) ** 2)
             wgt = np.clip((1 - r_out) / np.maximum((1 - r_out) + (r_in - 1), 1e-9), 0, 1)
             wgt = np.where(r_in <= 1, 1.0, np.where(r_out >= 1, 0.0, wgt))
-            wgt = wgt * wgt * (3 - 2 * wgt) * np.clip(q / 0.15, 0, 1)
+            wgt = wgt * wgt * (3 - 2 * wgt) * np.clip(q / 0.5, 0, 1)
             h = h * (1 - wgt) + lz * wgt
             t = np.clip(0.5 * (1 - (ex - x) * eye.side / e["half_length"]), 0, 1)
             up = eye.margin(t, upper=True)[..., 1]
