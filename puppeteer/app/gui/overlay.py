@@ -20,8 +20,8 @@ GREY = imgui.ImVec4(0.75, 0.75, 0.75, 1.0)
 STATUS_COLOUR = {"connected": GREEN, "lost": RED, "connecting": AMBER, "closed": GREY}
 LEVEL_COLOUR = {"error": RED, "warning": AMBER, "info": GREY}
 RECENT = 3.0          # seconds a moved control stays listed
-MAX_CONTROLS = 8
-MAX_TARGETS = 10
+MAX_CONTROLS = 6
+MAX_TARGETS = 8
 BAR = imgui.ImVec2(110.0, 0.0)
 
 PASSIVE = (imgui.WindowFlags_.no_decoration | imgui.WindowFlags_.always_auto_resize
@@ -66,14 +66,16 @@ def draw_overlay(app) -> None:
 def control_label(device: str, control: str) -> str:
     """'fader1 (nanokontrol2)' when a profile knows the port, else the address and port."""
     from puppeteer.inputs import profiles
-    try:
-        profile = profiles.match_port(device)
-    except Exception:   # a profile folder problem must not take the overlay down
-        profile = None
+    profile = None
+    if ":" in control:                    # a MIDI address: the profile may have a name for it
+        try:
+            profile = profiles.match_port(device)
+        except Exception:   # a profile folder problem must not take the overlay down
+            profile = None
     name = profile.name_of(control) if profile is not None else None
     if name:
         return f"{name}  ({profile.name})"
-    return f"{control}  ({device[:24]})"
+    return f"{control}  ({device[:28]})"
 
 
 def _controls(app) -> None:
