@@ -170,3 +170,24 @@ def test_mouse_drag_orbits_and_wheel_zooms(app_factory):
     assert cam.distance < dist
     inject(key("c"))
     assert app.loop.camera.azimuth == pytest.approx(az)
+
+
+def test_help_and_transport_draw_and_keys_drive_the_transport(app_factory):
+    from puppeteer.app.transport import Transport
+    app = app_factory([])
+    app.loop.step()
+    app.surface.inject(key("space"))
+    assert "no take is playing" in app.messages.get("transport").text
+    app.transport = Transport(10.0)
+    app.surface.inject(key("h"))
+    app.surface.inject(key("p"))
+    before = pixels(app)
+    app.loop.step()
+    app.surface.inject(key("space"))
+    assert not app.transport.playing
+    app.surface.inject(key("right"))
+    assert app.transport.position == pytest.approx(5.0)
+    app.loop.step()
+    assert app.loop.errors == {}
+    centre = np.abs(pixels(app) - before).max(axis=2)[SIZE[1] // 3: 2 * SIZE[1] // 3, SIZE[0] // 3: 2 * SIZE[0] // 3]
+    assert (centre > 30).mean() > 0.2                # the help box sits in the middle

@@ -28,15 +28,21 @@ def groups(space) -> list[tuple[str, list]]:
     return list(out.items())
 
 
+def panel_width(window_width: float) -> float:
+    """The panel's width: 440 px, at most 45% of the window (the face stays in view)."""
+    return min(WIDTH, 0.45 * window_width)
+
+
 def draw_panel(app) -> None:
     width, height = app.surface.window_size
-    imgui.set_next_window_pos(imgui.ImVec2(width - WIDTH - 10.0, 10.0), imgui.Cond_.always)
-    imgui.set_next_window_size(imgui.ImVec2(WIDTH, height - 20.0), imgui.Cond_.always)
+    panel = panel_width(width)
+    imgui.set_next_window_pos(imgui.ImVec2(width - panel - 10.0, 10.0), imgui.Cond_.always)
+    imgui.set_next_window_size(imgui.ImVec2(panel, height - 20.0), imgui.Cond_.always)
     imgui.set_next_window_bg_alpha(0.8)
     imgui.begin("Controls", None, imgui.WindowFlags_.no_saved_settings | imgui.WindowFlags_.no_collapse
                 | imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_resize)
     if app.transport is not None:
-        _transport(app.transport)
+        _transport(app.transport, panel)
     if imgui.button("Neutral"):
         app.act("neutral")
     for name in app.presets.names():
@@ -49,19 +55,20 @@ def draw_panel(app) -> None:
     for title, controls in groups(state.space):
         if imgui.collapsing_header(title, imgui.TreeNodeFlags_.default_open):
             for control in controls:
-                _slider(app, control.name, control.low, control.high, armed)
+                _slider(app, control.name, control.low, control.high, armed, panel)
     expressions = state.space.expressions
     if expressions and imgui.collapsing_header("Expressions", imgui.TreeNodeFlags_.default_open):
         for name in expressions:
-            _slider(app, f"expression:{name}", 0.0, 1.0, armed, label=name)
+            _slider(app, f"expression:{name}", 0.0, 1.0, armed, panel, label=name)
     aus = state.space.action_units
     if aus and imgui.collapsing_header("Action units"):
         for name in aus:
-            _slider(app, f"au:{name}", 0.0, 1.0, armed, label=name)
+            _slider(app, f"au:{name}", 0.0, 1.0, armed, panel, label=name)
     imgui.end()
 
 
-def _slider(app, target: str, low: float, high: float, armed: str | None, label: str | None = None) -> None:
+def _slider(app, target: str, low: float, high: float, armed: str | None, width: float,
+            label: str | None = None) -> None:
     imgui.push_id(target)
     if armed == target:
         imgui.push_style_color(imgui.Col_.button, AMBER)
@@ -72,7 +79,7 @@ def _slider(app, target: str, low: float, high: float, armed: str | None, label:
     elif imgui.small_button("learn"):
         app.act(f"learn:{target}", "panel")
     imgui.same_line()
-    imgui.set_next_item_width(WIDTH * 0.36)
+    imgui.set_next_item_width(width * 0.36)
     value = app.state.get(target)
     changed, value = imgui.slider_float("##v", value, low, high, "%.2f")
     if changed:
@@ -84,11 +91,11 @@ def _slider(app, target: str, low: float, high: float, armed: str | None, label:
     imgui.pop_id()
 
 
-def _transport(transport) -> None:
+def _transport(transport, width: float) -> None:
     if imgui.button("Pause" if transport.playing else "Play"):
         transport.toggle()
     imgui.same_line()
-    imgui.set_next_item_width(WIDTH * 0.5)
+    imgui.set_next_item_width(width * 0.5)
     changed, position = imgui.slider_float("##pos", transport.position, 0.0, max(transport.length, 1e-3),
                                            "%.1f s")
     if changed:
