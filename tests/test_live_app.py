@@ -191,3 +191,24 @@ def test_help_and_transport_draw_and_keys_drive_the_transport(app_factory):
     assert app.loop.errors == {}
     centre = np.abs(pixels(app) - before).max(axis=2)[SIZE[1] // 3: 2 * SIZE[1] // 3, SIZE[0] // 3: 2 * SIZE[0] // 3]
     assert (centre > 30).mean() > 0.2                # the help box sits in the middle
+
+
+def test_without_presets_the_digits_recall_expressions(gl_ctx, tmp_path, sim):
+    from puppeteer.app.live import LiveApp
+    from puppeteer.app.show import Show
+    from puppeteer.app.surface import OffscreenSurface
+    show = Show(path=None, size=SIZE, msaa=0, learn_mapping=tmp_path / "learned.toml")
+    surface = OffscreenSurface(SIZE, ctx=gl_ctx)
+    app = LiveApp(show, surface)
+    try:
+        first = app.state.space.expressions[0]
+        assert app.keys.action_for("1") == f"preset:{first}"
+        app.presets.ease = 0.0
+        surface.inject(key("1"))
+        app.loop.step()
+        assert app.state.get(f"expression:{first}") == 1.0
+        assert app.devices.rows() == []
+        app.loop.step()
+    finally:
+        app.close()
+        surface.close()

@@ -132,3 +132,31 @@ def test_command_line_mistakes_are_one_line(args, words):
     result = live(args, display=False)
     assert result.returncode == 2
     assert result.stderr.count("\n") == 1 and words in result.stderr, result.stderr
+
+
+FULLSCREEN_PROBE = """
+from puppeteer.app.surface import WindowSurface
+from puppeteer.render.context import RenderUnavailable
+s = WindowSurface((320, 200), vsync=False)
+sizes = [s.size]
+s.set_fullscreen(True)
+sizes.append(s.size)
+s.set_fullscreen(False)
+sizes.append(s.size)
+try:
+    s.set_fullscreen(True, monitor=7)
+    bad = "no error"
+except RenderUnavailable as exc:
+    bad = str(exc)
+s.close()
+print(sizes, bad)
+"""
+
+
+def test_fullscreen_fills_the_monitor_and_returns(xvfb_display):
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    result = subprocess.run([sys.executable, "-c", FULLSCREEN_PROBE], cwd=ROOT, env=env,
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0, result.stderr[-2000:]
+    sizes, _, bad = result.stdout.strip().partition("] ")
+    assert sizes == "[(320, 200), (640, 480), (320, 200)" and "no monitor 7" in bad and "valid: 0..0" in bad

@@ -96,7 +96,7 @@ class LiveApp:
         self.record = RecordControl(self, self.messages)
         self.loop.hooks.append(self.record)
         self.transport = None
-        self.keys = KeyMap(show.keys, self.presets.names())
+        self.keys = KeyMap(show.keys, self.preset_names())
         self.act = Actions(self)
         self.selected: str | None = None
         self.overlay_visible, self.panel_visible, self.help_visible = show.overlay, show.panel, show.help
@@ -154,7 +154,7 @@ class LiveApp:
         self.messages.clear("show")
         self.messages.clear("mapping")
         self.presets.presets, self.presets.ease = dict(new.presets), new.preset_ease
-        self.keys = KeyMap(new.keys, self.presets.names())
+        self.keys = KeyMap(new.keys, self.preset_names())
         for attr, field in (("overlay_visible", "overlay"), ("panel_visible", "panel"), ("help_visible", "help")):
             if getattr(old, field) != getattr(new, field):
                 setattr(self, attr, getattr(new, field))
@@ -178,6 +178,10 @@ class LiveApp:
         self.messages.clear("mapping")
         self.messages.say("mapping reloaded", key="reload", ttl=2.0)
         return True
+
+    def preset_names(self) -> list[str]:
+        """The show's presets; a show without any gets one per expression (keys 1..9)."""
+        return self.presets.names() or list(self.state.space.expressions)
 
     # -- the panel's side ------------------------------------------------------------------
     def set_from_panel(self, target: str, value: float) -> None:

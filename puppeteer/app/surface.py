@@ -82,7 +82,11 @@ class WindowSurface:
         self.ctx = self.window.ctx
         self.monitor = monitor
         if fullscreen:
-            self.window.set_fullscreen(True, monitor)
+            try:
+                self.window.set_fullscreen(True, monitor)
+            except Exception:
+                self.window.close()
+                raise
             self.window.poll_events()
         self._sync()
 

@@ -45,7 +45,7 @@ def draw_panel(app) -> None:
         _transport(app.transport, panel)
     if imgui.button("Neutral"):
         app.act("neutral")
-    for name in app.presets.names():
+    for name in app.preset_names():
         imgui.same_line()
         if imgui.button(name):
             app.act(f"preset:{name}")
