@@ -212,3 +212,23 @@ def test_without_presets_the_digits_recall_expressions(gl_ctx, tmp_path, sim):
     finally:
         app.close()
         surface.close()
+
+
+def test_reload_opens_added_devices_and_closes_removed_ones(app_factory, tmp_path):
+    app = app_factory([])
+    app.loop.step()
+    first = app.devices.devices[0].source
+    show = tmp_path / "show.toml"
+    good = show.read_text()
+    show.write_text(good + '\n[[device]]\nurl = "sim:xtouch_mini?pattern=random&seed=2&rate=5"\nlabel = "second"\n')
+    app.loop.step()
+    assert [d.spec.label for d in app.devices.devices] == ["sim faders", "second"]
+    second = app.devices.devices[1].source
+    assert second.wait_until(lambda: second.status == "connected", 5.0)
+    assert app.devices.devices[0].source is first                       # unchanged: not reopened
+    show.write_text(good.replace('label = "sim faders"', 'label = "renamed"'))
+    app.loop.step()
+    assert [d.spec.label for d in app.devices.devices] == ["renamed"]
+    for thread in app.devices._closing:
+        thread.join(5.0)
+    assert second.status == "closed" and first.status == "connected"

@@ -11,6 +11,7 @@ preset was edited), stops the removed ones and opens the new ones.
 from __future__ import annotations
 
 import logging
+import threading
 from dataclasses import dataclass
 
 from puppeteer.app.show import DeviceSpec
@@ -34,6 +35,7 @@ class DeviceSet:
         self.engine = engine
         self.messages = messages
         self.devices: list[Device] = []
+        self._closing: list[threading.Thread] = []
 
     def open(self, specs: tuple[DeviceSpec, ...]) -> None:
         """Open every spec's source (raises UserError for a bad URL before any is started)."""
@@ -61,16 +63,23 @@ class DeviceSet:
                 new.append(device)
                 fresh.append(device)
         for device in keep.values():
-            self._stop(device)
+            self._stop(device, wait=False)      # a frame never waits for a reader thread to end
         for device in new:
             self._start(device)
         self.devices = fresh
 
-    def _stop(self, device: Device) -> None:
-        try:
-            device.source.stop()
-        except Exception:  # a device failing to close must not stop the show
-            log.exception("closing %s failed", device.spec.url)
+    def _stop(self, device: Device, wait: bool = True) -> None:
+        def stop() -> None:
+            try:
+                device.source.stop()
+            except Exception:  # a device failing to close must not stop the show
+                log.exception("closing %s failed", device.spec.url)
+        if wait:
+            stop()
+        else:
+            thread = threading.Thread(target=stop, name=f"close:{device.spec.label}", daemon=True)
+            thread.start()
+            self._closing.append(thread)
         if device.source in self.engine.sources:
             self.engine.sources.remove(device.source)
         self.messages.clear(f"device:{device.spec.url}")
@@ -113,6 +122,9 @@ class DeviceSet:
         for device in self.devices:
             self._stop(device)
         self.devices = []
+        for thread in self._closing:
+            thread.join(2.0)
+        self._closing = []
 
 
 def check_urls(specs: tuple[DeviceSpec, ...]) -> None:
