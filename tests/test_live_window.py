@@ -148,8 +148,16 @@ try:
     bad = "no error"
 except RenderUnavailable as exc:
     bad = str(exc)
+got = []
+s.set_input_handler(got.append)
+key, char, button, cursor, scroll, resize, focus = s.window._callbacks
+import glfw
+key(None, glfw.KEY_P, 0, glfw.PRESS, glfw.MOD_CONTROL)
+key(None, glfw.KEY_F11, 0, glfw.RELEASE, 0)
+button(None, glfw.MOUSE_BUTTON_LEFT, glfw.PRESS, 0)
+scroll(None, 0.0, -1.0)
 s.close()
-print(sizes, bad)
+print(sizes, bad, "|", [(e.kind, e.name, e.action, sorted(e.mods), e.y if e.kind == "scroll" else 0.0) for e in got])
 """
 
 
@@ -158,5 +166,9 @@ def test_fullscreen_fills_the_monitor_and_returns(xvfb_display):
     result = subprocess.run([sys.executable, "-c", FULLSCREEN_PROBE], cwd=ROOT, env=env,
                             capture_output=True, text=True, timeout=60)
     assert result.returncode == 0, result.stderr[-2000:]
-    sizes, _, bad = result.stdout.strip().partition("] ")
+    out, _, inputs = result.stdout.strip().partition(" | ")
+    sizes, _, bad = out.partition("] ")
     assert sizes == "[(320, 200), (640, 480), (320, 200)" and "no monitor 7" in bad and "valid: 0..0" in bad
+    # glfw's callbacks arrive as glfw-free WindowInput records
+    assert inputs == ("[('key', 'p', 'press', ['ctrl'], 0.0), ('key', 'f11', 'release', [], 0.0), "
+                      "('button', 'left', 'press', [], 0.0), ('scroll', '', '', [], -1.0)]")
