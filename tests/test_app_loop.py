@@ -121,3 +121,15 @@ def test_fixed_clock_times_and_run_count(loop):
     assert loop.run(4) == 4
     assert frames == [0.0, 0.02, 0.04, 0.06]
     assert loop.run(None, should_stop=lambda: loop.index >= 6) == 2
+
+
+def test_a_resized_surface_gets_a_renderer_and_camera_of_its_size(loop, gl_ctx):
+    from puppeteer.render.context import OffscreenTarget
+    loop.step()
+    surface = loop.surface
+    surface.target.release()
+    surface.target = OffscreenTarget(gl_ctx, (200, 100), samples=0)
+    surface.fbo, surface.size = surface.target.resolved, (200, 100)
+    loop.step()
+    assert loop.frames.size == (200, 100) and loop.camera.aspect == pytest.approx(2.0)
+    assert read_image(surface.fbo).size == (200, 100)

@@ -44,6 +44,7 @@ def test_latency_and_frame_time_from_frames(space):
     assert s.frame_median_ms == pytest.approx(np.median(expected_ft) * 1000)
     assert s.fps == pytest.approx(len(expected_ft) / sum(expected_ft))
     assert "p99" in "\n".join(s.lines())
+    assert stats.recent_latency_ms(50) == pytest.approx(np.median(expected_lat[-50:]) * 1000)
 
 
 def test_frames_without_swap_time_are_ignored(space):

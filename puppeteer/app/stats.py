@@ -108,6 +108,11 @@ class LatencyStats:
         recent = self.frame_times.last(n)
         return float(recent.mean() * 1000.0) if len(recent) else 0.0
 
+    def recent_latency_ms(self, n: int = 500) -> float | None:
+        """Median event-to-swap latency of the last ``n`` events (overlay), None without any."""
+        recent = self.latencies.last(n)
+        return float(np.median(recent) * 1000.0) if len(recent) else None
+
     def summary(self) -> Summary:
         ft = self.frame_times.values()
         lat = self.latencies.values()

@@ -36,7 +36,8 @@ def draw_overlay(app) -> None:
     ms = app.stats.recent_frame_ms()
     fps = 1000.0 / ms if ms > 0 else 0.0
     imgui.text(f"{app.show.title}")
-    imgui.text(f"frame {ms:5.2f} ms  {fps:5.1f} fps")
+    latency = app.stats.recent_latency_ms()
+    imgui.text(f"frame {ms:5.2f} ms  {fps:5.1f} fps" + (f"  input {latency:5.1f} ms" if latency is not None else ""))
     if app.record.recording:
         imgui.same_line()
         imgui.text_colored(RED, "  REC")
