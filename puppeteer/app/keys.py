@@ -41,7 +41,7 @@ DESCRIPTIONS = {
     "screenshot": "screenshot (PNG)", "overlay": "overlay on/off", "panel": "control panel on/off",
     "help": "this help", "fullscreen": "fullscreen on/off", "gaze": "gaze follows the cursor on/off",
     "camera": "reset the camera", "quit": "quit (press twice)", "play": "play/pause the take",
-    "seek": "seek the take (s)", "learn": "learn the selected slider", "preset": "preset",
+    "seek": "seek the take by", "learn": "learn the selected slider", "preset": "preset",
 }
 
 
@@ -107,6 +107,6 @@ class KeyMap:
             base, _, arg = action.partition(":")
             what = DESCRIPTIONS.get(base, base)
             if arg:
-                what = f"{what} {arg}"
+                what = f"{what} {arg}" + (" s" if base == "seek" else "")
             rows.append((" / ".join(keys), what))
         return rows

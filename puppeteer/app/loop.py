@@ -89,6 +89,7 @@ class FrameLoop:
         self._last_swap: float | None = None
         self._phase = time.perf_counter
         self.solves = 0
+        self.last_rect = None          # the multisampled rectangle of the last frame
         self.started = False
 
     # -- plumbing for the app, playback and tests --------------------------------------------
