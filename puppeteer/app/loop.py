@@ -22,6 +22,7 @@ from typing import Callable
 
 import numpy as np
 
+from puppeteer.app.camera import LiveCamera
 from puppeteer.app.frame import Frame, FrameHook, StateSource
 from puppeteer.face.controls import FaceState
 from puppeteer.inputs.events import EventQueue
@@ -37,7 +38,7 @@ Layer = Callable[["FrameLoop", float], None]     # (loop, seconds since the prev
 
 def default_camera(mesh, size: tuple[int, int], view: str = "front") -> Camera:
     """The camera the live app starts with (and returns to on 'reset camera')."""
-    return Camera.preset(view, portrait_points(mesh), aspect=size[0] / max(1, size[1]))
+    return LiveCamera.preset(view, portrait_points(mesh), aspect=size[0] / max(1, size[1]))
 
 
 class FrameLoop:
