@@ -8,7 +8,8 @@ from puppeteer.errors import UserError
 
 def test_defaults_cover_what_the_issue_asks_for():
     km = KeyMap()
-    bound = {km.action_for(k).partition(":")[0] for k in DEFAULT_KEYS}
+    bound = {action.partition(":")[0] for action in km.bindings.values()}
+    assert len(km.bindings) == len(DEFAULT_KEYS)
     for action in ("neutral", "blink", "record", "screenshot", "overlay", "panel", "fullscreen", "quit", "help"):
         assert action in bound
 
@@ -20,7 +21,8 @@ def test_presets_take_the_digits_and_overrides_win():
     assert km.action_for("3") is None
     assert km.action_for("x") is None
     assert km.action_for("s", frozenset({"ctrl"})) == "screenshot"
-    assert km.action_for("b", frozenset({"shift"})) == "blink"      # shift alone: same key
+    assert km.action_for("n", frozenset({"shift"})) == "neutral"    # shift alone: same key
+    assert km.action_for("b", frozenset({"shift"})) == "blink:toggle"  # unless shift+b is bound
     assert km.action_for("b", frozenset({"ctrl"})) is None
 
 

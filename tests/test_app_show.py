@@ -45,7 +45,9 @@ def test_demo_show_loads_with_its_devices_and_mappings():
 def test_device_without_mapping_gets_the_profile_default(tmp_path):
     show = load_show(write(tmp_path, GOOD))
     assert show.devices[0].mapping == resources.config_path("mappings", "nanokontrol2.toml")
-    assert show.size == (640, 360)
+    assert show.size == (640, 360) and show.auto_blink and show.blink_seed == 0
+    blinky = load_show(write(tmp_path, GOOD + "\n[blink]\nauto = false\nseed = 7\n", "b.toml"))
+    assert not blinky.auto_blink and blinky.blink_seed == 7
     assert default_mapping_for("sim:gamepad") == resources.config_path("mappings", "dualshock4.toml")
     assert default_mapping_for("osc:9000") is None
 
@@ -65,6 +67,8 @@ BAD = [
     ('[[device]]\nurl = "sim:nanokontrol2"\n[keys]\n"hyper+1" = "neutral"\n', 4, "key modifier"),
     ('[[device]]\nurl = "sim:nanokontrol2"\n[overlay]\nvisble = true\n', 4, "did you mean visible"),
     ('device = 3\n', 1, "[[device]]"),
+    ('[[device]]\nurl = "sim:nanokontrol2"\n[blink]\nauto = 1\n', 4, "true or false"),
+    ('[[device]]\nurl = "sim:nanokontrol2"\n[blink]\nrate = 1\n', 4, "unknown key in [blink]"),
     ('[window\nsize = 1\n', 1, "TOML syntax error"),
     ('[window]\nsize = "640x360"\n', 1, "nothing to perform with"),
 ]

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from puppeteer.app.blinker import ATTACK, HOLD, RELEASE, BlinkTrigger, envelope
+from puppeteer.app.blinker import ATTACK, HOLD, RELEASE, BlinkSource, envelope
 from puppeteer.app.gaze import CursorGaze, gaze_controls
 from puppeteer.app.presets import PresetPlayer
 from puppeteer.errors import UserError
@@ -57,7 +57,7 @@ def test_envelope_shape():
 def test_blink_lays_over_and_returns_to_the_underlying_value(space):
     state = FaceState(space)
     state.set("blink", 0.2)                       # a mapping holds the lids a little closed
-    blink = BlinkTrigger()
+    blink = BlinkSource()
     blink.trigger()
     values = []
     for i in range(30):
@@ -69,6 +69,50 @@ def test_blink_lays_over_and_returns_to_the_underlying_value(space):
     state.set("blink", 0.4)                       # the mapping moves on: the blink leaves it
     blink.apply(0.6, state)
     assert state.get("blink") == pytest.approx(0.4)
+    assert blink.set_auto(True) is False and not blink.automatic
+
+
+class FakeBlinker:
+    """The face blinker's API (level/trigger/set_auto/auto/count on the caller's clock)."""
+
+    def __init__(self):
+        self.auto, self.count, self.calls = True, 0, []
+        self.start = None
+
+    def level(self, now):
+        self.calls.append(("level", now))
+        if self.start is None:
+            return 0.0
+        return envelope(now - self.start)
+
+    def trigger(self, now):
+        self.calls.append(("trigger", now))
+        self.start, self.count = now, self.count + 1
+        return True
+
+    def set_auto(self, on, now):
+        self.calls.append(("auto", on, now))
+        self.auto = on
+
+
+class Clock:
+    now = 100.0
+
+
+def test_with_a_face_blinker_the_source_uses_its_levels_on_the_loop_clock(space):
+    state = FaceState(space)
+    clock, fake = Clock(), FakeBlinker()
+    blink = BlinkSource(fake, clock)
+    blink.trigger()
+    assert blink.set_auto(False)
+    levels = []
+    for i in range(30):
+        clock.now = 100.0 + i * 0.01
+        blink.apply(i * 0.01, state)
+        levels.append(state.get("blink"))
+    assert fake.calls[0] == ("auto", False, 100.0) and fake.calls[1] == ("trigger", 100.0)
+    assert max(levels) == 1.0 and levels[-1] == 0.0 and blink.count == 1
+    assert not blink.automatic
 
 
 @pytest.fixture

@@ -60,6 +60,9 @@ def test_keys_fire_actions_and_quit_needs_two_presses(app_factory):
     inject(key("b"))
     app.loop.step()
     assert app.blink.count == 1
+    inject(key("b", frozenset({"shift"})))
+    expected = "automatic blinking" if app.blink.blinker is not None else "not available"
+    assert expected in app.messages.get("blink").text
     inject(key("escape"))
     assert not app._quit and "press again" in app.messages.get("quit").text
     inject(key("escape"))

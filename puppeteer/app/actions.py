@@ -46,7 +46,18 @@ class Actions:
         self.app.messages.say(f"preset {arg}", key="preset", ttl=1.5)
 
     def do_blink(self, arg: str, source: str) -> None:
-        self.app.blink.trigger()
+        """``blink`` blinks; ``blink:on``, ``blink:off``, ``blink:toggle`` switch automatic blinking."""
+        blink = self.app.blink
+        if arg in ("", "trigger"):
+            blink.trigger()
+            return
+        if arg not in ("on", "off", "toggle"):
+            raise UserError(f"unknown blink action {arg!r}; valid: trigger, on, off, toggle")
+        on = (not blink.automatic) if arg == "toggle" else arg == "on"
+        if not blink.set_auto(on):
+            self.app.messages.say("automatic blinking is not available in this build", "warning", key="blink")
+            return
+        self.app.messages.say(f"automatic blinking {'on' if on else 'off'}", key="blink", ttl=2.0)
 
     def do_gaze(self, arg: str, source: str) -> None:
         on = self.app.gaze.toggle()

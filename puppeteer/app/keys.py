@@ -22,7 +22,7 @@ MODIFIERS = ("ctrl", "shift", "alt", "super")
 
 DEFAULT_KEYS: dict[str, str] = {
     "0": "neutral", "n": "neutral",
-    "b": "blink",
+    "b": "blink", "shift+b": "blink:toggle",
     "r": "record",
     "s": "screenshot", "f12": "screenshot",
     "o": "overlay", "tab": "overlay",
@@ -37,7 +37,7 @@ DEFAULT_KEYS: dict[str, str] = {
 
 #: what each action does, for the help overlay
 DESCRIPTIONS = {
-    "neutral": "neutral face", "blink": "blink", "record": "record start/stop",
+    "neutral": "neutral face", "blink": "blink", "blink:toggle": "automatic blinking on/off", "record": "record start/stop",
     "screenshot": "screenshot (PNG)", "overlay": "overlay on/off", "panel": "control panel on/off",
     "help": "this help", "fullscreen": "fullscreen on/off", "gaze": "gaze follows the cursor on/off",
     "camera": "reset the camera", "quit": "quit (press twice)", "play": "play/pause the take",
@@ -68,6 +68,8 @@ def check_binding(key: str, action: str, presets: dict | None = None) -> None:
             raise UserError("preset needs a name: preset:<name>")
         if presets is not None and arg not in presets and not arg.startswith("expression:"):
             raise unknown_name("preset", arg, presets or ["(none defined)"])
+    if name == "blink" and arg not in ("", "trigger", "on", "off", "toggle"):
+        raise UserError(f"unknown blink action {arg!r}; valid: trigger, on, off, toggle")
     if name == "seek":
         try:
             float(arg)
@@ -106,7 +108,9 @@ class KeyMap:
         for action, keys in by_action.items():
             base, _, arg = action.partition(":")
             what = DESCRIPTIONS.get(base, base)
-            if arg:
+            if action in DESCRIPTIONS:
+                what = DESCRIPTIONS[action]
+            elif arg:
                 what = f"{what} {arg}" + (" s" if base == "seek" else "")
             rows.append((" / ".join(keys), what))
         return rows

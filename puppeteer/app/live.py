@@ -24,7 +24,7 @@ from pathlib import Path
 
 from puppeteer import resources
 from puppeteer.app.actions import Actions
-from puppeteer.app.blinker import BlinkTrigger
+from puppeteer.app.blinker import BlinkSource, face_blinker
 from puppeteer.app.clock import WallClock
 from puppeteer.app.devices import DeviceSet
 from puppeteer.app.gaze import CursorGaze
@@ -90,7 +90,7 @@ class LiveApp:
         self.loop.on_error = lambda where, exc: self.messages.say(f"{where}: {exc}", "error", key=where)
         self.devices = DeviceSet(self.queue, self.engine, self.messages)
         self.presets = PresetPlayer(show.presets, show.preset_ease)
-        self.blink = BlinkTrigger()
+        self.blink = BlinkSource(face_blinker(show.blink_seed, show.auto_blink, self.clock.now), self.clock)
         self.gaze = CursorGaze(self.loop.eyes, show.follow_cursor)
         self.loop.sources += [self.presets, self.blink, self.gaze]
         self.record = RecordControl(self, self.messages)

@@ -23,11 +23,12 @@ from puppeteer.render.offscreen import parse_size
 
 _AT_LINE = re.compile(r"\s*\(at line (\d+), column (\d+)\)")
 TOP = ("title", "doc", "mappings", "window", "device", "presets", "keys", "overlay", "gaze",
-       "learn", "record", "screenshot", "preset_ease")
+       "blink", "learn", "record", "screenshot", "preset_ease")
 WINDOW = ("size", "fullscreen", "monitor", "msaa", "vsync", "fps", "title", "view")
 DEVICE = ("url", "mapping", "label")
 OVERLAY = ("visible", "panel", "help")
 GAZE = ("follow_cursor",)
+BLINK = ("auto", "seed")
 LEARN = ("mapping",)
 FOLDER = ("folder",)
 MAX_FILE = 1 << 20       # a show file is a page of text; anything bigger is not one
@@ -62,6 +63,8 @@ class Show:
     help: bool = False
     follow_cursor: bool = False
     preset_ease: float = 0.3                  # seconds a preset or neutral takes
+    auto_blink: bool = True                   # automatic blinking (where the face has it)
+    blink_seed: int = 0
     learn_mapping: Path | None = None
     record_folder: Path = Path("takes")
     screenshot_folder: Path = Path(".")
@@ -297,12 +300,15 @@ def load_show(path: Path | str, space: ControlSpace | None = None) -> Show:
         out["keys"][key] = action
 
     for table, allowed, fields in (("overlay", OVERLAY, {"visible": "overlay", "panel": "panel", "help": "help"}),
-                                   ("gaze", GAZE, {"follow_cursor": "follow_cursor"})):
+                                   ("gaze", GAZE, {"follow_cursor": "follow_cursor"}),
+                                   ("blink", BLINK, {"auto": "auto_blink"})):
         section = _typed(data.get(table, {}), dict, f"[{table}]", where, table, None)
         _keys(section, allowed, where, table)
         for key, attr in fields.items():
             if key in section:
                 out[attr] = _typed(section[key], bool, key, where, key, table)
+    if "seed" in data.get("blink", {}):
+        out["blink_seed"] = _typed(data["blink"]["seed"], int, "seed", where, "seed", "blink")
     if "preset_ease" in data:
         ease = _typed(data["preset_ease"], (int, float), "preset_ease", where, "preset_ease", None)
         if not 0 <= ease <= 10:
