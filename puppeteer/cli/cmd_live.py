@@ -76,6 +76,8 @@ def _show(args: argparse.Namespace):
         changes["overlay"] = False
     if args.panel:
         changes["panel"] = True
+    if args.offscreen and args.frames is None and changes.get("fps", show.fps) is None:
+        changes["fps"] = 60.0          # an endless headless run is paced, never a busy loop
     return dataclasses.replace(show, **changes), notes
 
 
