@@ -1,0 +1,120 @@
+"""The take file format: JSON Lines, one record per line, append-only (spec: docs/takes.md).
+
+Why JSON Lines: every line is complete on its own, so a file cut anywhere by a crash is a valid
+take up to its last newline; it is open (any language reads it, ``jq`` and ``grep`` work on it)
+and needs no index that a crash could leave stale. Floats are written with Python's shortest
+round-trip ``repr``, so a face state read back is bit-for-bit the one recorded.
+
+Record types (the ``type`` key; readers ignore types they do not know):
+
+- ``header`` (first line): format, version, creation time, frame rate, rig identity, the
+  mapping used (file names, hashes and full text), the target names of ``frame.v``, rest values.
+- ``event``: one raw ControlEvent, before the frame it was drained for (``i``).
+- ``frame``: frame number ``i``, take time ``t`` (s), the level of every target ``v``.
+- ``mark``: once a second, the counts so far (a reader checks nothing went missing).
+- ``gap``: frames and events the writer had to drop (disk full for too long) and why.
+- ``end``: a clean close, with the final counts.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import hashlib
+import json
+import math
+import time
+from pathlib import Path
+
+from puppeteer.face.controls import ControlSpace
+from puppeteer.inputs.events import ControlEvent
+
+FORMAT = "puppeteer-take"
+VERSION = 1
+EVENT_DEFAULTS = {"kind": "cc", "relative": False, "velocity": 0.0}
+
+
+def rig_identity(rig) -> str:
+    """A short hash of what makes a rig's face: mesh vertices, triangles, muscles, controls.
+
+    A take records it so a player can tell the take was made on another head or muscle set.
+    """
+    h = hashlib.sha256()
+    h.update(rig.mesh.vertices.astype("<f8").tobytes())
+    h.update(rig.mesh.triangles.astype("<i4").tobytes())
+    h.update(json.dumps(rig.muscles.as_dicts(), sort_keys=True).encode())
+    h.update(json.dumps(list(rig.controls)).encode())
+    return "sha256:" + h.hexdigest()[:16]
+
+
+def targets_of(space: ControlSpace) -> list[str]:
+    """The targets a take records for a control space: every control, expression and AU."""
+    return space.targets()
+
+
+def rest_of(space: ControlSpace, targets: list[str]) -> list[float]:
+    return [space.control(t).rest if t in space.index else 0.0 for t in targets]
+
+
+def mapping_info(mapping) -> dict | None:
+    """What a take keeps of the mapping in use: title and each file's name, hash and text."""
+    if mapping is None:
+        return None
+    files = []
+    for path in mapping.files:
+        path = Path(path)
+        try:
+            text = path.read_text(encoding="utf-8")
+        except OSError:
+            text = None
+        files.append({"path": str(path), "sha256": hashlib.sha256(text.encode()).hexdigest() if text else None,
+                      "text": text})
+    return {"title": mapping.title, "files": files}
+
+
+def header(space: ControlSpace, fps: float, rig_id: str | None = None, mapping=None,
+           source: dict | None = None, now: float | None = None) -> dict:
+    """The header record of a new take (``now``: wall-clock start, seconds since the epoch)."""
+    now = time.time() if now is None else now
+    targets = targets_of(space)
+    return {
+        "type": "header", "format": FORMAT, "version": VERSION,
+        "created": _dt.datetime.fromtimestamp(now, _dt.timezone.utc).isoformat(timespec="milliseconds"),
+        "start_unix": now,
+        "fps": float(fps),
+        "rig": rig_id,
+        "mapping": mapping if isinstance(mapping, dict) or mapping is None else mapping_info(mapping),
+        "source": source or {"kind": "live"},
+        "targets": targets,
+        "rest": rest_of(space, targets),
+        "clock": "seconds since the take started (frames: the loop's clock; events: time.monotonic)",
+    }
+
+
+def event_record(frame: int, t: float, ev: ControlEvent) -> dict:
+    rec = {"type": "event", "i": frame, "t": t, "device": ev.device, "control": ev.control,
+           "raw": ev.raw, "value": ev.value}
+    for key, default in EVENT_DEFAULTS.items():
+        value = getattr(ev, key)
+        if value != default:
+            rec[key] = value
+    return rec
+
+
+def event_from(rec: dict, origin: float = 0.0) -> ControlEvent:
+    """The ControlEvent of an event record, its timestamp ``origin + t``."""
+    return ControlEvent(str(rec["device"]), str(rec["control"]), rec["raw"], float(rec["value"]),
+                        origin + float(rec["t"]), str(rec.get("kind", "cc")), bool(rec.get("relative", False)),
+                        float(rec.get("velocity", 0.0)))
+
+
+def frame_record(frame: int, t: float, values) -> dict:
+    return {"type": "frame", "i": frame, "t": t, "v": [float(v) for v in values]}
+
+
+def encode(record: dict) -> bytes:
+    """One record as a line of UTF-8 JSON (NaN and infinities refused: they are not JSON)."""
+    return (json.dumps(record, separators=(",", ":"), allow_nan=False, ensure_ascii=False) + "\n").encode()
+
+
+def finite(value: float) -> float:
+    return value if math.isfinite(value) else 0.0
