@@ -22,6 +22,8 @@ COMMANDS: dict[str, str] = {
     "bench": "measure the solver and reproduce the paper's Table 1",
     "simulate": "play a simulated controller through the real MIDI adapter and print the face",
     "devices": "list the MIDI ports (and other controllers) and the profile each matches",
+    "record": "record a take (raw events and face states) from devices, headless",
+    "play": "play a take, an OpenFace CSV or a MIDI file, in a window with transport or offscreen",
 }
 
 

@@ -93,7 +93,9 @@ class TakeRecorder:
         if writer is None:
             return None
         complete = writer.close()
-        self._say(f"take saved: {writer.path} ({writer.frames} frames)" if complete else writer.message)
+        line = f"take saved: {writer.path} ({writer.frames} frames)" if complete else writer.message
+        if line != self.message:
+            self._say(line)
         return writer.path
 
     def toggle(self, *_args) -> None:

@@ -73,6 +73,7 @@ class TakeWriter:
         self.gap_frames = self.gap_events = 0   # dropped in all (see gap records)
         self.durable_time = None     # take time of the last frame handed to the OS
         self.bytes_written = 0
+        self.reason = ""             # the last write failure in a few words ("disk full")
         self._queue: deque[dict] = deque()
         self._pending = bytearray()
         self._pending_time = None    # take time of the last frame encoded into _pending
@@ -191,7 +192,8 @@ class TakeWriter:
         except OSError as exc:
             self.problems += 1
             self._retry_at = time.monotonic() + self.retry_interval
-            if not self.message.startswith(f"take {self.path.name}: {reason(exc)}"):
+            self.reason = reason(exc)
+            if not self.message.startswith(f"take {self.path.name}: {self.reason}"):
                 self._say(f"take {self.path.name}: {reason(exc)}; keeping the take in memory and retrying "
                           f"every {self.retry_interval:g} s (the show goes on)")
         finally:
@@ -223,7 +225,7 @@ class TakeWriter:
             self._say(f"take {self.path.name}: closing failed: {reason(exc)}")
         if self._pending:
             self._say(f"take {self.path.name}: {len(self._pending) // 1024 + 1} KB could not be written "
-                      f"({self.message or 'write failed'}); the file holds the take up to "
+                      f"({self.reason or 'write failed'}); the file holds the take up to "
                       f"{self.durable_time or 0:.1f} s")
         with self._cv:
             self._closed.set()
@@ -234,7 +236,7 @@ class TakeWriter:
         self.message = message
         line = announce if announce is not None else message
         if (changed or announce) and line:
-            log.warning("%s", line)
+            log.info("%s", line)
             if self.on_message is not None:
                 try:
                     self.on_message(line)

@@ -1,0 +1,111 @@
+"""``puppeteer record --out TAKE [--config SHOW.toml] [--input URL] [--mapping FILE] [--duration S]``.
+
+Headless capture from devices: the inputs of the show (or ``--input`` URLs, e.g.
+``sim:nanokontrol2?pattern=sweep``) are opened, mapped and recorded into a take file (raw events
+and the face state of every frame, docs/takes.md) until ``--duration`` is over or Ctrl-C. A line
+a second tells how much is on disk; a disk that fills up or a file that stops being writable is
+reported in one line and recording carries on in memory until it can write again.
+"""
+
+from __future__ import annotations
+
+import argparse
+import signal
+import sys
+from pathlib import Path
+
+from puppeteer.errors import UserError
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--out", type=Path, required=True, metavar="TAKE",
+                        help="take file to write (or a folder: a time-stamped name is made in it)")
+    parser.add_argument("--config", type=Path, metavar="SHOW.toml", help="show config: inputs and mappings")
+    parser.add_argument("--input", dest="inputs", action="append", default=[], metavar="URL",
+                        help="an input source, e.g. midi:nanoKONTROL2 or sim:nanokontrol2?pattern=sweep (repeatable)")
+    parser.add_argument("--mapping", dest="mappings", action="append", default=[], type=Path, metavar="FILE",
+                        help="mapping file (repeatable; default: the mapping of each input's profile)")
+    parser.add_argument("--duration", type=float, default=None, metavar="S", help="seconds to record (default: until Ctrl-C)")
+    parser.add_argument("--fps", type=float, default=None, help="frames per second (default: the show's, or 60)")
+    parser.add_argument("--overwrite", action="store_true", help="replace an existing take file")
+    parser.add_argument("--quiet", action="store_true", help="no progress line every second")
+
+
+def default_mappings(urls: list[str]) -> list[Path]:
+    """The default mapping of each input's device profile (``sim:nanokontrol2`` -> nanokontrol2.toml)."""
+    from puppeteer.inputs import profiles
+    from puppeteer.inputs.open import parse_url
+    found = []
+    aliases = {"gamepad": "dualshock4", "sliders": "sliderbox8"}
+    for url in urls:
+        _, rest, _ = parse_url(url)
+        name = aliases.get(rest.lower(), rest)
+        try:
+            path = profiles.get(name).mapping_path()
+        except UserError:
+            path = None
+        if path is None:
+            raise UserError(f"no default mapping for input {url!r}; give one with --mapping FILE")
+        if path not in found:
+            found.append(path)
+    return found
+
+
+def run(args: argparse.Namespace) -> int:
+    from puppeteer.face.controls import FaceState
+    from puppeteer.face.rig import default_rig
+    from puppeteer.inputs.events import EventQueue
+    from puppeteer.inputs.open import open_source
+    from puppeteer.mapping.engine import MappingEngine
+    from puppeteer.mapping.space import mapping_space
+    from puppeteer.takes import format as fmt
+    from puppeteer.takes.capture import Capture
+    from puppeteer.takes.recorder import TakeRecorder
+    from puppeteer.takes.show import find_mapping, load_show
+
+    show = load_show(args.config) if args.config else None
+    urls = list(show.inputs if show else ()) + args.inputs
+    if not urls:
+        raise UserError("nothing to record from; give --config SHOW.toml or --input URL")
+    mappings = [find_mapping(m) for m in args.mappings] or list(show.mappings if show else ()) or default_mappings(urls)
+    fps = args.fps or (show.fps if show else 60.0)
+    if not 1 <= fps <= 1000 or (args.duration is not None and args.duration <= 0):
+        raise UserError("--fps must be 1..1000 and --duration positive")
+    if args.out.exists() and not args.out.is_dir() and not args.overwrite:
+        raise UserError(f"take {args.out} exists; choose another name or add --overwrite")
+
+    state = FaceState(mapping_space())
+    engine = MappingEngine(state)
+    mapping = engine.load(*mappings)
+    queue = EventQueue()
+    sources = [open_source(url, queue) for url in urls]
+    recorder = TakeRecorder(state.space, args.out, fps, fmt.rig_identity(default_rig(0)), mapping,
+                            {"kind": "record", "inputs": urls}, overwrite=args.overwrite)
+    if not recorder.start():
+        raise UserError(recorder.message)
+    print(recorder.message, file=sys.stderr, flush=True)
+    recorder.on_message = lambda line: print(line, file=sys.stderr, flush=True)
+
+    def progress(frames: int, t: float) -> None:
+        if not args.quiet:
+            w = recorder.writer
+            disk = f"{w.durable_time:.2f}" if w and w.durable_time is not None else "0.00"
+            print(f"{t:7.2f} s  {frames} frames  {w.events if w else 0} events  on disk up to {disk} s",
+                  flush=True)
+
+    capture = Capture(engine, queue, [recorder], fps, args.duration, progress)
+    previous = {sig: signal.signal(sig, lambda *_: capture.stop()) for sig in (signal.SIGINT, signal.SIGTERM)}
+    for source in sources:
+        engine.attach(source)
+        source.start()
+    try:
+        capture.run()
+    finally:
+        for source in sources:
+            source.stop()
+        path = recorder.stop()
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+    complete = recorder.message.startswith("take saved")
+    print(f"wrote {path}: {capture.frames} frames" + ("" if complete else " (incomplete, see above)"))
+    return 0 if complete else 1
