@@ -1,4 +1,9 @@
-"""``puppeteer export``: the posed mesh as OBJ, or the whole rig as JSON, for other tools.
+"""``puppeteer export``: a take as video, PNG frames, CSV or MIDI; the posed mesh as OBJ; the rig as JSON.
+
+``export TAKE --video OUT.mp4 [--fps 30|60] [--size WxH]`` renders the take offscreen to H.264
+(docs/takes.md), ``--frames DIR`` to a PNG sequence, ``--csv OUT.csv`` writes one row per frame
+and one column per control, ``--midi OUT.mid`` the take's control events as CC automation. TAKE
+may be an OpenFace 2 CSV file (``export clip.csv --video out.mp4``).
 
 ``--obj FILE.obj [--set NAME=LEVEL ...] [--combine ...]`` writes the face as posed by the solver,
 with vertex normals and one group per region (a triangle belongs to the region most of its
@@ -23,6 +28,22 @@ from puppeteer.face.mesh import REGIONS
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("take", nargs="?", type=Path, metavar="TAKE",
+                        help="a take file or an OpenFace CSV to export (with --video/--frames/--csv/--midi)")
+    parser.add_argument("--video", type=Path, metavar="OUT.mp4", help="render the take to H.264 video")
+    parser.add_argument("--frames", type=Path, metavar="DIR", help="render the take to a PNG sequence in DIR")
+    parser.add_argument("--csv", type=Path, metavar="OUT.csv", help="one row per frame, one column per control")
+    parser.add_argument("--midi", type=Path, metavar="OUT.mid", help="the take's control events as a MIDI file")
+    parser.add_argument("--fps", type=float, default=30.0, help="frames per second of the video (default 30)")
+    parser.add_argument("--size", default="1280x720", metavar="WxH", help="video size (default 1280x720)")
+    parser.add_argument("--samples", type=int, default=4, help="MSAA samples per pixel (default 4, 0 for none)")
+    parser.add_argument("--preset", default="veryfast", help="x264 speed preset (default veryfast)")
+    parser.add_argument("--view", default="front", help="camera preset the head pose turns from (default front)")
+    parser.add_argument("--start", type=float, default=0.0, metavar="S", help="export from S seconds")
+    parser.add_argument("--end", type=float, default=None, metavar="S", help="export up to S seconds")
+    parser.add_argument("--au-scale", default="auto", help="OpenFace AU scale: auto, 5 (raw 0..5) or 1")
+    parser.add_argument("--head", default="centre", help="OpenFace head pose: centre (from the clip's median) or camera")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.add_argument("--obj", type=Path, metavar="FILE.obj", help="write the posed mesh as Wavefront OBJ")
     parser.add_argument("--rig", type=Path, metavar="FILE.json", help="write mesh, regions and muscles as JSON")
     parser.add_argument("--lod", type=int, default=0, choices=LODS, help="level of detail (default 0)")
@@ -59,8 +80,14 @@ def write(path: Path, text: str) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    take_outputs = (args.video, args.frames, args.csv, args.midi)
+    if args.take is not None or any(o is not None for o in take_outputs):
+        export_take(args)
+        if args.obj is None and args.rig is None:
+            return 0
     if args.obj is None and args.rig is None:
-        raise UserError("nothing to export; give --obj FILE.obj and/or --rig FILE.json")
+        raise UserError("nothing to export; give TAKE with --video/--frames/--csv/--midi, --obj FILE.obj "
+                        "and/or --rig FILE.json")
     options.check_combine_argument(args.combine)
     state = options.state_from_items(args.sets, face_controls.default_space())
     rig = face_rig.default_rig(args.lod)
@@ -76,3 +103,38 @@ def run(args: argparse.Namespace) -> int:
         write(args.rig, json.dumps(face_rig.rig_document(rig)))
         print(f"wrote {args.rig} ({rig.mesh.n_vertices} vertices, {len(rig.muscles)} muscles)")
     return 0
+
+
+def export_take(args: argparse.Namespace) -> None:
+    from puppeteer.render.offscreen import parse_size
+    from puppeteer.takes.load import load_any
+
+    if args.take is None:
+        raise UserError("--video, --frames, --csv and --midi export a take: give TAKE (a take file or OpenFace CSV)")
+    if not any(o is not None for o in (args.video, args.frames, args.csv, args.midi)):
+        raise UserError(f"nothing to export from {args.take}; give --video OUT.mp4, --frames DIR, --csv OUT.csv "
+                        "or --midi OUT.mid")
+    if not 1 <= args.fps <= 240:
+        raise UserError(f"bad --fps {args.fps:g}; expected 1..240 (30 or 60 for video)")
+    if args.video is not None and args.video.suffix.lower() not in (".mp4", ".mkv", ".mov"):
+        raise UserError(f"--video {str(args.video)!r} must name a .mp4, .mkv or .mov file")
+    size = parse_size(args.size)
+    take = load_any(args.take, args.au_scale, args.head)
+    print(f"{args.take}: {take.summary()}")
+    for problem in take.problems:
+        print(f"note: {problem}")
+    if args.csv is not None:
+        from puppeteer.takes.csvfile import write_csv
+        n = write_csv(take, args.csv)
+        print(f"wrote {args.csv} ({take.n_frames} rows, {n} controls)")
+    if args.midi is not None:
+        from puppeteer.takes.midifile import write_midi
+        tracks = write_midi(take, args.midi)
+        print(f"wrote {args.midi} ({len(take.events)} events on {tracks} tracks)")
+    if args.video is not None or args.frames is not None:
+        from puppeteer.takes.export import export_take as render
+        result = render(take, args.video, args.frames, args.fps, size, args.samples, args.preset, args.view,
+                        args.start, args.end, progress=not args.quiet)
+        where = " and ".join(str(p) for p in (args.video, args.frames) if p is not None)
+        print(f"wrote {where} ({result.frames} frames at {args.fps:g} fps, {size[0]}x{size[1]}, "
+              f"{result.seconds:.1f} s, {result.speed:.2f}x real time)")

@@ -1,0 +1,66 @@
+"""Render a take once into every requested output (video, PNG sequence), with progress and timing.
+
+One render pass feeds all writers, so ``--video`` and ``--frames`` together cost one render. The
+result says how long it took and the speed as a multiple of real time (what the benchmark and
+the command print).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from puppeteer.takes.render import TakeRenderer, frame_count
+from puppeteer.takes.take import Take
+from puppeteer.takes.video import PngWriter, Progress, VideoWriter, check_size
+
+
+@dataclass
+class ExportResult:
+    frames: int
+    seconds: float          # wall time of the render and encode
+    video_seconds: float    # length of what was rendered
+
+    @property
+    def speed(self) -> float:
+        """Multiple of real time (2.0: a 10 s take took 5 s)."""
+        return self.video_seconds / self.seconds if self.seconds > 0 else float("inf")
+
+
+def export_take(take: Take, video: Path | None = None, frames: Path | None = None, fps: float = 30.0,
+                size: tuple[int, int] = (1280, 720), samples: int = 4, preset: str = "veryfast",
+                view: str = "front", start: float = 0.0, end: float | None = None, progress: bool = True,
+                stream=None) -> ExportResult:
+    """Render ``take`` at ``fps`` from ``start`` to ``end`` into an MP4 and/or a PNG folder."""
+    if video is not None:
+        check_size(size)
+    end = take.duration if end is None else min(end, take.duration)
+    total = frame_count(max(0.0, end - start), fps)
+    with TakeRenderer(size, view, samples) as renderer:
+        writers = []
+        try:
+            if video is not None:
+                writers.append(VideoWriter(video, renderer.size, fps, preset=preset))
+            if frames is not None:
+                writers.append(PngWriter(frames, renderer.size))
+            bar = Progress(total, fps, stream=stream) if progress else None
+            began = time.perf_counter()
+            done = 0
+            for i, _, raw in renderer.frames(take, fps, start, end, raw=True):
+                for w in writers:
+                    w.write(raw)
+                done = i + 1
+                if bar is not None:
+                    bar.update(done)
+            for w in writers:
+                w.close()
+            writers.clear()
+            seconds = time.perf_counter() - began
+        finally:
+            for w in writers:  # an error midway: stop the encoder, keep the message of the first error
+                try:
+                    w.close()
+                except Exception:
+                    pass
+    return ExportResult(done, seconds, done / fps)
