@@ -125,18 +125,19 @@ register_scheme("midi", _midi, MIDI_FORM)
 register_scheme("sim", _sim, SIM_FORM)
 
 
-# -- HID pads, serial boxes, OSC (their URL modules document the forms) --------------------
+# -- HID pads, serial boxes, OSC, MIDI files (their URL modules document the forms) --------
 def _register_other_kinds() -> None:
     from urllib.parse import urlencode
 
     from puppeteer.inputs.hid import urls as hid_urls
     from puppeteer.inputs.osc import urls as osc_urls
     from puppeteer.inputs.serial import urls as serial_urls
+    from puppeteer.takes import midisource
 
     def wrap(opener):
         return lambda rest, options, queue: opener(rest + ("?" + urlencode(options) if options else ""), queue)
 
-    for module in (hid_urls, serial_urls, osc_urls):
+    for module in (hid_urls, serial_urls, osc_urls, midisource):
         for name, (opener, form) in module.SCHEMES.items():
             register_scheme(name, wrap(opener), form)
         for name, (opener, form) in getattr(module, "SIMULATORS", {}).items():

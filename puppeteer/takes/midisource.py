@@ -1,0 +1,92 @@
+"""``midifile:PATH``: a Standard MIDI File played as if it were a live MIDI controller.
+
+The file's channel messages (all tracks, merged in time) are sent on their schedule down the
+wire of a simulated device on the simulated MIDI backend, and an ordinary MidiSource reads that
+port: ByteStream, mido's parser, the adapter, the decoder, then whatever mapping the app plays.
+The device is named ``port`` (default: the file's first track name, which is the controller's
+port name in files that ``puppeteer export --midi`` wrote), so the mapping's device selector
+picks it as it would pick the controller.
+
+Form: ``midifile:PATH[?port=NAME&speed=1&loop=0]``.
+"""
+
+from __future__ import annotations
+
+import itertools
+from pathlib import Path
+from urllib.parse import parse_qsl
+
+from puppeteer.errors import UserError
+from puppeteer.inputs.events import EventQueue
+from puppeteer.inputs.midi import simbackend
+from puppeteer.inputs.midi.backend import SIM
+from puppeteer.inputs.midi.simulate import Player
+from puppeteer.inputs.midi.source import MidiSource
+from puppeteer.takes.midifile import midi_steps, tracks
+
+FORM = "midifile:PATH[?port=NAME&speed=1&loop=0]"
+
+
+class MidiFileSource(MidiSource):
+    """Plays ``path`` through a simulated port into the real MIDI adapter."""
+
+    def __init__(self, queue: EventQueue, path: Path | str, port: str | None = None, speed: float = 1.0,
+                 loop: bool = False) -> None:
+        self.path = Path(path)
+        found = tracks(self.path)
+        if not found:
+            raise UserError(f"{self.path}: no channel messages to play")
+        name = port or found[0][0]
+        steps = sorted((s for _, msgs, _ in found for s in midi_steps(msgs)), key=lambda s: s[0])
+        self.length = steps[-1][0]
+        super().__init__(queue, selector=name.replace("[", "[[]"), backend_name=SIM, feedback=False,
+                         name=f"midifile:{self.path.name}")
+        self.device = simbackend.plug(name, output=False)
+        self.player = Player(self.device, self._schedule(steps, loop), ready=lambda: self.status == "connected",
+                             speed=speed)
+
+    def _schedule(self, steps, loop: bool):
+        if not loop:
+            return steps
+        period = self.length + 0.5
+        return ((t + n * period, data) for n in itertools.count() for t, data in steps)
+
+    @property
+    def done(self):
+        """An Event set when the whole file has been sent (never, when looping)."""
+        return self.player.done
+
+    def start(self) -> "MidiFileSource":
+        super().start()
+        if not self.player._thread.is_alive() and not self.player.done.is_set():
+            self.player.start()
+        return self
+
+    def stop(self, timeout: float = 1.0) -> None:
+        self.player.stop()
+        super().stop(timeout)
+        self.device.unplug()
+
+
+def open_midifile(spec: str, queue: EventQueue) -> MidiFileSource:
+    path, _, query = spec.partition("?")
+    try:
+        options = dict(parse_qsl(query, strict_parsing=bool(query)))
+    except ValueError:
+        raise UserError(f"bad options {query!r}; form: {FORM}") from None
+    unknown = set(options) - {"port", "speed", "loop"}
+    if unknown:
+        raise UserError(f"unknown option {sorted(unknown)[0]!r}; form: {FORM}")
+    try:
+        speed = float(options.get("speed", 1.0))
+    except ValueError:
+        speed = -1.0
+    if not 0 < speed <= 16:
+        raise UserError(f"bad speed {options.get('speed')!r}; expected a number in (0, 16]; form: {FORM}")
+    loop = options.get("loop", "0").lower() in ("1", "true", "yes", "on")
+    if not path or not Path(path).is_file():
+        raise UserError(f"no MIDI file {path!r}; form: {FORM}")
+    return MidiFileSource(queue, path, options.get("port"), speed, loop)
+
+
+SCHEMES = {"midifile": (open_midifile, FORM)}
