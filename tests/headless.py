@@ -60,7 +60,7 @@ def egg_head(rings: int = 64, segments: int = 96, eyeball_radius: float = 1.2) -
     brow = front * np.exp(-(((np.abs(x) - EYE_X) / 1.6) ** 4) - ((y - EYE_Y - 1.6) / 0.35) ** 2)
     tint = np.stack([lip, brow], -1).astype(np.float32)
     n = len(vertices)
-    eye_z = surface_z(EYE_X, EYE_Y) - eyeball_radius - 0.15
+    eye_z = surface_z(EYE_X, EYE_Y) - eyeball_radius - 0.45   # wholly inside the curved shell
     landmarks = {
         "eye_right_center": np.array([-EYE_X, EYE_Y, eye_z]),
         "eye_left_center": np.array([EYE_X, EYE_Y, eye_z]),
@@ -73,14 +73,89 @@ def egg_head(rings: int = 64, segments: int = 96, eyeball_radius: float = 1.2) -
                     tint=tint, landmarks=landmarks)
 
 
-@pytest.fixture(scope="session")
-def gl_ctx():
-    """One headless EGL context for the whole session (creating one takes tens of ms)."""
-    ctx = headless_context()
-    yield ctx
-    ctx.release()
+_GL_CTX = pytest.StashKey()
 
 
 @pytest.fixture(scope="session")
-def head() -> FaceMesh:
+def gl_ctx(request):
+    """One headless EGL context for the whole session (creating one takes tens of ms).
+
+    Each test module imports this fixture, which would give each module its own context; the
+    context is kept in the session's stash instead, so all modules share one.
+    """
+    stash = request.config.stash
+    if _GL_CTX not in stash:
+        stash[_GL_CTX] = headless_context()
+        request.config.add_cleanup(stash[_GL_CTX].release)
+    return stash[_GL_CTX]
+
+
+@pytest.fixture(scope="session")
+def egg() -> FaceMesh:
+    """The ellipsoid test head (the real head is conftest's ``head``)."""
     return egg_head()
+
+
+def backdrop(ctx, size) -> np.ndarray:
+    """(H, W, 3) uint8 image of the studio background alone, for telling the head apart."""
+    from puppeteer.render.background import Background
+    from puppeteer.render.context import OffscreenTarget
+
+    bg = Background(ctx)
+    with OffscreenTarget(ctx, size, samples=0) as target:
+        bg.draw(target.fbo)
+        pixels = target.read_pixels()
+    bg.release()
+    return pixels
+
+
+def foreground(image, background: np.ndarray, tolerance: int = 4) -> np.ndarray:
+    """(H, W) bool mask of pixels that are not the background (beyond its one-step dither)."""
+    a = np.asarray(image, dtype=np.int16)
+    return np.abs(a - background.astype(np.int16)).max(axis=2) > tolerance
+
+
+def to_image_xy(camera, points, size) -> np.ndarray:
+    """(N, 2) pixel column and row (row 0 at the top, as in images) of world points."""
+    p = camera.project(np.asarray(points, float).reshape(-1, 3), size)
+    return np.c_[p[:, 0], size[1] - p[:, 1]]
+
+
+@pytest.fixture(scope="session")
+def xvfb_display():
+    """A private Xvfb server on a free display, DISPLAY pointing at it for the session.
+
+    Xvfb picks the display itself (-displayfd) and writes its number once it accepts
+    connections, so the fixture waits on that pipe instead of sleeping. A missing Xvfb fails
+    the tests that use this (CI installs it), it is never a skip.
+    """
+    import os
+    import select
+    import subprocess
+
+    read_fd, write_fd = os.pipe()
+    server = subprocess.Popen(
+        ["Xvfb", "-displayfd", str(write_fd), "-screen", "0", "640x480x24", "-nolisten", "tcp"],
+        pass_fds=(write_fd,), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    os.close(write_fd)
+    text = b""
+    try:
+        while not text.endswith(b"\n"):
+            ready, _, _ = select.select([read_fd], [], [], 20.0)
+            chunk = os.read(read_fd, 32) if ready else b""
+            if not chunk:
+                raise RuntimeError(f"Xvfb did not report a display (exit status {server.poll()})")
+            text += chunk
+    finally:
+        os.close(read_fd)
+    old = os.environ.get("DISPLAY")
+    os.environ["DISPLAY"] = ":" + text.decode().strip()
+    try:
+        yield os.environ["DISPLAY"]
+    finally:
+        if old is None:
+            os.environ.pop("DISPLAY", None)
+        else:
+            os.environ["DISPLAY"] = old
+        server.terminate()
+        server.wait(timeout=10)
