@@ -29,6 +29,17 @@ def flip(raw: bytes, size: tuple[int, int]) -> np.ndarray:
     return np.frombuffer(raw, np.uint8).reshape(size[1], size[0], 3)[::-1]
 
 
+def head_camera(base, state: FaceState):
+    """``base`` orbited against the head pose of ``state`` (head_yaw, head_pitch; -1..1 = 45 degrees)."""
+    space = state.space
+    yaw = float(state.levels[space.index["head_yaw"]]) if "head_yaw" in space.index else 0.0
+    pitch = float(state.levels[space.index["head_pitch"]]) if "head_pitch" in space.index else 0.0
+    if not yaw and not pitch:
+        return base
+    elevation = float(np.clip(base.elevation - pitch * HEAD_RANGE, -MAX_ELEVATION, MAX_ELEVATION))
+    return replace(base, azimuth=base.azimuth - yaw * HEAD_RANGE, elevation=elevation)
+
+
 def frame_count(duration: float, fps: float) -> int:
     """Frames of an export at ``fps`` covering 0..duration (both ends)."""
     return int(math.floor(duration * fps + 1e-9)) + 1
@@ -57,14 +68,7 @@ class TakeRenderer:
         self._vertices = np.empty_like(self.rig.mesh.vertices)
 
     def camera(self, state: FaceState):
-        """The base camera orbited against the head pose of ``state``."""
-        space = state.space
-        yaw = float(state.levels[space.index["head_yaw"]]) if "head_yaw" in space.index else 0.0
-        pitch = float(state.levels[space.index["head_pitch"]]) if "head_pitch" in space.index else 0.0
-        if not yaw and not pitch:
-            return self.base
-        elevation = float(np.clip(self.base.elevation - pitch * HEAD_RANGE, -MAX_ELEVATION, MAX_ELEVATION))
-        return replace(self.base, azimuth=self.base.azimuth - yaw * HEAD_RANGE, elevation=elevation)
+        return head_camera(self.base, state)
 
     def render_raw(self, state: FaceState) -> bytes:
         """One face state as packed RGB bytes, bottom row first (as GL reads them; no copy)."""
