@@ -1,0 +1,114 @@
+"""Rendering a take is deterministic; video, PNG and CSV exports hold what the take holds."""
+
+from __future__ import annotations
+
+import csv
+import hashlib
+
+import numpy as np
+import pytest
+
+from puppeteer.errors import UserError
+from puppeteer.takes.csvfile import write_csv
+from puppeteer.takes.export import export_take
+from puppeteer.takes.openface import load_openface
+from puppeteer.takes.render import TakeRenderer, frame_count
+from tests.takes_support import OPENFACE, run_cli
+
+SIZE = (160, 120)
+
+
+@pytest.fixture(scope="module")
+def clip():
+    return load_openface(OPENFACE)
+
+
+def hashes(take, start, end, fps=30):
+    with TakeRenderer(SIZE, samples=4) as renderer:
+        return [hashlib.sha256(raw).hexdigest() for _, _, raw in renderer.frames(take, fps, start, end, raw=True)]
+
+
+def test_rendering_a_take_twice_gives_identical_frames(clip):
+    first = hashes(clip, 7.0, 7.6)
+    second = hashes(clip, 7.0, 7.6)
+    assert first == second
+    assert len(set(first)) > len(first) // 2     # and the face does move from frame to frame
+
+
+def test_the_head_pose_turns_the_view(clip):
+    with TakeRenderer(SIZE, samples=0) as renderer:
+        state = clip.state(0)
+        state.set("head_yaw", 0.0)
+        still = renderer.render(state)
+        state.set("head_yaw", 0.5)
+        turned = renderer.render(state)
+    assert np.abs(still.astype(int) - turned).mean() > 1.0
+
+
+def test_frame_count_covers_both_ends():
+    assert frame_count(1.0, 30) == 31 and frame_count(0.0, 60) == 1 and frame_count(0.999999999999, 30) == 31
+
+
+def test_video_export_has_every_frame_at_the_size(tmp_path, clip):
+    import imageio_ffmpeg
+    out = tmp_path / "clip.mp4"
+    result = export_take(clip, video=out, fps=30, size=SIZE, start=2.0, end=3.0, progress=False)
+    assert result.frames == 31 and result.speed > 0
+    reader = imageio_ffmpeg.read_frames(str(out))
+    meta = next(reader)
+    frames = [np.frombuffer(f, np.uint8) for f in reader]
+    assert tuple(meta["size"]) == SIZE and meta["codec"] == "h264" and len(frames) == 31
+    png = tmp_path / "frames"
+    export_take(clip, frames=png, fps=30, size=SIZE, start=2.0, end=3.0, progress=False)
+    from PIL import Image
+    first = np.asarray(Image.open(png / "frame_00000.png")).reshape(-1).astype(int)
+    assert len(list(png.glob("frame_*.png"))) == 31
+    assert np.abs(first - frames[0].astype(int)).mean() < 4   # the video is the PNG, lossy
+
+
+def test_export_command_writes_video_frames_and_csv_from_an_openface_file(tmp_path):
+    done = run_cli("export", str(OPENFACE), "--video", str(tmp_path / "o.mp4"), "--frames", str(tmp_path / "f"),
+                   "--csv", str(tmp_path / "o.csv"), "--size", "160x120", "--start", "1", "--end", "1.5")
+    assert done.returncode == 0, done.stderr
+    assert "x real time" in done.stdout and "100%" in done.stderr   # progress bar to the end
+    assert (tmp_path / "o.mp4").stat().st_size > 1000 and len(list((tmp_path / "f").glob("*.png"))) == 16
+    again = run_cli("export", str(OPENFACE), "--frames", str(tmp_path / "g"), "--size", "160x120",
+                    "--start", "1", "--end", "1.5", "--quiet")
+    assert again.returncode == 0
+    digest = lambda d: [hashlib.sha256(p.read_bytes()).hexdigest() for p in sorted(d.glob("*.png"))]  # noqa: E731
+    assert digest(tmp_path / "f") == digest(tmp_path / "g")          # deterministic across processes
+
+
+@pytest.mark.parametrize("extra, words", [
+    (["--video", "x.mp4", "--size", "161x120"], "even sides"),
+    (["--video", "x.avi"], "must name a .mp4"),
+    (["--video", "/sys/x.mp4", "--size", "160x120"], "cannot write /sys/x.mp4"),
+    (["--fps", "0", "--csv", "x.csv"], "bad --fps"),
+    ([], "nothing to export"),
+])
+def test_export_mistakes_are_one_line(tmp_path, extra, words):
+    done = run_cli("export", str(OPENFACE), *[e if not e.startswith("x.") else str(tmp_path / e) for e in extra])
+    assert done.returncode == 2 and words in done.stderr and done.stderr.count("\n") == 1, done.stderr
+
+
+def test_export_of_a_missing_take_is_one_line():
+    done = run_cli("export", "no-such-take.jsonl", "--csv", "x.csv")
+    assert done.returncode == 2 and "no such take" in done.stderr
+
+
+def test_csv_has_one_row_per_frame_and_one_column_per_control(tmp_path, clip):
+    write_csv(clip, tmp_path / "c.csv")
+    with open(tmp_path / "c.csv", newline="") as fh:
+        rows = list(csv.reader(fh))
+    assert rows[0] == ["time"] + clip.targets
+    assert len(rows) == clip.n_frames + 1
+    values = np.array([[float(x) for x in r[1:]] for r in rows[1:]])
+    assert np.array_equal(values, clip.values)                       # exactly, not rounded
+    assert np.array_equal(np.array([float(r[0]) for r in rows[1:]]), clip.times - clip.times[0])
+    n = write_csv(clip, tmp_path / "m.csv", only_moving=True)
+    assert 0 < n <= len(clip.targets)
+
+
+def test_csv_to_an_unwritable_place_is_one_line(clip):
+    with pytest.raises(UserError, match="cannot write"):
+        write_csv(clip, "/sys/c.csv")
