@@ -130,6 +130,8 @@ def _load(path: Path) -> mido.MidiFile:
     try:
         return mido.MidiFile(path)
     except OSError as exc:
+        if exc.errno is None:   # mido raises a bare IOError for a file without an MThd chunk
+            raise UserError(f"{path}: not a Standard MIDI File ({exc})") from None
         raise UserError(f"cannot read MIDI file {path}: {exc.strerror or exc}") from None
     except (ValueError, EOFError, KeyError, IndexError) as exc:
         raise UserError(f"{path}: not a Standard MIDI File ({exc})") from None
