@@ -3,7 +3,8 @@
 ``export TAKE --video OUT.mp4 [--fps 30|60] [--size WxH]`` renders the take offscreen to H.264
 (docs/takes.md), ``--frames DIR`` to a PNG sequence, ``--csv OUT.csv`` writes one row per frame
 and one column per control, ``--midi OUT.mid`` the take's control events as CC automation. TAKE
-may be an OpenFace 2 CSV file (``export clip.csv --video out.mp4``).
+may be an OpenFace 2 CSV file (``export clip.csv --video out.mp4``) or, with ``--mapping``, a MIDI
+file played through that mapping.
 
 ``--obj FILE.obj [--set NAME=LEVEL ...] [--combine ...]`` writes the face as posed by the solver,
 with vertex normals and one group per region (a triangle belongs to the region most of its
@@ -37,12 +38,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--fps", type=float, default=30.0, help="frames per second of the video (default 30)")
     parser.add_argument("--size", default="1280x720", metavar="WxH", help="video size (default 1280x720)")
     parser.add_argument("--samples", type=int, default=4, help="MSAA samples per pixel (default 4, 0 for none)")
-    parser.add_argument("--preset", default="veryfast", help="x264 speed preset (default veryfast)")
+    parser.add_argument("--preset", default="ultrafast", help="x264 speed preset: ultrafast (default, fastest), superfast, veryfast (smaller files), ...")
     parser.add_argument("--view", default="front", help="camera preset the head pose turns from (default front)")
     parser.add_argument("--start", type=float, default=0.0, metavar="S", help="export from S seconds")
     parser.add_argument("--end", type=float, default=None, metavar="S", help="export up to S seconds")
     parser.add_argument("--au-scale", default="auto", help="OpenFace AU scale: auto, 5 (raw 0..5) or 1")
     parser.add_argument("--head", default="centre", help="OpenFace head pose: centre (from the clip's median) or camera")
+    parser.add_argument("--mapping", dest="mappings", action="append", default=[], type=Path, metavar="FILE",
+                        help="mapping for a .mid TAKE, or to remap a take's events (repeatable)")
+    parser.add_argument("--port", default=None, help="device name the .mid's events carry (to match a mapping)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.add_argument("--obj", type=Path, metavar="FILE.obj", help="write the posed mesh as Wavefront OBJ")
     parser.add_argument("--rig", type=Path, metavar="FILE.json", help="write mesh, regions and muscles as JSON")
@@ -106,8 +110,8 @@ def run(args: argparse.Namespace) -> int:
 
 
 def export_take(args: argparse.Namespace) -> None:
+    from puppeteer.cli.cmd_play import load
     from puppeteer.render.offscreen import parse_size
-    from puppeteer.takes.load import load_any
 
     if args.take is None:
         raise UserError("--video, --frames, --csv and --midi export a take: give TAKE (a take file or OpenFace CSV)")
@@ -119,7 +123,7 @@ def export_take(args: argparse.Namespace) -> None:
     if args.video is not None and args.video.suffix.lower() not in (".mp4", ".mkv", ".mov"):
         raise UserError(f"--video {str(args.video)!r} must name a .mp4, .mkv or .mov file")
     size = parse_size(args.size)
-    take = load_any(args.take, args.au_scale, args.head)
+    take = load(args)
     print(f"{args.take}: {take.summary()}")
     for problem in take.problems:
         print(f"note: {problem}")

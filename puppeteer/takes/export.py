@@ -29,7 +29,7 @@ class ExportResult:
 
 
 def export_take(take: Take, video: Path | None = None, frames: Path | None = None, fps: float = 30.0,
-                size: tuple[int, int] = (1280, 720), samples: int = 4, preset: str = "veryfast",
+                size: tuple[int, int] = (1280, 720), samples: int = 4, preset: str = "ultrafast",
                 view: str = "front", start: float = 0.0, end: float | None = None, progress: bool = True,
                 stream=None) -> ExportResult:
     """Render ``take`` at ``fps`` from ``start`` to ``end`` into an MP4 and/or a PNG folder."""

@@ -45,7 +45,7 @@ class VideoWriter:
     queue_frames = 3
 
     def __init__(self, path: Path | str, size: tuple[int, int], fps: float, crf: int = 20,
-                 preset: str = "veryfast") -> None:
+                 preset: str = "ultrafast") -> None:
         import imageio_ffmpeg
         if preset not in PRESETS:
             raise UserError(f"unknown x264 preset {preset!r}; valid: {', '.join(PRESETS)}")

@@ -1,0 +1,39 @@
+"""docs/takes.md documents every record type, header key and command option of takes."""
+
+from pathlib import Path
+
+import pytest
+
+from puppeteer.mapping.space import mapping_space
+from puppeteer.takes import format as fmt
+from puppeteer.takes.player import INTERPOLATIONS, MODES
+from puppeteer.takes.playback import KEYS
+
+DOC = (Path(__file__).resolve().parent.parent / "docs" / "takes.md").read_text()
+
+
+@pytest.mark.parametrize("kind", ["header", "event", "frame", "mark", "gap", "end"])
+def test_every_record_type_is_documented(kind):
+    assert f"`{kind}`" in DOC
+
+
+@pytest.mark.parametrize("key", sorted(k for k in fmt.header(mapping_space(), 60) if k != "type"))
+def test_every_header_key_is_documented(key):
+    assert f"| `{key}` |" in DOC
+
+
+@pytest.mark.parametrize("word", sorted(set(MODES) | set(INTERPOLATIONS)))
+def test_playback_modes_are_documented(word):
+    assert f"`{word}`" in DOC or f'"{word}"' in DOC
+
+
+@pytest.mark.parametrize("option", ["--video", "--frames", "--csv", "--midi", "--fps", "--size", "--au-scale",
+                                    "--head", "--mapping", "--offscreen", "midifile:"])
+def test_options_are_documented(option):
+    assert option in DOC
+
+
+def test_every_transport_key_is_documented():
+    for keys in KEYS:
+        for key in keys.split(" / "):
+            assert key in DOC, key
