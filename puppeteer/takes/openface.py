@@ -121,8 +121,16 @@ def load_openface(path: Path | str, au_scale: str = "auto", head: str = "centre"
     else:
         scale, why = float(au_scale), "given"
 
-    targets: list[str] = [au_target(space, n) for n, _ in aus]
-    columns: list[np.ndarray] = [np.clip(raw_au[:, k] / scale, 0.0, 1.0) for k in range(len(aus))]
+    targets: list[str] = []
+    columns: list[np.ndarray] = []
+    skipped = []
+    for k, (number, _) in enumerate(aus):
+        target = au_target(space, number)
+        if space.action_units and target[3:] not in space.action_units:
+            skipped.append(f"AU{number:02d}")   # the AU table has no such unit: nothing would show it
+            continue
+        targets.append(target)
+        columns.append(np.clip(raw_au[:, k] / scale, 0.0, 1.0))
     pose = {k: data[:, col[k]] for k in ("pose_Rx", "pose_Ry", "pose_Rz") if k in col}
     centre = {k: float(np.nanmedian(v[success])) if head == "centre" and success.any() else 0.0
               for k, v in pose.items()}
@@ -152,6 +160,8 @@ def load_openface(path: Path | str, au_scale: str = "auto", head: str = "centre"
         "failed_frames": int((~success).sum()), "face": face})
     header["targets"], header["rest"] = targets, fmt.rest_of(space, targets)
     take = Take(header, targets, times, values, complete=True, path=path)
+    if skipped:
+        take.problems.append(f"{', '.join(skipped)} not in configs/action_units.toml: not imported")
     if not success.all():
         take.problems.append(f"{int((~success).sum())} frames without a tracked face (success=0): held over")
     return take

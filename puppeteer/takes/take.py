@@ -30,15 +30,20 @@ class TakeEvent:
 
 
 def space_for(targets: list[str], base: ControlSpace | None = None) -> tuple[ControlSpace, list[str]]:
-    """The control space that can hold ``targets`` and the targets it cannot (unknown controls)."""
+    """The control space that can hold ``targets`` and the targets it cannot.
+
+    Expression and AU names are added only while the configs define none of that kind (the
+    expression layer must see exactly its own vocabulary once it has one); unknown controls, and
+    names outside a defined vocabulary, are returned as unplayable.
+    """
     base = base or mapping_space()
     expressions, aus, unknown = list(base.expressions), list(base.action_units), []
     for target in targets:
         kind, _, name = target.partition(":")
-        if name and kind == "expression" and name not in expressions:
-            expressions.append(name)
-        elif name and kind == "au" and name not in aus:
-            aus.append(name)
+        if name and kind in ("expression", "au"):
+            known, defined = (expressions, base.expressions) if kind == "expression" else (aus, base.action_units)
+            if name not in known:
+                (unknown.append(target) if defined else known.append(name))
         elif not name and target not in base.index:
             unknown.append(target)
     if len(expressions) == len(base.expressions) and len(aus) == len(base.action_units):
