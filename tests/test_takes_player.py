@@ -165,3 +165,39 @@ def test_play_opens_a_window_with_the_transport(xvfb_display):  # noqa: F811
     done = run_cli("play", str(OPENFACE), "--size", "320x180", "--frames", "20", "--start", "30.9")
     assert done.returncode == 0, done.stderr
     assert "played 20 frames" in done.stdout and "space play / pause" in done.stdout
+
+
+def test_the_player_follows_a_transport_the_loop_advances():
+    class Advanced:               # the live app's kind: the loop moves ``position`` itself
+        position = 2.0
+    take = ramp_take()
+    state = FaceState(mapping_space())
+    TakePlayer(take, Advanced()).apply(123.0, state)
+    assert state.get("zygomatic_major_left") == pytest.approx(0.5)
+
+
+def test_the_live_apps_recorder_writes_takes_into_the_show_folder(tmp_path):
+    from types import SimpleNamespace
+
+    from puppeteer.app.frame import Frame
+    from puppeteer.face.rig import default_rig
+    from puppeteer.takes.live import LiveRecorder
+    from puppeteer.takes.reader import load_take
+    said = []
+    state = FaceState(mapping_space())
+    app = SimpleNamespace(show=SimpleNamespace(record_folder=tmp_path / "takes", fps=30, path=None), state=state,
+                          rig=default_rig(0), engine=SimpleNamespace(mapping=None),
+                          messages=SimpleNamespace(say=lambda line, level, key=None: said.append(line)))
+    recorder = LiveRecorder(app)
+    path = recorder.start()
+    assert recorder.recording and path.startswith(str(tmp_path / "takes"))
+    for i in range(5):
+        state.set("jaw_open", i / 10)
+        recorder.on_frame(Frame(i, i / 30, state, []))
+    line = recorder.stop()
+    assert line == path and not recorder.recording
+    take = load_take(path)
+    assert take.complete and take.column("jaw_open").tolist() == [0.0, 0.1, 0.2, 0.3, 0.4]
+    app.show.record_folder = "/sys/takes"
+    with pytest.raises(UserError, match="cannot create the take folder"):
+        LiveRecorder(app).start()

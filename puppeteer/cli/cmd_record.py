@@ -67,7 +67,10 @@ def run(args: argparse.Namespace) -> int:
     urls = list(show.inputs if show else ()) + args.inputs
     if not urls:
         raise UserError("nothing to record from; give --config SHOW.toml or --input URL")
-    mappings = [find_mapping(m) for m in args.mappings] or list(show.mappings if show else ()) or default_mappings(urls)
+    mappings = [find_mapping(m) for m in args.mappings]
+    if not mappings and show is not None:
+        mappings = list(show.mappings) + [m for m in default_mappings(list(show.defaults)) if m not in show.mappings]
+    mappings = mappings or default_mappings(urls)
     fps = args.fps or (show.fps if show else 60.0)
     if not 1 <= fps <= 1000 or (args.duration is not None and args.duration <= 0):
         raise UserError("--fps must be 1..1000 and --duration positive")

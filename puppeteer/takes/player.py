@@ -85,13 +85,24 @@ class TakePlayer:
 
     # -- StateSource -----------------------------------------------------------------------------
     def apply(self, time: float, state: FaceState) -> None:
-        pos = self.transport.position(time) if self.transport is not None else time - float(self.take.times[0])
+        pos = self._position(time)
         self.position = pos
         row = self.sample(float(self.take.times[0]) + pos)
         if self.mode == "take":
             self._write_all(state, row)
         else:
             self._mix(time, state, row)
+
+    def _position(self, time: float) -> float:
+        """Take time for loop time ``time``: from the transport if there is one.
+
+        Two kinds of transport are understood: ``takes.transport.Transport`` (``position(now)``,
+        a function of the clock) and one the frame loop advances itself, whose ``position`` is
+        an attribute in seconds (the live app's)."""
+        if self.transport is None:
+            return time
+        position = self.transport.position
+        return float(position(time) if callable(position) else position)
 
     def close(self) -> None:
         self._written.clear()

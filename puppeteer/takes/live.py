@@ -1,0 +1,76 @@
+"""The take recorder of the live app: the record key (and a mapping's ``record`` action) makes takes.
+
+The live app (``puppeteer.app.recording``) asks for a recorder through ``register_recorder``;
+``LiveRecorder(app)`` is that recorder: a TakeRecorder writing into the show's record folder
+(``[record] folder``), with the app's rig identity and mappings in the header. The writer's
+one-line reports (disk full, writing again) arrive on the writer thread; they are queued and
+handed to the overlay's messages from the frame thread, in ``on_frame``.
+
+Importing this module registers the recorder when the live app is installed; without it there
+is nothing to register with and the module is still usable on its own.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from pathlib import Path
+
+from puppeteer.errors import UserError
+from puppeteer.takes import format as fmt
+from puppeteer.takes.recorder import TakeRecorder
+from puppeteer.takes.writer import reason
+
+
+class LiveRecorder:
+    """The live app's Recorder: ``start() -> str``, ``stop() -> str``, ``recording``, a FrameHook."""
+
+    def __init__(self, app) -> None:
+        self.app = app
+        self.folder = Path(getattr(app.show, "record_folder", None) or "takes")
+        self._lines: deque[str] = deque(maxlen=64)
+        self.recorder = TakeRecorder(app.state.space, self.folder, float(getattr(app.show, "fps", None) or 60.0),
+                                     fmt.rig_identity(app.rig), getattr(app.engine, "mapping", None),
+                                     {"kind": "live", "show": str(getattr(app.show, "path", None) or "")},
+                                     on_message=self._lines.append)
+
+    @property
+    def recording(self) -> bool:
+        return self.recorder.recording
+
+    def start(self) -> str:
+        try:
+            self.folder.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise UserError(f"cannot create the take folder {self.folder}: {reason(exc)}") from None
+        self._lines.clear()
+        if not self.recorder.start():
+            raise UserError(self.recorder.message)
+        self._lines.clear()          # "recording ..." is the app's own message
+        return str(self.recorder.path)
+
+    def stop(self) -> str:
+        path = self.recorder.stop()
+        self._lines.clear()
+        message = self.recorder.message
+        return str(path) if message.startswith("take saved") else f"{path} ({message})"
+
+    def on_frame(self, frame) -> None:
+        self.recorder.on_frame(frame)
+        while self._lines:
+            self._say(self._lines.popleft())
+
+    def _say(self, line: str) -> None:
+        messages = getattr(self.app, "messages", None)
+        if messages is not None:
+            messages.say(line, "warning", key="record")
+
+    def close(self) -> None:
+        self.recorder.close()
+
+
+try:
+    from puppeteer.app.recording import register_recorder
+except ModuleNotFoundError:   # the live app is not installed: nothing to register with
+    register_recorder = None
+if register_recorder is not None:
+    register_recorder(LiveRecorder)
