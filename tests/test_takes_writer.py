@@ -182,3 +182,36 @@ def test_an_existing_take_is_not_overwritten_unless_asked(tmp_path):
     assert path.read_text() == "precious"
     TakeWriter(path, fmt.header(mapping_space(), 30), overwrite=True).close()
     assert load_take(path).complete
+
+
+class HangingDisk(FakeDisk):
+    """A disk whose write blocks until released (a hung network share)."""
+
+    def __init__(self):
+        super().__init__(10 ** 9)
+        import threading
+        self.release = threading.Event()
+        self.entered = threading.Event()
+
+    def write(self, chunk):
+        self.entered.set()
+        self.release.wait(10)
+        return super().write(chunk)
+
+
+def test_a_disk_that_hangs_in_write_never_blocks_the_frame_loop_nor_grows_memory():
+    space = mapping_space()
+    disk = HangingDisk()
+    recorder = TakeRecorder(space, "hang.jsonl", opener=lambda path: disk)
+    recorder.start()
+    writer = recorder.writer
+    writer.max_queue = 50
+    assert disk.entered.wait(5)          # the header write hangs
+    for frame, _ in performance(space, 200):
+        recorder.on_frame(frame)         # returns at once although nothing is written
+    assert len(writer._queue) <= 50
+    disk.release.set()
+    recorder.stop()
+    take = parse_take(bytes(disk.data))
+    assert take.complete and take.n_frames + sum(g["frames"] for g in take.gaps) == 200
+    assert take.gaps and take.n_frames < 200

@@ -60,6 +60,7 @@ class TakeWriter:
     retry_interval = 1.0
     fsync_interval = 1.0
     mark_interval = 1.0
+    max_queue = 100_000          # records waiting for the thread (a disk that hangs in write)
 
     def __init__(self, path: Path | str, header: dict, opener: Callable | None = None, overwrite: bool = False,
                  max_backlog: int = 8 << 20, on_message: Callable[[str], None] | None = None) -> None:
@@ -78,6 +79,7 @@ class TakeWriter:
         self._pending = bytearray()
         self._pending_time = None    # take time of the last frame encoded into _pending
         self._gap = [0, 0, ""]       # frames, events, reason dropped since the last gap record
+        self._overflow = [0, 0]      # frames, events put while the queue was full
         self._next_mark = self.mark_interval
         self._last_fsync = time.monotonic()
         self._retry_at = 0.0
@@ -93,6 +95,9 @@ class TakeWriter:
         """Queue one record (never blocks, never raises)."""
         with self._cv:
             if self._closing:
+                return
+            if len(self._queue) >= self.max_queue:   # the thread is stuck in a write: count, keep nothing
+                self._overflow[0 if record.get("type") == "frame" else 1] += record.get("type") in ("frame", "event")
                 return
             self._queue.append(record)
             self._cv.notify()
@@ -129,8 +134,15 @@ class TakeWriter:
                     self._cv.wait(self._wait_time())
                 batch, self._queue = self._queue, deque()
                 closing = self._closing
+                overflow, self._overflow = self._overflow, [0, 0]
             for record in batch:
                 self._encode(record)
+            if overflow[0] or overflow[1]:   # newer than the batch: they go missing after it
+                self.frames += overflow[0]
+                self.events += overflow[1]
+                self._gap[0] += overflow[0]
+                self._gap[1] += overflow[1]
+                self._gap[2] = self._gap[2] or "the disk did not take writes"
             if closing:
                 self._encode({"type": "end", "t": self._pending_time, "frames": self.frames, "events": self.events,
                               "gap_frames": self.gap_frames + self._gap[0],
