@@ -25,7 +25,6 @@ from tests.takes_support import OPENFACE, ROOT, run_cli
 
 def ramp_take(seconds=4.0, fps=10):
     """A take in which zygomatic_major_left rises from 0 to 1 and jaw_open stays at 0.25."""
-    space = mapping_space()
     targets = ["zygomatic_major_left", "jaw_open"]
     times = np.arange(int(seconds * fps) + 1) / fps
     values = np.c_[times / seconds, np.full(len(times), 0.25)]
@@ -161,7 +160,7 @@ def test_play_without_a_display_says_so_in_one_line():
     assert done.returncode == 2 and "--offscreen" in done.stderr and done.stderr.count("\n") == 1
 
 
-def test_play_opens_a_window_with_the_transport(xvfb_display):  # noqa: F811
+def test_play_opens_a_window_with_the_transport(xvfb_display):  # noqa: F811 (the fixture)
     done = run_cli("play", str(OPENFACE), "--size", "320x180", "--frames", "20", "--start", "30.9")
     assert done.returncode == 0, done.stderr
     assert "played 20 frames" in done.stdout and "space play / pause" in done.stdout

@@ -215,3 +215,22 @@ def test_a_disk_that_hangs_in_write_never_blocks_the_frame_loop_nor_grows_memory
     take = parse_take(bytes(disk.data))
     assert take.complete and take.n_frames + sum(g["frames"] for g in take.gaps) == 200
     assert take.gaps and take.n_frames < 200
+
+
+def test_junk_values_from_a_device_never_stop_a_take(tmp_path):
+    import math
+
+    from puppeteer.app.frame import Frame
+    from puppeteer.face.controls import FaceState
+    from puppeteer.inputs.events import ControlEvent
+    space = mapping_space()
+    recorder = TakeRecorder(space, tmp_path / "junk.jsonl")
+    recorder.start()
+    state = FaceState(space)
+    junk = [ControlEvent("dev", "x", float("nan"), float("inf"), 1.0), ControlEvent("dev", "y", b"\x01", 0.5, 1.0)]
+    for i in range(3):
+        recorder.on_frame(Frame(i, i / 60, state, junk if i == 1 else []))
+    recorder.stop()
+    take = load_take(tmp_path / "junk.jsonl")
+    assert take.complete and take.n_frames == 3 and len(take.events) == 2
+    assert math.isnan(take.events[0].event.value) and take.events[1].event.raw == "b'\\x01'"

@@ -43,7 +43,7 @@ def load(args: argparse.Namespace):
         from puppeteer.takes.midifile import read_midi
         from puppeteer.takes.remap import take_from_events
         if not mappings:
-            raise UserError(f"a MIDI file plays through a mapping: add --mapping FILE (e.g. nanokontrol2.toml)")
+            raise UserError("a MIDI file plays through a mapping: add --mapping FILE (e.g. nanokontrol2.toml)")
         events = read_midi(args.take, args.port)
         return take_from_events(events, mappings, 60.0, source={"kind": "midi", "file": args.take.name})
     take = load_any(args.take, args.au_scale, args.head)

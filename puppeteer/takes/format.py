@@ -102,7 +102,8 @@ def event_record(frame: int, t: float, ev: ControlEvent) -> dict:
 
 def event_from(rec: dict, origin: float = 0.0) -> ControlEvent:
     """The ControlEvent of an event record, its timestamp ``origin + t``."""
-    return ControlEvent(str(rec["device"]), str(rec["control"]), rec["raw"], float(rec["value"]),
+    value = rec["value"]
+    return ControlEvent(str(rec["device"]), str(rec["control"]), rec["raw"], float("nan") if value is None else float(value),
                         origin + float(rec["t"]), str(rec.get("kind", "cc")), bool(rec.get("relative", False)),
                         float(rec.get("velocity", 0.0)))
 
@@ -112,9 +113,29 @@ def frame_record(frame: int, t: float, values) -> dict:
 
 
 def encode(record: dict) -> bytes:
-    """One record as a line of UTF-8 JSON (NaN and infinities refused: they are not JSON)."""
-    return (json.dumps(record, separators=(",", ":"), allow_nan=False, ensure_ascii=False) + "\n").encode()
+    """One record as a line of UTF-8 JSON.
+
+    NaN and infinities are not JSON: a device that sends them gets ``null`` in their place (and
+    anything that is not a number, string or list its ``str``), so junk never stops a take.
+    """
+    try:
+        text = json.dumps(record, separators=(",", ":"), allow_nan=False, ensure_ascii=False)
+    except (ValueError, TypeError):
+        text = json.dumps(_clean(record), separators=(",", ":"), allow_nan=False, ensure_ascii=False)
+    return (text + "\n").encode()
 
 
-def finite(value: float) -> float:
-    return value if math.isfinite(value) else 0.0
+def _clean(value):
+    if isinstance(value, dict):
+        return {str(k): _clean(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_clean(v) for v in value]
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if value is None or isinstance(value, (bool, int, str)):
+        return value
+    try:
+        number = float(value)        # numpy scalars
+    except (TypeError, ValueError):
+        return str(value)
+    return number if math.isfinite(number) else None

@@ -136,7 +136,11 @@ class TakeWriter:
                 closing = self._closing
                 overflow, self._overflow = self._overflow, [0, 0]
             for record in batch:
-                self._encode(record)
+                try:
+                    self._encode(record)
+                except Exception:  # a record that cannot be encoded: lose it, never the take
+                    log.exception("take %s: record not encoded", self.path.name)
+                    self.problems += 1
             if overflow[0] or overflow[1]:   # newer than the batch: they go missing after it
                 self.frames += overflow[0]
                 self.events += overflow[1]
