@@ -112,3 +112,20 @@ def test_csv_has_one_row_per_frame_and_one_column_per_control(tmp_path, clip):
 def test_csv_to_an_unwritable_place_is_one_line(clip):
     with pytest.raises(UserError, match="cannot write"):
         write_csv(clip, "/sys/c.csv")
+
+
+def test_renderers_and_exports_leak_no_file_or_thread(tmp_path, clip):
+    import os
+    import threading
+    from puppeteer.face.controls import FaceState
+
+    def once(n):
+        with TakeRenderer((64, 48)) as renderer:
+            renderer.render(FaceState(clip.space))
+        export_take(clip, video=tmp_path / f"{n}.mp4", size=(64, 48), end=0.1, progress=False)
+
+    once(0)
+    fds, threads = len(os.listdir("/proc/self/fd")), threading.active_count()
+    for n in range(1, 4):
+        once(n)
+    assert len(os.listdir("/proc/self/fd")) == fds and threading.active_count() == threads

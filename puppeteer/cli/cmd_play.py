@@ -47,6 +47,14 @@ def load(args: argparse.Namespace):
         events = read_midi(args.take, args.port)
         return take_from_events(events, mappings, 60.0, source={"kind": "midi", "file": args.take.name})
     take = load_any(args.take, args.au_scale, args.head)
+    recorded_on = take.header.get("rig")
+    if recorded_on:
+        from puppeteer.face.rig import default_rig
+        from puppeteer.takes.format import rig_identity
+        if recorded_on != rig_identity(default_rig(0)):
+            take.problems.append(f"recorded on another rig ({recorded_on}); the levels are played by name")
+    if take.unplayable:
+        take.problems.append(f"not in this face: {', '.join(take.unplayable)} (ignored)")
     if mappings:
         from puppeteer.takes.remap import remap
         if not take.events:
