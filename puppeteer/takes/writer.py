@@ -69,7 +69,7 @@ class TakeWriter:
         self.max_backlog = max_backlog
         self.on_message = on_message
         self.message = ""            # the current problem in one line ("" when all is well)
-        self.problems = 0            # how many write attempts failed
+        self.problems = 0            # failed write attempts and records that could not be encoded
         self.frames = self.events = 0           # records accepted by put
         self.gap_frames = self.gap_events = 0   # dropped in all (see gap records)
         self.durable_time = None     # take time of the last frame handed to the OS
