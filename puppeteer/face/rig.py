@@ -100,11 +100,15 @@ class FaceRig:
         whatever was solved before. ``combine`` is "parallel" (the paper's), "sequential" or
         "sum", ``dc`` the contraction step; ``out`` (N, 3) float64 may be given to reuse an array
         in a render loop. Unknown names and levels outside a control's range raise UserError.
+        Stages that couple their controls (the eyelids) see the coupled levels.
         """
         solver.check_combine(combine, dc)
+        return solver.combine(self.mesh.vertices, self.stages, self.solved_levels(state), combine, dc, out)
+
+    def solved_levels(self, state: Levels) -> list[np.ndarray]:
+        """Per-stage levels as solved: validated, then coupled by each stage (``Stage.couple``)."""
         values = self.levels(state)
-        return solver.combine(self.mesh.vertices, self.stages, [values[b] for b in self._blocks],
-                              combine, dc, out)
+        return [stage.couple(values[b]) for stage, b in zip(self.stages, self._blocks)]
 
     def normals(self, vertices: np.ndarray) -> np.ndarray:
         """(N, 3) unit area-weighted vertex normals of posed ``vertices``."""

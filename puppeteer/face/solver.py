@@ -28,6 +28,16 @@ stages: subclass ``Stage`` (names, low/high ranges, motion_bound, add_displaceme
 to ``FaceRig(..., stages=[...])``; its controls then advance in the same parallel loop. A stage
 must report how far it can move each vertex, so that the muscle stage widens its candidate pairs
 (a jaw opening can carry a chin vertex into a muscle's zone).
+
+Two optional hooks serve stages whose motion is not linear in their levels (the eyelids: a lid
+must be exactly closed at 1 whatever the gaze or the levator do, which makes the closing
+multiply the others). ``Stage.couple`` maps the levels set to the levels solved (a pure
+function, applied by ``FaceRig.solve`` before the schedule is made; the paper's coupling of
+closing and squeezing, 3.3). ``Stage.add_step`` is what ``combine`` calls: it also passes
+``done``, the stage's levels that the positions of this step have already reached (in the
+parallel scheme the sum of the earlier steps' increments; in the sequential one the earlier
+controls at their levels plus the current control's progress; in the sum scheme only the current
+control's progress, from rest). Its default ignores ``done`` and calls ``add_displacement``.
 """
 
 from __future__ import annotations
@@ -90,6 +100,17 @@ class Stage(ABC):
         that every amount but the j-th is zero, so the stage may skip the others.
         """
 
+    def add_step(self, positions: np.ndarray, done: np.ndarray, amounts: np.ndarray,
+                 delta: np.ndarray, only: int | None = None) -> None:
+        """One step of ``combine``: as ``add_displacement``, also given ``done`` (C,), the levels the
+        ``positions`` have reached (read only). Override when the motion depends on them."""
+        self.add_displacement(positions, amounts, delta, only)
+
+    def couple(self, levels: np.ndarray) -> np.ndarray:
+        """(C,) levels to solve for the (C,) levels set: identity unless the stage couples its
+        controls. Must be a pure function, within ``low``/``high``; never modifies ``levels``."""
+        return levels
+
 
 def combine(rest: np.ndarray, stages: Sequence[Stage], levels: Sequence[np.ndarray],
             scheme: str = "parallel", dc: float = DEFAULT_DC, out: np.ndarray | None = None) -> np.ndarray:
@@ -106,23 +127,31 @@ def combine(rest: np.ndarray, stages: Sequence[Stage], levels: Sequence[np.ndarr
     delta = np.empty(rest.shape)
     if scheme == "parallel":
         plans = [schedule(lv, dc) for lv in levels]
+        done = [np.zeros(len(lv)) for lv in levels]
         for s in range(max((len(p) for p in plans), default=0)):
             delta.fill(0.0)
-            for stage, plan in zip(stages, plans):
+            for stage, plan, reached in zip(stages, plans, done):
                 if s < len(plan):
-                    stage.add_displacement(out, plan[s], delta)
+                    stage.add_step(out, reached, plan[s], delta)
             out += delta
+            for plan, reached in zip(plans, done):
+                if s < len(plan):
+                    reached += plan[s]
         return out
     moved = np.zeros_like(rest) if scheme == "sum" else None
     for stage, lv in zip(stages, levels):
+        reached = np.zeros(len(lv))
         for j in np.flatnonzero(lv):
             own = rest.copy() if scheme == "sum" else out
             amounts = np.zeros(len(lv))
+            if moved is not None:
+                reached.fill(0.0)
             for a in schedule(lv[j:j + 1], dc)[:, 0]:
                 amounts[j] = a
                 delta.fill(0.0)
-                stage.add_displacement(own, amounts, delta, only=int(j))
+                stage.add_step(own, reached, amounts, delta, only=int(j))
                 own += delta
+                reached[j] += a
             if moved is not None:
                 moved += own - rest
     if moved is not None:
