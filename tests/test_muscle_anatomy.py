@@ -59,13 +59,13 @@ def test_muscle_moves_its_landmark_the_anatomical_way(rig, muscle, landmark, che
 
 def test_every_muscle_is_checked_on_one_side(rig):
     checked = {m.removesuffix("_right") for m, _, _ in EXPECTED}
-    sided = {n.removesuffix("_right").removesuffix("_left") for n in rig.controls}
+    sided = {n.removesuffix("_right").removesuffix("_left") for n in rig.muscles.names}
     assert sided <= checked
 
 
 def test_muscles_stay_on_their_side_and_regions(rig):
     v = rig.mesh.vertices
-    for name in rig.controls:
+    for name in rig.muscles.names:
         d = np.linalg.norm(moved(rig, name), axis=1)
         if name.endswith("_right"):
             assert np.all(d[v[:, 0] > 0] == 0), name

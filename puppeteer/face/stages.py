@@ -19,3 +19,11 @@ FACTORIES: list[Callable[[FaceMesh], Stage]] = []
 def default_stages(mesh: FaceMesh) -> list[Stage]:
     """The stages of the default rig for ``mesh``, in the order they are combined."""
     return [factory(mesh) for factory in FACTORIES]
+
+
+def _register() -> None:
+    from puppeteer.face.eyelids.stage import eyelid_stage
+    FACTORIES.append(eyelid_stage)
+
+
+_register()

@@ -16,7 +16,7 @@ import numpy as np
 from scipy.spatial import ConvexHull, cKDTree
 
 from puppeteer.face.head import loops as L
-from puppeteer.face.head.regions import assign_regions, lip_tint, brow_tint
+from puppeteer.face.head.regions import assign_regions, brow_tint, lash_tint, lip_tint
 from puppeteer.face.head.sampling import fibonacci_sphere, poisson_half, spacing
 from puppeteer.face.head.shape import HeadShape
 from puppeteer.face.mesh import FaceMesh
@@ -202,8 +202,8 @@ def build(params: dict, lod: int = 0) -> FaceMesh:
     param_xy = verts[:, :2].copy()
     verts = close_seam(shape, verts, params)
     region, sub = assign_regions(shape, param_xy, verts, labels, params)
-    tint = np.stack([lip_tint(shape, param_xy, verts, labels, params),
-                     brow_tint(shape, param_xy, verts, params)], axis=1).astype(np.float32)
+    hair = np.maximum(brow_tint(shape, param_xy, verts, params), lash_tint(shape, param_xy, labels, params))
+    tint = np.stack([lip_tint(shape, param_xy, verts, labels, params), hair], axis=1).astype(np.float32)
     order = np.lexsort((verts[:, 0], -verts[:, 1], region))
     rank = np.empty_like(order)
     rank[order] = np.arange(len(order))

@@ -1,4 +1,5 @@
-"""Assign the eleven regions and three sub-regions of paper 2.1 to the default head's vertices.
+"""Assign the eleven regions and three sub-regions of paper 2.1 to the default head's vertices,
+and the per-vertex tints (lips, brows, lash lines) that the skin shader mixes in.
 
 Rules in the front plane, on each vertex's authored (x, y) (before the lip seam is closed), so
 that they hold for every level of detail: the lower face lies below the lip seam and a line from
@@ -118,3 +119,24 @@ def brow_tint(shape: HeadShape, xy, verts, params) -> np.ndarray:
     across = np.clip(1 - (np.abs(y - by) / np.maximum(half, 1e-3)) ** 2, 0, 1)
     along = np.clip((ax - b["inner_x"]) / 0.35, 0, 1) * np.clip((b["outer_x"] - ax) / 0.5, 0, 1)
     return np.sqrt(across) * along * (verts[:, 2] > 0) * b["density"]
+
+
+def lash_tint(shape: HeadShape, xy, labels, params) -> np.ndarray:
+    """Density of the lash line: the lid margins (ring 0 of the eye loops) drawn in the brow colour.
+
+    Without it an eye is a cut into the eyeball and a closed eye is a featureless bulge; the
+    lashes are what a viewer reads both by. Denser on the upper lid, thinning towards the inner
+    canthus; the tint fades across the first ring of triangles, a line about a millimetre wide.
+    """
+    lids = params["lids"]
+    e = params["eyes"]
+    x = xy[:, 0]
+    margin = (labels["kind"] == 1) & (labels["ring"] == 0)
+    out = np.zeros(len(x))
+    for eye in shape.eyes:
+        mine = margin & (np.sign(x) == np.sign(eye.centre[0]))
+        t = np.clip(0.5 * (1 - (eye.centre[0] - x) * eye.side / e["half_length"]), 0, 1)
+        taper = np.sqrt(np.clip(t / 0.3, 0, 1)) * (0.55 + 0.45 * np.clip((1 - t) / 0.15, 0, 1))
+        density = np.where(labels["upper"], lids["lash_upper"], lids["lash_lower"]) * taper
+        out = np.where(mine, density, out)
+    return out

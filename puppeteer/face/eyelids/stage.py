@@ -1,0 +1,208 @@
+"""The eyelid stage: lid closing, levator, lid-gaze following and the eye squeeze, both eyes.
+
+Controls (in the order of every ``amounts`` array): ``orbicularis_oculi_palpebralis_{right,left}``
+(closing), ``levator_palpebrae_superioris_{right,left}`` (raising the upper lid, AU5),
+``orbicularis_oculi_orbitalis_{right,left}`` (squeeze, AU6/AU7), ``blink`` (both lids' closing,
+combined with each palpebralis by max) and ``gaze_x``, ``gaze_y`` (the eyes' direction in
+[-1, 1], read for the lids that follow the eyes' pitch; the eyeballs themselves are drawn from the
+same two controls by the renderer).
+
+A step (``add_step``) has three parts, all evaluated at the current positions:
+
+1. The lids (``pose``): each margin's turn about the hinge is a number per lid that depends on
+   the levels non-linearly (the closing must win over gaze and levator), so the step turns every
+   lid vertex by (turn at ``done + amounts`` - turn at ``done``) times its constant
+   weight * shape, and moves it off the hinge by the change of the closing times its weight *
+   rho gap. Turns about one hinge add, so after the last step each lid vertex sits at exactly the
+   pose of the final levels, whatever the step size. This is the stage's reason to use ``done``.
+2. The sphincter (``sphincter``): Waters' zone, incremental like the vector muscles.
+3. The eyeball: any vertex of the stage that would end the step closer to its eye centre than
+   the eyeball radius plus ``clearance`` is pushed out radially. The lid mapping alone never
+   goes inside (turns keep the distance; rho moves between the margins' rest values), so this
+   only catches the in-plane sphincter pressing lid skin towards the eye. It includes what the
+   earlier stages added in this step; no stage after this one moves lid vertices in the default
+   rig (the vector muscles are cut off from the eyelid regions).
+
+``couple`` applies the paper's coupling (``coupling.couple``) before the solve.
+
+Speed: the stage's vertices (lids and sphincter zones of both eyes) are one index set with
+per-vertex constants precomputed in (3, V) layout, and a step is about forty numpy operations on
+those arrays plus a few scalar ones, skipping the parts whose increments are zero.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+
+import numpy as np
+
+from puppeteer.face.eyelids import coupling, pose
+from puppeteer.face.eyelids.config import LidConfig, default_config
+from puppeteer.face.eyelids.geometry import adjacency, boundary_vertices, eye_lids, symmetrised
+from puppeteer.face.eyelids.kernels import EyeballGuard, LidTurn, SqueezeZone
+from puppeteer.face.eyelids.sphincter import zone
+from puppeteer.face.eyes import SIDES, EyeModel
+from puppeteer.face.mesh import FaceMesh
+from puppeteer.face.solver import Stage
+
+NAMES = ("orbicularis_oculi_palpebralis_right", "orbicularis_oculi_palpebralis_left",
+         "levator_palpebrae_superioris_right", "levator_palpebrae_superioris_left",
+         "orbicularis_oculi_orbitalis_right", "orbicularis_oculi_orbitalis_left",
+         "blink", "gaze_x", "gaze_y")
+CLOSE, LEVATOR, SQUEEZE, BLINK, GAZE_X, GAZE_Y = 0, 2, 4, 6, 7, 8
+
+
+class EyelidStage(Stage):
+    """Both eyes' lids and Orbicularis Oculi on one mesh, as a solver stage."""
+
+    names = NAMES
+
+    def __init__(self, mesh: FaceMesh, cfg: LidConfig | None = None, eyes: EyeModel | None = None) -> None:
+        self.cfg = cfg = cfg or default_config()
+        self.eyes = eyes or EyeModel.from_mesh(mesh)
+        self.low = np.array([0.0] * 7 + [-1.0, -1.0])
+        self.high = np.ones(len(NAMES))
+        adj = adjacency(mesh.triangles, mesh.n_vertices)
+        boundary = boundary_vertices(mesh.triangles, mesh.n_vertices)
+        self.lids = list(symmetrised(*(eye_lids(mesh, side, cfg.falloff_power, adj, boundary) for side in SIDES),
+                                     mesh.vertices))
+        self.zones = [zone(mesh, side, cfg) for side in SIDES]
+        self.widest = tuple(e.widest for e in self.lids)
+        self.min_radius = self.eyes.radius + cfg.clearance
+        self._build(mesh)
+        self._memo: tuple[bytes, tuple[np.ndarray, np.ndarray]] | None = None
+        self._lock = threading.Lock()
+        self._pitches: dict[tuple[float, float], tuple[float, float]] = {}
+
+    # -- precomputation -------------------------------------------------------------------------
+    def _build(self, mesh: FaceMesh) -> None:
+        """The kernels' index sets and per-vertex constants.
+
+        Lid set: the lid vertices that turn (weight * shape > 0). Zone set: the sphincters'
+        vertices that it moves (not the margins, whose handover weight is 0). Guard set: the zone
+        vertices that could come within the eyeball radius plus clearance (rest distance from
+        their eye centre minus their motion bound); the lid turns alone never get that close.
+        """
+        cfg = self.cfg
+        n = mesh.n_vertices
+        slot = np.zeros(n, dtype=np.intp)             # 2 * eye + (0 upper, 1 lower)
+        eye = np.full(n, -1, dtype=np.intp)
+        turn = np.zeros(n)                            # weight * shape: radians per unit of turn
+        lift = np.zeros(n)                            # weight * share * rho gap: cm per unit of closing
+        handover = np.ones(n)                         # sphincter share: 1 - lid weight on the lids
+        for e, lids in enumerate(self.lids):
+            for k, (lid, share) in enumerate(((lids.upper, 1.0 - cfg.lower_share), (lids.lower, cfg.lower_share))):
+                v = lid.vertices
+                slot[v], eye[v] = 2 * e + k, e
+                turn[v] = lid.weight * lid.shape
+                lift[v] = lid.weight * share * lid.rho_gap
+                handover[v] = 1.0 - lid.weight
+        for e, z in enumerate(self.zones):
+            eye[z.vertices] = e
+        centres = np.array([lids.centre for lids in self.lids])
+        lid = np.flatnonzero((turn > 0.0) | (lift != 0.0))
+        self.lid_kernel = LidTurn(lid, centres[eye[lid]], slot[lid], eye[lid], turn[lid], lift[lid])
+        zone_idx = np.concatenate([z.vertices for z in self.zones])
+        zone_idx = zone_idx[handover[zone_idx] > 0.0]
+        ze = eye[zone_idx]
+        self.zone_kernel = SqueezeZone(
+            zone_idx, ze, np.array([z.centre for z in self.zones])[ze],
+            (1.0 / np.array([z.axes for z in self.zones]))[ze], np.array([z.inner for z in self.zones])[ze],
+            np.array([z.gain for z in self.zones])[ze] * handover[zone_idx],
+            np.array([z.bulge for z in self.zones])[ze] * handover[zone_idx])
+        self.vertices = np.union1d(lid, zone_idx)
+        self._bound = self._motion_bound(mesh, centres, eye, turn, lift, zone_idx)
+        rest = np.linalg.norm(mesh.vertices[zone_idx] - centres[ze], axis=1)
+        guard = zone_idx[rest - self._bound[zone_idx] < self.min_radius]
+        self.guard_kernel = EyeballGuard(guard, centres[eye[guard]], self.min_radius)
+
+    def _motion_bound(self, mesh: FaceMesh, centres, eye, turn, lift, zone_idx) -> np.ndarray:
+        """(N,) how far the stage can move each vertex: lid turns, rho changes, sphincter, guard."""
+        cfg = self.cfg
+        pitch = max(max(r.up, r.down) for r in (self.eyes.eyes[s].range for s in SIDES))
+        largest_turn = (max(self.widest) + 2.0 * (cfg.levator_raise + math.radians(pitch)
+                                                  + cfg.squeeze_upper + cfg.squeeze_lower))
+        bound = np.zeros(mesh.n_vertices)
+        lid = self.lid_kernel.vertices
+        rel = mesh.vertices[lid] - centres[eye[lid]]
+        rho = np.hypot(rel[:, 1], rel[:, 2])
+        bound[lid] = largest_turn * turn[lid] * (rho + np.abs(lift[lid])) + np.abs(lift[lid])
+        zone_peak = max(z.gain * max(z.axes) + z.bulge for z in self.zones)
+        bound[zone_idx] += 2.0 * zone_peak          # twice: the eyeball push-out at most undoes it
+        return bound
+
+    def motion_bound(self) -> np.ndarray:
+        return self._bound
+
+    # -- levels ---------------------------------------------------------------------------------
+    def couple(self, levels: np.ndarray) -> np.ndarray:
+        """Closing and squeeze coupled per eye (paper 3.3); the blink folded into the closings."""
+        right, left = coupling.couple(
+            coupling.EyeLevels(float(levels[CLOSE]), float(levels[SQUEEZE])),
+            coupling.EyeLevels(float(levels[CLOSE + 1]), float(levels[SQUEEZE + 1])),
+            float(levels[BLINK]), self.cfg.wink_other, self.cfg.wink_fade)
+        out = np.array(levels, dtype=np.float64)
+        out[CLOSE], out[CLOSE + 1] = right.close, left.close
+        out[SQUEEZE], out[SQUEEZE + 1] = right.squeeze, left.squeeze
+        out[BLINK] = 0.0
+        return out
+
+    def _pose(self, levels: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(4,) lid turns [right upper, right lower, left upper, left lower] and (2,) closings.
+
+        A pure function of ``levels``; the last result is memoised (a step's pose after is the
+        next step's pose before), which is derived data, never a solve's result.
+        """
+        key = levels.tobytes()
+        memo = self._memo
+        if memo is not None and memo[0] == key:
+            return memo[1]
+        lv = levels.tolist()
+        close = (max(lv[CLOSE], lv[BLINK]), max(lv[CLOSE + 1], lv[BLINK]))
+        turns = pose.coefficients(self.cfg, self.widest, close, lv[LEVATOR:LEVATOR + 2],
+                                  lv[SQUEEZE:SQUEEZE + 2], self._pitch(lv[GAZE_X], lv[GAZE_Y]))
+        result = (turns, np.array(close))
+        self._memo = (key, result)
+        return result
+
+    def _pitch(self, gaze_x: float, gaze_y: float) -> tuple[float, float]:
+        """Each eye's pitch (radians, + up) for the gaze controls, as the eyeballs are drawn."""
+        key = (gaze_x, gaze_y)
+        found = self._pitches.get(key)
+        if found is None:
+            if len(self._pitches) > 256:
+                self._pitches.clear()
+            gaze = self.eyes.gaze_rotations(gaze_x, gaze_y)
+            found = self._pitches[key] = tuple(math.radians(gaze[side].pitch) for side in SIDES)
+        return found
+
+    def lid_pose(self, levels) -> tuple[np.ndarray, np.ndarray]:
+        """(4,) turns [right upper, right lower, left upper, left lower] and (2,) closings."""
+        return self._pose(np.asarray(levels, dtype=np.float64))
+
+    # -- the step -------------------------------------------------------------------------------
+    def add_displacement(self, positions: np.ndarray, amounts: np.ndarray, delta: np.ndarray,
+                         only: int | None = None) -> None:
+        """One step from rest levels (``done`` = 0); see ``add_step``."""
+        self.add_step(positions, np.zeros(len(NAMES)), amounts, delta, only)
+
+    def add_step(self, positions: np.ndarray, done: np.ndarray, amounts: np.ndarray,
+                 delta: np.ndarray, only: int | None = None) -> None:
+        if not np.any(amounts):
+            return
+        flat = delta.reshape(-1)
+        points = positions.reshape(-1)
+        squeeze = amounts[SQUEEZE:SQUEEZE + 2]
+        with self._lock:
+            before, close0 = self._pose(done)
+            after, close1 = self._pose(done + amounts)
+            self.lid_kernel(points, after - before, close1 - close0, flat)
+            if squeeze[0] or squeeze[1]:
+                self.zone_kernel(points, squeeze, flat)
+                self.guard_kernel(points, flat)
+
+
+def eyelid_stage(mesh: FaceMesh) -> EyelidStage:
+    """The factory registered in ``puppeteer.face.stages``."""
+    return EyelidStage(mesh)
