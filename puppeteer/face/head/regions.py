@@ -1,5 +1,5 @@
 """Assign the eleven regions and three sub-regions of paper 2.1 to the default head's vertices,
-and the per-vertex tints (lips, brows, lash lines) that the skin shader mixes in.
+and the per-vertex tints (lips; brow coordinates, which also draw the lash lines) of the skin.
 
 Rules in the front plane, on each vertex's authored (x, y) (before the lip seam is closed), so
 that they hold for every level of detail: the lower face lies below the lip seam and a line from
@@ -15,7 +15,7 @@ import numpy as np
 
 from puppeteer.face.head import loops as L
 from puppeteer.face.head.shape import HeadShape
-from puppeteer.face.mesh import REGION_NUMBER
+from puppeteer.face.mesh import NO_BROW, REGION_NUMBER
 
 
 def _side_number(base: str, x: np.ndarray) -> np.ndarray:
@@ -110,33 +110,51 @@ def lip_tint(shape: HeadShape, xy, verts, labels, params) -> np.ndarray:
 
 
 def brow_tint(shape: HeadShape, xy, verts, params) -> np.ndarray:
-    """Density of brow hair: a band above each eye, thick near the nose, tapering outwards."""
+    """(N, 2) brow coordinates: across the band (0 on its centre line, +-1 at its edges) and
+    beyond its ends (0 along the brow, 1 a taper length past an end).
+
+    Coordinates, not weights, so the shader draws the brow's edge per pixel from their
+    interpolated values (length < 1 is brow): a crisp, smooth edge whatever the vertex spacing,
+    where a per-vertex weight would blur into a zig-zag. Both are continuous everywhere; away from
+    the front of the face ``beyond`` rises to NO_BROW.
+    """
     b = params["brows"]
-    x, y = xy[:, 0], xy[:, 1]
+    x, y, z = xy[:, 0], xy[:, 1], verts[:, 2]
     ax = np.abs(x)
     by = shape.brow_y(np.clip(ax, 0.4, 6.0)) + b["lift"]
-    half = brow_half_thickness(ax, b)
-    across = np.clip(1 - (np.abs(y - by) / np.maximum(half, 1e-3)) ** 2, 0, 1)
-    along = np.clip((ax - b["inner_x"]) / 0.35, 0, 1) * np.clip((b["outer_x"] - ax) / 0.5, 0, 1)
-    return np.sqrt(across) * along * (verts[:, 2] > 0) * b["density"]
+    half = brow_half_thickness(np.clip(ax, b["inner_x"], b["outer_x"]), b)
+    across = (y - by) / np.maximum(half, 1e-3)
+    beyond = np.maximum(np.maximum(b["inner_x"] - ax, 0) / 0.25, np.maximum(ax - b["outer_x"], 0) / 0.45)
+    beyond = np.maximum(beyond, np.clip((1.5 - z) * 2.0, 0, None))
+    out = np.stack([across, beyond], axis=1) / b["density"]
+    return np.clip(out, -NO_BROW, NO_BROW)
 
 
 def lash_tint(shape: HeadShape, xy, labels, params) -> np.ndarray:
-    """Density of the lash line: the lid margins (ring 0 of the eye loops) drawn in the brow colour.
+    """(N, 2) brow coordinates that draw the lash lines along the lid margins (NO_BROW elsewhere).
 
-    Without it an eye is a cut into the eyeball and a closed eye is a featureless bulge; the
-    lashes are what a viewer reads both by. Denser on the upper lid, thinning towards the inner
-    canthus; the tint fades across the first ring of triangles, a line about a millimetre wide.
+    Without lashes an open eye is a cut into the eyeball and a closed one a featureless bulge;
+    the lash line is what a viewer reads both by. It is drawn by the brow band of the skin shader
+    (dark, matte, per pixel where the coordinates' length is below 1): the margin vertices (ring
+    0 of the eye loops) get a short coordinate, the next ring a longer one of the same sign as
+    the skin's own (below the brows ``across`` is negative), so the band covers a thin strip along
+    the margin and never crosses zero again further out. Denser and wider on the upper lid,
+    fainter towards the inner canthus.
     """
     lids = params["lids"]
     e = params["eyes"]
     x = xy[:, 0]
-    margin = (labels["kind"] == 1) & (labels["ring"] == 0)
-    out = np.zeros(len(x))
+    out = np.full((len(x), 2), NO_BROW)
+    on_loop = labels["kind"] == 1
     for eye in shape.eyes:
-        mine = margin & (np.sign(x) == np.sign(eye.centre[0]))
+        mine = on_loop & (np.sign(x) == np.sign(eye.centre[0]))
         t = np.clip(0.5 * (1 - (eye.centre[0] - x) * eye.side / e["half_length"]), 0, 1)
-        taper = np.sqrt(np.clip(t / 0.3, 0, 1)) * (0.55 + 0.45 * np.clip((1 - t) / 0.15, 0, 1))
-        density = np.where(labels["upper"], lids["lash_upper"], lids["lash_lower"]) * taper
-        out = np.where(mine, density, out)
+        taper = np.sqrt(np.clip(t / 0.35, 0, 1))        # 0 at the inner canthus, 1 from a third in
+        for ring, key in ((0, "lash_margin"), (1, "lash_ring")):
+            upper, lower = lids[key]
+            value = np.where(labels["upper"], upper, lower)
+            value = value + (lids["lash_margin"][1] - value) * (1 - taper) if ring == 0 else value
+            sel = mine & (labels["ring"] == ring)
+            out[sel, 0] = -value[sel]
+            out[sel, 1] = 0.0
     return out
