@@ -2,6 +2,7 @@
 
     python scripts/render_docs.py            # everything
     python scripts/render_docs.py views      # only docs/head-views.png and the single views
+    python scripts/render_docs.py eyelids    # docs/eyelids*.png: closing, wink, wide, squeeze, gaze
 
 Each sheet is a row of labelled frames; run it after changing the face, its muscles or the
 shaders, then look at the images.
@@ -12,9 +13,11 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+import numpy as np
 from PIL import Image, ImageDraw
 
 from puppeteer.face.rig import default_rig
+from puppeteer.render.camera import Camera
 from puppeteer.render.offscreen import OffscreenRenderer
 
 DOCS = Path(__file__).resolve().parent.parent / "docs"
@@ -44,7 +47,7 @@ def views(rig) -> None:
 
 
 def muscles(rig) -> None:
-    names = [n for n in rig.controls if not n.endswith("_left")]
+    names = [n for n in rig.muscles.names if not n.endswith("_left")]
     with OffscreenRenderer(rig.mesh, (360, 360)) as r:
         frames = [("neutral", r.render(view="front"))]
         for name in names:
@@ -53,7 +56,54 @@ def muscles(rig) -> None:
     sheet(frames, DOCS / "muscles.png", columns=4)
 
 
-JOBS = {"views": views, "muscles": muscles}
+EYELID_POSES = [
+    ("neutral", {}),
+    ("both eyes closed (blink 1)", {"blink": 1.0}),
+    ("wink: right eye closed alone", {"orbicularis_oculi_palpebralis_right": 1.0}),
+    ("half closed (palpebralis 0.5)", {"orbicularis_oculi_palpebralis_right": 0.5, "orbicularis_oculi_palpebralis_left": 0.5}),
+    ("eyes wide (levator 1, AU5)", {"levator_palpebrae_superioris_right": 1.0, "levator_palpebrae_superioris_left": 1.0}),
+    ("squeeze (orbitalis 1, AU6/7)", {"orbicularis_oculi_orbitalis_right": 1.0, "orbicularis_oculi_orbitalis_left": 1.0}),
+]
+GAZE_POSES = [("gaze left (subject's)", {"gaze_x": 1.0}), ("gaze right", {"gaze_x": -1.0}),
+              ("gaze up", {"gaze_y": 1.0}), ("gaze down", {"gaze_y": -1.0})]
+
+
+def eye_camera(rig, aspect: float, side: str | None = None, azimuth: float = 0.0) -> Camera:
+    """A close-up of both eyes (or one) and the brows, framed from the mesh's landmarks."""
+    lm = rig.mesh.landmarks
+    sides = ("right", "left") if side is None else (side,)
+    pts = np.array([lm[f"eye_{s}_{k}"] for s in sides for k in ("inner", "outer", "top", "bottom")]
+                   + [lm[f"brow_{s}_{k}"] for s in sides for k in ("inner", "outer")]
+                   + [lm[f"cheek_{s}"] for s in sides])
+    lo, hi = pts.min(axis=0) - [0.4, 0.4, 0.0], pts.max(axis=0) + [0.4, 0.2, 0.0]
+    cam = Camera(target=(lo + hi) / 2.0, azimuth=azimuth, fov_y=14.0, aspect=aspect, radius=15.0)
+    return cam.framed(np.array([lo, hi]), margin=1.05)
+
+
+def posed(rig, renderer, levels, view):
+    v = rig.solve(levels)
+    gaze = (levels.get("gaze_x", 0.0), levels.get("gaze_y", 0.0))
+    return renderer.render(v, rig.normals(v), view=view, gaze=gaze)
+
+
+def eyelids(rig) -> None:
+    size = (640, 300)
+    with OffscreenRenderer(rig.mesh, size) as r:
+        close = eye_camera(rig, size[0] / size[1])
+        sheet([(label, posed(rig, r, levels, close)) for label, levels in EYELID_POSES],
+              DOCS / "eyelids.png", columns=2)
+        sheet([(label, posed(rig, r, levels, close)) for label, levels in GAZE_POSES],
+              DOCS / "eyelids-gaze.png", columns=2)
+    with OffscreenRenderer(rig.mesh, (400, 400)) as r:
+        side = eye_camera(rig, 1.0, "right", azimuth=-70.0)
+        sheet([(label, posed(rig, r, levels, side)) for label, levels in
+               [("neutral, from the side", {})] + GAZE_POSES[2:] + [EYELID_POSES[1], EYELID_POSES[4]]],
+              DOCS / "eyelids-side.png", columns=5)
+        sheet([(label, posed(rig, r, levels, "front")) for label, levels in EYELID_POSES[1:3] + EYELID_POSES[4:]],
+              DOCS / "eyelids-face.png", columns=4)
+
+
+JOBS = {"views": views, "muscles": muscles, "eyelids": eyelids}
 
 if __name__ == "__main__":
     rig = default_rig(0)

@@ -16,61 +16,87 @@ from __future__ import annotations
 
 import numpy as np
 
+F32 = np.float32
+
 
 def flat_index(vertices: np.ndarray) -> np.ndarray:
     """(3, n) indices of the x, y, z of ``vertices`` in a flattened (N, 3) array."""
     return (3 * np.asarray(vertices, dtype=np.intp)[None, :] + np.arange(3)[:, None]).astype(np.intp)
 
 
-class LidTurn:
-    """Lid vertices: slot (which lid's turn), eye (which closing), weight*shape, weight*share*gap."""
+class LidPose:
+    """Lid vertices posed in hinge coordinates from their rest coordinates.
 
-    def __init__(self, vertices, centres, slot, eye, turn, lift) -> None:
+    Per vertex: slot (which lid's turn), eye (which closing), rest (rho, phi) about the hinge,
+    weight * shape (radians of turn per unit of the lid's turn) and weight * share * rho gap (cm
+    per unit of closing). At levels with lid turns T (4,) and closings C (2,) a vertex sits at
+
+        rho = rho0 + C[eye] lift,  phi = phi0 + T[slot] turn,  (y, z) = centre + rho (sin phi, cos phi)
+
+    (x never changes: the hinge is parallel to x). A step adds the difference between the poses
+    at its end and at its start; the pose at the start is the previous step's end, kept (one
+    array, keyed by the levels it is for, a pure function's memo), so a step costs one pose.
+    Because every step adds a difference of poses, after the last step a lid vertex is exactly at
+    the pose of the final levels (plus whatever else moved it), whatever the step size.
+    """
+
+    def __init__(self, vertices, centres, rest, slot, eye, turn, lift) -> None:
         self.vertices = np.asarray(vertices, dtype=np.intp)
-        self.flat = flat_index(self.vertices)
-        self.flat_yz = np.ascontiguousarray(self.flat[1:])
+        self.flat_yz = np.ascontiguousarray(flat_index(self.vertices)[1:])
         n = len(self.vertices)
+        rel = np.asarray(rest, np.float64) - np.asarray(centres, np.float64)
         self.centre_yz = np.ascontiguousarray(np.asarray(centres, np.float64)[:, 1:].T)
+        self.rho0 = np.hypot(rel[:, 1], rel[:, 2])
+        self.phi0 = np.arctan2(rel[:, 1], rel[:, 2])
+        self.rest_yz = np.ascontiguousarray(np.asarray(rest, np.float64)[:, 1:].T)
         self.slot, self.eye = np.asarray(slot, np.intp), np.asarray(eye, np.intp)
         self.turn, self.lift = np.asarray(turn, np.float64), np.asarray(lift, np.float64)
-        self._sign = np.array([[1.0], [-1.0]])
-        self._yz = np.empty((2, n))
+        self._poses = [np.empty((2, n)), np.empty((2, n))]
+        self._key: bytes | None = None        # levels of the pose in _poses[0]
+        self._b = [np.empty(n) for _ in range(2)]
         self._m = np.empty((2, n))
-        self._t = np.empty((2, n))
-        self._b = [np.empty(n) for _ in range(4)]
 
-    def __call__(self, points: np.ndarray, turns: np.ndarray, closes: np.ndarray, flat: np.ndarray) -> None:
-        """Add to ``flat`` (3N,) the motion of the lid set at ``points`` (3N,) for turn and closing
-        changes ``turns`` (4,) [right upper, right lower, left upper, left lower] and ``closes`` (2,).
+    def pose(self, turns: np.ndarray, closes: np.ndarray, out: np.ndarray) -> np.ndarray:
+        """(2, n) y, z of the lid vertices for lid turns (4,) and closings (2,); the rest
+        positions themselves, bit for bit, when there is no turn and no closing."""
+        if not (turns.any() or closes.any()):
+            np.copyto(out, self.rest_yz)
+            return out
+        phi, rho = self._b
+        turns.take(self.slot, out=phi)
+        phi *= self.turn
+        phi += self.phi0
+        closes.take(self.eye, out=rho)
+        rho *= self.lift
+        rho += self.rho0
+        np.sin(phi, out=out[0])
+        np.cos(phi, out=out[1])
+        out *= rho
+        out += self.centre_yz
+        return out
 
-        In the (y, z) plane about the hinge: (y, z) -> k R(angle) (y, z), k = (rho + drho) / rho,
-        written as the motion (y A + z B, z A - y B) with A = k cos - 1, B = k sin.
-        """
+    def __call__(self, start: tuple[bytes, np.ndarray, np.ndarray], end: tuple[bytes, np.ndarray, np.ndarray],
+                 flat: np.ndarray) -> None:
+        """Add to ``flat`` (3N,) the lid motion from the pose at ``start`` to the pose at ``end``,
+        each given as (key of the levels, turns (4,), closings (2,)); a rest pose has no turns."""
         if not len(self.vertices):
             return
-        yz = points.take(self.flat_yz, out=self._yz)
-        yz -= self.centre_yz
-        angle, scale, c, s = self._b
-        np.take(turns, self.slot, out=angle)
-        angle *= self.turn
-        np.take(closes, self.eye, out=scale)
-        scale *= self.lift
-        scale /= np.hypot(yz[0], yz[1], out=c)
-        scale += 1.0
-        np.cos(angle, out=c)
-        np.sin(angle, out=s)
-        c *= scale
-        c -= 1.0
-        s *= scale
-        m = np.multiply(yz, c, out=self._m)                          # (y A, z A)
-        t = np.multiply(s, self._sign, out=self._t)                  # (B, -B)
-        t *= yz[::-1]                                                # (z B, -y B)
-        m += t
-        flat[self.flat_yz] += m
+        before, after = self._poses
+        if self._key != start[0]:
+            self.pose(start[1], start[2], before)
+        self.pose(end[1], end[2], after)
+        np.subtract(after, before, out=self._m)
+        flat[self.flat_yz] += self._m
+        self._poses.reverse()                 # the end pose is the next step's start
+        self._key = end[0]
 
 
 class SqueezeZone:
-    """Sphincter vertices: eye, zone centre (x, y), 1 / half-axes, inner radius, gain and bulge."""
+    """Sphincter vertices: eye, zone centre (x, y), 1 / half-axes, inner radius, gain and bulge.
+
+    The fall-off sin^2(pi u) is evaluated in float32 (its trigonometry is SIMD there and about
+    ten times faster); positions and the motion stay float64.
+    """
 
     def __init__(self, vertices, eye, centre, inverse_axes, inner, gain, bulge) -> None:
         self.vertices = np.asarray(vertices, dtype=np.intp)
@@ -81,12 +107,13 @@ class SqueezeZone:
         self.centre = np.ascontiguousarray(np.asarray(centre, np.float64).T)          # (2, n)
         self.inverse_axes = np.ascontiguousarray(np.asarray(inverse_axes, np.float64).T)
         inner = np.asarray(inner, np.float64)
-        self.slope = np.pi / (1.0 - inner)                   # f = sin^2(slope r + offset) on the ring
-        self.offset = -self.slope * inner
+        self.slope = (np.pi / (1.0 - inner)).astype(F32)    # pi u = slope r + offset on the ring
+        self.offset = (-np.pi * inner / (1.0 - inner)).astype(F32)
         self.gain, self.bulge = np.asarray(gain, np.float64), np.asarray(bulge, np.float64)
         self._d = np.empty((2, n))
         self._q = np.empty((2, n))
-        self._b = [np.empty(n) for _ in range(3)]
+        self._b = [np.empty(n) for _ in range(2)]
+        self._f = [np.empty(n, F32) for _ in range(2)]
 
     def __call__(self, points: np.ndarray, amounts: np.ndarray, flat: np.ndarray) -> None:
         """Add to ``flat`` the sphincter motion at ``points`` for increments ``amounts`` (2,) per eye."""
@@ -94,22 +121,31 @@ class SqueezeZone:
             return
         d = points.take(self.flat_xy, out=self._d)
         d -= self.centre                                            # (dx, dy)
-        q = np.multiply(d, self.inverse_axes, out=self._q)
-        r, f, u = self._b
-        np.hypot(q[0], q[1], out=r)
-        np.multiply(r, self.slope, out=f)
-        f += self.offset
-        np.clip(f, 0.0, np.pi, out=f)
-        np.sin(f, out=f)
-        f *= f
-        f *= np.take(amounts, self.eye, out=u)                      # c f(r)
+        q = np.multiply(d, self.inverse_axes, out=self._q)          # (dx / lx, dy / ly)
+        r, u = self._b
+        a, b = self._f
+        np.multiply(q[0], q[0], out=r)
+        np.multiply(q[1], q[1], out=u)
+        r += u
+        np.sqrt(r, out=r)                                           # elliptical radius
+        np.multiply(r, self.slope, out=a, casting="same_kind")
+        a += self.offset
+        np.maximum(a, F32(0.0), out=a)
+        np.minimum(a, F32(np.pi), out=a)
+        np.sin(a, out=b)
+        b *= b                                                      # f(r)
+        amounts.take(self.eye, out=u)
+        u *= b                                                      # c f
         np.maximum(r, 1e-12, out=r)
-        np.divide(f, r, out=u)
+        u /= r                                                      # c f / r
+        q[1] *= u                                                   # c f dy / (ly r)
         u *= self.gain
         d *= u
         flat[self.flat_xy] -= d
-        f *= self.bulge
-        flat[self.flat[2]] += f
+        np.negative(q[1], out=u)
+        np.maximum(u, 0.0, out=u)
+        u *= self.bulge                                             # below the centre only
+        flat[self.flat[2]] += u
 
 
 class EyeballGuard:

@@ -12,11 +12,14 @@ part of the muscle is a ring over the orbital rim; so we move the fall-off's pea
 (zero with zero slope at ``inner`` = r0 and at the edge, largest half way between), and a
 contraction increment c moves a point by
 
-    (dx', dy') = -c k f(r) (dx, dy) / (r sqrt(lx ly)),    dz' = c bulge f(r)
+    (dx', dy') = -c k f(r) (dx, dy) / (r sqrt(lx ly)),    dz' = c bulge f(r) max(0, -dy / (r ly))
 
 towards the centre (k cm along the half-axis sqrt(lx ly), a little more along the longer one)
-and forwards: the ``bulge`` is ours, the squeezed skin bunches up over the cheekbone and below
-the brow (the cheek raise of AU6), which an in-plane motion alone would not show. The zone is
+and, below the eye, forwards: the ``bulge`` is ours, the squeezed cheek bunches up under the
+lower lid (the cheek raise of AU6), which an in-plane motion alone would not show; it is
+largest straight below the centre and nothing level with it or above (a forward ring all round
+the eye reads as swelling, not squeezing). The inner edge is wide enough that the skin is
+compressed by at most k pi / ((1 - r0) ly) (under a half at full squeeze), so it never folds. The zone is
 evaluated at the current positions, step by step, like the vector muscles, so it combines with
 them in the paper's parallel scheme.
 
@@ -67,7 +70,8 @@ class Zone:
         r = self.radius(points[:, 0], points[:, 1])
         f = self.falloff(r) * amount
         g = self.gain * f / np.maximum(r, 1e-12)
-        return np.stack([-g * dx, -g * dy, self.bulge * f], axis=1)
+        below = np.maximum(-dy / self.axes[1] / np.maximum(r, 1e-12), 0.0)
+        return np.stack([-g * dx, -g * dy, self.bulge * f * below], axis=1)
 
 
 def zone(mesh: FaceMesh, side: str, cfg: LidConfig) -> Zone:

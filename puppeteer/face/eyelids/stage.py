@@ -7,27 +7,31 @@ combined with each palpebralis by max) and ``gaze_x``, ``gaze_y`` (the eyes' dir
 [-1, 1], read for the lids that follow the eyes' pitch; the eyeballs themselves are drawn from the
 same two controls by the renderer).
 
-A step (``add_step``) has three parts, all evaluated at the current positions:
+A step (``add_step``) has three parts:
 
-1. The lids (``pose``): each margin's turn about the hinge is a number per lid that depends on
-   the levels non-linearly (the closing must win over gaze and levator), so the step turns every
-   lid vertex by (turn at ``done + amounts`` - turn at ``done``) times its constant
-   weight * shape, and moves it off the hinge by the change of the closing times its weight *
-   rho gap. Turns about one hinge add, so after the last step each lid vertex sits at exactly the
-   pose of the final levels, whatever the step size. This is the stage's reason to use ``done``.
-2. The sphincter (``sphincter``): Waters' zone, incremental like the vector muscles.
-3. The eyeball: any vertex of the stage that would end the step closer to its eye centre than
-   the eyeball radius plus ``clearance`` is pushed out radially. The lid mapping alone never
-   goes inside (turns keep the distance; rho moves between the margins' rest values), so this
-   only catches the in-plane sphincter pressing lid skin towards the eye. It includes what the
-   earlier stages added in this step; no stage after this one moves lid vertices in the default
-   rig (the vector muscles are cut off from the eyelid regions).
+1. The lids (``pose``, ``kernels.LidPose``): each margin's turn about the hinge is a number per
+   lid that depends on the levels non-linearly (the closing must win over gaze and levator), and
+   every lid vertex turns by its constant weight * shape times its lid's turn and moves off the
+   hinge by its weight * rho gap times the closing. The step adds the change of that pose from
+   ``done`` to ``done + amounts``; so after the last step each lid vertex sits exactly at the
+   pose of the final levels, whatever the step size (this is the stage's reason to use
+   ``done``). The pose is taken from the rest position: nothing but this stage moves a lid
+   vertex (the vector muscles are cut off from the eyelid regions), and the sphincter's share on
+   the lid skin is added on top of the pose.
+2. The sphincter (``sphincter``, ``kernels.SqueezeZone``): Waters' zone, evaluated at the current
+   positions step by step like the vector muscles, so the two combine the paper's parallel way.
+3. The eyeball (``kernels.EyeballGuard``): a vertex the sphincter could bring within the eyeball
+   radius plus ``clearance`` of its eye centre and that would end the step there is pushed out
+   radially. The lid pose alone never goes inside (turns keep the distance from the centre; rho
+   moves between the two margins' rest values), so only the in-plane squeeze needs the guard. It
+   sees what the earlier stages added in this step; no later stage moves these vertices in the
+   default rig.
 
 ``couple`` applies the paper's coupling (``coupling.couple``) before the solve.
 
-Speed: the stage's vertices (lids and sphincter zones of both eyes) are one index set with
-per-vertex constants precomputed in (3, V) layout, and a step is about forty numpy operations on
-those arrays plus a few scalar ones, skipping the parts whose increments are zero.
+Speed: per-vertex constants are precomputed into (3, n) arrays per kernel; a step is a few
+scalar computations (the lid turns) and about forty numpy operations on a few hundred
+vertices, the squeeze and the guard skipped when the squeeze does not change.
 """
 
 from __future__ import annotations
@@ -40,7 +44,7 @@ import numpy as np
 from puppeteer.face.eyelids import coupling, pose
 from puppeteer.face.eyelids.config import LidConfig, default_config
 from puppeteer.face.eyelids.geometry import adjacency, boundary_vertices, eye_lids, symmetrised
-from puppeteer.face.eyelids.kernels import EyeballGuard, LidTurn, SqueezeZone
+from puppeteer.face.eyelids.kernels import EyeballGuard, LidPose, SqueezeZone
 from puppeteer.face.eyelids.sphincter import zone
 from puppeteer.face.eyes import SIDES, EyeModel
 from puppeteer.face.mesh import FaceMesh
@@ -102,7 +106,7 @@ class EyelidStage(Stage):
             eye[z.vertices] = e
         centres = np.array([lids.centre for lids in self.lids])
         lid = np.flatnonzero((turn > 0.0) | (lift != 0.0))
-        self.lid_kernel = LidTurn(lid, centres[eye[lid]], slot[lid], eye[lid], turn[lid], lift[lid])
+        self.lid_kernel = LidPose(lid, centres[eye[lid]], mesh.vertices[lid], slot[lid], eye[lid], turn[lid], lift[lid])
         zone_idx = np.concatenate([z.vertices for z in self.zones])
         zone_idx = zone_idx[handover[zone_idx] > 0.0]
         ze = eye[zone_idx]
@@ -112,12 +116,16 @@ class EyelidStage(Stage):
             np.array([z.gain for z in self.zones])[ze] * handover[zone_idx],
             np.array([z.bulge for z in self.zones])[ze] * handover[zone_idx])
         self.vertices = np.union1d(lid, zone_idx)
-        self._bound = self._motion_bound(mesh, centres, eye, turn, lift, zone_idx)
+        squeeze_reach = np.zeros(n)                   # how far the sphincter can move each vertex
+        squeeze_reach[zone_idx] = handover[zone_idx] * max(z.gain * max(z.axes) + z.bulge for z in self.zones)
+        self._bound = self._motion_bound(mesh, centres, eye, turn, lift, squeeze_reach)
+        # only the squeeze brings a vertex nearer its eye centre (turns about the hinge keep the
+        # distance, the closing changes it by at most |lift|)
         rest = np.linalg.norm(mesh.vertices[zone_idx] - centres[ze], axis=1)
-        guard = zone_idx[rest - self._bound[zone_idx] < self.min_radius]
+        guard = zone_idx[rest - np.abs(lift[zone_idx]) - squeeze_reach[zone_idx] < self.min_radius]
         self.guard_kernel = EyeballGuard(guard, centres[eye[guard]], self.min_radius)
 
-    def _motion_bound(self, mesh: FaceMesh, centres, eye, turn, lift, zone_idx) -> np.ndarray:
+    def _motion_bound(self, mesh: FaceMesh, centres, eye, turn, lift, squeeze_reach) -> np.ndarray:
         """(N,) how far the stage can move each vertex: lid turns, rho changes, sphincter, guard."""
         cfg = self.cfg
         pitch = max(max(r.up, r.down) for r in (self.eyes.eyes[s].range for s in SIDES))
@@ -128,8 +136,7 @@ class EyelidStage(Stage):
         rel = mesh.vertices[lid] - centres[eye[lid]]
         rho = np.hypot(rel[:, 1], rel[:, 2])
         bound[lid] = largest_turn * turn[lid] * (rho + np.abs(lift[lid])) + np.abs(lift[lid])
-        zone_peak = max(z.gain * max(z.axes) + z.bulge for z in self.zones)
-        bound[zone_idx] += 2.0 * zone_peak          # twice: the eyeball push-out at most undoes it
+        bound += 2.0 * squeeze_reach          # twice: the eyeball push-out at most undoes it
         return bound
 
     def motion_bound(self) -> np.ndarray:
@@ -194,10 +201,9 @@ class EyelidStage(Stage):
         flat = delta.reshape(-1)
         points = positions.reshape(-1)
         squeeze = amounts[SQUEEZE:SQUEEZE + 2]
+        end = done + amounts
         with self._lock:
-            before, close0 = self._pose(done)
-            after, close1 = self._pose(done + amounts)
-            self.lid_kernel(points, after - before, close1 - close0, flat)
+            self.lid_kernel((done.tobytes(), *self._pose(done)), (end.tobytes(), *self._pose(end)), flat)
             if squeeze[0] or squeeze[1]:
                 self.zone_kernel(points, squeeze, flat)
                 self.guard_kernel(points, flat)
