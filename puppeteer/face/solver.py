@@ -34,10 +34,13 @@ must be exactly closed at 1 whatever the gaze or the levator do, which makes the
 multiply the others). ``Stage.couple`` maps the levels set to the levels solved (a pure
 function, applied by ``FaceRig.solve`` before the schedule is made; the paper's coupling of
 closing and squeezing, 3.3). ``Stage.add_step`` is what ``combine`` calls: it also passes
-``done``, the stage's levels that the positions of this step have already reached (in the
-parallel scheme the sum of the earlier steps' increments; in the sequential one the earlier
-controls at their levels plus the current control's progress; in the sum scheme only the current
-control's progress, from rest). Its default ignores ``done`` and calls ``add_displacement``.
+``done``, the stage's levels that the positions of this step have already reached, and
+``target``, the levels they will have reached at the end of the current run of steps (parallel:
+the solve's levels, ``done`` the sum of the earlier steps' increments; sequential: the earlier
+controls at their levels and the current one at its level, ``done`` the same with the current
+control's progress; sum: the current control alone, from rest). A stage whose motion is a
+closed-form function of its levels can then place it exactly in one step. The default ignores
+both and calls ``add_displacement``.
 """
 
 from __future__ import annotations
@@ -101,9 +104,10 @@ class Stage(ABC):
         """
 
     def add_step(self, positions: np.ndarray, done: np.ndarray, amounts: np.ndarray,
-                 delta: np.ndarray, only: int | None = None) -> None:
+                 delta: np.ndarray, only: int | None = None, target: np.ndarray | None = None) -> None:
         """One step of ``combine``: as ``add_displacement``, also given ``done`` (C,), the levels the
-        ``positions`` have reached (read only). Override when the motion depends on them."""
+        ``positions`` have reached, and ``target`` (C,), the levels at the end of the current run
+        (see the module docstring; both read only). Override when the motion depends on them."""
         self.add_displacement(positions, amounts, delta, only)
 
     def couple(self, levels: np.ndarray) -> np.ndarray:
@@ -130,9 +134,9 @@ def combine(rest: np.ndarray, stages: Sequence[Stage], levels: Sequence[np.ndarr
         done = [np.zeros(len(lv)) for lv in levels]
         for s in range(max((len(p) for p in plans), default=0)):
             delta.fill(0.0)
-            for stage, plan, reached in zip(stages, plans, done):
+            for stage, plan, reached, lv in zip(stages, plans, done, levels):
                 if s < len(plan):
-                    stage.add_step(out, reached, plan[s], delta)
+                    stage.add_step(out, reached, plan[s], delta, target=lv)
             out += delta
             for plan, reached in zip(plans, done):
                 if s < len(plan):
@@ -146,10 +150,12 @@ def combine(rest: np.ndarray, stages: Sequence[Stage], levels: Sequence[np.ndarr
             amounts = np.zeros(len(lv))
             if moved is not None:
                 reached.fill(0.0)
+            goal = reached.copy()
+            goal[j] = lv[j]
             for a in schedule(lv[j:j + 1], dc)[:, 0]:
                 amounts[j] = a
                 delta.fill(0.0)
-                stage.add_step(own, reached, amounts, delta, only=int(j))
+                stage.add_step(own, reached, amounts, delta, only=int(j), target=goal)
                 own += delta
                 reached[j] += a
             if moved is not None:

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import numpy as np
 
-F32 = np.float32
 
 
 def flat_index(vertices: np.ndarray) -> np.ndarray:
@@ -34,10 +33,11 @@ class LidPose:
         rho = rho0 + C[eye] lift,  phi = phi0 + T[slot] turn,  (y, z) = centre + rho (sin phi, cos phi)
 
     (x never changes: the hinge is parallel to x). A step adds the difference between the poses
-    at its end and at its start; the pose at the start is the previous step's end, kept (one
-    array, keyed by the levels it is for, a pure function's memo), so a step costs one pose.
-    Because every step adds a difference of poses, after the last step a lid vertex is exactly at
-    the pose of the final levels (plus whatever else moved it), whatever the step size.
+    at its end and at its start (the stage places the whole pose in a run's first step, see
+    ``EyelidStage.add_step``); the pose at the start is kept from the previous call (one array,
+    keyed by the levels it is for, a pure function's memo). Because every call adds a difference
+    of poses, a lid vertex ends exactly at the pose of the final levels (plus whatever else moved
+    it), however the motion was split.
     """
 
     def __init__(self, vertices, centres, rest, slot, eye, turn, lift) -> None:
@@ -59,7 +59,7 @@ class LidPose:
     def pose(self, turns: np.ndarray, closes: np.ndarray, out: np.ndarray) -> np.ndarray:
         """(2, n) y, z of the lid vertices for lid turns (4,) and closings (2,); the rest
         positions themselves, bit for bit, when there is no turn and no closing."""
-        if not (turns.any() or closes.any()):
+        if not (any(turns.tolist()) or any(closes.tolist())):
             np.copyto(out, self.rest_yz)
             return out
         phi, rho = self._b
@@ -94,58 +94,60 @@ class LidPose:
 class SqueezeZone:
     """Sphincter vertices: eye, zone centre (x, y), 1 / half-axes, inner radius, gain and bulge.
 
-    The fall-off sin^2(pi u) is evaluated in float32 (its trigonometry is SIMD there and about
-    ten times faster); positions and the motion stay float64.
+    The vertices of the right eye come first, then the left eye's (``split``), so the per-eye
+    increments scale two slices. The motion is written into one (3, n) buffer and added with one
+    indexed addition.
     """
 
     def __init__(self, vertices, eye, centre, inverse_axes, inner, gain, bulge) -> None:
-        self.vertices = np.asarray(vertices, dtype=np.intp)
+        order = np.argsort(np.asarray(eye), kind="stable")
+        self.vertices = np.asarray(vertices, dtype=np.intp)[order]
         self.flat = flat_index(self.vertices)
-        self.flat_xy = np.ascontiguousarray(self.flat[:2])
+        self.split = int(np.count_nonzero(np.asarray(eye) == 0))
         n = len(self.vertices)
-        self.eye = np.asarray(eye, np.intp)
-        self.centre = np.ascontiguousarray(np.asarray(centre, np.float64).T)          # (2, n)
-        self.inverse_axes = np.ascontiguousarray(np.asarray(inverse_axes, np.float64).T)
-        inner = np.asarray(inner, np.float64)
-        self.slope = (np.pi / (1.0 - inner)).astype(F32)    # pi u = slope r + offset on the ring
-        self.offset = (-np.pi * inner / (1.0 - inner)).astype(F32)
-        self.gain, self.bulge = np.asarray(gain, np.float64), np.asarray(bulge, np.float64)
-        self._d = np.empty((2, n))
+        self.centre = np.ascontiguousarray(np.asarray(centre, np.float64)[order].T)       # (2, n)
+        self.inverse_axes = np.ascontiguousarray(np.asarray(inverse_axes, np.float64)[order].T)
+        inner = np.asarray(inner, np.float64)[order]
+        self.slope = 1.0 / (1.0 - inner)                      # u = (r - inner) / (1 - inner)
+        self.offset = -inner / (1.0 - inner)
+        self.gain = -np.asarray(gain, np.float64)[order]      # negative: towards the centre
+        self.bulge = -np.asarray(bulge, np.float64)[order]    # negative: times dy / ly < 0 below
+        self._m = np.empty((3, n))
         self._q = np.empty((2, n))
         self._b = [np.empty(n) for _ in range(2)]
-        self._f = [np.empty(n, F32) for _ in range(2)]
 
     def __call__(self, points: np.ndarray, amounts: np.ndarray, flat: np.ndarray) -> None:
         """Add to ``flat`` the sphincter motion at ``points`` for increments ``amounts`` (2,) per eye."""
         if not len(self.vertices):
             return
-        d = points.take(self.flat_xy, out=self._d)
+        m = self._m
+        d = m[:2]
+        points.take(self.flat[:2], out=d)
         d -= self.centre                                            # (dx, dy)
         q = np.multiply(d, self.inverse_axes, out=self._q)          # (dx / lx, dy / ly)
         r, u = self._b
-        a, b = self._f
         np.multiply(q[0], q[0], out=r)
         np.multiply(q[1], q[1], out=u)
         r += u
         np.sqrt(r, out=r)                                           # elliptical radius
-        np.multiply(r, self.slope, out=a, casting="same_kind")
-        a += self.offset
-        np.maximum(a, F32(0.0), out=a)
-        np.minimum(a, F32(np.pi), out=a)
-        np.sin(a, out=b)
-        b *= b                                                      # f(r)
-        amounts.take(self.eye, out=u)
-        u *= b                                                      # c f
-        np.maximum(r, 1e-12, out=r)
+        np.multiply(r, self.slope, out=u)
+        u += self.offset
+        np.maximum(u, 0.0, out=u)
+        np.minimum(u, 1.0, out=u)                                   # u across the ring
+        np.multiply(u, u, out=m[2])
+        u -= m[2]
+        u *= u                                                      # f / 16 = (u (1 - u))^2
+        right, left = amounts.tolist()
+        u[:self.split] *= 16.0 * right
+        u[self.split:] *= 16.0 * left                               # c f
+        r += 1e-12
         u /= r                                                      # c f / r
         q[1] *= u                                                   # c f dy / (ly r)
         u *= self.gain
-        d *= u
-        flat[self.flat_xy] -= d
-        np.negative(q[1], out=u)
-        np.maximum(u, 0.0, out=u)
-        u *= self.bulge                                             # below the centre only
-        flat[self.flat[2]] += u
+        d *= u                                                      # -k c f (dx, dy) / (r sqrt(lx ly))
+        np.minimum(q[1], 0.0, out=m[2])
+        m[2] *= self.bulge                                          # forward, below the centre only
+        flat[self.flat] += m
 
 
 class EyeballGuard:

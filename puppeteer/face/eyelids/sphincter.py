@@ -7,10 +7,11 @@ fall-off is largest at the centre (f = 1 - r), where the lips are. Around the ey
 the palpebral fissure, whose lids the lid model moves (and must keep closed), and the orbital
 part of the muscle is a ring over the orbital rim; so we move the fall-off's peak onto that ring:
 
-    f(r) = sin^2(pi (r - r0) / (1 - r0))   for r0 <= r <= 1, else 0
+    f(r) = (4 u (1 - u))^2,  u = (r - r0) / (1 - r0),   for r0 <= r <= 1, else 0
 
-(zero with zero slope at ``inner`` = r0 and at the edge, largest half way between), and a
-contraction increment c moves a point by
+(a smooth bump: zero with zero slope at ``inner`` = r0 and at the edge, 1 half way between;
+the polynomial rather than sin^2 because it is cheaper and the same shape to within a few per
+cent), and a contraction increment c moves a point by
 
     (dx', dy') = -c k f(r) (dx, dy) / (r sqrt(lx ly)),    dz' = c bulge f(r) max(0, -dy / (r ly))
 
@@ -19,7 +20,8 @@ and, below the eye, forwards: the ``bulge`` is ours, the squeezed cheek bunches 
 lower lid (the cheek raise of AU6), which an in-plane motion alone would not show; it is
 largest straight below the centre and nothing level with it or above (a forward ring all round
 the eye reads as swelling, not squeezing). The inner edge is wide enough that the skin is
-compressed by at most k pi / ((1 - r0) ly) (under a half at full squeeze), so it never folds. The zone is
+compressed by at most about 3 k / ((1 - r0) ly) (under a half at full squeeze), so it never
+folds. The zone is
 evaluated at the current positions, step by step, like the vector muscles, so it combines with
 them in the paper's parallel scheme.
 
@@ -62,7 +64,7 @@ class Zone:
     def falloff(self, r: np.ndarray) -> np.ndarray:
         """f(r): 0 inside ``inner`` and outside the zone, 1 half way between."""
         u = np.clip((r - self.inner) / (1.0 - self.inner), 0.0, 1.0)
-        return np.sin(np.pi * u) ** 2
+        return (4.0 * u * (1.0 - u)) ** 2
 
     def displacement(self, points: np.ndarray, amount: float) -> np.ndarray:
         """(n, 3) displacement of (n, 3) points for a contraction increment ``amount`` (reference form)."""

@@ -12,17 +12,19 @@ A step (``add_step``) has three parts:
 1. The lids (``pose``, ``kernels.LidPose``): each margin's turn about the hinge is a number per
    lid that depends on the levels non-linearly (the closing must win over gaze and levator), and
    every lid vertex turns by its constant weight * shape times its lid's turn and moves off the
-   hinge by its weight * rho gap times the closing. The step adds the change of that pose from
-   ``done`` to ``done + amounts``; so after the last step each lid vertex sits exactly at the
-   pose of the final levels, whatever the step size (this is the stage's reason to use
-   ``done``). The pose is taken from the rest position: nothing but this stage moves a lid
-   vertex (the vector muscles are cut off from the eyelid regions), and the sphincter's share on
-   the lid skin is added on top of the pose.
+   hinge by its weight * rho gap times the closing. That pose is a closed-form function of the
+   levels, taken from the rest positions: nothing but this stage moves a lid vertex (the vector
+   muscles are cut off from the eyelid regions). So it needs no stepping: the first step of a run
+   (see the solver's ``target``) places all of it, from the pose at ``done`` to the pose at
+   ``target``, and each lid vertex ends exactly at the pose of the final levels, whatever dc or
+   scheme (the reason for the solver's ``done`` and ``target``). Without a target it is stepped
+   from ``done`` to ``done + amounts``, to the same end. The sphincter's share on the lid skin
+   is added on top of the pose.
 2. The sphincter (``sphincter``, ``kernels.SqueezeZone``): Waters' zone, evaluated at the current
    positions step by step like the vector muscles, so the two combine the paper's parallel way.
 3. The eyeball (``kernels.EyeballGuard``): a vertex the sphincter could bring within the eyeball
-   radius plus ``clearance`` of its eye centre and that would end the step there is pushed out
-   radially. The lid pose alone never goes inside (turns keep the distance from the centre; rho
+   radius plus ``clearance`` of its eye centre and that would end the squeeze's last step there
+   is pushed out radially. The lid pose alone never goes inside (turns keep the distance from the centre; rho
    moves between the two margins' rest values), so only the in-plane squeeze needs the guard. It
    sees what the earlier stages added in this step; no later stage moves these vertices in the
    default rig.
@@ -145,33 +147,31 @@ class EyelidStage(Stage):
     # -- levels ---------------------------------------------------------------------------------
     def couple(self, levels: np.ndarray) -> np.ndarray:
         """Closing and squeeze coupled per eye (paper 3.3); the blink folded into the closings."""
+        lv = levels.tolist()
         right, left = coupling.couple(
-            coupling.EyeLevels(float(levels[CLOSE]), float(levels[SQUEEZE])),
-            coupling.EyeLevels(float(levels[CLOSE + 1]), float(levels[SQUEEZE + 1])),
-            float(levels[BLINK]), self.cfg.wink_other, self.cfg.wink_fade)
-        out = np.array(levels, dtype=np.float64)
-        out[CLOSE], out[CLOSE + 1] = right.close, left.close
-        out[SQUEEZE], out[SQUEEZE + 1] = right.squeeze, left.squeeze
-        out[BLINK] = 0.0
-        return out
+            coupling.EyeLevels(lv[CLOSE], lv[SQUEEZE]), coupling.EyeLevels(lv[CLOSE + 1], lv[SQUEEZE + 1]),
+            lv[BLINK], self.cfg.wink_other, self.cfg.wink_fade)
+        lv[CLOSE], lv[CLOSE + 1] = right.close, left.close
+        lv[SQUEEZE], lv[SQUEEZE + 1] = right.squeeze, left.squeeze
+        lv[BLINK] = 0.0
+        return np.array(lv)
 
-    def _pose(self, levels: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(4,) lid turns [right upper, right lower, left upper, left lower] and (2,) closings.
+    def _pose(self, levels: np.ndarray) -> tuple[bytes, np.ndarray, np.ndarray]:
+        """(key, (4,) lid turns [right upper, right lower, left upper, left lower], (2,) closings).
 
-        A pure function of ``levels``; the last result is memoised (a step's pose after is the
-        next step's pose before), which is derived data, never a solve's result.
+        A pure function of ``levels``; the last result is memoised (a step's end is the next
+        step's start), which is derived data, never a solve's result.
         """
         key = levels.tobytes()
         memo = self._memo
         if memo is not None and memo[0] == key:
-            return memo[1]
+            return memo
         lv = levels.tolist()
         close = (max(lv[CLOSE], lv[BLINK]), max(lv[CLOSE + 1], lv[BLINK]))
         turns = pose.coefficients(self.cfg, self.widest, close, lv[LEVATOR:LEVATOR + 2],
                                   lv[SQUEEZE:SQUEEZE + 2], self._pitch(lv[GAZE_X], lv[GAZE_Y]))
-        result = (turns, np.array(close))
-        self._memo = (key, result)
-        return result
+        self._memo = memo = (key, turns, np.array(close))
+        return memo
 
     def _pitch(self, gaze_x: float, gaze_y: float) -> tuple[float, float]:
         """Each eye's pitch (radians, + up) for the gaze controls, as the eyeballs are drawn."""
@@ -186,7 +186,7 @@ class EyelidStage(Stage):
 
     def lid_pose(self, levels) -> tuple[np.ndarray, np.ndarray]:
         """(4,) turns [right upper, right lower, left upper, left lower] and (2,) closings."""
-        return self._pose(np.asarray(levels, dtype=np.float64))
+        return self._pose(np.asarray(levels, dtype=np.float64))[1:]
 
     # -- the step -------------------------------------------------------------------------------
     def add_displacement(self, positions: np.ndarray, amounts: np.ndarray, delta: np.ndarray,
@@ -195,18 +195,37 @@ class EyelidStage(Stage):
         self.add_step(positions, np.zeros(len(NAMES)), amounts, delta, only)
 
     def add_step(self, positions: np.ndarray, done: np.ndarray, amounts: np.ndarray,
-                 delta: np.ndarray, only: int | None = None) -> None:
-        if not np.any(amounts):
+                 delta: np.ndarray, only: int | None = None, target: np.ndarray | None = None) -> None:
+        """The lid pose in the first step of a run (all of it, from ``done`` to ``target``), or
+        stepped from ``done`` to ``done + amounts`` when no target is given; then the squeeze,
+        and the eyeball guard in the step that ends the squeeze (every step without a target).
+
+        A run's first step is the one where every control that advances starts from 0 (the
+        first step of a parallel solve, of each control in the sequential and sum schemes).
+        Only the squeeze moves a vertex nearer an eyeball and nothing else moves these vertices
+        afterwards, so guarding once, after its last increment, keeps the final face outside.
+        """
+        steps = amounts.tolist()
+        if not any(steps):
             return
         flat = delta.reshape(-1)
-        points = positions.reshape(-1)
-        squeeze = amounts[SQUEEZE:SQUEEZE + 2]
-        end = done + amounts
+        squeezing = steps[SQUEEZE] or steps[SQUEEZE + 1]
         with self._lock:
-            self.lid_kernel((done.tobytes(), *self._pose(done)), (end.tobytes(), *self._pose(end)), flat)
-            if squeeze[0] or squeeze[1]:
-                self.zone_kernel(points, squeeze, flat)
-                self.guard_kernel(points, flat)
+            if target is None:
+                self.lid_kernel(self._pose(done), self._pose(done + amounts), flat)
+            elif not any(d for d, a in zip(done.tolist(), steps) if a):
+                self.lid_kernel(self._pose(done), self._pose(np.asarray(target, dtype=np.float64)), flat)
+            if squeezing:
+                points = positions.reshape(-1)
+                self.zone_kernel(points, amounts[SQUEEZE:SQUEEZE + 2], flat)
+                if target is None or self._squeeze_ends(done, steps, target):
+                    self.guard_kernel(points, flat)
+
+    @staticmethod
+    def _squeeze_ends(done: np.ndarray, steps: list[float], target: np.ndarray) -> bool:
+        """Whether this step takes both squeezes to their targets (the last that moves the skin)."""
+        d, t = done.tolist(), target.tolist()
+        return all(abs(d[j] + steps[j] - t[j]) <= 1e-9 for j in (SQUEEZE, SQUEEZE + 1))
 
 
 def eyelid_stage(mesh: FaceMesh) -> EyelidStage:
