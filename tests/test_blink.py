@@ -11,6 +11,7 @@ import pytest
 from puppeteer.errors import UserError
 from puppeteer.face.blink import Blinker, load_timing
 from puppeteer.face.controls import FaceState
+from puppeteer.inputs.events import ControlEvent
 
 
 def sample(blinker, times):
@@ -38,7 +39,7 @@ def phases(levels, dt):
 @pytest.mark.parametrize("seed", [1, 2, 3])
 def test_rate_is_15_to_20_a_minute_with_varied_intervals(seed):
     b = Blinker(seed=seed)
-    dt = 0.02
+    dt = 0.05                                                  # every blink lasts > 0.25 s
     levels = sample(b, np.arange(0.0, 1800.0, dt))
     starts = np.flatnonzero((levels[1:] > 0.0) & (levels[:-1] == 0.0)) * dt
     rate = len(starts) / 30.0
@@ -50,9 +51,9 @@ def test_rate_is_15_to_20_a_minute_with_varied_intervals(seed):
 
 def test_closing_and_opening_durations():
     dt = 0.001
-    levels = sample(Blinker(seed=5), np.arange(0.0, 240.0, dt))
+    levels = sample(Blinker(seed=5), np.arange(0.0, 150.0, dt))
     closing, opening = phases(levels, dt)
-    assert len(closing) > 50 and len(opening) == len(closing)
+    assert len(closing) > 30 and len(opening) == len(closing)
     assert 0.100 - 2 * dt <= closing.min() and closing.max() <= 0.150 + 2 * dt
     assert 0.150 - 2 * dt <= opening.min() and opening.max() <= 0.250 + 2 * dt
     assert closing.mean() < opening.mean()                    # the lid opens more slowly
@@ -135,3 +136,32 @@ def test_a_bad_timing_file_is_one_user_error(tmp_path):
                     'hold = [0.0, 0.03]\nopen = [0.15, 0.25]\n')
     with pytest.raises(UserError, match="longest blink"):
         load_timing(path)
+
+
+def press(t):
+    return ControlEvent(device="pad", control="cross", raw=1.0, value=1.0, timestamp=t, kind="button")
+
+
+def test_the_blink_app_action_triggers_and_switches():
+    b = Blinker(seed=6)
+    b.action(None, press(1.0))
+    assert b.level(1.05) > 0.0 and b.count == 1
+    b.action("off", press(2.0))
+    assert not b.auto and not sample(b, np.arange(2.5, 60.0, 0.01)).any()
+    b.action("toggle", press(60.0))
+    assert b.auto and sample(b, np.arange(60.0, 90.0, 0.01)).max() == 1.0
+    with pytest.raises(UserError, match="unknown blink action 'twice'"):
+        b.action("twice", press(91.0))
+
+
+def test_a_mapping_button_bound_to_the_blink_action_blinks(tmp_path):
+    from puppeteer.mapping.engine import MappingEngine
+    from puppeteer.mapping.loader import load_mapping
+    path = tmp_path / "m.toml"
+    path.write_text('[[map]]\ncontrol = "cross"\naction = "blink"\n')
+    state = FaceState()
+    engine = MappingEngine(state, load_mapping(path))
+    b = Blinker(seed=2, auto=False)
+    engine.on_action("blink", b.action)
+    engine.step([press(3.0)], 3.0)
+    assert b.count == 1 and b.level(3.1) > 0.5

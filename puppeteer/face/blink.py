@@ -19,6 +19,12 @@ from the current level while it is opening, so a double blink never jumps). The 
 blink is drawn anew from a trigger or a switch-on. The level is meant for the ``blink`` control,
 which closes both lids together with each eye's palpebralis by max (``puppeteer.face.eyelids``);
 ``drive`` gives a copy of a face state with the performer's own blink level combined by max.
+
+A mapping reaches the blinker through the app action ``blink`` (``puppeteer.mapping``): register
+``blinker.action`` with ``MappingEngine.on_action("blink", ...)``; a button bound to ``blink``
+triggers a blink, ``blink:toggle``, ``blink:on`` and ``blink:off`` switch the automatic blinking.
+The event's timestamp (``time.monotonic``) is the clock, so the app must read ``level`` on the
+same clock.
 """
 
 from __future__ import annotations
@@ -32,8 +38,10 @@ from pathlib import Path
 import numpy as np
 
 from puppeteer import resources
-from puppeteer.errors import UserError
+from puppeteer.errors import UserError, unknown_name
 from puppeteer.face.controls import FaceState
+
+ACTIONS = ("trigger", "toggle", "on", "off")   # arguments of the app action "blink"
 
 
 @dataclass(frozen=True)
@@ -191,6 +199,17 @@ class Blinker:
         elif not on:
             self._next = math.inf
         self.auto = on
+
+    def action(self, arg: str | None, event) -> None:
+        """The app action ``blink[:arg]`` fired by a control event (its timestamp is the time)."""
+        arg = arg or "trigger"
+        if arg not in ACTIONS:
+            raise unknown_name("blink action", arg, ACTIONS)
+        now = float(event.timestamp)
+        if arg == "trigger":
+            self.trigger(now)
+        else:
+            self.set_auto(not self.auto if arg == "toggle" else arg == "on", now)
 
     def drive(self, state: FaceState, now: float) -> FaceState:
         """A copy of ``state`` whose ``blink`` is max(the performer's blink, this blinker's level)."""
