@@ -33,8 +33,8 @@ def test_squeeze_kernel_matches_waters_reference_form(stage):
         for lid in (lids.upper, lids.lower):
             handover[lid.vertices] = 1.0 - lid.weight
     for z in stage.zones:
-        expected[z.vertices] += z.displacement(mesh.vertices[z.vertices], 0.3) * handover[z.vertices, None]
-    np.testing.assert_allclose(delta, expected, atol=2e-6)         # float32 fall-off
+        expected[z.vertices] += z.displacement(mesh.vertices[z.vertices], 0.3, 1.0 - handover[z.vertices])
+    np.testing.assert_allclose(delta, expected, atol=1e-12)
     assert np.abs(expected).max() > 0.05
 
 
@@ -86,7 +86,7 @@ def test_a_mesh_without_eye_openings_is_a_user_error():
 
 @pytest.mark.parametrize("edit, words", [
     (("closing", "lower_share = 0.25", "lower_share = 1.5"), "lower_share must be a number in [0, 1]"),
-    (("squeeze", "axes = [3.0, 3.0]", "axes = [3.0, -1.0]"), "axes must be two positive numbers"),
+    (("squeeze", "axes = [4.6, 1.7, 3.0]", "axes = [4.6, -1.0, 3.0]"), "axes must be 3 positive numbers"),
     (("coupling", "wink_fade = 0.3", "wink_fade = 0.05"), "need wink_other < wink_fade"),
     (("levator", "raise = 14.0", 'raise = "high"'), "raise must be a number"),
 ])

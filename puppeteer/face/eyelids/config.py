@@ -30,7 +30,7 @@ class LidConfig:
     squeeze_upper: float
     squeeze_lower: float
     sphincter_centre: tuple[float, float]
-    sphincter_axes: tuple[float, float]
+    sphincter_axes: tuple[float, float, float]
     sphincter_inner: float
     sphincter_k: float
     sphincter_bulge: float
@@ -54,14 +54,14 @@ def _number(table: dict, key: str, where: str, low: float = -math.inf, high: flo
     return float(value)
 
 
-def _pair(table: dict, key: str, where: str, positive: bool = False) -> tuple[float, float]:
+def _numbers(table: dict, key: str, where: str, count: int = 2, positive: bool = False) -> tuple[float, ...]:
     value = table.get(key)
-    ok = (isinstance(value, list) and len(value) == 2
+    ok = (isinstance(value, list) and len(value) == count
           and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value))
     if not ok or (positive and min(value) <= 0):
-        kind = "two positive numbers" if positive else "two numbers"
+        kind = f"{count} {'positive ' if positive else ''}numbers"
         raise UserError(f"{where}: {key} must be {kind}, got {value!r}")
-    return float(value[0]), float(value[1])
+    return tuple(float(v) for v in value)
 
 
 def load_config(path: Path | None = None) -> LidConfig:
@@ -85,8 +85,8 @@ def load_config(path: Path | None = None) -> LidConfig:
         follow_lower_down=_number(f, "lower_down", w["follow"], 0.0, 1.0),
         squeeze_upper=deg(_number(s, "upper", w["squeeze"], 0.0, 45.0)),
         squeeze_lower=deg(_number(s, "lower", w["squeeze"], 0.0, 45.0)),
-        sphincter_centre=_pair(s, "centre", w["squeeze"]),
-        sphincter_axes=_pair(s, "axes", w["squeeze"], positive=True),
+        sphincter_centre=_numbers(s, "centre", w["squeeze"]),
+        sphincter_axes=_numbers(s, "axes", w["squeeze"], count=3, positive=True),
         sphincter_inner=_number(s, "inner", w["squeeze"], 0.0, 0.95),
         sphincter_k=_number(s, "k", w["squeeze"], 0.0, 3.0),
         sphincter_bulge=_number(s, "bulge", w["squeeze"], 0.0, 1.0),

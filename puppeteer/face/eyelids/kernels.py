@@ -92,29 +92,50 @@ class LidPose:
 
 
 class SqueezeZone:
-    """Sphincter vertices: eye, zone centre (x, y), 1 / half-axes, inner radius, gain and bulge.
+    """Sphincter vertices and their constants (see ``sphincter.py`` for the formulas).
 
-    The vertices of the right eye come first, then the left eye's (``split``), so the per-eye
-    increments scale two slices. The motion is written into one (3, n) buffer and added with one
-    indexed addition.
+    Per vertex: eye, zone centre (x, y), the two factors that give dx / l for the side dx is on
+    (dx a + |dx| b), 1 / vertical half-axis, the ring's slope and offset, the in-plane gain and
+    bulge times (1 - lid weight), and the horizontal gain times the lid weight. The lid vertices
+    come first (``lids`` of them), so the horizontal part runs on a slice. The motion is written
+    into one (3, n) buffer and added with one indexed addition.
     """
 
-    def __init__(self, vertices, eye, centre, inverse_axes, inner, gain, bulge) -> None:
-        order = np.argsort(np.asarray(eye), kind="stable")
+    def __init__(self, vertices, eye, centre, a, b, inverse_vertical, inner, gain, bulge, lid_weight) -> None:
+        lid_weight = np.asarray(lid_weight, np.float64)
+        order = np.argsort(lid_weight <= 0.0, kind="stable")
+        self.lids = int(np.count_nonzero(lid_weight > 0.0))
+
+        def arr(x):
+            return np.ascontiguousarray(np.asarray(x, np.float64)[order])
+
         self.vertices = np.asarray(vertices, dtype=np.intp)[order]
         self.flat = flat_index(self.vertices)
-        self.split = int(np.count_nonzero(np.asarray(eye) == 0))
-        n = len(self.vertices)
+        self.eye = np.asarray(eye, np.intp)[order]
         self.centre = np.ascontiguousarray(np.asarray(centre, np.float64)[order].T)       # (2, n)
-        self.inverse_axes = np.ascontiguousarray(np.asarray(inverse_axes, np.float64)[order].T)
-        inner = np.asarray(inner, np.float64)[order]
-        self.slope = 1.0 / (1.0 - inner)                      # u = (r - inner) / (1 - inner)
+        self.a, self.b, self.iv = arr(a), arr(b), arr(inverse_vertical)
+        inner = arr(inner)
+        self.slope = 1.0 / (1.0 - inner)                        # u = (r - inner) / (1 - inner)
         self.offset = -inner / (1.0 - inner)
-        self.gain = -np.asarray(gain, np.float64)[order]      # negative: towards the centre
-        self.bulge = -np.asarray(bulge, np.float64)[order]    # negative: times dy / ly < 0 below
+        w = lid_weight[order]
+        self.gain = -16.0 * arr(gain) * (1.0 - w)              # towards the centre; 16: the bump's scale
+        self.bulge = -arr(bulge) * (1.0 - w)                   # times min(dy, 0) < 0: forward
+        self.gain_x = -16.0 * (arr(gain) * w)[: self.lids]
+        n = len(self.vertices)
         self._m = np.empty((3, n))
-        self._q = np.empty((2, n))
-        self._b = [np.empty(n) for _ in range(2)]
+        self._b = [np.empty(n) for _ in range(4)]
+        self._x = [np.empty(self.lids) for _ in range(3)]
+
+    def _bump(self, r: np.ndarray, out: np.ndarray, scratch: np.ndarray, k: slice = slice(None)) -> np.ndarray:
+        """(u (1 - u))^2 of u = (r - inner) / (1 - inner) clipped to [0, 1], into ``out``."""
+        np.multiply(r, self.slope[k], out=out)
+        out += self.offset[k]
+        np.maximum(out, 0.0, out=out)
+        np.minimum(out, 1.0, out=out)
+        np.multiply(out, out, out=scratch)
+        out -= scratch
+        out *= out
+        return out
 
     def __call__(self, points: np.ndarray, amounts: np.ndarray, flat: np.ndarray) -> None:
         """Add to ``flat`` the sphincter motion at ``points`` for increments ``amounts`` (2,) per eye."""
@@ -123,30 +144,40 @@ class SqueezeZone:
         m = self._m
         d = m[:2]
         points.take(self.flat[:2], out=d)
-        d -= self.centre                                            # (dx, dy)
-        q = np.multiply(d, self.inverse_axes, out=self._q)          # (dx / lx, dy / ly)
-        r, u = self._b
-        np.multiply(q[0], q[0], out=r)
-        np.multiply(q[1], q[1], out=u)
-        r += u
-        np.sqrt(r, out=r)                                           # elliptical radius
-        np.multiply(r, self.slope, out=u)
-        u += self.offset
-        np.maximum(u, 0.0, out=u)
-        np.minimum(u, 1.0, out=u)                                   # u across the ring
-        np.multiply(u, u, out=m[2])
-        u -= m[2]
-        u *= u                                                      # f / 16 = (u (1 - u))^2
-        right, left = amounts.tolist()
-        u[:self.split] *= 16.0 * right
-        u[self.split:] *= 16.0 * left                               # c f
+        d -= self.centre
+        dx, dy = d
+        q0, r, f, c = self._b
+        np.abs(dx, out=c)
+        c *= self.b
+        np.multiply(dx, self.a, out=q0)
+        q0 += c                                                     # dx / l
+        np.multiply(dy, self.iv, out=m[2])                          # dy / vertical
+        np.multiply(q0, q0, out=r)
+        np.multiply(m[2], m[2], out=c)
+        r += c
+        np.sqrt(r, out=r)                                           # the zone's radius
+        self._bump(r, f, c)
+        amounts.take(self.eye, out=c)
+        f *= c                                                      # c f / 16
         r += 1e-12
-        u /= r                                                      # c f / r
-        q[1] *= u                                                   # c f dy / (ly r)
-        u *= self.gain
-        d *= u                                                      # -k c f (dx, dy) / (r sqrt(lx ly))
-        np.minimum(q[1], 0.0, out=m[2])
-        m[2] *= self.bulge                                          # forward, below the centre only
+        f /= r
+        m[2] *= f                                                   # c f dy / (vertical r) / 16
+        np.minimum(m[2], 0.0, out=m[2])
+        m[2] *= self.bulge
+        m[2] *= 16.0
+        f *= self.gain                                              # in-plane, times (1 - w)
+        dy *= f
+        if self.lids:                                               # horizontal, on the zone's axis
+            k = slice(0, self.lids)
+            ra, fa, t = self._x
+            np.abs(q0[k], out=ra)
+            self._bump(ra, fa, t, k)
+            fa *= c[k]
+            ra += 1e-12
+            fa /= ra
+            fa *= self.gain_x
+            f[k] += fa
+        dx *= f
         flat[self.flat] += m
 
 

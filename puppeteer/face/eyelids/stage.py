@@ -110,16 +110,18 @@ class EyelidStage(Stage):
         lid = np.flatnonzero((turn > 0.0) | (lift != 0.0))
         self.lid_kernel = LidPose(lid, centres[eye[lid]], mesh.vertices[lid], slot[lid], eye[lid], turn[lid], lift[lid])
         zone_idx = np.concatenate([z.vertices for z in self.zones])
-        zone_idx = zone_idx[handover[zone_idx] > 0.0]
         ze = eye[zone_idx]
+        zs = [self.zones[e] for e in ze]
+        inv_lat = np.array([1.0 / z.lateral for z in zs])
+        inv_med = np.array([1.0 / z.medial for z in zs])
         self.zone_kernel = SqueezeZone(
-            zone_idx, ze, np.array([z.centre for z in self.zones])[ze],
-            (1.0 / np.array([z.axes for z in self.zones]))[ze], np.array([z.inner for z in self.zones])[ze],
-            np.array([z.gain for z in self.zones])[ze] * handover[zone_idx],
-            np.array([z.bulge for z in self.zones])[ze] * handover[zone_idx])
+            zone_idx, ze, np.array([z.centre for z in zs]), 0.5 * (inv_lat + inv_med),
+            np.array([z.side for z in zs]) * 0.5 * (inv_lat - inv_med), np.array([1.0 / z.vertical for z in zs]),
+            np.array([z.inner for z in zs]), np.array([z.gain for z in zs]), np.array([z.bulge for z in zs]),
+            1.0 - handover[zone_idx])
         self.vertices = np.union1d(lid, zone_idx)
         squeeze_reach = np.zeros(n)                   # how far the sphincter can move each vertex
-        squeeze_reach[zone_idx] = handover[zone_idx] * max(z.gain * max(z.axes) + z.bulge for z in self.zones)
+        squeeze_reach[zone_idx] = max(z.gain * z.longest + z.bulge for z in self.zones)
         self._bound = self._motion_bound(mesh, centres, eye, turn, lift, squeeze_reach)
         # only the squeeze brings a vertex nearer its eye centre (turns about the hinge keep the
         # distance, the closing changes it by at most |lift|)
