@@ -21,21 +21,26 @@ def stage():
     return default_rig(0).stages[-1]
 
 
-def test_squeeze_kernel_matches_waters_reference_form(stage):
+def test_squeeze_matches_waters_reference_form(stage):
+    """Off the lids the kernel at the rest positions, on the lids the pose's field, against
+    ``Zone.displacement`` (the plain form of sphincter.py)."""
     mesh = default_rig(0).mesh
-    amounts = np.zeros(len(NAMES))
-    amounts[SQUEEZE] = amounts[SQUEEZE + 1] = 0.3
     delta = np.zeros_like(mesh.vertices)
-    stage.zone_kernel(mesh.vertices.reshape(-1), amounts[SQUEEZE:SQUEEZE + 2], delta.reshape(-1))
-    expected = np.zeros_like(delta)
-    handover = np.ones(mesh.n_vertices)
+    stage.zone_kernel(mesh.vertices.reshape(-1), np.array([0.3, 0.3]), delta.reshape(-1))
+    k = stage.lid_kernel
+    lid_delta = np.zeros_like(delta)
+    start = (b"rest", np.zeros(4), np.zeros(2), np.zeros(2))
+    k._key = None
+    k(start, (b"squeeze", np.zeros(4), np.zeros(2), np.array([0.3, 0.3])), lid_delta.reshape(-1))
+    weight = np.zeros(mesh.n_vertices)
     for lids in stage.lids:
         for lid in (lids.upper, lids.lower):
-            handover[lid.vertices] = 1.0 - lid.weight
+            weight[lid.vertices] = lid.weight
+    expected = np.zeros_like(delta)
     for z in stage.zones:
-        expected[z.vertices] += z.displacement(mesh.vertices[z.vertices], 0.3, 1.0 - handover[z.vertices])
-    np.testing.assert_allclose(delta, expected, atol=1e-12)
-    assert np.abs(expected).max() > 0.05
+        expected[z.vertices] += z.displacement(mesh.vertices[z.vertices], 0.3, weight[z.vertices])
+    np.testing.assert_allclose(delta + lid_delta, expected, atol=1e-12)
+    assert np.abs(expected).max() > 0.05 and np.abs(lid_delta).max() > 0.01
 
 
 def test_sphincter_falloff_is_zero_inside_and_outside_the_ring(stage):

@@ -85,10 +85,11 @@ class EyelidStage(Stage):
     def _build(self, mesh: FaceMesh) -> None:
         """The kernels' index sets and per-vertex constants.
 
-        Lid set: the lid vertices that turn (weight * shape > 0). Zone set: the sphincters'
-        vertices that it moves (not the margins, whose handover weight is 0). Guard set: the zone
-        vertices that could come within the eyeball radius plus clearance (rest distance from
-        their eye centre minus their motion bound); the lid turns alone never get that close.
+        Lid set: the lid vertices that turn (weight * shape > 0) or that the sphincter reaches;
+        their share of the sphincter is a field at rest (``sphincter.Zone.displacement`` with
+        their lid weight) that ``LidPose`` scales by the squeeze. Zone set: the other vertices
+        the sphincters reach, evaluated at the current positions. Guard set: the vertices the
+        squeeze could bring within the eyeball radius plus clearance of their eye centre.
         """
         cfg = self.cfg
         n = mesh.n_vertices
@@ -107,25 +108,35 @@ class EyelidStage(Stage):
         for e, z in enumerate(self.zones):
             eye[z.vertices] = e
         centres = np.array([lids.centre for lids in self.lids])
-        lid = np.flatnonzero((turn > 0.0) | (lift != 0.0))
-        self.lid_kernel = LidPose(lid, centres[eye[lid]], mesh.vertices[lid], slot[lid], eye[lid], turn[lid], lift[lid])
         zone_idx = np.concatenate([z.vertices for z in self.zones])
-        ze = eye[zone_idx]
-        zs = [self.zones[e] for e in ze]
+        on_lid = np.zeros(n, dtype=bool)
+        for lids in self.lids:
+            on_lid[lids.upper.vertices] = on_lid[lids.lower.vertices] = True
+        in_zone = np.zeros(n, dtype=bool)
+        in_zone[zone_idx] = True
+        field = np.zeros((n, 3))                      # sphincter motion at rest per unit of squeeze
+        for e, z in enumerate(self.zones):
+            v = z.vertices[on_lid[z.vertices]]
+            field[v] = z.displacement(mesh.vertices[v], 1.0, 1.0 - handover[v])
+        lid = np.flatnonzero((turn > 0.0) | (lift != 0.0) | (on_lid & in_zone))
+        self.lid_kernel = LidPose(lid, centres[eye[lid]], mesh.vertices[lid], slot[lid], eye[lid],
+                                  turn[lid], lift[lid], field[lid])
+        skin = zone_idx[~on_lid[zone_idx]]
+        se = eye[skin]
+        zs = [self.zones[e] for e in se]
         inv_lat = np.array([1.0 / z.lateral for z in zs])
         inv_med = np.array([1.0 / z.medial for z in zs])
         self.zone_kernel = SqueezeZone(
-            zone_idx, ze, np.array([z.centre for z in zs]), 0.5 * (inv_lat + inv_med),
+            skin, se, np.array([z.centre for z in zs]).reshape(-1, 2), 0.5 * (inv_lat + inv_med),
             np.array([z.side for z in zs]) * 0.5 * (inv_lat - inv_med), np.array([1.0 / z.vertical for z in zs]),
-            np.array([z.inner for z in zs]), np.array([z.gain for z in zs]), np.array([z.bulge for z in zs]),
-            1.0 - handover[zone_idx])
+            np.array([z.inner for z in zs]), np.array([z.gain for z in zs]), np.array([z.bulge for z in zs]))
         self.vertices = np.union1d(lid, zone_idx)
         squeeze_reach = np.zeros(n)                   # how far the sphincter can move each vertex
         squeeze_reach[zone_idx] = max(z.gain * z.longest + z.bulge for z in self.zones)
         self._bound = self._motion_bound(mesh, centres, eye, turn, lift, squeeze_reach)
         # only the squeeze brings a vertex nearer its eye centre (turns about the hinge keep the
         # distance, the closing changes it by at most |lift|)
-        rest = np.linalg.norm(mesh.vertices[zone_idx] - centres[ze], axis=1)
+        rest = np.linalg.norm(mesh.vertices[zone_idx] - centres[eye[zone_idx]], axis=1)
         guard = zone_idx[rest - np.abs(lift[zone_idx]) - squeeze_reach[zone_idx] < self.min_radius]
         self.guard_kernel = EyeballGuard(guard, centres[eye[guard]], self.min_radius)
 
@@ -136,7 +147,7 @@ class EyelidStage(Stage):
         largest_turn = (max(self.widest) + 2.0 * (cfg.levator_raise + math.radians(pitch)
                                                   + cfg.squeeze_upper + cfg.squeeze_lower))
         bound = np.zeros(mesh.n_vertices)
-        lid = self.lid_kernel.vertices
+        lid = self.lid_kernel.vertices[self.lid_kernel.turn > 0.0]
         rel = mesh.vertices[lid] - centres[eye[lid]]
         rho = np.hypot(rel[:, 1], rel[:, 2])
         bound[lid] = largest_turn * turn[lid] * (rho + np.abs(lift[lid])) + np.abs(lift[lid])
@@ -158,8 +169,9 @@ class EyelidStage(Stage):
         lv[BLINK] = 0.0
         return np.array(lv)
 
-    def _pose(self, levels: np.ndarray) -> tuple[bytes, np.ndarray, np.ndarray]:
-        """(key, (4,) lid turns [right upper, right lower, left upper, left lower], (2,) closings).
+    def _pose(self, levels: np.ndarray) -> tuple:
+        """(key, (4,) lid turns [right upper, right lower, left upper, left lower], (2,) closings,
+        (2,) squeezes) at ``levels``.
 
         A pure function of ``levels``; the last result is memoised (a step's end is the next
         step's start), which is derived data, never a solve's result.
@@ -170,9 +182,10 @@ class EyelidStage(Stage):
             return memo
         lv = levels.tolist()
         close = (max(lv[CLOSE], lv[BLINK]), max(lv[CLOSE + 1], lv[BLINK]))
-        turns = pose.coefficients(self.cfg, self.widest, close, lv[LEVATOR:LEVATOR + 2],
-                                  lv[SQUEEZE:SQUEEZE + 2], self._pitch(lv[GAZE_X], lv[GAZE_Y]))
-        self._memo = memo = (key, turns, np.array(close))
+        squeeze = lv[SQUEEZE:SQUEEZE + 2]
+        turns = pose.coefficients(self.cfg, self.widest, close, lv[LEVATOR:LEVATOR + 2], squeeze,
+                                  self._pitch(lv[GAZE_X], lv[GAZE_Y]))
+        self._memo = memo = (key, turns, np.array(close), np.array(squeeze))
         return memo
 
     def _pitch(self, gaze_x: float, gaze_y: float) -> tuple[float, float]:
@@ -188,7 +201,7 @@ class EyelidStage(Stage):
 
     def lid_pose(self, levels) -> tuple[np.ndarray, np.ndarray]:
         """(4,) turns [right upper, right lower, left upper, left lower] and (2,) closings."""
-        return self._pose(np.asarray(levels, dtype=np.float64))[1:]
+        return self._pose(np.asarray(levels, dtype=np.float64))[1:3]
 
     # -- the step -------------------------------------------------------------------------------
     def add_displacement(self, positions: np.ndarray, amounts: np.ndarray, delta: np.ndarray,
