@@ -60,9 +60,9 @@ EYELID_POSES = [
     ("neutral", {}),
     ("both eyes closed (blink 1)", {"blink": 1.0}),
     ("wink: right eye closed alone", {"orbicularis_oculi_palpebralis_right": 1.0}),
-    ("half closed (palpebralis 0.5)", {"orbicularis_oculi_palpebralis_right": 0.5, "orbicularis_oculi_palpebralis_left": 0.5}),
-    ("eyes wide (levator 1, AU5)", {"levator_palpebrae_superioris_right": 1.0, "levator_palpebrae_superioris_left": 1.0}),
-    ("squeeze (orbitalis 1, AU6/7)", {"orbicularis_oculi_orbitalis_right": 1.0, "orbicularis_oculi_orbitalis_left": 1.0}),
+    ("half closed (palpebralis 0.5)", {f"orbicularis_oculi_palpebralis_{s}": 0.5 for s in ("right", "left")}),
+    ("eyes wide (levator 1, AU5)", {f"levator_palpebrae_superioris_{s}": 1.0 for s in ("right", "left")}),
+    ("squeeze (orbitalis 1, AU6/7)", {f"orbicularis_oculi_orbitalis_{s}": 1.0 for s in ("right", "left")}),
 ]
 GAZE_POSES = [("gaze left (subject's)", {"gaze_x": 1.0}), ("gaze right", {"gaze_x": -1.0}),
               ("gaze up", {"gaze_y": 1.0}), ("gaze down", {"gaze_y": -1.0})]

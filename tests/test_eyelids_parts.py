@@ -11,7 +11,7 @@ from puppeteer.errors import UserError
 from puppeteer.face import reference
 from puppeteer.face.eyelids.config import default_config, load_config
 from puppeteer.face.eyelids.geometry import harmonic, adjacency, hinge_coordinates
-from puppeteer.face.eyelids.stage import NAMES, SQUEEZE, EyelidStage
+from puppeteer.face.eyelids.stage import EyelidStage
 from puppeteer.face.head import build_head
 from puppeteer.face.rig import default_rig
 

@@ -160,7 +160,8 @@ def test_the_rest_of_the_head_and_the_mouth_never_move(rig):
     v = rig.solve({"blink": 1.0, ORBIT.format("right"): 1.0, ORBIT.format("left"): 1.0,
                    LEVATOR.format("right"): 1.0, "gaze_y": -1.0})
     moved = np.linalg.norm(v - rig.mesh.vertices, axis=1) > 0
-    still = np.isin(rig.mesh.region, [REGION_NUMBER[n] for n in ("rest_of_head", "right_lower_face", "left_lower_face")])
+    still = np.isin(rig.mesh.region, [REGION_NUMBER[n] for n in ("rest_of_head", "right_lower_face",
+                                                                  "left_lower_face")])
     assert moved.sum() > 200 and not np.any(moved & still)
 
 

@@ -32,6 +32,7 @@ class LidConfig:
     sphincter_centre: tuple[float, float]
     sphincter_axes: tuple[float, float, float]
     sphincter_inner: float
+    sphincter_lid_share: float
     sphincter_k: float
     sphincter_bulge: float
     sphincter_reach: float
@@ -88,6 +89,7 @@ def load_config(path: Path | None = None) -> LidConfig:
         sphincter_centre=_numbers(s, "centre", w["squeeze"]),
         sphincter_axes=_numbers(s, "axes", w["squeeze"], count=3, positive=True),
         sphincter_inner=_number(s, "inner", w["squeeze"], 0.0, 0.95),
+        sphincter_lid_share=_number(s, "lid_share", w["squeeze"], 0.0, 1.0),
         sphincter_k=_number(s, "k", w["squeeze"], 0.0, 3.0),
         sphincter_bulge=_number(s, "bulge", w["squeeze"], 0.0, 1.0),
         sphincter_reach=_number(s, "reach", w["squeeze"], 0.0, 5.0),

@@ -21,11 +21,13 @@ the centre with a fall-off over the zone's radius. Three choices adapt it to the
   half at full squeeze, so it never folds.
 
 On the lids the sphincter must not part what the lid model closes. A lid vertex with fall-off
-weight w (1 on the margin) takes (1 - w) of the motion above plus w of the *horizontal* motion
-the sphincter gives at its x on the zone's horizontal axis (dy = 0): the two margins of a column
-share x, so they move alike and a closed eye stays closed, while the fissure still shortens
-from the temple side (the lateral canthus is drawn in) and the lid skin hands over smoothly to
-the surrounding skin at the edge of the lid regions.
+weight w (1 on the margin) takes (1 - w) of the motion above plus ``lid_share`` * w of the
+*horizontal* motion the sphincter gives at its x on the zone's horizontal axis (dy = 0): the two
+margins of a column share x, so they move alike and a closed eye stays closed, while the fissure
+still shortens from the temple side (the lateral canthus is drawn in a few millimetres) and the
+lid skin hands over smoothly to the surrounding skin at the edge of the lid regions. Since
+nothing else moves a lid vertex, this share is taken at the rest positions (a fixed field times
+the squeeze, see ``kernels.LidPose``).
 
 The zone is evaluated at the current positions, step by step, like the vector muscles, so it
 combines with them in the paper's parallel scheme. Which vertices it may move (the cut-off): the
@@ -66,6 +68,7 @@ class Zone:
     gain: float       # k / L
     bulge: float
     vertices: np.ndarray
+    lid_share: float = 1.0
 
     @property
     def longest(self) -> float:
@@ -90,7 +93,7 @@ class Zone:
         out = np.stack([-g * dx, -g * dy, self.bulge * f * np.maximum(-dy / (self.vertical * r), 0.0)], axis=1)
         out *= (1.0 - w)[:, None]
         r_axis = np.maximum(self.radius(points[:, 0], np.full(len(points), self.centre[1])), 1e-12)
-        out[:, 0] -= w * self.gain * self.falloff(r_axis) * amount * dx / r_axis
+        out[:, 0] -= self.lid_share * w * self.gain * self.falloff(r_axis) * amount * dx / r_axis
         return out
 
 
@@ -109,4 +112,4 @@ def zone(mesh: FaceMesh, side: str, cfg: LidConfig) -> Zone:
     front = v[:, 2] > eye[2] - 2.0 * max(lateral, vertical)
     scale = math.sqrt(0.5 * (lateral + medial) * vertical)
     return Zone(centre, lateral, medial, vertical, sign, cfg.sphincter_inner, cfg.sphincter_k / scale,
-                cfg.sphincter_bulge, np.flatnonzero(flagged & (reach < 1.0) & front))
+                cfg.sphincter_bulge, np.flatnonzero(flagged & (reach < 1.0) & front), cfg.sphincter_lid_share)
