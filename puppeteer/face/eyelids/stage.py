@@ -133,12 +133,14 @@ class EyelidStage(Stage):
         self.vertices = np.union1d(lid, zone_idx)
         squeeze_reach = np.zeros(n)                   # how far the sphincter can move each vertex
         squeeze_reach[zone_idx] = max(z.gain * z.longest + z.bulge for z in self.zones)
-        self._bound = self._motion_bound(mesh, centres, eye, turn, lift, squeeze_reach)
         # only the squeeze brings a vertex nearer its eye centre (turns about the hinge keep the
         # distance, the closing changes it by at most |lift|)
         rest = np.linalg.norm(mesh.vertices[zone_idx] - centres[eye[zone_idx]], axis=1)
         guard = zone_idx[rest - np.abs(lift[zone_idx]) - squeeze_reach[zone_idx] < self.min_radius]
         self.guard_kernel = EyeballGuard(guard, centres[eye[guard]], self.min_radius)
+        pushed = np.zeros(n)
+        pushed[guard] = squeeze_reach[guard]          # the push-out at most undoes the squeeze
+        self._bound = self._motion_bound(mesh, centres, eye, turn, lift, squeeze_reach + pushed)
 
     def _motion_bound(self, mesh: FaceMesh, centres, eye, turn, lift, squeeze_reach) -> np.ndarray:
         """(N,) how far the stage can move each vertex: lid turns, rho changes, sphincter, guard."""
@@ -151,7 +153,7 @@ class EyelidStage(Stage):
         rel = mesh.vertices[lid] - centres[eye[lid]]
         rho = np.hypot(rel[:, 1], rel[:, 2])
         bound[lid] = largest_turn * turn[lid] * (rho + np.abs(lift[lid])) + np.abs(lift[lid])
-        bound += 2.0 * squeeze_reach          # twice: the eyeball push-out at most undoes it
+        bound += squeeze_reach
         return bound
 
     def motion_bound(self) -> np.ndarray:
