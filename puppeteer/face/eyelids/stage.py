@@ -132,7 +132,8 @@ class EyelidStage(Stage):
             np.array([z.inner for z in zs]), np.array([z.gain for z in zs]), np.array([z.bulge for z in zs]))
         self.vertices = np.union1d(lid, zone_idx)
         squeeze_reach = np.zeros(n)                   # how far the sphincter can move each vertex
-        squeeze_reach[zone_idx] = max(z.gain * z.longest + z.bulge for z in self.zones)
+        squeeze_reach[skin] = max(z.gain * z.longest + z.bulge for z in self.zones)
+        squeeze_reach[lid] = np.linalg.norm(field[lid], axis=1)       # a fixed field, squeeze <= 1
         # only the squeeze brings a vertex nearer its eye centre (turns about the hinge keep the
         # distance, the closing changes it by at most |lift|)
         rest = np.linalg.norm(mesh.vertices[zone_idx] - centres[eye[zone_idx]], axis=1)
