@@ -12,28 +12,29 @@ A step (``add_step``) has three parts:
 1. The lids (``pose``, ``kernels.LidPose``): each margin's turn about the hinge is a number per
    lid that depends on the levels non-linearly (the closing must win over gaze and levator), and
    every lid vertex turns by its constant weight * shape times its lid's turn and moves off the
-   hinge by its weight * rho gap times the closing. That pose is a closed-form function of the
-   levels, taken from the rest positions: nothing but this stage moves a lid vertex (the vector
-   muscles are cut off from the eyelid regions). So it needs no stepping: the first step of a run
-   (see the solver's ``target``) places all of it, from the pose at ``done`` to the pose at
-   ``target``, and each lid vertex ends exactly at the pose of the final levels, whatever dc or
-   scheme (the reason for the solver's ``done`` and ``target``). Without a target it is stepped
-   from ``done`` to ``done + amounts``, to the same end. The sphincter's share on the lid skin
-   is added on top of the pose.
-2. The sphincter (``sphincter``, ``kernels.SqueezeZone``): Waters' zone, evaluated at the current
-   positions step by step like the vector muscles, so the two combine the paper's parallel way.
-3. The eyeball (``kernels.EyeballGuard``): a vertex the sphincter could bring within the eyeball
+   hinge by its weight * rho gap times the closing; the sphincter's share on the lids (a
+   horizontal pull, ``sphincter``) is added as a field at rest times the squeeze. That pose is a
+   closed-form function of the levels, from the rest positions: nothing but this stage moves a
+   lid vertex (the vector muscles are cut off from the eyelid regions). So it needs no stepping:
+   the first step of a run (see the solver's ``target``) places all of it, from the pose at
+   ``done`` to the pose at ``target``, and each lid vertex ends exactly at the pose of the final
+   levels whatever dc or scheme (the reason for the solver's ``done`` and ``target``). Without a
+   target it is stepped from ``done`` to ``done + amounts``, to the same end.
+2. The sphincter off the lids (``sphincter``, ``kernels.SqueezeZone``): Waters' zone, evaluated at
+   the current positions step by step like the vector muscles, so the two combine the paper's
+   parallel way.
+3. The eyeball (``kernels.EyeballGuard``): a vertex the squeeze could bring within the eyeball
    radius plus ``clearance`` of its eye centre and that would end the squeeze's last step there
-   is pushed out radially. The lid pose alone never goes inside (turns keep the distance from the centre; rho
-   moves between the two margins' rest values), so only the in-plane squeeze needs the guard. It
-   sees what the earlier stages added in this step; no later stage moves these vertices in the
-   default rig.
+   is pushed out radially (which keeps its elevation about the hinge, so lids never cross). The
+   lid pose alone never goes inside (turns keep the distance from the centre; rho moves between
+   the two margins' rest values), so only the squeeze needs the guard. It sees what the earlier
+   stages added in this step; no later stage moves these vertices in the default rig.
 
 ``couple`` applies the paper's coupling (``coupling.couple``) before the solve.
 
-Speed: per-vertex constants are precomputed into (3, n) arrays per kernel; a step is a few
-scalar computations (the lid turns) and about forty numpy operations on a few hundred
-vertices, the squeeze and the guard skipped when the squeeze does not change.
+Speed: per-vertex constants are precomputed into (3, n) arrays per kernel, and the lid pose costs
+one evaluation per solve; a step is then a few scalar operations plus, while the squeeze
+advances, about thirty numpy operations on the ~400 skin vertices of the sphincter zones.
 """
 
 from __future__ import annotations
