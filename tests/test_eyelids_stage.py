@@ -74,8 +74,10 @@ def test_closing_is_exact_at_any_gaze_levator_and_squeeze(rig, pairs):
             assert gap(v, pairs[side]) < 1e-9, (gx, gy, lev, sq, side)
 
 
-def test_sequential_scheme_closes_exactly_too(rig, pairs):
-    v = rig.solve({"blink": 1.0, "gaze_y": -0.7, LEVATOR.format("left"): 0.6}, "sequential")
+@pytest.mark.parametrize("scheme, dc", [("sequential", 0.2), ("parallel", 0.05), ("parallel", 1.0)])
+def test_closing_is_exact_whatever_the_scheme_and_step(rig, pairs, scheme, dc):
+    v = rig.solve({"blink": 1.0, "gaze_y": -0.7, LEVATOR.format("left"): 0.6, ORBIT.format("right"): 0.3},
+                  scheme, dc=dc)
     assert max(gap(v, pairs[s]) for s in SIDES) < 1e-9
 
 

@@ -39,8 +39,10 @@ closing and squeezing, 3.3). ``Stage.add_step`` is what ``combine`` calls: it al
 the solve's levels, ``done`` the sum of the earlier steps' increments; sequential: the earlier
 controls at their levels and the current one at its level, ``done`` the same with the current
 control's progress; sum: the current control alone, from rest). A stage whose motion is a
-closed-form function of its levels can then place it exactly in one step. The default ignores
-both and calls ``add_displacement``.
+closed-form function of its levels can then place it exactly in one step, and say so with
+``Stage.stepped`` (False for those controls): they then take their whole level in the run's
+first step instead of ceil(level / dc) steps, which spares the loop its empty steps. The default
+``add_step`` ignores ``done`` and ``target`` and calls ``add_displacement``.
 """
 
 from __future__ import annotations
@@ -89,6 +91,10 @@ class Stage(ABC):
     names: tuple[str, ...]
     low: np.ndarray
     high: np.ndarray
+    #: (C,) bool, the controls that advance in steps of dc; None (the default) means all. The
+    #: others must have a closed-form motion that ``add_step`` places exactly from ``done`` and
+    #: ``target``: they take their whole level in the first step of a run.
+    stepped: np.ndarray | None = None
 
     @abstractmethod
     def motion_bound(self) -> np.ndarray:
@@ -116,6 +122,19 @@ class Stage(ABC):
         return levels
 
 
+def stage_schedule(stage: Stage, levels: np.ndarray, dc: float) -> np.ndarray:
+    """``schedule`` for a stage: its unstepped controls (``Stage.stepped``) all in the first row."""
+    if stage.stepped is None:
+        return schedule(levels, dc)
+    plan = schedule(np.where(stage.stepped, levels, 0.0), dc)
+    once = np.where(stage.stepped, 0.0, levels)
+    if once.any():
+        if not len(plan):
+            plan = np.zeros((1, len(levels)))
+        plan[0] += once
+    return plan
+
+
 def combine(rest: np.ndarray, stages: Sequence[Stage], levels: Sequence[np.ndarray],
             scheme: str = "parallel", dc: float = DEFAULT_DC, out: np.ndarray | None = None) -> np.ndarray:
     """(N, 3) vertices for per-stage ``levels`` from ``rest`` (N, 3) under ``scheme``.
@@ -130,7 +149,7 @@ def combine(rest: np.ndarray, stages: Sequence[Stage], levels: Sequence[np.ndarr
     out[...] = rest
     delta = np.empty(rest.shape)
     if scheme == "parallel":
-        plans = [schedule(lv, dc) for lv in levels]
+        plans = [stage_schedule(stage, lv, dc) for stage, lv in zip(stages, levels)]
         done = [np.zeros(len(lv)) for lv in levels]
         for s in range(max((len(p) for p in plans), default=0)):
             delta.fill(0.0)
@@ -152,7 +171,8 @@ def combine(rest: np.ndarray, stages: Sequence[Stage], levels: Sequence[np.ndarr
                 reached.fill(0.0)
             goal = reached.copy()
             goal[j] = lv[j]
-            for a in schedule(lv[j:j + 1], dc)[:, 0]:
+            stepped = stage.stepped is None or stage.stepped[j]
+            for a in (schedule(lv[j:j + 1], dc)[:, 0] if stepped else lv[j:j + 1]):
                 amounts[j] = a
                 delta.fill(0.0)
                 stage.add_step(own, reached, amounts, delta, only=int(j), target=goal)

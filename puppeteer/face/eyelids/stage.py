@@ -70,6 +70,10 @@ class EyelidStage(Stage):
         self.eyes = eyes or EyeModel.from_mesh(mesh)
         self.low = np.array([0.0] * 7 + [-1.0, -1.0])
         self.high = np.ones(len(NAMES))
+        # only the squeeze's skin motion is stepped; every other control moves the closed-form
+        # lid pose, placed whole in a run's first step
+        self.stepped = np.zeros(len(NAMES), dtype=bool)
+        self.stepped[SQUEEZE:SQUEEZE + 2] = True
         adj = adjacency(mesh.triangles, mesh.n_vertices)
         boundary = boundary_vertices(mesh.triangles, mesh.n_vertices)
         self.lids = list(symmetrised(*(eye_lids(mesh, side, cfg.falloff_power, adj, boundary) for side in SIDES),
