@@ -82,7 +82,8 @@ class EyelidStage(Stage):
         self.widest = tuple(e.widest for e in self.lids)
         self.min_radius = self.eyes.radius + cfg.clearance
         self._build(mesh)
-        self._memo: tuple[bytes, tuple[np.ndarray, np.ndarray]] | None = None
+        self._memo: tuple | None = None
+        self._rest = (np.zeros(len(NAMES)).tobytes(), np.zeros(4), np.zeros(2), np.zeros(2))
         self._lock = threading.Lock()
         self._pitches: dict[tuple[float, float], tuple[float, float]] = {}
 
@@ -188,6 +189,8 @@ class EyelidStage(Stage):
         memo = self._memo
         if memo is not None and memo[0] == key:
             return memo
+        if key == self._rest[0]:
+            return self._rest
         lv = levels.tolist()
         close = (max(lv[CLOSE], lv[BLINK]), max(lv[CLOSE + 1], lv[BLINK]))
         squeeze = lv[SQUEEZE:SQUEEZE + 2]
