@@ -23,6 +23,8 @@ COMMANDS: dict[str, str] = {
     "simulate": "play a simulated controller through the real MIDI adapter and print the face",
     "devices": "list the MIDI ports (and other controllers) and the profile each matches",
     "live": "perform the face live with controllers in a window (or --offscreen)",
+    "record": "record a take (raw events and face states) from devices, headless",
+    "play": "play a take, an OpenFace CSV or a MIDI file, in a window with transport or offscreen",
 }
 
 

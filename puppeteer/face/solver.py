@@ -28,6 +28,21 @@ stages: subclass ``Stage`` (names, low/high ranges, motion_bound, add_displaceme
 to ``FaceRig(..., stages=[...])``; its controls then advance in the same parallel loop. A stage
 must report how far it can move each vertex, so that the muscle stage widens its candidate pairs
 (a jaw opening can carry a chin vertex into a muscle's zone).
+
+Two optional hooks serve stages whose motion is not linear in their levels (the eyelids: a lid
+must be exactly closed at 1 whatever the gaze or the levator do, which makes the closing
+multiply the others). ``Stage.couple`` maps the levels set to the levels solved (a pure
+function, applied by ``FaceRig.solve`` before the schedule is made; the paper's coupling of
+closing and squeezing, 3.3). ``Stage.add_step`` is what ``combine`` calls: it also passes
+``done``, the stage's levels that the positions of this step have already reached, and
+``target``, the levels they will have reached at the end of the current run of steps (parallel:
+the solve's levels, ``done`` the sum of the earlier steps' increments; sequential: the earlier
+controls at their levels and the current one at its level, ``done`` the same with the current
+control's progress; sum: the current control alone, from rest). A stage whose motion is a
+closed-form function of its levels can then place it exactly in one step, and say so with
+``Stage.stepped`` (False for those controls): they then take their whole level in the run's
+first step instead of ceil(level / dc) steps, which spares the loop its empty steps. The default
+``add_step`` ignores ``done`` and ``target`` and calls ``add_displacement``.
 """
 
 from __future__ import annotations
@@ -76,6 +91,10 @@ class Stage(ABC):
     names: tuple[str, ...]
     low: np.ndarray
     high: np.ndarray
+    #: (C,) bool, the controls that advance in steps of dc; None (the default) means all. The
+    #: others must have a closed-form motion that ``add_step`` places exactly from ``done`` and
+    #: ``target``: they take their whole level in the first step of a run.
+    stepped: np.ndarray | None = None
 
     @abstractmethod
     def motion_bound(self) -> np.ndarray:
@@ -89,6 +108,31 @@ class Stage(ABC):
         ``positions`` (N, 3) are the current vertex positions (read only). ``only`` = j promises
         that every amount but the j-th is zero, so the stage may skip the others.
         """
+
+    def add_step(self, positions: np.ndarray, done: np.ndarray, amounts: np.ndarray,
+                 delta: np.ndarray, only: int | None = None, target: np.ndarray | None = None) -> None:
+        """One step of ``combine``: as ``add_displacement``, also given ``done`` (C,), the levels the
+        ``positions`` have reached, and ``target`` (C,), the levels at the end of the current run
+        (see the module docstring; both read only). Override when the motion depends on them."""
+        self.add_displacement(positions, amounts, delta, only)
+
+    def couple(self, levels: np.ndarray) -> np.ndarray:
+        """(C,) levels to solve for the (C,) levels set: identity unless the stage couples its
+        controls. Must be a pure function, within ``low``/``high``; never modifies ``levels``."""
+        return levels
+
+
+def stage_schedule(stage: Stage, levels: np.ndarray, dc: float) -> np.ndarray:
+    """``schedule`` for a stage: its unstepped controls (``Stage.stepped``) all in the first row."""
+    if stage.stepped is None:
+        return schedule(levels, dc)
+    plan = schedule(np.where(stage.stepped, levels, 0.0), dc)
+    once = np.where(stage.stepped, 0.0, levels)
+    if once.any():
+        if not len(plan):
+            plan = np.zeros((1, len(levels)))
+        plan[0] += once
+    return plan
 
 
 def combine(rest: np.ndarray, stages: Sequence[Stage], levels: Sequence[np.ndarray],
@@ -105,24 +149,35 @@ def combine(rest: np.ndarray, stages: Sequence[Stage], levels: Sequence[np.ndarr
     out[...] = rest
     delta = np.empty(rest.shape)
     if scheme == "parallel":
-        plans = [schedule(lv, dc) for lv in levels]
+        plans = [stage_schedule(stage, lv, dc) for stage, lv in zip(stages, levels)]
+        done = [np.zeros(len(lv)) for lv in levels]
         for s in range(max((len(p) for p in plans), default=0)):
             delta.fill(0.0)
-            for stage, plan in zip(stages, plans):
+            for stage, plan, reached, lv in zip(stages, plans, done, levels):
                 if s < len(plan):
-                    stage.add_displacement(out, plan[s], delta)
+                    stage.add_step(out, reached, plan[s], delta, target=lv)
             out += delta
+            for plan, reached in zip(plans, done):
+                if s < len(plan):
+                    reached += plan[s]
         return out
     moved = np.zeros_like(rest) if scheme == "sum" else None
     for stage, lv in zip(stages, levels):
+        reached = np.zeros(len(lv))
         for j in np.flatnonzero(lv):
             own = rest.copy() if scheme == "sum" else out
             amounts = np.zeros(len(lv))
-            for a in schedule(lv[j:j + 1], dc)[:, 0]:
+            if moved is not None:
+                reached.fill(0.0)
+            goal = reached.copy()
+            goal[j] = lv[j]
+            stepped = stage.stepped is None or stage.stepped[j]
+            for a in (schedule(lv[j:j + 1], dc)[:, 0] if stepped else lv[j:j + 1]):
                 amounts[j] = a
                 delta.fill(0.0)
-                stage.add_displacement(own, amounts, delta, only=int(j))
+                stage.add_step(own, reached, amounts, delta, only=int(j), target=goal)
                 own += delta
+                reached[j] += a
             if moved is not None:
                 moved += own - rest
     if moved is not None:
