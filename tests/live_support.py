@@ -45,6 +45,12 @@ label = "sim faders"
 [presets.smile]
 zygomatic_major_left = 0.9
 zygomatic_major_right = 0.9
+
+[record]
+folder = "takes"
+
+[blink]
+auto = false
 {extra}'''
 
 

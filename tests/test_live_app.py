@@ -56,7 +56,16 @@ def test_keys_fire_actions_and_quit_needs_two_presses(app_factory):
     app.loop.step()
     assert app.state.as_dict() == {}
     inject(key("r"))
-    assert "recording unavailable" in app.messages.get("record").text
+    if app.record.available:                             # the takes package records
+        assert app.record.recording and "recording" in app.messages.get("record").text
+        for _ in range(3):
+            app.loop.step()
+        inject(key("r"))
+        assert not app.record.recording and "take saved" in app.messages.get("record").text
+        takes = list((app.show.record_folder).glob("*"))
+        assert takes and takes[0].stat().st_size > 0 and app.show.record_folder.parent == app.show.path.parent
+    else:
+        assert "recording unavailable" in app.messages.get("record").text
     inject(key("b"))
     app.loop.step()
     assert app.blink.count == 1
@@ -176,20 +185,22 @@ def test_mouse_drag_orbits_and_wheel_zooms(app_factory):
 
 
 def test_help_and_transport_draw_and_keys_drive_the_transport(app_factory):
-    from puppeteer.app.transport import Transport
+    from puppeteer.takes.transport import Transport
     app = app_factory([])
     app.loop.step()
     app.surface.inject(key("space"))
     assert "no take is playing" in app.messages.get("transport").text
-    app.transport = Transport(10.0)
+    app.transport = Transport(10.0, playing=False, start=2.0)
     app.surface.inject(key("h"))
     app.surface.inject(key("p"))
     before = pixels(app)
     app.loop.step()
     app.surface.inject(key("space"))
+    assert app.transport.playing
+    app.surface.inject(key("space"))
     assert not app.transport.playing
     app.surface.inject(key("right"))
-    assert app.transport.position == pytest.approx(5.0)
+    assert app.transport.position(app.loop.time) == pytest.approx(7.0)
     app.loop.step()
     assert app.loop.errors == {}
     centre = np.abs(pixels(app) - before).max(axis=2)[SIZE[1] // 3: 2 * SIZE[1] // 3, SIZE[0] // 3: 2 * SIZE[0] // 3]

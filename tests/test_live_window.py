@@ -53,6 +53,9 @@ size = "{SIZE[0]}x{SIZE[1]}"
 url = "sim:nanokontrol2?pattern=script&script={folder / 'fader.txt'}"
 mapping = "rig.toml"
 label = "sim faders"
+
+[blink]
+auto = false            # the runs are compared pixel by pixel: no blink may fall into one of them
 ''')
     return show
 

@@ -75,14 +75,14 @@ class Actions:
         if transport is None:
             self.app.messages.say("no take is playing (puppeteer play TAKE)", key="transport", ttl=2.0)
             return
-        transport.toggle()
+        transport.toggle(self.app.loop.time)
 
     def do_seek(self, arg: str, source: str) -> None:
         transport = self.app.transport
         if transport is None:
             self.app.messages.say("no take is playing (puppeteer play TAKE)", key="transport", ttl=2.0)
             return
-        transport.seek(float(arg or 0.0), relative=True)
+        transport.nudge(float(arg or 0.0), self.app.loop.time)
 
     # -- the window ------------------------------------------------------------------------
     def do_screenshot(self, arg: str, source: str) -> None:

@@ -12,9 +12,11 @@ decisions that span them:
 - the GUI is not even started while overlay, panel and help are all hidden, so a clean stream
   output costs nothing for it.
 
-Other commands reuse it: ``puppeteer play`` builds a LiveApp with a take as a state source
-(``app.loop.sources``), sets ``app.transport`` for the panel and keys, and may pass a
-``FixedClock``; the take recorder plugs in through ``puppeteer.app.recording``.
+Other commands reuse it: ``puppeteer play`` can build a LiveApp with a take as a state source
+(``app.loop.sources``, a ``TakePlayer``), set ``app.transport`` (its
+``puppeteer.takes.transport.Transport``, driven on the loop's clock ``app.loop.time``) for the
+panel and keys, and pass a ``FixedClock``; the take recorder plugs in through
+``puppeteer.app.recording``.
 """
 
 from __future__ import annotations

@@ -5,7 +5,7 @@ A slider writes the face state directly; the mapping engine notices the change a
 again by each binding's soft-takeover mode, so the fader and the mouse never fight. "learn"
 arms MIDI learn (``Learner``) for that target: the next control that clearly moves is written
 into the show's learn file and plays at once. When a take is playing, a transport bar sits on
-top (play/pause, position, loop, speed).
+top (play/pause, position, loop, speed) driving the take's ``Transport`` on the loop's clock.
 """
 
 from __future__ import annotations
@@ -42,7 +42,7 @@ def draw_panel(app) -> None:
     imgui.begin("Controls", None, imgui.WindowFlags_.no_saved_settings | imgui.WindowFlags_.no_collapse
                 | imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_resize)
     if app.transport is not None:
-        _transport(app.transport, panel)
+        _transport(app.transport, panel, app.loop.time)
     if imgui.button("Neutral"):
         app.act("neutral")
     for name in app.preset_names():
@@ -91,22 +91,27 @@ def _slider(app, target: str, low: float, high: float, armed: str | None, width:
     imgui.pop_id()
 
 
-def _transport(transport, width: float) -> None:
+SPEEDS = (0.25, 0.5, 1.0, 1.5, 2.0)
+
+
+def _transport(transport, width: float, now: float) -> None:
+    """Play/pause, position, loop and speed of a ``puppeteer.takes.transport.Transport``."""
     if imgui.button("Pause" if transport.playing else "Play"):
-        transport.toggle()
+        transport.toggle(now)
     imgui.same_line()
     imgui.set_next_item_width(width * 0.5)
-    changed, position = imgui.slider_float("##pos", transport.position, 0.0, max(transport.length, 1e-3),
-                                           "%.1f s")
+    position = transport.position(now)
+    changed, position = imgui.slider_float("##pos", position, 0.0, max(transport.duration, 1e-3), "%.1f s")
     if changed:
-        transport.seek(position)
+        transport.seek(position, now)
     imgui.same_line()
-    _, transport.loop = imgui.checkbox("loop", transport.loop)
-    for speed in transport.speeds:
-        if speed != transport.speeds[0]:
+    changed, loop = imgui.checkbox("loop", transport.loop)
+    if changed:
+        transport.set_loop(loop, now)
+    for i, speed in enumerate(SPEEDS):
+        if i:
             imgui.same_line()
-        label = f"{speed:g}x"
-        if imgui.radio_button(label, abs(transport.speed - speed) < 1e-9):
-            transport.set_speed(speed)
-    imgui.text_colored(GREY, f"{transport.position:.1f} / {transport.length:.1f} s")
+        if imgui.radio_button(f"{speed:g}x", abs(transport.speed - speed) < 1e-9):
+            transport.set_speed(speed, now)
+    imgui.text_colored(GREY, f"{transport.position(now):.1f} / {transport.duration:.1f} s")
     imgui.separator()
