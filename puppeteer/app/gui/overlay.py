@@ -63,6 +63,32 @@ def draw_overlay(app) -> None:
     imgui.end()
 
 
+class ControlLabels:
+    """How the overlay names a physical control: the mapping entry's ``label``, else the control
+    as the mapping writes it (``fader3``, ``slider1``), else the profile's name, else the raw
+    address. Rebuilt when the engine's mapping changes (a reload, a learn)."""
+
+    def __init__(self) -> None:
+        self._mapping = None
+        self._names: dict[str, list[tuple[str | None, str]]] = {}
+
+    def __call__(self, engine, device: str, control: str) -> str:
+        from puppeteer.inputs.select import selects
+        if engine.mapping is not self._mapping:
+            self._mapping = engine.mapping
+            self._names = {}
+            for b in engine.bindings:
+                label = b.spec.options.get("label") or b.spec.control
+                self._names.setdefault(b.spec.address, []).append((b.spec.device, label))
+        for selector, label in self._names.get(control, ()):
+            if selects(selector, device):
+                return f"{label}  ({device[:28]})"
+        return control_label(device, control)
+
+
+LABELS = ControlLabels()
+
+
 @lru_cache(maxsize=1024)
 def control_label(device: str, control: str) -> str:
     """'fader1 (nanokontrol2)' when a profile knows the port, else the address and port."""
@@ -92,7 +118,7 @@ def _controls(app) -> None:
             imgui.separator()
         imgui.progress_bar(min(1.0, max(0.0, float(value))), BAR, f"{value:.2f}")
         imgui.same_line()
-        imgui.text(control_label(device, control))
+        imgui.text(LABELS(engine, device, control))
         shown += 1
 
 
