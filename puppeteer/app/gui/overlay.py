@@ -82,7 +82,7 @@ class ControlLabels:
                 self._names.setdefault(b.spec.address, []).append((b.spec.device, label))
         for selector, label in self._names.get(control, ()):
             if selects(selector, device):
-                return f"{label}  ({device[:28]})"
+                return f"{label}  ({short(device)})"
         return control_label(device, control)
 
 
@@ -102,7 +102,12 @@ def control_label(device: str, control: str) -> str:
     name = profile.name_of(control) if profile is not None else None
     if name:
         return f"{name}  ({profile.name})"
-    return f"{control}  ({device[:28]})"
+    return f"{control}  ({short(device)})"
+
+
+def short(device: str, width: int = 14) -> str:
+    """A port name cut to fit beside the bars ('nanoKONTROL2 (simulated)' -> 'nanoKONTROL2 (…')."""
+    return device if len(device) <= width else device[: width - 1] + "…"
 
 
 def _controls(app) -> None:
