@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
+from puppeteer.face.mouth import MouthStage
 from puppeteer.face.rig import default_rig
 
 
@@ -59,23 +60,38 @@ def test_muscle_moves_its_landmark_the_anatomical_way(rig, muscle, landmark, che
 
 def test_every_muscle_is_checked_on_one_side(rig):
     checked = {m.removesuffix("_right") for m, _, _ in EXPECTED}
-    sided = {n.removesuffix("_right").removesuffix("_left") for n in rig.controls}
+    sided = {n.removesuffix("_right").removesuffix("_left") for n in rig.muscles.names}
     assert sided <= checked
+
+
+def lip_surface_vertices(rig):
+    """Vertices the lip surface carries: one surface across the midline, so a muscle of one side
+    that moves the lips' middle moves them a little on the other side too (no crease there)."""
+    mouth = [s for s in rig.stages if isinstance(s, MouthStage)]
+    out = np.zeros(rig.mesh.n_vertices, dtype=bool)
+    for stage in mouth:
+        out[stage.surface.vertices] = True
+    return out
 
 
 def test_muscles_stay_on_their_side_and_regions(rig):
     v = rig.mesh.vertices
-    for name in rig.controls:
+    lips = lip_surface_vertices(rig)
+    middle = lips & (np.abs(v[:, 0]) < 1.0)
+    for name in rig.muscles.names:
         d = np.linalg.norm(moved(rig, name), axis=1)
         if name.endswith("_right"):
-            assert np.all(d[v[:, 0] > 0] == 0), name
+            assert np.all(d[(v[:, 0] > 0) & ~middle] == 0), name
         if name.endswith("_left"):
-            assert np.all(d[v[:, 0] < 0] == 0), name
+            assert np.all(d[(v[:, 0] < 0) & ~middle] == 0), name
+        side = v[:, 0] > 0 if name.endswith("_right") else v[:, 0] < 0
+        if name.endswith(("_right", "_left")) and (side & middle).any():
+            assert d[side & middle].max() <= 0.5 * d.max(), name
         assert np.all(d[rig.mesh.region == 11] == 0), name       # the rest of the head never moves
         assert d.max() > 0.05, f"{name} moves nothing"
 
 
-@pytest.mark.parametrize("base", sorted({n.removesuffix("_right") for n in default_rig(0).controls
+@pytest.mark.parametrize("base", sorted({n.removesuffix("_right") for n in default_rig(0).muscles.names
                                           if n.endswith("_right")}))
 def test_left_is_the_mirror_of_right(rig, base):
     v = rig.mesh.vertices

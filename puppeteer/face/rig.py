@@ -8,12 +8,20 @@ incidence matrix for the normals.
 More deformation stages (lip surface, jaw, eyelids, wrinkles) join the same parallel loop: build
 them as ``puppeteer.face.solver.Stage`` subclasses and pass them as ``stages``; their controls are
 appended to the rig's controls and their motion bounds widen the muscles' candidate pairs.
+
+Stages with auxiliary points (the lips' control points) make the solve run over more points than
+the mesh has vertices: the rig lays them out after the vertices (``solver.Layout``), binds every
+stage to that layout, gives the muscles the auxiliary points' region flags, and returns only the
+vertices. Points a stage carries (the lip vertices, on their surface) are settled once: the rig's
+``mesh`` is the given mesh with those vertices where the carrying stage puts them at rest, so
+``solve`` at all levels zero returns ``rig.mesh.vertices`` exactly.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from dataclasses import replace
 from functools import cache
 
 import numpy as np
@@ -33,10 +41,27 @@ class FaceRig:
     """Mesh + muscles (+ later stages) with their precomputed pairs and incidence matrix."""
 
     def __init__(self, mesh: FaceMesh, muscles: MuscleSet, stages: Sequence[Stage] = ()) -> None:
-        self.mesh = mesh
         self.muscles = muscles
-        extra = sum((s.motion_bound() for s in stages), np.zeros(mesh.n_vertices))
-        self.muscle_stage = MuscleStage(muscles, mesh.vertices, mesh.region, extra)
+        n = mesh.n_vertices
+        aux = [np.asarray(s.auxiliary(), dtype=np.float64).reshape(-1, 3) for s in stages]
+        sizes = np.cumsum([n] + [len(a) for a in aux])
+        rest = np.vstack([mesh.vertices, *aux]) if any(len(a) for a in aux) else np.array(mesh.vertices, np.float64)
+        for stage, first, stop in zip(stages, sizes[:-1], sizes[1:]):
+            stage.bind(solver.Layout(n, len(rest), slice(int(first), int(stop)), rest))
+        for stage in stages:                    # carried points take their rest place
+            stage.carry(rest)
+        rest.setflags(write=False)
+        self.rest_points = rest
+        self.n_auxiliary = len(rest) - n
+        self.mesh = mesh if np.array_equal(rest[:n], mesh.vertices) else replace(mesh, vertices=rest[:n])
+        extra = sum((self._padded(s.motion_bound()) for s in stages), np.zeros(len(rest)))
+        skip = np.zeros(len(rest), dtype=bool)
+        for stage in stages:
+            skip[stage.carried()] = True
+        aux_regions = np.vstack([np.zeros((0, muscles.regions.shape[1]), bool),
+                                 *[s.auxiliary_regions() for s in stages]])
+        self.muscle_stage = MuscleStage(muscles, rest, mesh.region, extra,
+                                        aux_regions=aux_regions, skip=skip)
         self.stages: tuple[Stage, ...] = (self.muscle_stage, *stages)
         self.controls: tuple[str, ...] = tuple(n for s in self.stages for n in s.names)
         if len(set(self.controls)) != len(self.controls):
@@ -48,6 +73,12 @@ class FaceRig:
         self._blocks = [slice(a, b) for a, b in zip(bounds[:-1], bounds[1:])]
         self.incidence = geometry.incidence(mesh.n_vertices, mesh.triangles)
         self._space_map: tuple[object, np.ndarray] | None = None
+
+    def _padded(self, bound: np.ndarray) -> np.ndarray:
+        """A stage's (N,) or (P,) motion bound as (P,) (auxiliary points it never sees: zero)."""
+        out = np.zeros(len(self.rest_points))
+        out[:len(bound)] = bound
+        return out
 
     @property
     def n_pairs(self) -> int:
@@ -102,9 +133,27 @@ class FaceRig:
         in a render loop. Unknown names and levels outside a control's range raise UserError.
         """
         solver.check_combine(combine, dc)
+        n = self.mesh.n_vertices
+        if out is not None and (out.shape != (n, 3) or out.dtype != np.float64 or not out.flags.c_contiguous):
+            raise ValueError(f"out must be a C-contiguous float64 array of shape {(n, 3)}")
         values = self.levels(state)
-        return solver.combine(self.mesh.vertices, self.stages, [values[b] for b in self._blocks],
-                              combine, dc, out)
+        blocks = [values[b] for b in self._blocks]
+        if not self.n_auxiliary:
+            return solver.combine(self.rest_points, self.stages, blocks, combine, dc, out)
+        points = solver.combine(self.rest_points, self.stages, blocks, combine, dc, n_vertices=n)
+        if out is None:
+            return points[:n]
+        out[...] = points[:n]
+        return out
+
+    def rigid(self, state: Levels) -> dict[str, np.ndarray]:
+        """(4, 4) transforms of the rigid parts that follow the stages (the lower teeth follow
+        the jaw) for a state, by name; what the renderer needs besides the vertices."""
+        values = self.levels(state)
+        out: dict[str, np.ndarray] = {}
+        for stage, block in zip(self.stages, self._blocks):
+            out.update(stage.rigid(values[block]))
+        return out
 
     def normals(self, vertices: np.ndarray) -> np.ndarray:
         """(N, 3) unit area-weighted vertex normals of posed ``vertices``."""

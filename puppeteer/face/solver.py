@@ -28,6 +28,18 @@ stages: subclass ``Stage`` (names, low/high ranges, motion_bound, add_displaceme
 to ``FaceRig(..., stages=[...])``; its controls then advance in the same parallel loop. A stage
 must report how far it can move each vertex, so that the muscle stage widens its candidate pairs
 (a jaw opening can carry a chin vertex into a muscle's zone).
+
+Auxiliary points and carried points (the lip surface, 2.2). A stage may bring points of its own
+that are not mesh vertices (``auxiliary``: the lip B-spline's control points); the rig solves
+them together with the vertices, mesh vertices first, then every stage's block of auxiliary
+points (``Layout``). Stages that model a field over space (the vector muscles, the jaw) set
+``sees_auxiliary`` and are handed every point, so a control point moves exactly like a vertex
+at its place; the others see only the vertices. A stage may also *carry* points: after every
+stage has added its displacement for a step, ``carry`` rewrites the displacement of the points
+it carries from the displacement of others (a lip vertex follows the surface of the control
+points: one matrix product). Carrying is linear, so applied to rest positions it also says
+where the carried points are at rest (``FaceRig`` settles them there once), and summing carried
+steps from the settled rest keeps every carried point exactly where the carrying puts it.
 """
 
 from __future__ import annotations
@@ -35,6 +47,7 @@ from __future__ import annotations
 import math
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -66,20 +79,66 @@ def schedule(levels: np.ndarray, dc: float) -> np.ndarray:
     return amounts * np.sign(levels)[None, :]
 
 
+@dataclass(frozen=True)
+class Layout:
+    """Where the points of a solve are: ``n_vertices`` mesh vertices, then auxiliary blocks.
+
+    ``own`` is the slice of the stage being bound (empty for a stage without auxiliary points);
+    ``rest`` the (P, 3) rest positions of every point (read only).
+    """
+
+    n_vertices: int
+    n_points: int
+    own: slice
+    rest: np.ndarray
+
+
 class Stage(ABC):
     """A block of face controls that displaces vertices in small increments.
 
     Subclasses set ``names`` (their controls, in the order of every ``amounts`` array) and
-    ``low``/``high`` (valid levels, (C,) arrays), and implement the two methods below.
+    ``low``/``high`` (valid levels, (C,) arrays), and implement the two methods below. The
+    optional parts (auxiliary points, ``bind``, ``carry``, ``rigid``) default to nothing.
     """
 
     names: tuple[str, ...]
     low: np.ndarray
     high: np.ndarray
+    #: True: ``add_displacement`` gets every point (vertices and auxiliary points); False: the
+    #: first ``n_vertices`` rows only (views of the same arrays).
+    sees_auxiliary: bool = False
+
+    def auxiliary(self) -> np.ndarray:
+        """(A, 3) rest positions of points this stage adds to the solve (default: none)."""
+        return np.zeros((0, 3))
+
+    def auxiliary_regions(self) -> np.ndarray:
+        """(A, 11) bool: which regions' muscles may move each auxiliary point (the cut-off)."""
+        return np.zeros((len(self.auxiliary()), 11), dtype=bool)
+
+    def bind(self, layout: Layout) -> None:
+        """Called once by the rig before any solve, with the layout of every point."""
+
+    def carried(self) -> np.ndarray:
+        """Indices of the points whose whole displacement ``carry`` sets (other stages may skip
+        them). Valid after ``bind``; default none."""
+        return np.zeros(0, dtype=np.intp)
+
+    def carry(self, delta: np.ndarray) -> None:
+        """Rewrite, in place, the (P, 3) ``delta`` of the points this stage carries (default: none).
+
+        Called after every stage has added its displacement for a step; must be linear in delta.
+        """
+
+    def rigid(self, levels: np.ndarray) -> dict[str, np.ndarray]:
+        """(4, 4) transforms of rigid parts that follow this stage at ``levels`` (the lower
+        teeth follow the jaw), by name; default none."""
+        return {}
 
     @abstractmethod
     def motion_bound(self) -> np.ndarray:
-        """(N,) the farthest, in cm, this stage can move each vertex over a whole solve."""
+        """(N,) or (P,) the farthest, in cm, this stage can move each vertex (or point) over a
+        whole solve; np.inf where it cannot say (the muscle stage then keeps every flagged pair)."""
 
     @abstractmethod
     def add_displacement(self, positions: np.ndarray, amounts: np.ndarray, delta: np.ndarray,
@@ -92,16 +151,24 @@ class Stage(ABC):
 
 
 def combine(rest: np.ndarray, stages: Sequence[Stage], levels: Sequence[np.ndarray],
-            scheme: str = "parallel", dc: float = DEFAULT_DC, out: np.ndarray | None = None) -> np.ndarray:
-    """(N, 3) vertices for per-stage ``levels`` from ``rest`` (N, 3) under ``scheme``.
+            scheme: str = "parallel", dc: float = DEFAULT_DC, out: np.ndarray | None = None,
+            n_vertices: int | None = None) -> np.ndarray:
+    """(P, 3) points for per-stage ``levels`` from ``rest`` (P, 3) under ``scheme``.
 
-    Stages always see C-contiguous float64 (N, 3) positions and deltas.
+    The first ``n_vertices`` rows are mesh vertices (default: all rows); stages that do not set
+    ``sees_auxiliary`` see only those. Stages always see C-contiguous float64 positions and deltas.
     """
     check_combine(scheme, dc)
     if out is None:
         out = np.empty(rest.shape)
     elif out.shape != rest.shape or out.dtype != np.float64 or not out.flags.c_contiguous:
         raise ValueError(f"out must be a C-contiguous float64 array of shape {rest.shape}")
+    n = len(rest) if n_vertices is None else n_vertices
+
+    def seen(stage: Stage, array: np.ndarray) -> np.ndarray:
+        return array if stage.sees_auxiliary else array[:n]
+
+    carriers = [stage for stage in stages if type(stage).carry is not Stage.carry]
     out[...] = rest
     delta = np.empty(rest.shape)
     if scheme == "parallel":
@@ -110,7 +177,9 @@ def combine(rest: np.ndarray, stages: Sequence[Stage], levels: Sequence[np.ndarr
             delta.fill(0.0)
             for stage, plan in zip(stages, plans):
                 if s < len(plan):
-                    stage.add_displacement(out, plan[s], delta)
+                    stage.add_displacement(seen(stage, out), plan[s], seen(stage, delta))
+            for stage in carriers:
+                stage.carry(delta)
             out += delta
         return out
     moved = np.zeros_like(rest) if scheme == "sum" else None
@@ -121,7 +190,9 @@ def combine(rest: np.ndarray, stages: Sequence[Stage], levels: Sequence[np.ndarr
             for a in schedule(lv[j:j + 1], dc)[:, 0]:
                 amounts[j] = a
                 delta.fill(0.0)
-                stage.add_displacement(own, amounts, delta, only=int(j))
+                stage.add_displacement(seen(stage, own), amounts, seen(stage, delta), only=int(j))
+                for carrier in carriers:
+                    carrier.carry(delta)
                 own += delta
             if moved is not None:
                 moved += own - rest

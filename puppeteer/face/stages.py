@@ -10,12 +10,17 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from puppeteer.face.mesh import FaceMesh
+from puppeteer.face.mouth import mouth_stage
 from puppeteer.face.solver import Stage
 
-#: factories, each ``(mesh) -> Stage``; appended to by the stage modules' registration below
-FACTORIES: list[Callable[[FaceMesh], Stage]] = []
+#: factories, each ``(mesh) -> Stage | None`` (None: the mesh lacks what the stage needs, e.g.
+#: an imported mask without lip landmarks); appended to by the registration below
+FACTORIES: list[Callable[[FaceMesh], Stage | None]] = []
 
 
 def default_stages(mesh: FaceMesh) -> list[Stage]:
     """The stages of the default rig for ``mesh``, in the order they are combined."""
-    return [factory(mesh) for factory in FACTORIES]
+    return [stage for stage in (factory(mesh) for factory in FACTORIES) if stage is not None]
+
+
+FACTORIES.append(mouth_stage)

@@ -75,8 +75,14 @@ def unit_axes(muscles: MuscleSet) -> np.ndarray:
     return axis / np.linalg.norm(axis, axis=1, keepdims=True)
 
 
-def flagged_pairs(muscles: MuscleSet, region: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(vertex, muscle) index arrays of every vertex in every muscle's flagged regions (the cut-off)."""
+def flagged_pairs(muscles: MuscleSet, region: np.ndarray, aux_regions: np.ndarray | None = None,
+                  skip: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """(point, muscle) index arrays of every point in every muscle's flagged regions (the cut-off).
+
+    Points are the N region-ordered vertices of ``region`` (one range per region), then the
+    auxiliary points, whose (A, R) ``aux_regions`` flags say which regions' muscles may move
+    them. ``skip`` (P,) bool drops points no muscle needs to move (carried by another stage).
+    """
     ranges = region_ranges(region, muscles.regions.shape[1])
     pv_parts, pm_parts = [np.zeros(0, dtype=np.intp)], [np.zeros(0, dtype=np.intp)]
     for m in range(len(muscles)):
@@ -84,12 +90,21 @@ def flagged_pairs(muscles: MuscleSet, region: np.ndarray) -> tuple[np.ndarray, n
             first, stop = ranges[r]
             pv_parts.append(np.arange(first, stop, dtype=np.intp))
             pm_parts.append(np.full(stop - first, m, dtype=np.intp))
-    return np.concatenate(pv_parts), np.concatenate(pm_parts)
+        if aux_regions is not None and len(aux_regions):
+            aux = len(region) + np.flatnonzero((aux_regions & muscles.regions[m]).any(axis=1))
+            pv_parts.append(aux.astype(np.intp))
+            pm_parts.append(np.full(len(aux), m, dtype=np.intp))
+    pv, pm = np.concatenate(pv_parts), np.concatenate(pm_parts)
+    if skip is not None:
+        keep = ~skip[pv]
+        pv, pm = pv[keep], pm[keep]
+    return pv, pm
 
 
 def candidate_pairs(muscles: MuscleSet, vertices: np.ndarray, region: np.ndarray,
-                    extra_motion: np.ndarray | None = None,
-                    distance_cut: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                    extra_motion: np.ndarray | None = None, distance_cut: bool = True,
+                    aux_regions: np.ndarray | None = None,
+                    skip: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The (vertex, muscle) pairs that can ever be in a zone, sorted by vertex then muscle, and B.
 
     After the region cut-off, a distance cut at rest that stays safe while vertices move: a vertex
@@ -99,25 +114,27 @@ def candidate_pairs(muscles: MuscleSet, vertices: np.ndarray, region: np.ndarray
     vertex never leaves the ball of radius B around its rest position (by induction over the
     steps), and a pair is needed only if its zone comes within B. B is found by iterating down from
     the sum over all flagged muscles; it only decreases, so this ends after a few rounds.
-    ``extra_motion`` (N,) is how far other stages can move each vertex. ``distance_cut=False``
-    keeps every flagged pair (to check that the cut changes nothing). Returns pv, pm, B (N,).
+    ``extra_motion`` (P,) is how far other stages can move each point (inf: unknown, every
+    flagged pair is kept). ``distance_cut=False`` keeps every flagged pair (to check that the cut
+    changes nothing). ``vertices`` may hold auxiliary points after the N of ``region``, see
+    ``flagged_pairs`` for them and ``skip``. Returns pv, pm and the muscles' own part of B (P,).
     """
     n = len(vertices)
     extra = np.zeros(n) if extra_motion is None else np.asarray(extra_motion, dtype=np.float64)
-    pv, pm = flagged_pairs(muscles, region)
+    pv, pm = flagged_pairs(muscles, region, aux_regions, skip)
     gap = zone_distance(vertices[pv], muscles.v1[pm], unit_axes(muscles)[pm], muscles.omega[pm],
                         muscles.rf[pm])
-    bound = extra + np.bincount(pv, muscles.k[pm], minlength=n)
+    own = np.bincount(pv, muscles.k[pm], minlength=n)
     while True:
-        near = gap <= bound[pv] * (1.0 + 1e-6) + 1e-6     # slack for the float32 step
-        new = extra + np.bincount(pv, muscles.k[pm] * near, minlength=n)
-        if np.array_equal(new, bound):
+        near = gap <= (extra + own)[pv] * (1.0 + 1e-6) + 1e-6     # slack for the float32 step
+        new = np.bincount(pv, muscles.k[pm] * near, minlength=n)
+        if np.array_equal(new, own):
             break
-        bound = new
+        own = new
     if not distance_cut:
         near = np.ones(len(pv), dtype=bool)
     order = np.lexsort((pm[near], pv[near]))
-    return pv[near][order], pm[near][order], bound
+    return pv[near][order], pm[near][order], own
 
 
 def muscle_table(muscles: MuscleSet) -> dict[str, np.ndarray]:
@@ -242,15 +259,17 @@ class PairBlock:
 class MuscleStage(Stage):
     """The Waters vector muscles of a MuscleSet as one solver stage."""
 
+    sees_auxiliary = True   # a control point of the lips moves like a vertex at its place
+
     def __init__(self, muscles: MuscleSet, vertices: np.ndarray, region: np.ndarray,
-                 extra_motion: np.ndarray | None = None, distance_cut: bool = True) -> None:
+                 extra_motion: np.ndarray | None = None, distance_cut: bool = True,
+                 aux_regions: np.ndarray | None = None, skip: np.ndarray | None = None) -> None:
         self.muscles = muscles
         self.names = muscles.names
         self.low = np.zeros(len(muscles))
         self.high = np.ones(len(muscles))
-        self.pv, self.pm, bound = candidate_pairs(muscles, vertices, region, extra_motion,
-                                                    distance_cut)
-        self._own_bound = bound - (0.0 if extra_motion is None else extra_motion)
+        self.pv, self.pm, self._own_bound = candidate_pairs(muscles, vertices, region, extra_motion,
+                                                             distance_cut, aux_regions, skip)
         self._table = muscle_table(muscles)
         self.full = PairBlock(self._table, self.pv, self.pm)
         self._blocks: dict[bytes, PairBlock] = {}
