@@ -7,6 +7,7 @@ Besides wall-clock times it reports the process CPU time per frame (llvmpipe's t
 included): on a shared machine the wall time depends on what else runs, the CPU time much less.
 
     PYTHONPATH=. python3 scripts/bench_render.py [--size 1280x720] [--samples 4] [--frames 200] [--json]
+        [--set jaw_open=1 ...]   # a pose of the default rig (solved once; the mouth's inside shows)
 """
 
 from __future__ import annotations
@@ -44,22 +45,33 @@ def main() -> int:
     parser.add_argument("--frames", type=int, default=200)
     parser.add_argument("--view", default="front")
     parser.add_argument("--json", action="store_true")
+    parser.add_argument("--set", dest="sets", action="append", default=[], metavar="NAME=LEVEL",
+                        help="pose the default rig (e.g. jaw_open=1) instead of the rest face")
     args = parser.parse_args()
     size = parse_size(args.size)
     mesh, name = load_mesh()
+    rigid, base = None, mesh.vertices
+    if args.sets:
+        from puppeteer.cli.options import state_from_items
+        from puppeteer.face.controls import default_space
+        from puppeteer.face.rig import default_rig
+        rig = default_rig(0)
+        state = state_from_items(args.sets, default_space())
+        mesh, base, rigid = rig.mesh, rig.solve(state), rig.rigid(state)
+        name += " posed " + ",".join(args.sets)
     ctx = headless_context()
     scene = FaceScene(ctx, mesh)
     frames = FrameRenderer(ctx, size, args.samples)
     camera = Camera.preset(args.view, portrait_points(mesh), aspect=size[0] / size[1])
     inc = incidence(mesh.n_vertices, mesh.triangles)
     rng = np.random.default_rng(0)
-    posed = [mesh.vertices + rng.normal(0, 0.02, mesh.vertices.shape) for _ in range(4)]
+    posed = [base + rng.normal(0, 0.02, mesh.vertices.shape) for _ in range(4)]
     normals = [vertex_normals(v, mesh.triangles, inc) for v in posed]
     times, cpu = [], []
     for i in range(args.frames + 10):
         pose = scene.eyes.gaze_rotations(np.sin(i * 0.1), np.cos(i * 0.07)) if scene.eyes else None
         c0, t0 = time.process_time(), time.perf_counter()
-        scene.update(posed[i % 4], normals[i % 4])
+        scene.update(posed[i % 4], normals[i % 4], rigid)
         rect = frames.render(scene, camera, pose)
         ctx.finish()
         if i >= 10:

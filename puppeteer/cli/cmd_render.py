@@ -42,7 +42,7 @@ def run(args: argparse.Namespace) -> int:
     options.note_undriven(state, rig.controls + ("gaze_x", "gaze_y"))
     gaze = (state.get("gaze_x"), state.get("gaze_y"))
     image = render_image(rig.mesh, vertices, rig.normals(vertices), size=size, view=args.view,
-                         gaze=gaze, iris=args.iris)
+                         gaze=gaze, iris=args.iris, rigid=rig.rigid(state))
     try:
         image.save(args.out)
     except OSError as exc:

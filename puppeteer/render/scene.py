@@ -1,6 +1,6 @@
-"""One face as drawn: backdrop, skin and eyeballs, in that order, into a caller's framebuffer.
+"""One face as drawn: backdrop, skin, the inside of the mouth and eyeballs, into a framebuffer.
 
-The scene owns the three renderers and knows the screen-space extent of what it draws (the
+The scene owns the renderers and knows the screen-space extent of what it draws (the
 bounding box of the current vertices and the eyeballs), which ``frame.py`` uses to restrict
 multisampling to the face. It never creates a context or a framebuffer.
 """
@@ -17,6 +17,7 @@ from puppeteer.render.camera import Camera
 from puppeteer.render.eye_renderer import EyeRenderer
 from puppeteer.render.face_renderer import FaceRenderer
 from puppeteer.render.lights import Studio
+from puppeteer.render.mouth_renderer import MouthRenderer, has_mouth
 
 
 def has_eyes(mesh: FaceMesh) -> bool:
@@ -24,7 +25,7 @@ def has_eyes(mesh: FaceMesh) -> bool:
 
 
 class FaceScene:
-    """Background, skin and (when the mesh has eye-centre landmarks) eyeballs.
+    """Background, skin, and when the mesh has what they need, the mouth's inside and eyeballs.
 
     Args:
         ctx: the moderngl context to draw with (EGL headless or a window's).
@@ -44,10 +45,15 @@ class FaceScene:
         self.background = Background(ctx, self.studio)
         self.face = FaceRenderer(ctx, mesh, self.studio)
         self.eye_renderer = EyeRenderer(ctx, eyes, iris, self.studio) if eyes is not None else None
+        self.mouth = MouthRenderer(ctx, mesh, self.studio) if has_mouth(mesh) else None
 
-    def update(self, vertices: np.ndarray, normals: np.ndarray | None = None) -> None:
-        """This frame's posed vertices (N, 3) and unit normals (computed if None)."""
+    def update(self, vertices: np.ndarray, normals: np.ndarray | None = None,
+               rigid: dict[str, np.ndarray] | None = None) -> None:
+        """This frame's posed vertices (N, 3), unit normals (computed if None) and the rigid
+        parts' transforms (``FaceRig.rigid``: the jaw moves the lower teeth; None: at rest)."""
         self.face.update(vertices, normals)
+        if self.mouth is not None:
+            self.mouth.update(vertices, rigid)
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """(min, max) corners of everything drawn except the backdrop."""
@@ -65,11 +71,15 @@ class FaceScene:
         if background:
             self.background.draw(fbo)
         self.face.draw(camera, fbo)
+        if self.mouth is not None:
+            self.mouth.draw(camera, fbo)
         if self.eye_renderer is not None:
             self.eye_renderer.draw(camera, fbo, pose)
 
     def release(self) -> None:
         self.background.release()
         self.face.release()
+        if self.mouth is not None:
+            self.mouth.release()
         if self.eye_renderer is not None:
             self.eye_renderer.release()
