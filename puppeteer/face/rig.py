@@ -136,15 +136,23 @@ class FaceRig:
         n = self.mesh.n_vertices
         if out is not None and (out.shape != (n, 3) or out.dtype != np.float64 or not out.flags.c_contiguous):
             raise ValueError(f"out must be a C-contiguous float64 array of shape {(n, 3)}")
-        values = self.levels(state)
-        blocks = [values[b] for b in self._blocks]
         if not self.n_auxiliary:
-            return solver.combine(self.rest_points, self.stages, blocks, combine, dc, out)
-        points = solver.combine(self.rest_points, self.stages, blocks, combine, dc, n_vertices=n)
+            values = self.levels(state)
+            return solver.combine(self.rest_points, self.stages, [values[b] for b in self._blocks],
+                                  combine, dc, out)
+        points = self.solve_points(state, combine, dc)
         if out is None:
             return points[:n]
         out[...] = points[:n]
         return out
+
+    def solve_points(self, state: Levels, combine: str = "parallel", dc: float = DEFAULT_DC) -> np.ndarray:
+        """(P, 3) every point of the solve: the vertices, then the stages' auxiliary points (in
+        the order of ``rest_points``; the lip surface's control points, for instance)."""
+        solver.check_combine(combine, dc)
+        values = self.levels(state)
+        return solver.combine(self.rest_points, self.stages, [values[b] for b in self._blocks],
+                              combine, dc, n_vertices=self.mesh.n_vertices)
 
     def rigid(self, state: Levels) -> dict[str, np.ndarray]:
         """(4, 4) transforms of the rigid parts that follow the stages (the lower teeth follow

@@ -31,7 +31,7 @@ ENAMEL = (0.93, 0.90, 0.82)
 NECK = (0.84, 0.76, 0.60)
 EDGE = (0.74, 0.78, 0.82)
 REACH = 2.2                        # cm behind the opening over which the light dies away
-MIN_OPENING = 1.5                  # pixels: below this mean height only the cavity is drawn
+MIN_OPENING = 0.08                 # cm: lips parted less than this show no teeth
 LANDMARKS = ("mouth_corner_right", "mouth_corner_left", "upper_lip_inner", "lower_lip_inner",
              "jaw_pivot_right", "jaw_pivot_left")
 
@@ -104,27 +104,24 @@ class MouthRenderer:
         self.cavity_vbo.write(self._dynamic)
         self.rim_positions = points[:len(self.interior.rim)]
 
-    def opening_height(self, camera: Camera, size: tuple[int, int]) -> float:
-        """Mean height in pixels of the projected mouth opening (its area over its width)."""
-        p = camera.project(self.rim_positions, size)
-        if np.any(p[:, 2] <= 1e-6):
-            return float(size[1])
-        x, y = p[:, 0], p[:, 1]
+    def opening(self) -> float:
+        """Mean height (cm) of the mouth opening in the front plane: its area over its width."""
+        x, y = self.rim_positions[:, 0], self.rim_positions[:, 1]
         area = 0.5 * abs(float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y)))
-        return area / max(float(x.max() - x.min()), 1.0)
+        return area / max(float(x.max() - x.min()), 1e-6)
 
     def draw(self, camera: Camera, fbo: moderngl.Framebuffer) -> None:
         """Draw the inside of the mouth into ``fbo`` where the opening can show it.
 
-        Through an opening less than ``MIN_OPENING`` pixels high (closed lips, their parting)
-        only the dark cavity can be made out, so teeth, gums and tongue are not drawn then.
+        Through lips parted by less than ``MIN_OPENING`` (closed lips, their rest parting) a
+        mouth shows only its dark inside, so teeth, gums and tongue are not drawn then.
         """
         rects = opening_rects(camera, self.rim_positions, [np.arange(len(self.rim_positions))], fbo.size)
         outer = fbo.scissor
         clipped = intersect(rects[0], outer) if rects and outer is not None else (rects[0] if rects else None)
         if clipped is None:
             return
-        inside = self.opening_height(camera, fbo.size) >= MIN_OPENING
+        inside = self.opening() >= MIN_OPENING
         fbo.use()
         uniforms = dict(u_view_proj=gl(camera.view_projection()), **self.studio.uniforms(camera))
         set_uniforms(self.soft, **uniforms)

@@ -44,12 +44,40 @@ def _lift(shape: HeadShape, xy: np.ndarray) -> np.ndarray:
     return _unit(_on_face(shape, xy) - shape.centre)
 
 
-def _triangulate(dirs: np.ndarray) -> np.ndarray:
-    tri = ConvexHull(dirs).simplices.astype(np.int64)
+def _wind_outwards(dirs: np.ndarray, tri: np.ndarray) -> np.ndarray:
+    """Triangles turned counter-clockwise seen from outside (the rays point outwards)."""
+    tri = np.array(tri, dtype=np.int64)
     a, b, c = dirs[tri[:, 0]], dirs[tri[:, 1]], dirs[tri[:, 2]]
     flip = (np.cross(b - a, c - a) * (a + b + c)).sum(1) < 0
     tri[flip] = tri[flip][:, ::-1]
     return tri
+
+
+def _stitch_mouth(dirs, xy, tri, in_mouth, grid, outer_ring) -> np.ndarray:
+    """The hull's triangles away from the mouth, the mouth's ring grid, and a strip between.
+
+    Every hull triangle touching a mouth-loop vertex is dropped; the grid covers the rings,
+    and the strip between the grid's outermost ring and the hull's remaining edge is zipped.
+    """
+    away = tri[~in_mouth[tri].any(axis=1)]
+    on_edge = np.zeros(len(dirs), bool)
+    on_edge[tri[in_mouth[tri].any(axis=1)].ravel()] = True
+    on_edge &= ~in_mouth
+    rim = L.ordered_boundary(away, on_edge)
+    # run both loops the same way round the mouth: by the sign of their areas in the front plane
+    def area(loop):
+        p = xy[loop]
+        return 0.5 * np.sum(p[:, 0] * np.roll(p[:, 1], -1) - np.roll(p[:, 0], -1) * p[:, 1])
+    ring = outer_ring[np.argsort(np.arctan2(xy[outer_ring, 1] - xy[outer_ring, 1].mean(),
+                                            xy[outer_ring, 0]), kind="stable")]
+    if np.sign(area(rim)) != np.sign(area(ring)):
+        rim = rim[::-1]
+    strip = L.zip_loops(ring, rim, xy)
+    return np.vstack([away, _wind_outwards(dirs, grid), _wind_outwards(dirs, strip)])
+
+
+def _triangulate(dirs: np.ndarray) -> np.ndarray:
+    return _wind_outwards(dirs, ConvexHull(dirs).simplices)
 
 
 def _remove_holes(tri, xy, hole_masks_polys):
@@ -125,8 +153,15 @@ def build_base(params: dict) -> dict:
     loop_pts = _on_face(shape, np.vstack([el.xy, ml.xy[half_mouth]]))
     verts[on_loop] = np.vstack([loop_pts, loop_pts * MIRROR])
     tri = _triangulate(dirs)
-    # openings, judged in the front plane on the rest positions (mirror the polygons)
     xy = verts[:, :2]
+    # the mouth rings as a regular grid, so the lens opens all the way to the corners
+    mouth = np.flatnonzero(labels["kind"] == 2)
+    in_mouth = np.zeros(len(dirs), bool)
+    in_mouth[mouth] = True
+    grid = L.ring_grid_triangles(xy, labels["ring"], labels["upper"], mouth)
+    outer_ring = mouth[labels["ring"][mouth] == labels["ring"][mouth].max()]
+    tri = _stitch_mouth(dirs, xy, tri, in_mouth, grid, outer_ring)
+    # openings, judged in the front plane on the rest positions (mirror the polygons)
     is_eye0 = (labels["kind"] == 1) & (labels["ring"] == 0)
     is_lens = (labels["kind"] == 2) & (labels["ring"] == 0)
     side = np.r_[np.full(n_half, -1), np.full(n_half, 1)]

@@ -154,3 +154,82 @@ def polygon_distance(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
     t = np.clip((ap * ab).sum(-1) / np.maximum((ab * ab).sum(-1), 1e-12), 0, 1)
     d = ap - t[..., None] * ab
     return np.sqrt((d * d).sum(-1)).min(axis=1)
+
+
+def ring_grid_triangles(xy: np.ndarray, ring: np.ndarray, upper: np.ndarray, members: np.ndarray) -> np.ndarray:
+    """(T, 3) triangles between consecutive mouth rings, quad by quad (winding not fixed).
+
+    The mouth rings all have the same number of points at the same places along the mouth
+    (``mouth_loops``), so the annulus between the seam lens and the outermost ring is a regular
+    grid. Triangulating it as one keeps every edge along the rings and across them, and none
+    across the lens: a triangulation of the points alone (the convex hull of their rays) joins
+    the lens's two branches near the corners, where the lens is thinner than the spacing of its
+    points, and the mouth would open only between those joins. ``members`` are the indices of
+    the mouth-loop vertices; ``xy`` their authored (unclosed) positions.
+    """
+    rows = []
+    for k in range(int(ring[members].max()) + 1):
+        idx = members[ring[members] == k]
+        x = xy[idx, 0]
+        reach = np.abs(x).max()
+        angle = np.arccos(np.clip(-x / reach, -1.0, 1.0))
+        angle = np.where(upper[idx], angle, (2.0 * np.pi - angle) % (2.0 * np.pi))
+        rows.append(idx[np.argsort(angle, kind="stable")])
+    if len({len(r) for r in rows}) != 1:
+        raise ValueError("mouth rings differ in size; they cannot be joined quad by quad")
+    grid = np.array(rows)
+    a, b = grid[:-1], np.roll(grid[:-1], -1, axis=1)
+    c, d = grid[1:], np.roll(grid[1:], -1, axis=1)
+    # of each quad's two diagonals take the shorter (in the authored plane)
+    ad = np.linalg.norm(xy[a] - xy[d], axis=-1)
+    bc = np.linalg.norm(xy[b] - xy[c], axis=-1)
+    short = (ad <= bc)[..., None]
+    first = np.where(short, np.stack([a, b, d], -1), np.stack([a, b, c], -1))
+    second = np.where(short, np.stack([a, d, c], -1), np.stack([b, d, c], -1))
+    return np.concatenate([first.reshape(-1, 3), second.reshape(-1, 3)])
+
+
+def ordered_boundary(triangles: np.ndarray, near: np.ndarray) -> np.ndarray:
+    """The boundary loop of ``triangles`` through the vertices ``near`` (bool), in order.
+
+    Boundary edges are those of one triangle; the loop is walked edge by edge from a vertex of
+    ``near`` (every vertex of the loop has exactly two boundary edges in a manifold mesh).
+    """
+    edges = np.sort(triangles[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
+    unique, counts = np.unique(edges, axis=0, return_counts=True)
+    boundary = unique[counts == 1]
+    neighbours: dict[int, list[int]] = {}
+    for a, b in boundary:
+        neighbours.setdefault(int(a), []).append(int(b))
+        neighbours.setdefault(int(b), []).append(int(a))
+    start = next(v for v in neighbours if near[v])
+    loop, prev, cur = [start], -1, start
+    while True:
+        nxt = next(n for n in neighbours[cur] if n != prev)
+        if nxt == start:
+            return np.array(loop)
+        loop.append(nxt)
+        prev, cur = cur, nxt
+
+
+def zip_loops(inner: np.ndarray, outer: np.ndarray, xy: np.ndarray) -> np.ndarray:
+    """(T, 3) triangles filling the strip between two closed loops running the same way round.
+
+    Walks both loops together from their closest pair, each time taking the shorter of the two
+    possible new edges (the classic contour-stitching rule); winding is fixed by the caller.
+    """
+    n_i, n_o = len(inner), len(outer)
+    d = np.linalg.norm(xy[inner][:, None] - xy[outer][None], axis=-1)
+    i0, j0 = np.unravel_index(np.argmin(d), d.shape)
+    inner, outer = np.roll(inner, -i0), np.roll(outer, -j0)
+    tris, i, j = [], 0, 0
+    while i < n_i or j < n_o:
+        a, b = inner[i % n_i], outer[j % n_o]
+        if j == n_o or (i < n_i and np.linalg.norm(xy[inner[(i + 1) % n_i]] - xy[b])
+                        <= np.linalg.norm(xy[outer[(j + 1) % n_o]] - xy[a])):
+            tris.append((a, b, inner[(i + 1) % n_i]))
+            i += 1
+        else:
+            tris.append((a, b, outer[(j + 1) % n_o]))
+            j += 1
+    return np.array(tris)
