@@ -21,8 +21,10 @@ face so that nothing tears:
   the lip surface's v).
 
 The rotation is applied in increments at the points' current positions (rotations about one
-axis add up), so the jaw combines with the muscles in the same parallel loop. The lower teeth
-and the tongue follow ``transform``.
+axis add up), so the jaw combines with the muscles in the same parallel loop. Beyond the paper,
+the jaw also slides forwards by ``glide`` as it opens, each point by its share: a mandible does
+(its condyles glide down their eminences), and without it a wide-open chin swings back into
+the throat. The lower teeth and the tongue follow ``transform``.
 """
 
 from __future__ import annotations
@@ -36,7 +38,7 @@ from puppeteer.face.mouth_config import JawParams
 from puppeteer.face.mouth_frame import MouthFrame
 
 #: how far back of the pivot (cm) the jaw's influence ends, and over how much it fades
-BEHIND, BEHIND_FADE = 1.0, 2.0
+BEHIND, BEHIND_FADE = 1.0, 4.0
 #: the corner -> ear line rises this much per cm outwards
 LINE_SLOPE = 0.55
 #: the jaw's lower border: (z, y) at the chin and at the angle of the jaw, relative to the chin
@@ -115,9 +117,10 @@ class Jaw:
         p = np.asarray(points, dtype=np.float64).reshape(-1, 3)
         return np.hypot(p[:, 1] - self.pivot[1], p[:, 2] - self.pivot[2])
 
-    def transform(self, angle: float) -> np.ndarray:
-        """(4, 4) the rigid motion of the lower jaw (lower teeth, tongue) at ``angle`` radians."""
+    def transform(self, level: float) -> np.ndarray:
+        """(4, 4) the rigid motion of the lower jaw (lower teeth, tongue) at ``jaw_open`` = level:
+        the turn about the axis, then the glide forwards."""
         m = np.eye(4)
-        m[:3, :3] = rotation_x(angle)
-        m[:3, 3] = self.pivot - m[:3, :3] @ self.pivot
+        m[:3, :3] = rotation_x(level * self.max_angle)
+        m[:3, 3] = self.pivot - m[:3, :3] @ self.pivot + np.array([0.0, 0.0, level * self.params.glide])
         return m

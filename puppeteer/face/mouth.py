@@ -104,7 +104,7 @@ class MouthStage(Stage):
         through the control points: no finite bound (the muscles keep all their pairs)."""
         bound = np.zeros(len(rest))
         radius = self.jaw.radius(rest[self.jaw_points]) + RADIUS_SLACK
-        bound[self.jaw_points] += self.jaw_share * self.jaw.max_angle * radius
+        bound[self.jaw_points] += self.jaw_share * (self.jaw.max_angle * radius + self.jaw.params.glide)
         bound[self.oris_points] += np.linalg.norm(self.oris_field, axis=1)
         band = self.surface.vertices[~self.surface.lips]
         bound[band] = np.inf
@@ -144,10 +144,11 @@ class MouthStage(Stage):
             s = np.sin(angle)
             h = np.sin(angle * np.float32(0.5))
             c1 = np.float32(-2.0) * h * h                          # cos - 1, without cancellation
-            flat[self._jaw_yz] += np.concatenate([y * c1 - z * s, y * s + z * c1])
+            glide = self._jaw_share * np.float32(jaw * self.jaw.params.glide)
+            flat[self._jaw_yz] += np.concatenate([y * c1 - z * s, y * s + z * c1 + glide])
 
     def rigid(self, levels: np.ndarray) -> dict[str, np.ndarray]:
-        return {"jaw": self.jaw.transform(float(levels[1]) * self.jaw.max_angle)}
+        return {"jaw": self.jaw.transform(float(levels[1]))}
 
     def jaw_angle(self, level: float) -> float:
         """Radians the jaw turns at ``jaw_open`` = level."""

@@ -30,6 +30,7 @@ class LipParams:
 @dataclass(frozen=True)
 class JawParams:
     max_angle: float          # radians
+    glide: float              # cm the jaw slides forward at max_angle
     corner_share: float
     cheek_band: float
     neck_band: float
@@ -85,7 +86,7 @@ def parse(doc: dict, source: str = "mouth.toml") -> MouthConfig:
                     _number(lips, "seam_weight", w, 0.0))
     w = f"{source} [jaw]"
     jw = JawParams(math.radians(_number(jaw, "max_angle_deg", w, 0.0, 45.0)),
-                   _number(jaw, "corner_share", w, 0.0, 1.0), _number(jaw, "cheek_band", w, 0.1),
+                   _number(jaw, "glide", w, 0.0, 3.0), _number(jaw, "corner_share", w, 0.0, 1.0), _number(jaw, "cheek_band", w, 0.1),
                    _number(jaw, "neck_band", w, 0.1), _number(jaw, "lip_reach", w, 1.0))
     w = f"{source} [orbicularis_oris]"
     fade = _pair(oris, "skin_fade", w)
