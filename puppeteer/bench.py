@@ -3,8 +3,9 @@
 Two measurements, each as the median and spread (p10-p90) of many timed runs, all variants of one
 measurement interleaved run by run so that machine noise hits them alike:
 
-- ``solve_rows``: the full frame (all muscles at 0.5, parallel scheme, vertex normals) per level
-  of detail, with the cost per vertex to show how it scales.
+- ``solve_rows``: the full frame (every control of the rig at 0.5: the vector muscles and the
+  other stages', lips, jaw, ...; parallel scheme, vertex normals) per level of detail, with the
+  cost per vertex to show how it scales.
 - ``table1_rows``: the paper's three rows on the default head, written in one plain style (a
   Python loop over steps and muscles, numpy over the vertices of one muscle) so that their ratios
   are fair, plus the project's own solver:
@@ -91,7 +92,8 @@ def solve_rows(rigs: list[FaceRig], repeat: int) -> list[dict]:
         times = time_interleaved({"frame": frame, "solve": lambda: rig.solve(levels, out=out),
                                   "normals": lambda: rig.normals(posed)}, repeat)
         row = {"lod": int(rig.mesh.lod), "vertices": rig.mesh.n_vertices, "triangles": rig.mesh.n_triangles,
-               "muscles": len(rig.muscles), "pairs": rig.n_pairs,
+               "muscles": len(rig.muscles), "controls": len(rig.controls),
+               "auxiliary_points": rig.n_auxiliary, "pairs": rig.n_pairs,
                **spread(times["frame"]),
                "solve_median_ms": float(np.median(times["solve"]) * 1e3),
                "normals_median_ms": float(np.median(times["normals"]) * 1e3)}

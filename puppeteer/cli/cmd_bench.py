@@ -25,9 +25,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def print_text(report: dict) -> None:
     m = report["machine"]
+    first_row = report["solve"][0] if report["solve"] else {}
     print(f"puppeteer bench: {m['cpus']} cpus, Python {m['python']}, numpy {m['numpy']}; "
-          f"all muscles at {report['level']}, {report['combine']} scheme, dc {report['dc']}, "
-          f"{report['repeat']} runs")
+          f"all {first_row.get('controls', '')} controls at {report['level']} (muscles, lips, jaw, ...), "
+          f"{report['combine']} scheme, dc {report['dc']}, {report['repeat']} runs")
     print("full solve including vertex normals, per level of detail:")
     print(f"  {'lod':>3} {'vertices':>8} {'triangles':>9} {'pairs':>7} {'median ms':>9} {'p10-p90 ms':>15}"
           f" {'solve':>7} {'normals':>7} {'us/vertex':>9}")

@@ -10,6 +10,8 @@ from __future__ import annotations
 import argparse
 import json
 
+import numpy as np
+
 from puppeteer.face import controls as face_controls
 from puppeteer.face import rig as face_rig
 from puppeteer.face.mesh import REGION_NUMBER
@@ -36,9 +38,26 @@ def info_data(rig: face_rig.FaceRig, space: face_controls.ControlSpace) -> dict:
                     for i, name in enumerate(rig.muscles.names)],
         "controls": [{"name": c.name, "kind": c.kind, "low": c.low, "high": c.high, "rest": c.rest}
                      for c in space.controls],
+        "solved": list(rig.controls),
+        "lips": lips_info(rig),
         "expressions": list(space.expressions),
         "action_units": list(space.action_units),
     }
+
+
+def lips_info(rig: face_rig.FaceRig) -> dict | None:
+    """The lip surface and jaw of the rig's mouth stage, if it has one (paper 2.2, 3.4)."""
+    from puppeteer.face.mouth import MouthStage
+    mouth = next((s for s in rig.stages if isinstance(s, MouthStage)), None)
+    if mouth is None:
+        return None
+    surface = mouth.surface
+    error = surface.fit_error[surface.lips]
+    return {"grid": [surface.nu, surface.nv], "lip_vertices": int(surface.lips.sum()),
+            "hand_over_vertices": int((~surface.lips).sum()),
+            "fit_error_cm": {"rms": float(np.sqrt(np.mean(error ** 2))), "max": float(error.max())},
+            "jaw_max_angle_deg": float(np.degrees(mouth.jaw.max_angle)),
+            "jaw_corner_share": float(mouth.jaw.params.corner_share)}
 
 
 def print_text(data: dict) -> None:
@@ -54,9 +73,19 @@ def print_text(data: dict) -> None:
     print(f"muscles ({len(data['muscles'])}):")
     for m in data["muscles"]:
         print(f"  {m['name']:<44} {','.join(m['au']) or '-':<8} {', '.join(m['regions'])}")
-    print(f"controls ({len(data['controls'])}):")
+    print(f"controls ({len(data['controls'])}; * = moved by this rig's solver):")
+    solved = set(data["solved"])
     for c in data["controls"]:
-        print(f"  {c['name']:<44} {c['kind']:<10} [{c['low']:g}, {c['high']:g}] rest {c['rest']:g}")
+        mark = "*" if c["name"] in solved else " "
+        print(f" {mark}{c['name']:<44} {c['kind']:<10} [{c['low']:g}, {c['high']:g}] rest {c['rest']:g}")
+    lips = data.get("lips")
+    if lips:
+        e = lips["fit_error_cm"]
+        print(f"lips: {lips['grid'][0]} x {lips['grid'][1]} B-spline control grid carrying {lips['lip_vertices']} "
+              f"lip vertices (+{lips['hand_over_vertices']} handing over to the skin), rest fit error "
+              f"rms {e['rms']:.3f} cm, max {e['max']:.3f} cm")
+        print(f"jaw: up to {lips['jaw_max_angle_deg']:.1f} degrees at jaw_open 1, mouth corners "
+              f"{lips['jaw_corner_share']:.2f} of it")
     if data["expressions"]:
         print(f"expressions: {', '.join(data['expressions'])}")
     if data["action_units"]:

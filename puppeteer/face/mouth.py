@@ -99,15 +99,15 @@ class MouthStage(Stage):
         self._bound = self._motion_bound(rest)
 
     def _motion_bound(self, rest: np.ndarray) -> np.ndarray:
-        """Jaw: its share of the largest angle times the radius (plus slack); pucker: its field.
-        Points of the hand-over band mix in the surface's motion, which the muscles also drive
-        through the control points: no finite bound (the muscles keep all their pairs)."""
+        """Jaw: its share of the largest angle times the radius (plus slack) and of the glide;
+        pucker: its field. Carried points move with the surface, which the muscles also drive
+        through the control points: no finite bound (the muscles skip the lips proper and keep
+        every pair of the hand-over band)."""
         bound = np.zeros(len(rest))
         radius = self.jaw.radius(rest[self.jaw_points]) + RADIUS_SLACK
         bound[self.jaw_points] += self.jaw_share * (self.jaw.max_angle * radius + self.jaw.params.glide)
         bound[self.oris_points] += np.linalg.norm(self.oris_field, axis=1)
-        band = self.surface.vertices[~self.surface.lips]
-        bound[band] = np.inf
+        bound[self.surface.vertices] = np.inf          # carried: they move as the surface does
         return bound
 
     # -- the Stage interface -------------------------------------------------------------------

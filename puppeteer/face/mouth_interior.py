@@ -27,13 +27,14 @@ from puppeteer.face.mouth_frame import MouthFrame
 from puppeteer.face.lips import boundary_vertices
 
 # The bag's inner rings: (half-width X, height above Y_up and below Y_down the seam, depth of
-# the ring's middle below the seam's z, how far it recedes at its sides: z = z0 - K x^2), cm on
-# a 2.45 cm half-mouth; then the pole behind them.
-RINGS = ((2.15, 0.55, 0.62, 0.42, 0.36),
-         (2.55, 1.30, 1.55, 0.52, 0.40),
-         (2.85, 1.80, 2.15, 2.2, 0.22),
-         (2.70, 1.65, 2.05, 4.6, 0.10),
-         (1.70, 1.05, 1.25, 6.5, 0.05))
+# the ring's middle below the seam's z, how far it recedes at its sides: z = z0 - K x^2, and
+# how much deeper its lower half lies: the skin below the lower lip recedes), cm on a 2.45 cm
+# half-mouth; then the pole behind them.
+RINGS = ((2.15, 0.55, 0.62, 0.42, 0.36, 0.0),
+         (2.55, 1.30, 1.45, 0.52, 0.40, 0.45),
+         (2.85, 1.80, 2.15, 2.2, 0.22, 0.3),
+         (2.70, 1.65, 2.05, 4.6, 0.10, 0.0),
+         (1.70, 1.05, 1.25, 6.5, 0.05, 0.0))
 POLE = (0.0, -0.25, 7.3)         # x, y from the seam's middle, depth behind it
 LIP_TO_TEETH = 0.62              # the upper incisors' labial face behind the seam's middle
 INCISAL_DROP = 0.30              # the upper incisors' edges below the seam
@@ -78,10 +79,10 @@ class MouthInterior:
         nu = self.rim_nu
         cx, ys, zs = frame.centre[0], frame.seam_mid_y, frame.middle_z
         rings = []
-        for (x, up, down, depth, recede) in RINGS:
+        for (x, up, down, depth, recede, lower) in RINGS:
             px = cx - x * s * np.cos(nu)
             py = ys + np.where(np.sin(nu) >= 0, up, down) * s * np.sin(nu)
-            pz = zs - depth * s - recede / s * (px - cx) ** 2
+            pz = zs - depth * s - recede / s * (px - cx) ** 2 - lower * s * np.clip(-np.sin(nu), 0.0, 1.0)
             rings.append(np.stack([px, py, pz], -1))
         self.rings = np.array(rings)                                     # (R, K, 3) at rest
         self.pole = np.array([cx + POLE[0] * s, ys + POLE[1] * s, zs - POLE[2] * s])
