@@ -2,6 +2,7 @@
 
     python scripts/render_docs.py            # everything
     python scripts/render_docs.py views      # only docs/head-views.png and the single views
+    python scripts/render_docs.py mouth      # docs/mouth-jaw.png, mouth-pucker.png, mouth-smile.png
 
 Each sheet is a row of labelled frames; run it after changing the face, its muscles or the
 shaders, then look at the images.
@@ -9,12 +10,16 @@ shaders, then look at the images.
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 from pathlib import Path
+
+import numpy as np
 
 from PIL import Image, ImageDraw
 
 from puppeteer.face.rig import default_rig
+from puppeteer.render.camera import Camera
 from puppeteer.render.offscreen import OffscreenRenderer
 
 DOCS = Path(__file__).resolve().parent.parent / "docs"
@@ -44,7 +49,7 @@ def views(rig) -> None:
 
 
 def muscles(rig) -> None:
-    names = [n for n in rig.controls if not n.endswith("_left")]
+    names = [n for n in rig.muscles.names if not n.endswith("_left")]
     with OffscreenRenderer(rig.mesh, (360, 360)) as r:
         frames = [("neutral", r.render(view="front"))]
         for name in names:
@@ -53,7 +58,39 @@ def muscles(rig) -> None:
     sheet(frames, DOCS / "muscles.png", columns=4)
 
 
-JOBS = {"views": views, "muscles": muscles}
+def mouth_close_up(rig, view: str, aspect: float) -> Camera:
+    """A camera on the mouth (lips, chin, the lower nose), near and far planes of the whole head."""
+    frame = rig.mesh.landmarks
+    centre = 0.5 * (frame["mouth_corner_right"] + frame["mouth_corner_left"])
+    box = np.array([centre + [-3.6, -3.2, -1.0], centre + [3.6, 2.4, 3.0]])
+    camera = Camera.preset(view, box, aspect)
+    return dataclasses.replace(camera, radius=15.0)
+
+
+def pose_sheet(rig, poses: list[tuple[str, dict]], path: Path) -> None:
+    """Per pose: the head in front and three-quarter view and a close-up of the mouth."""
+    frames = []
+    with OffscreenRenderer(rig.mesh, (420, 420)) as r:
+        for label, levels in poses:
+            v = rig.solve(levels)
+            n, rigid = rig.normals(v), rig.rigid(levels)
+            frames.append((f"{label}: front", r.render(v, n, view="front", rigid=rigid)))
+            frames.append((f"{label}: three-quarter", r.render(v, n, view="three-quarter", rigid=rigid)))
+            frames.append((f"{label}: side", r.render(v, n, view="side", rigid=rigid)))
+            frames.append((f"{label}: mouth", r.render(v, n, view=mouth_close_up(rig, "front", 1.0), rigid=rigid)))
+    sheet(frames, path, columns=4)
+
+
+def mouth(rig) -> None:
+    pose_sheet(rig, [("jaw_open 0.5", {"jaw_open": 0.5}), ("jaw_open 1", {"jaw_open": 1.0})],
+               DOCS / "mouth-jaw.png")
+    pose_sheet(rig, [("orbicularis_oris 1 (pucker)", {"orbicularis_oris": 1.0})], DOCS / "mouth-pucker.png")
+    smile = {"zygomatic_major_left": 0.9, "zygomatic_major_right": 0.9, "levator_anguli_oris_left": 0.3,
+             "levator_anguli_oris_right": 0.3, "jaw_open": 0.15}
+    pose_sheet(rig, [("smile, jaw_open 0.15", smile)], DOCS / "mouth-smile.png")
+
+
+JOBS = {"views": views, "muscles": muscles, "mouth": mouth}
 
 if __name__ == "__main__":
     rig = default_rig(0)

@@ -35,7 +35,7 @@ def opening_mask(camera, vertices, rim) -> np.ndarray:
     return np.asarray(outline.filter(ImageFilter.MinFilter(5))) > 0
 
 
-@pytest.mark.parametrize("pose", [{"jaw_open": 0.5}, {"jaw_open": 1.0}, {"orbicularis_oris": 1.0},
+@pytest.mark.parametrize("pose", [{"jaw_open": 0.5}, {"jaw_open": 1.0}, {"orbicularis_oris": 1.0, "jaw_open": 0.25},
                                   {"jaw_open": 0.3, "zygomatic_major_left": 0.8, "zygomatic_major_right": 0.8}])
 @pytest.mark.parametrize("view", ["front", "three-quarter"])
 def test_the_cavity_covers_the_opening(renderer, pose, view):

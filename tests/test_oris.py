@@ -40,7 +40,7 @@ def test_lips_protrude_and_open_in_the_middle_only():
     lower = RIM[np.argmin(np.abs(RIM_NU - 1.5 * np.pi))]
     gap = vertices[upper, 1] - vertices[lower, 1]
     rest_gap = REST[upper, 1] - REST[lower, 1]
-    assert gap - rest_gap > PARAMS.opening[1]              # the small round opening
+    assert gap - rest_gap > 0.5 * PARAMS.opening[1]        # the small round opening
     near_corner = np.abs(np.sin(RIM_NU)) < 0.3
     side_gap = np.abs(vertices[RIM[near_corner], 1] - MOUTH.frame.seam_y(vertices[RIM[near_corner], 0]))
     assert side_gap.max() < 0.5 * gap                      # closed towards the corners

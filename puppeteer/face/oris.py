@@ -13,9 +13,10 @@ steps of dc):
   the middle of the seam), as lips pushed together along the teeth do;
 - x_i, the forward extrusion: ``protrude`` in the middle of the lips, two thirds of it at the
   corners;
-- theta_i, the rotation of puckering: each lip turns outwards about a hinge at its outer edge
-  (the upper lip's free edge forwards and up, the lower lip's forwards and down), by
-  ``evert`` in the middle of the lips and not at the corners (angle ~ sin nu).
+- theta_i, the rotation of puckering: each lip turns outwards about the seam, where the lips
+  meet (the red of the upper lip tips forwards and up, the lower lip's forwards and down, while
+  the lips stay together), by ``evert`` in the middle of the lips and not at the corners
+  (angle ~ sin nu).
 
 All three fade from the lips into the skin over ``skin_fade`` (in the lip surface's v), and the
 same displacement field is given to the skin vertices round the lips, not only to the control
@@ -54,11 +55,10 @@ def pucker(points: np.ndarray, nu: np.ndarray, v: np.ndarray, coords: LipCoordin
     # x: forwards
     x = np.zeros_like(p)
     x[:, 2] = params.protrude * (2.0 + np.sin(nu) ** 2) / 3.0
-    # theta: each lip turns outwards about a hinge at its outer edge
-    reach = frame.half_width * np.sinh(coords.lip_extent(nu)) * np.abs(np.sin(nu))
-    hinge_y = frame.seam_y(p[:, 0]) + side * reach
+    # theta: each lip turns outwards about the seam, where the lips meet
+    hinge_y = frame.seam_y(p[:, 0])
     hinge_z = frame.arch_z(p[:, 0])
-    angle = -params.evert * np.sin(nu) * lips
+    angle = params.evert * np.sin(nu) * lips
     c, s = np.cos(angle), np.sin(angle)
     dy, dz = p[:, 1] - hinge_y, p[:, 2] - hinge_z
     theta = np.zeros_like(p)

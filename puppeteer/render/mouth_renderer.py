@@ -85,12 +85,13 @@ class MouthRenderer:
             "upper_teeth": _Part(ctx, self.enamel, it.upper_teeth, "in_shade"),
             "lower_teeth": _Part(ctx, self.enamel, it.lower_teeth, "in_shade"),
         }
-        open_z = float(it.frame.middle_z)
-        set_uniforms(self.soft, u_open_z=open_z, u_reach=REACH * it.scale)
-        set_uniforms(self.enamel, u_open_z=open_z, u_reach=REACH * it.scale,
+        self.open_z = float(it.frame.middle_z)
+        set_uniforms(self.soft, u_open_z=self.open_z, u_reach=REACH * it.scale)
+        set_uniforms(self.enamel, u_open_z=self.open_z, u_reach=REACH * it.scale,
                      u_enamel=srgb_to_linear(ENAMEL), u_neck=srgb_to_linear(NECK),
                      u_edge=srgb_to_linear(EDGE), u_bounce=tuple(0.35 * c for c in srgb_to_linear(INNER_LIP)))
         self.rim_positions = np.asarray(mesh.vertices, dtype=np.float64)[it.rim]
+        self._rest_rim_z = float(self.rim_positions[:, 2].mean())
         self.jaw = np.eye(4)
         self.update(mesh.vertices, None)
 
@@ -103,6 +104,10 @@ class MouthRenderer:
         self._dynamic[:, 3:6] = normals
         self.cavity_vbo.write(self._dynamic)
         self.rim_positions = points[:len(self.interior.rim)]
+        # lips pushed forwards (a pucker) move the opening, and the light's way in, forwards
+        forward = max(float(self.rim_positions[:, 2].mean()) - self._rest_rim_z, 0.0)
+        set_uniforms(self.soft, u_open_z=self.open_z + forward)
+        set_uniforms(self.enamel, u_open_z=self.open_z + forward)
 
     def opening(self) -> float:
         """Mean height (cm) of the mouth opening in the front plane: its area over its width."""
