@@ -46,6 +46,7 @@ class MouthStage(Stage):
         self.jaw = Jaw.from_mesh(mesh.landmarks, self.frame, self.config.jaw)
         self.region = np.asarray(mesh.region)
         self._layout: Layout | None = None
+        self._turns: dict[float, tuple] = {}
 
     # -- the layout --------------------------------------------------------------------------
 
@@ -82,18 +83,19 @@ class MouthStage(Stage):
         field[near] = pucker(rest[near], nu[near], v[near], surface.coords, self.config.oris)
         self.oris_points = np.flatnonzero(np.abs(field).max(axis=1) > 0.0)
         self.oris_field = field[self.oris_points]
-        # carrying: the lips proper take the surface's rows, the hand-over band mixes its own in
+        # carrying: one product for every carried point, then the hand-over band mixes its own in
         self.carried_points = surface.vertices
-        lips, band = surface.lips, ~surface.lips
-        self._lips_flat = _flat(surface.vertices[lips])
+        band = np.flatnonzero(~surface.lips)
+        self._carried_flat = _flat(surface.vertices)
+        self._carry_matrix = np.ascontiguousarray(surface.basis * surface.weight[:, None])
+        self._band_rows = band
         self._band_flat = _flat(surface.vertices[band])
-        self._lips_matrix = np.ascontiguousarray(surface.basis[lips])
-        self._band_matrix = np.ascontiguousarray(surface.basis[band] * surface.weight[band, None])
         self._band_keep = np.ascontiguousarray(1.0 - surface.weight[band, None])
         self._controls = slice(layout.own.start, layout.own.stop)
-        # per step: flat indices of the jaw points' y and z, the pucker's points' x, y, z
+        # per step: flat indices of the jaw points' y and z (one (2, J) block), the pucker's x, y, z
         self._jaw_yz = np.concatenate([3 * self.jaw_points + 1, 3 * self.jaw_points + 2])
         self._jaw_share = self.jaw_share.astype(np.float32)
+        self._pivot_yz = self.jaw.pivot[1:, None]
         self._oris_flat = _flat(self.oris_points)
         self._oris_field = self.oris_field.ravel()
         self._bound = self._motion_bound(rest)
@@ -121,31 +123,44 @@ class MouthStage(Stage):
         return self.surface.vertices[self.surface.lips]
 
     def carry(self, delta: np.ndarray) -> None:
-        moved = delta[self._controls]
         flat = delta.reshape(-1)
-        band = (self._band_matrix @ moved + self._band_keep * flat.take(self._band_flat).reshape(-1, 3))
-        flat[self._lips_flat] = (self._lips_matrix @ moved).reshape(-1)
-        flat[self._band_flat] = band.reshape(-1)
+        moved = self._carry_matrix @ delta[self._controls]
+        moved[self._band_rows] += self._band_keep * flat.take(self._band_flat).reshape(-1, 3)
+        flat[self._carried_flat] = moved.reshape(-1)
 
     def add_displacement(self, positions: np.ndarray, amounts: np.ndarray, delta: np.ndarray,
                          only: int | None = None) -> None:
         """Pucker: a fixed field times the increment. Jaw: each point turned about the axis by
-        its share of the increment's angle, from its current y and z (sines in float32, as
-        the muscles' fall-off: the angles are small and the error stays below 1e-6 cm)."""
+        its share of the increment's angle, from its current y and z, and slid forwards by its
+        share of the glide (sines in float32, as the muscles' fall-off: the angles are small
+        and the error stays below 1e-6 cm)."""
         oo, jaw = float(amounts[0]), float(amounts[1])
         flat = delta.reshape(-1)
         if oo:
             flat[self._oris_flat] += oo * self._oris_field
         if jaw:
             yz = positions.reshape(-1).take(self._jaw_yz).reshape(2, -1)
-            y = yz[0] - self.jaw.pivot[1]
-            z = yz[1] - self.jaw.pivot[2]
+            yz -= self._pivot_yz
+            s, c1, glide = self._turn(jaw)
+            d = yz * c1                                          # (cos - 1) (y, z)
+            d[0] -= s * yz[1]
+            d[1] += s * yz[0]
+            d[1] += glide
+            flat[self._jaw_yz] += d.reshape(-1)
+
+    def _turn(self, jaw: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """sin, cos - 1 (without cancellation) of every jaw point's angle for an increment, and
+        its glide; the same few increments recur (dc, and each level's last step), so they are
+        kept (derived from the increment alone, never from a solve's state)."""
+        found = self._turns.get(jaw)
+        if found is None:
             angle = self._jaw_share * np.float32(jaw * self.jaw.max_angle)
-            s = np.sin(angle)
             h = np.sin(angle * np.float32(0.5))
-            c1 = np.float32(-2.0) * h * h                          # cos - 1, without cancellation
-            glide = self._jaw_share * np.float32(jaw * self.jaw.params.glide)
-            flat[self._jaw_yz] += np.concatenate([y * c1 - z * s, y * s + z * c1 + glide])
+            found = (np.sin(angle), np.float32(-2.0) * h * h, self._jaw_share * np.float32(jaw * self.jaw.params.glide))
+            if len(self._turns) > 16:
+                self._turns.clear()
+            self._turns[jaw] = found
+        return found
 
     def rigid(self, levels: np.ndarray) -> dict[str, np.ndarray]:
         return {"jaw": self.jaw.transform(float(levels[1]))}
