@@ -138,7 +138,7 @@ class MouthInterior:
         return np.vstack([rim, rings.reshape(-1, 3), pole[None]])
 
 
-def _tongue(centre: np.ndarray, radii: np.ndarray, rings: int = 10, segments: int = 16) -> teeth.Mesh:
+def _tongue(centre: np.ndarray, radii: np.ndarray, rings: int = 8, segments: int = 12) -> teeth.Mesh:
     """A tongue: an ellipsoid flattened below, its tip narrowing forwards (+z)."""
     theta = np.linspace(0.0, np.pi, rings + 1)
     phi = np.linspace(0.0, 2.0 * np.pi, segments, endpoint=False)

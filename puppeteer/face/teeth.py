@@ -103,7 +103,7 @@ def _signed_power(v: np.ndarray, p: float) -> np.ndarray:
 def crown(kind: str, width: float, height: float, thickness: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """A crown in its own frame: x across (mesio-distal), y from the neck (0) to the edge
     (``height``), z out of the mouth (labial). Returns positions, triangles and the shade."""
-    pts, tris = _unit_sphere(7, 10)
+    pts, tris = _unit_sphere(6, 8)
     x, y, z = pts[:, 0], pts[:, 1], pts[:, 2]
     t = 0.5 * (y + 1.0)                          # 0 at the neck, 1 at the edge
     if kind == "incisor":
@@ -189,7 +189,7 @@ def _necks(table, scale: float, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.interp(np.abs(s), centres, heights), np.interp(np.abs(s), centres, thick)
 
 
-def gum_band(table, place: ArchPlacement, depth: float, samples: int = 30) -> Mesh:
+def gum_band(table, place: ArchPlacement, depth: float, samples: int = 24) -> Mesh:
     """A rounded band along the arch over the crowns' necks: a tube of elliptic section the
     teeth grow out of, reaching ``depth`` past the necks (away from the occlusal plane)."""
     scale = place.scale
@@ -197,7 +197,7 @@ def gum_band(table, place: ArchPlacement, depth: float, samples: int = 30) -> Me
     s = np.linspace(-length, length, samples)
     pts, _, outward = arch_point(s, scale)
     height, thick = _necks(table, scale, s)
-    ring = np.linspace(0.0, 2.0 * np.pi, 10, endpoint=False)
+    ring = np.linspace(0.0, 2.0 * np.pi, 8, endpoint=False)
     up = np.array([0.0, 1.0 if place.upward else -1.0, 0.0])
     rows = []
     for (px, pz), o, h, t in zip(pts, outward, height, thick):
@@ -206,7 +206,7 @@ def gum_band(table, place: ArchPlacement, depth: float, samples: int = 30) -> Me
             - up * (h + 0.3 * depth)
         r_out, r_up = 0.5 * t + 0.1 * scale, 0.5 * depth + 0.12 * scale
         rows.append(centre + np.cos(ring)[:, None] * r_out * out + np.sin(ring)[:, None] * r_up * up)
-    grid = np.array(rows)                                      # (samples, 16, 3)
+    grid = np.array(rows)                                      # (samples, ring, 3)
     n_s, n_r = grid.shape[:2]
     idx = np.arange(n_s * n_r).reshape(n_s, n_r)
     a, b = idx[:-1], np.roll(idx[:-1], -1, axis=1)
