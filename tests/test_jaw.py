@@ -100,8 +100,10 @@ def test_upper_lip_is_pulled_down_towards_its_corners_not_in_its_middle():
 
 def test_lower_teeth_follow_the_jaw_behind_the_lower_lip():
     interior = MouthInterior(RIG.mesh)
-    front = np.argmax(interior.lower_teeth.positions[:, 2])
-    tooth = np.r_[interior.lower_teeth.positions[front], 1.0]
+    lower = interior.lower_teeth.positions
+    incisors = np.flatnonzero(np.abs(lower[:, 0]) < 0.6)
+    edge = incisors[np.argmax(lower[incisors, 1])]          # a lower incisor's cutting edge
+    tooth = np.r_[lower[edge], 1.0]
     for level in (0.0, 0.5, 1.0):
         vertices = RIG.solve({"jaw_open": level})
         moved = (RIG.rigid({"jaw_open": level})["jaw"] @ tooth)[:3]
