@@ -102,14 +102,15 @@ def test_lower_teeth_follow_the_jaw_behind_the_lower_lip():
     interior = MouthInterior(RIG.mesh)
     lower = interior.lower_teeth.positions
     incisors = np.flatnonzero(np.abs(lower[:, 0]) < 0.6)
-    edge = incisors[np.argmax(lower[incisors, 1])]          # a lower incisor's cutting edge
-    tooth = np.r_[lower[edge], 1.0]
-    for level in (0.0, 0.5, 1.0):
-        vertices = RIG.solve({"jaw_open": level})
-        moved = (RIG.rigid({"jaw_open": level})["jaw"] @ tooth)[:3]
-        lip = vertices[RIM[np.argmin(np.abs(RIM_NU - 1.5 * np.pi))]]
-        assert moved[2] < lip[2] - 0.3                  # behind the lower lip...
-        assert abs(moved[1] - lip[1]) < 0.8             # ...and at its height, as the jaw opens
+    edge = np.r_[lower[incisors[np.argmax(lower[incisors, 1])]], 1.0]   # a lower incisor's edge
+    lip_vertex = RIM[np.argmin(np.abs(RIM_NU - 1.5 * np.pi))]
+    rest_lip = RIG.mesh.vertices[lip_vertex]
+    for level in (0.5, 1.0):
+        moved = (RIG.rigid({"jaw_open": level})["jaw"] @ edge)[:3]
+        lip = RIG.solve({"jaw_open": level})[lip_vertex]
+        assert moved[2] < lip[2] - 0.3                     # still behind the lower lip
+        # both go down together; the lip, further from the pivot, a little more
+        assert 0.7 < (edge[1] - moved[1]) / (rest_lip[1] - lip[1]) <= 1.0
 
 
 def test_the_face_turns_without_folding_and_the_far_neck_stays():
