@@ -46,6 +46,10 @@ class FaceScene:
         self.face = FaceRenderer(ctx, mesh, self.studio)
         self.eye_renderer = EyeRenderer(ctx, eyes, iris, self.studio) if eyes is not None else None
         self.mouth = MouthRenderer(ctx, mesh, self.studio) if has_mouth(mesh) else None
+        if self.mouth is not None:
+            # the cavity closes the mouth opening: the skin's back faces need not be drawn there
+            rim = set(self.mouth.interior.rim.tolist())
+            self.face.loops = [loop for loop in self.face.loops if not set(loop.tolist()) <= rim]
 
     def update(self, vertices: np.ndarray, normals: np.ndarray | None = None,
                rigid: dict[str, np.ndarray] | None = None) -> None:
