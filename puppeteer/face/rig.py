@@ -131,36 +131,38 @@ class FaceRig:
         whatever was solved before. ``combine`` is "parallel" (the paper's), "sequential" or
         "sum", ``dc`` the contraction step; ``out`` (N, 3) float64 may be given to reuse an array
         in a render loop. Unknown names and levels outside a control's range raise UserError.
+        Stages that couple their controls (the eyelids) see the coupled levels.
         """
         solver.check_combine(combine, dc)
         n = self.mesh.n_vertices
         if out is not None and (out.shape != (n, 3) or out.dtype != np.float64 or not out.flags.c_contiguous):
             raise ValueError(f"out must be a C-contiguous float64 array of shape {(n, 3)}")
         if not self.n_auxiliary:
-            values = self.levels(state)
-            return solver.combine(self.rest_points, self.stages, [values[b] for b in self._blocks],
-                                  combine, dc, out)
+            return solver.combine(self.rest_points, self.stages, self.solved_levels(state), combine, dc, out)
         points = self.solve_points(state, combine, dc)
         if out is None:
             return points[:n]
         out[...] = points[:n]
         return out
 
+    def solved_levels(self, state: Levels) -> list[np.ndarray]:
+        """Per-stage levels as solved: validated, then coupled by each stage (``Stage.couple``)."""
+        values = self.levels(state)
+        return [stage.couple(values[b]) for stage, b in zip(self.stages, self._blocks)]
+
     def solve_points(self, state: Levels, combine: str = "parallel", dc: float = DEFAULT_DC) -> np.ndarray:
         """(P, 3) every point of the solve: the vertices, then the stages' auxiliary points (in
         the order of ``rest_points``; the lip surface's control points, for instance)."""
         solver.check_combine(combine, dc)
-        values = self.levels(state)
-        return solver.combine(self.rest_points, self.stages, [values[b] for b in self._blocks],
-                              combine, dc, n_vertices=self.mesh.n_vertices)
+        return solver.combine(self.rest_points, self.stages, self.solved_levels(state), combine, dc,
+                              n_vertices=self.mesh.n_vertices)
 
     def rigid(self, state: Levels) -> dict[str, np.ndarray]:
         """(4, 4) transforms of the rigid parts that follow the stages (the lower teeth follow
         the jaw) for a state, by name; what the renderer needs besides the vertices."""
-        values = self.levels(state)
         out: dict[str, np.ndarray] = {}
-        for stage, block in zip(self.stages, self._blocks):
-            out.update(stage.rigid(values[block]))
+        for stage, levels in zip(self.stages, self.solved_levels(state)):
+            out.update(stage.rigid(levels))
         return out
 
     def normals(self, vertices: np.ndarray) -> np.ndarray:

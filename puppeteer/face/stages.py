@@ -23,4 +23,10 @@ def default_stages(mesh: FaceMesh) -> list[Stage]:
     return [stage for stage in (factory(mesh) for factory in FACTORIES) if stage is not None]
 
 
-FACTORIES.append(mouth_stage)
+def _register() -> None:
+    from puppeteer.face.eyelids.stage import eyelid_stage
+    FACTORIES.append(mouth_stage)
+    FACTORIES.append(eyelid_stage)
+
+
+_register()

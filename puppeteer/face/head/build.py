@@ -17,7 +17,7 @@ from scipy.spatial import ConvexHull, cKDTree
 
 from puppeteer.face.head import loops as L
 from puppeteer.face.head.flips import delaunay_flips
-from puppeteer.face.head.regions import assign_regions, lip_tint, brow_tint
+from puppeteer.face.head.regions import assign_regions, brow_tint, lash_tint, lip_tint
 from puppeteer.face.head.sampling import fibonacci_sphere, poisson_half, spacing
 from puppeteer.face.head.shape import HeadShape
 from puppeteer.face.mesh import FaceMesh
@@ -239,8 +239,10 @@ def build(params: dict, lod: int = 0) -> FaceMesh:
     param_xy = verts[:, :2].copy()
     verts = close_seam(shape, verts, params)
     region, sub = assign_regions(shape, param_xy, verts, labels, params)
-    tint = np.column_stack([lip_tint(shape, param_xy, verts, labels, params),
-                            brow_tint(shape, param_xy, verts, params)]).astype(np.float32)
+    brow = brow_tint(shape, param_xy, verts, params)
+    lash = lash_tint(shape, param_xy, labels, params)
+    hair = np.where((np.linalg.norm(lash, axis=1) < np.linalg.norm(brow, axis=1))[:, None], lash, brow)
+    tint = np.column_stack([lip_tint(shape, param_xy, verts, labels, params), hair]).astype(np.float32)
     order = np.lexsort((verts[:, 0], -verts[:, 1], region))
     rank = np.empty_like(order)
     rank[order] = np.arange(len(order))

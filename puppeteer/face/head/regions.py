@@ -1,4 +1,5 @@
-"""Assign the eleven regions and three sub-regions of paper 2.1 to the default head's vertices.
+"""Assign the eleven regions and three sub-regions of paper 2.1 to the default head's vertices,
+and the per-vertex tints (lips; brow coordinates, which also draw the lash lines) of the skin.
 
 Rules in the front plane, on each vertex's authored (x, y) (before the lip seam is closed), so
 that they hold for every level of detail: the lower face lies below the lip seam and a line from
@@ -127,3 +128,33 @@ def brow_tint(shape: HeadShape, xy, verts, params) -> np.ndarray:
     beyond = np.maximum(beyond, np.clip((1.5 - z) * 2.0, 0, None))
     out = np.stack([across, beyond], axis=1) / b["density"]
     return np.clip(out, -NO_BROW, NO_BROW)
+
+
+def lash_tint(shape: HeadShape, xy, labels, params) -> np.ndarray:
+    """(N, 2) brow coordinates that draw the lash lines along the lid margins (NO_BROW elsewhere).
+
+    Without lashes an open eye is a cut into the eyeball and a closed one a featureless bulge;
+    the lash line is what a viewer reads both by. It is drawn by the brow band of the skin shader
+    (dark, matte, per pixel where the coordinates' length is below 1): the margin vertices (ring
+    0 of the eye loops) get a short coordinate, the next ring a longer one of the same sign as
+    the skin's own (below the brows ``across`` is negative), so the band covers a thin strip along
+    the margin and never crosses zero again further out. Denser and wider on the upper lid,
+    fainter towards the inner canthus.
+    """
+    lids = params["lids"]
+    e = params["eyes"]
+    x = xy[:, 0]
+    out = np.full((len(x), 2), NO_BROW)
+    on_loop = labels["kind"] == 1
+    for eye in shape.eyes:
+        mine = on_loop & (np.sign(x) == np.sign(eye.centre[0]))
+        t = np.clip(0.5 * (1 - (eye.centre[0] - x) * eye.side / e["half_length"]), 0, 1)
+        taper = np.sqrt(np.clip(t / 0.35, 0, 1))        # 0 at the inner canthus, 1 from a third in
+        for ring, key in ((0, "lash_margin"), (1, "lash_ring")):
+            upper, lower = lids[key]
+            value = np.where(labels["upper"], upper, lower)
+            value = value + (lids["lash_margin"][1] - value) * (1 - taper) if ring == 0 else value
+            sel = mine & (labels["ring"] == ring)
+            out[sel, 0] = -value[sel]
+            out[sel, 1] = 0.0
+    return out
