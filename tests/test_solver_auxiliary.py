@@ -116,3 +116,21 @@ def test_auxiliary_points_do_not_widen_the_output():
     assert result is out and out.shape == MESH.vertices.shape
     with pytest.raises(ValueError):
         rig.solve(np.full(5, 0.3), out=np.empty((MESH.n_vertices + 1, 3)))
+
+
+@pytest.mark.parametrize("cap", [1, 2, 3])
+def test_rows_cut_at_a_cap_sum_to_the_same_step(cap):
+    # the muscle step's layout cuts a vertex's pairs into rows of at most ``cap``; the sums
+    # over the rows must give the same displacement as one row per vertex
+    from puppeteer.face.waters import MuscleStage, PairBlock
+    many = reference.random_muscles(np.random.default_rng(12), MESH, 12, spread=0.3)
+    stage = MuscleStage(many, MESH.vertices, MESH.region)
+    whole = PairBlock(stage._table, stage.pv, stage.pm, cap=10**6)
+    cut = PairBlock(stage._table, stage.pv, stage.pm, cap=cap)
+    assert len(cut.widths) <= cap < len(whole.widths) and len(cut._extra) > 0
+    positions = MESH.vertices + np.random.default_rng(3).normal(0, 0.1, MESH.vertices.shape)
+    a, b = np.zeros_like(positions), np.zeros_like(positions)
+    whole.add_displacement(positions, 0.3, a)
+    cut.add_displacement(positions, 0.3, b)
+    assert np.abs(a).max() > 1e-3
+    np.testing.assert_allclose(b, a, atol=1e-6)

@@ -83,13 +83,14 @@ class MouthStage(Stage):
         field[near] = pucker(rest[near], nu[near], v[near], surface.coords, self.config.oris)
         self.oris_points = np.flatnonzero(np.abs(field).max(axis=1) > 0.0)
         self.oris_field = field[self.oris_points]
-        # carrying: one product for every carried point, then the hand-over band mixes its own in
+        # carrying: the hand-over band every step (the muscles and the jaw read it), mixing its
+        # own displacement in; the lips proper once, at the end (no stage reads them)
         self.carried_points = surface.vertices
-        band = np.flatnonzero(~surface.lips)
-        self._carried_flat = _flat(surface.vertices)
-        self._carry_matrix = np.ascontiguousarray(surface.basis * surface.weight[:, None])
-        self._band_rows = band
+        band = ~surface.lips
+        self._lips_flat = _flat(surface.vertices[surface.lips])
+        self._lips_matrix = np.ascontiguousarray(surface.basis[surface.lips])
         self._band_flat = _flat(surface.vertices[band])
+        self._band_matrix = np.ascontiguousarray(surface.basis[band] * surface.weight[band, None])
         self._band_keep = np.ascontiguousarray(1.0 - surface.weight[band, None])
         self._controls = slice(layout.own.start, layout.own.stop)
         # per step: flat indices of the jaw points' y and z (one (2, J) block), the pucker's x, y, z
@@ -123,10 +124,15 @@ class MouthStage(Stage):
         return self.surface.vertices[self.surface.lips]
 
     def carry(self, delta: np.ndarray) -> None:
+        """A step: the hand-over band from the control points' displacement and its own."""
         flat = delta.reshape(-1)
-        moved = self._carry_matrix @ delta[self._controls]
-        moved[self._band_rows] += self._band_keep * flat.take(self._band_flat).reshape(-1, 3)
-        flat[self._carried_flat] = moved.reshape(-1)
+        controls = delta[self._controls]
+        band = self._band_matrix @ controls + self._band_keep * flat.take(self._band_flat).reshape(-1, 3)
+        flat[self._band_flat] = band.reshape(-1)
+
+    def finish(self, points: np.ndarray) -> None:
+        """The lips proper: the surface of the final control points."""
+        points.reshape(-1)[self._lips_flat] = (self._lips_matrix @ points[self._controls]).reshape(-1)
 
     def add_displacement(self, positions: np.ndarray, amounts: np.ndarray, delta: np.ndarray,
                          only: int | None = None) -> None:

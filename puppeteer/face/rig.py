@@ -50,6 +50,7 @@ class FaceRig:
             stage.bind(solver.Layout(n, len(rest), slice(int(first), int(stop)), rest))
         for stage in stages:                    # carried points take their rest place
             stage.carry(rest)
+            stage.finish(rest)
         rest.setflags(write=False)
         self.rest_points = rest
         self.n_auxiliary = len(rest) - n

@@ -39,7 +39,9 @@ stage has added its displacement for a step, ``carry`` rewrites the displacement
 it carries from the displacement of others (a lip vertex follows the surface of the control
 points: one matrix product). Carrying is linear, so applied to rest positions it also says
 where the carried points are at rest (``FaceRig`` settles them there once), and summing carried
-steps from the settled rest keeps every carried point exactly where the carrying puts it.
+steps from the settled rest keeps every carried point exactly where the carrying puts it. Points
+no stage reads during a solve (``carried``: the lips proper, which the muscles skip) may instead
+be placed once at the end (``finish``), which spares every step their share of the product.
 
 Two optional hooks serve stages whose motion is not linear in their levels (the eyelids: a lid
 must be exactly closed at 1 whatever the gaze or the levator do, which makes the closing
@@ -145,6 +147,12 @@ class Stage(ABC):
         Called after every stage has added its displacement for a step; must be linear in delta.
         """
 
+    def finish(self, points: np.ndarray) -> None:
+        """Set, in place, the final (P, 3) ``points`` this stage carries whole (``carried``) once
+        the steps are done (default: nothing). No stage reads those points during a solve, so a
+        stage may place them here rather than in every step's ``carry``; at rest (the rig
+        settles its mesh with ``carry``) both must agree."""
+
     def rigid(self, levels: np.ndarray) -> dict[str, np.ndarray]:
         """(4, 4) transforms of rigid parts that follow this stage at ``levels`` (the lower
         teeth follow the jaw), by name; default none."""
@@ -214,6 +222,7 @@ def combine(rest: np.ndarray, stages: Sequence[Stage], levels: Sequence[np.ndarr
         return array if stage.sees_auxiliary else array[:n]
 
     carriers = [stage for stage in stages if type(stage).carry is not Stage.carry]
+    finishers = [stage for stage in stages if type(stage).finish is not Stage.finish]
     out[...] = rest
     delta = np.empty(rest.shape)
     if scheme == "parallel":
@@ -230,6 +239,8 @@ def combine(rest: np.ndarray, stages: Sequence[Stage], levels: Sequence[np.ndarr
             for plan, reached in zip(plans, done):
                 if s < len(plan):
                     reached += plan[s]
+        for stage in finishers:
+            stage.finish(out)
         return out
     moved = np.zeros_like(rest) if scheme == "sum" else None
     for stage, lv in zip(stages, levels):
@@ -254,4 +265,6 @@ def combine(rest: np.ndarray, stages: Sequence[Stage], levels: Sequence[np.ndarr
                 moved += own - rest
     if moved is not None:
         out += moved
+    for stage in finishers:
+        stage.finish(out)
     return out

@@ -161,17 +161,35 @@ class PairBlock:
     pairs with no padding; a step gathers the U positions once, and both forming p -> v1 and
     summing per vertex are one slice operation per layer. Buffers are allocated once; a lock
     makes concurrent solves of one rig safe. ``pv``, ``pm`` must be sorted by vertex, then muscle.
+
+    A few points with far more pairs than the rest (the lips' control points on the midline,
+    which both sides' muscles reach) would add layers of a handful of pairs each, and every
+    layer costs two array operations per step. So a vertex's pairs are cut into rows of at most
+    ``cap`` (default: what 98% of the vertices need) and the rows are layered as above; the
+    rows past a vertex's first are summed into it with small scatters of their own.
     """
 
-    def __init__(self, table: dict[str, np.ndarray], pv: np.ndarray, pm: np.ndarray) -> None:
+    def __init__(self, table: dict[str, np.ndarray], pv: np.ndarray, pm: np.ndarray,
+                 cap: int | None = None) -> None:
         self.size = len(pv)
         self._lock = threading.Lock()
         if not self.size:
             return
         vertices, first, counts = np.unique(pv, return_index=True, return_counts=True)
-        order = np.argsort(-counts, kind="stable")
-        self.vertices = vertices[order]
-        counts, first = counts[order], first[order]
+        cap = int(np.ceil(np.percentile(counts, 98))) if cap is None else int(cap)
+        cap = max(cap, 1)
+        chunks = -(-counts // cap)
+        chunk = np.arange(int(chunks.sum())) - np.repeat(np.cumsum(chunks) - chunks, chunks)
+        row_vertex = np.repeat(vertices, chunks)
+        row_first = np.repeat(first, chunks) + chunk * cap
+        row_count = np.minimum(np.repeat(counts, chunks) - chunk * cap, cap)
+        order = np.argsort(-row_count, kind="stable")
+        self.vertices = row_vertex[order]              # one per row; a vertex may have several
+        counts, first, chunk = row_count[order], row_first[order], chunk[order]
+        self._extra = np.flatnonzero(chunk > 0)        # rows past their vertex's first
+        self._primary = np.flatnonzero(chunk == 0)
+        # the k-th rows of their vertices, k >= 1: each group scatters to distinct vertices
+        self._groups = [np.flatnonzero(chunk == k) for k in range(1, int(chunk.max()) + 1)]
         self.widths = [int(np.count_nonzero(counts > j)) for j in range(int(counts[0]))]
         self.offsets = np.concatenate([[0], np.cumsum(self.widths)]).astype(int).tolist()
         pair = np.concatenate([first[:n] + j for j, n in enumerate(self.widths)])
@@ -188,6 +206,8 @@ class PairBlock:
         self._products = np.empty((2, 3, self.size), F32)
         self._sums = np.empty((2, self.size), F32)
         self._flat = (3 * self.vertices[None, :] + np.arange(3)[:, None]).astype(np.intp)  # (3, U)
+        self._flat_primary = np.ascontiguousarray(self._flat[:, self._primary])
+        self._flat_groups = [np.ascontiguousarray(self._flat[:, g]) for g in self._groups]
         self._p = np.empty((3, len(self.vertices)))
         self._f = [np.empty(self.size, F32) for _ in range(5)]
         self._m = [np.empty(self.size, bool) for _ in range(2)]
@@ -253,7 +273,12 @@ class PairBlock:
         for j in range(1, len(widths)):
             s[:, : widths[j]] += d[:, offsets[j]:offsets[j + 1]]
         flat = delta.reshape(-1)
-        flat[self._flat] += s
+        if not len(self._extra):
+            flat[self._flat] += s
+            return
+        flat[self._flat_primary] += s[:, self._primary]
+        for rows, where in zip(self._groups, self._flat_groups):
+            flat[where] += s[:, rows]
 
 
 class MuscleStage(Stage):
