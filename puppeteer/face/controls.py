@@ -57,6 +57,18 @@ class ControlSpace:
         except KeyError:
             raise unknown_name("face control", name, self.index) from None
 
+    def sides(self, name: str) -> tuple[str, ...]:
+        """The controls a rule name stands for: itself, or both ``<name>_right`` and ``<name>_left``.
+
+        Expression and action-unit rules name a paired muscle once ("zygomatic_major") and mean
+        both sides; a sided name ("orbicularis_oculi_palpebralis_right") means that side only.
+        Empty when the name is neither.
+        """
+        if name in self.index:
+            return (name,)
+        pair = (f"{name}_right", f"{name}_left")
+        return pair if all(p in self.index for p in pair) else ()
+
     def targets(self) -> list[str]:
         """Every addressable target: controls, ``expression:<name>`` and ``au:<AUn>``."""
         return (self.names + [f"expression:{e}" for e in self.expressions]

@@ -52,3 +52,18 @@ def vertex_normals(vertices: np.ndarray, triangles: np.ndarray,
     if incidence_matrix is None:
         incidence_matrix = incidence(len(vertices), triangles)
     return _normalise(incidence_matrix @ face_normals(vertices, triangles, unit=False))
+
+
+def corner_normals(vertices: np.ndarray, triangles: np.ndarray, normals: np.ndarray,
+                   facets: np.ndarray) -> np.ndarray:
+    """(M, 3, 3) unit normal at each triangle corner: the vertex normal blended towards the
+    triangle's own normal by the vertex's facet weight (0..1).
+
+    This is the wrinkle shading fix of paper 4 (puppeteer/face/wrinkles.py): a corner with weight 1
+    takes its triangle's normal, so the crease at a wrinkle's inner foot stays visible; with
+    weight 0 it is the smooth vertex normal. skin.frag blends the same way per pixel.
+    """
+    own = face_normals(vertices, triangles)[:, None, :]
+    w = np.asarray(facets, dtype=np.float64)[triangles][:, :, None]
+    blend = normals[triangles] * (1.0 - w) + own * w
+    return _normalise(blend.reshape(-1, 3)).reshape(len(triangles), 3, 3)

@@ -3,7 +3,14 @@
 ``FaceRig.solve`` is what a frame costs: levels in, vertices out, a pure function (nothing is
 carried from one call to the next; only derived, level-independent data is cached). The rig holds
 the cached derived data of paper 5: the candidate (muscle, vertex) pairs and the vertex-triangle
-incidence matrix for the normals.
+incidence matrix for the normals, and the wrinkle profiles of paper 4 (puppeteer.face.wrinkles),
+raised after the parallel solve unless wrinkles are switched off (``wrinkles=False`` on the rig
+or on one solve, for comparison renders and benchmarks).
+
+A FaceState goes through the expression layer first (puppeteer.face.expressions): its emotion
+and action-unit intensities become control levels, so every caller of ``solve`` gets them.
+``frame`` returns what a renderer needs in one call: vertices, normals and the wrinkles' facet
+weights for the shading fix.
 
 More deformation stages (lip surface, jaw, eyelids, wrinkles) join the same parallel loop: build
 them as ``puppeteer.face.solver.Stage`` subclasses and pass them as ``stages``; their controls are
@@ -15,26 +22,46 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from functools import cache
+from typing import NamedTuple
 
 import numpy as np
 
 from puppeteer.errors import UserError, unknown_name
 from puppeteer.face import geometry, solver
 from puppeteer.face.controls import FaceState
+from puppeteer.face.expressions import expression_layer
 from puppeteer.face.mesh import REGION_NUMBER, FaceMesh
 from puppeteer.face.muscles import MuscleSet, default_muscles, muscles_from_dict
 from puppeteer.face.solver import DEFAULT_DC, Stage
 from puppeteer.face.waters import MuscleStage
+from puppeteer.face.wrinkles import WrinkleField
 
 Levels = FaceState | Mapping[str, float] | Sequence[float] | np.ndarray
 
 
-class FaceRig:
-    """Mesh + muscles (+ later stages) with their precomputed pairs and incidence matrix."""
+class Posed(NamedTuple):
+    """One solved frame: (N, 3) vertices, (N, 3) unit normals, (N,) float32 facet weights."""
 
-    def __init__(self, mesh: FaceMesh, muscles: MuscleSet, stages: Sequence[Stage] = ()) -> None:
+    vertices: np.ndarray
+    normals: np.ndarray
+    facets: np.ndarray
+
+
+class FaceRig:
+    """Mesh + muscles (+ later stages) with their precomputed pairs, incidence matrix and wrinkles.
+
+    ``wrinkles`` is the rig's default for every solve (True: raise the muscles' wrinkles and
+    bulges); ``solve(..., wrinkles=False)`` overrides it for one call.
+    """
+
+    def __init__(self, mesh: FaceMesh, muscles: MuscleSet, stages: Sequence[Stage] = (),
+                 wrinkles: bool = True) -> None:
         self.mesh = mesh
         self.muscles = muscles
+        self.wrinkles = bool(wrinkles)
+        lips = [mesh.subregions[n] for n in ("upper_lip", "lower_lip") if n in mesh.subregions]
+        self.wrinkle_field = WrinkleField(muscles, mesh.vertices, mesh.triangles, mesh.region,
+                                          np.logical_or.reduce(lips) if lips else None)
         extra = sum((s.motion_bound() for s in stages), np.zeros(mesh.n_vertices))
         self.muscle_stage = MuscleStage(muscles, mesh.vertices, mesh.region, extra)
         self.stages: tuple[Stage, ...] = (self.muscle_stage, *stages)
@@ -61,7 +88,9 @@ class FaceRig:
                 idx = np.array([state.space.index.get(n, -1) for n in self.controls], dtype=np.intp)
                 self._space_map = (state.space, idx)
             idx = self._space_map[1]
-            values = np.where(idx >= 0, state.levels[idx] if len(idx) else 0.0, 0.0)
+            resolved = expression_layer(state.space).resolve(state) \
+                if state.expressions or state.action_units else state.levels
+            values = np.where(idx >= 0, resolved[idx] if len(idx) else 0.0, 0.0)
         elif isinstance(state, Mapping):
             values = np.zeros(len(self.controls))
             for name, level in state.items():
@@ -93,18 +122,42 @@ class FaceRig:
         return float(level)
 
     def solve(self, state: Levels, combine: str = "parallel", dc: float = DEFAULT_DC,
-              out: np.ndarray | None = None) -> np.ndarray:
+              out: np.ndarray | None = None, wrinkles: bool | None = None) -> np.ndarray:
         """(N, 3) float64 posed vertices for a FaceState, {name: level} or (C,) levels.
 
         A pure function of its arguments: the same levels give the same vertices bit for bit,
         whatever was solved before. ``combine`` is "parallel" (the paper's), "sequential" or
         "sum", ``dc`` the contraction step; ``out`` (N, 3) float64 may be given to reuse an array
-        in a render loop. Unknown names and levels outside a control's range raise UserError.
+        in a render loop; ``wrinkles`` None takes the rig's setting. Unknown names and levels
+        outside a control's range raise UserError.
         """
         solver.check_combine(combine, dc)
+        return self._solve(self.levels(state), combine, dc, out, wrinkles)
+
+    def _solve(self, values: np.ndarray, combine: str, dc: float, out: np.ndarray | None,
+               wrinkles: bool | None) -> np.ndarray:
+        out = solver.combine(self.mesh.vertices, self.stages, [values[b] for b in self._blocks],
+                             combine, dc, out)
+        if self.wrinkles if wrinkles is None else wrinkles:
+            self.wrinkle_field.apply(out, values[self._blocks[0]])
+        return out
+
+    def facets(self, state: Levels, wrinkles: bool | None = None) -> np.ndarray:
+        """(N,) float32 facet weights of the wrinkles' inner feet (zeros with wrinkles off)."""
+        return self._facets(self.levels(state), wrinkles)
+
+    def _facets(self, values: np.ndarray, wrinkles: bool | None) -> np.ndarray:
+        if not (self.wrinkles if wrinkles is None else wrinkles):
+            return np.zeros(self.mesh.n_vertices, dtype=np.float32)
+        return self.wrinkle_field.facets(values[self._blocks[0]])
+
+    def frame(self, state: Levels, combine: str = "parallel", dc: float = DEFAULT_DC,
+              out: np.ndarray | None = None, wrinkles: bool | None = None) -> Posed:
+        """Vertices, normals and facet weights of one frame (``solve`` + ``normals`` + ``facets``)."""
+        solver.check_combine(combine, dc)
         values = self.levels(state)
-        return solver.combine(self.mesh.vertices, self.stages, [values[b] for b in self._blocks],
-                              combine, dc, out)
+        vertices = self._solve(values, combine, dc, out, wrinkles)
+        return Posed(vertices, self.normals(vertices), self._facets(values, wrinkles))
 
     def normals(self, vertices: np.ndarray) -> np.ndarray:
         """(N, 3) unit area-weighted vertex normals of posed ``vertices``."""

@@ -1,8 +1,10 @@
 """Draws the face mesh with the skin shader.
 
 The triangles (an index buffer) and the per-vertex lip/brow tint are uploaded once; each frame
-``update`` writes the solver's vertices and normals into one dynamic float32 buffer, interleaved
-so the upload is a single write.
+``update`` writes the solver's vertices, normals and wrinkle facet weights into one dynamic
+float32 buffer, interleaved so the upload is a single write. The facet weight (0 almost
+everywhere) tells skin.frag to shade a wrinkle's inner foot with its triangle's own normal
+(paper 4, puppeteer/face/wrinkles.py).
 
 The inside of the head, seen through the mouth and eye openings, must show as a dark mouth
 interior and never as the background: the skin shader paints back faces (``gl_FrontFacing``)
@@ -48,18 +50,18 @@ class FaceRenderer:
         self.loops = boundary_loops(self.triangles, self.n_vertices)
         self._incidence = None
         self.program = load_program(ctx, "skin.vert", "skin.frag")
-        self._dynamic = np.zeros((self.n_vertices, 6), dtype=np.float32)
+        self._dynamic = np.zeros((self.n_vertices, 7), dtype=np.float32)
         self.vbo = ctx.buffer(reserve=self._dynamic.nbytes, dynamic=True)
         tint = np.asarray(mesh.tint, dtype=np.float32).reshape(self.n_vertices, 2)
         self.tint = ctx.buffer(np.ascontiguousarray(tint).tobytes())
         self.ibo = ctx.buffer(np.ascontiguousarray(self.triangles, dtype=np.int32).tobytes())
         self.vao = ctx.vertex_array(
             self.program,
-            [(self.vbo, "3f 3f", "in_position", "in_normal"), (self.tint, "2f", "in_tint")],
+            [(self.vbo, "3f 3f 1f", "in_position", "in_normal", "in_facet"), (self.tint, "2f", "in_tint")],
             index_buffer=self.ibo, index_element_size=4)
         self.interior = load_program(ctx, "interior.vert", "interior.frag")
         self.interior_vao = ctx.vertex_array(
-            self.interior, [(self.vbo, "3f 3f", "in_position", "in_normal")],
+            self.interior, [(self.vbo, "3f 3f 4x", "in_position", "in_normal")],
             index_buffer=self.ibo, index_element_size=4)
         set_uniforms(self.interior, u_interior=srgb_to_linear(INTERIOR))
         set_uniforms(self.program,
@@ -70,15 +72,18 @@ class FaceRenderer:
         self.lo = self.hi = None
         self.update(mesh.vertices, None)
 
-    def update(self, vertices: np.ndarray, normals: np.ndarray | None) -> None:
-        """Upload this frame's (N, 3) vertices and unit normals (computed here if None)."""
+    def update(self, vertices: np.ndarray, normals: np.ndarray | None,
+               facets: np.ndarray | None = None) -> None:
+        """Upload this frame's (N, 3) vertices, unit normals (computed here if None) and (N,)
+        facet weights in 0..1 (none if None)."""
         vertices = np.asarray(vertices)
         if vertices.shape != (self.n_vertices, 3):
             raise ValueError(f"vertices must be ({self.n_vertices}, 3), got {vertices.shape}")
         if normals is None:
             normals = self._normals(vertices)
         self._dynamic[:, :3] = vertices
-        self._dynamic[:, 3:] = normals
+        self._dynamic[:, 3:6] = normals
+        self._dynamic[:, 6] = 0.0 if facets is None else facets
         self.vbo.write(self._dynamic)
         self.vertices = vertices
         self.lo, self.hi = vertices.min(axis=0), vertices.max(axis=0)

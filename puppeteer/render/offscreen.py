@@ -64,12 +64,14 @@ class OffscreenRenderer:
         return self.scene.eyes.pose(gx, gy, look_at)
 
     def render(self, vertices: np.ndarray | None = None, normals: np.ndarray | None = None,
-               view: str | Camera = "front", gaze=(0.0, 0.0), look_at=None) -> Image.Image:
+               view: str | Camera = "front", gaze=(0.0, 0.0), look_at=None,
+               facets: np.ndarray | None = None) -> Image.Image:
         """One frame: posed vertices (rest if None), normals (computed if None), a view name or
-        a Camera, and the gaze as controls, a GazePose, or a look-at point (cm)."""
+        a Camera, the gaze as controls, a GazePose, or a look-at point (cm), and the wrinkles'
+        facet weights (FaceRig.frame; none if None)."""
         if vertices is None:
             vertices = self.mesh.vertices
-        self.scene.update(vertices, normals)
+        self.scene.update(vertices, normals, facets)
         camera = view if isinstance(view, Camera) else self.camera(view)
         self.frames.render(self.scene, camera, self.pose(gaze, look_at))
         return self.frames.read_image()
@@ -89,7 +91,8 @@ class OffscreenRenderer:
 
 def render_image(mesh: FaceMesh, vertices: np.ndarray | None = None, normals: np.ndarray | None = None,
                  size: tuple[int, int] = (800, 800), view: str = "front", gaze=(0.0, 0.0),
-                 look_at=None, iris: str | None = None, samples: int = 4) -> Image.Image:
+                 look_at=None, iris: str | None = None, samples: int = 4,
+                 facets: np.ndarray | None = None) -> Image.Image:
     """Render one frame headless and return it as a PIL RGB image (see OffscreenRenderer.render).
 
     ``view`` is one of VIEWS ("front", "three-quarter", "side"); an unknown name, iris colour
@@ -98,4 +101,4 @@ def render_image(mesh: FaceMesh, vertices: np.ndarray | None = None, normals: np
     if not isinstance(view, Camera) and view not in VIEWS:
         Camera.preset(view, mesh.vertices)  # raises the UserError naming the views
     with OffscreenRenderer(mesh, size, samples, iris) as renderer:
-        return renderer.render(vertices, normals, view, gaze, look_at)
+        return renderer.render(vertices, normals, view, gaze, look_at, facets)

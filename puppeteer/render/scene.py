@@ -45,9 +45,11 @@ class FaceScene:
         self.face = FaceRenderer(ctx, mesh, self.studio)
         self.eye_renderer = EyeRenderer(ctx, eyes, iris, self.studio) if eyes is not None else None
 
-    def update(self, vertices: np.ndarray, normals: np.ndarray | None = None) -> None:
-        """This frame's posed vertices (N, 3) and unit normals (computed if None)."""
-        self.face.update(vertices, normals)
+    def update(self, vertices: np.ndarray, normals: np.ndarray | None = None,
+               facets: np.ndarray | None = None) -> None:
+        """This frame's posed vertices (N, 3), unit normals (computed if None) and wrinkle facet
+        weights (N,) (see FaceRig.frame; none if None)."""
+        self.face.update(vertices, normals, facets)
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """(min, max) corners of everything drawn except the backdrop."""

@@ -16,6 +16,7 @@ import numpy as np
 from scipy.spatial import ConvexHull, cKDTree
 
 from puppeteer.face.head import loops as L
+from puppeteer.face.head import rows as R
 from puppeteer.face.head.regions import assign_regions, lip_tint, brow_tint
 from puppeteer.face.head.sampling import fibonacci_sphere, poisson_half, spacing
 from puppeteer.face.head.shape import HeadShape
@@ -98,10 +99,12 @@ def build_base(params: dict) -> dict:
     margin_e = 0.45 * spc
     keep_out = front & (L.inside(cxy, el.outer) | (L.polygon_distance(cxy, el.outer) < margin_e))
     keep_out |= front & (L.inside(cxy, ml.outer) | (L.polygon_distance(cxy, ml.outer) < margin_e))
+    row_margin = margin_e + 0.5 * params["forehead_rows"]["spacing"]
+    keep_out |= front & R.row_band(cxy, params, shape.brow_y, row_margin)
     chosen = poisson_half(cand_pts, cand, spc, keep_out)
 
-    # right half: free samples + right eye loops + right half of the mouth loops
-    free_dirs = cand[chosen]
+    # right half: free samples and forehead rows + right eye loops + right half of the mouth loops
+    free_dirs = np.vstack([cand[chosen], _lift(shape, R.row_points(params, shape.brow_y))])
     eye_dirs = _lift(shape, el.xy)
     mouth_dirs = _lift(shape, ml.xy[half_mouth])
     right = np.vstack([free_dirs, eye_dirs, mouth_dirs])

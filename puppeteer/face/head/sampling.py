@@ -1,7 +1,10 @@
 """Place the vertices of the head: Poisson-disc samples with a spacing that varies over the head.
 
 Spacing is what sets the mesh density: fine around the eyes, nose and mouth, a little coarser on
-the forehead and cheeks, coarse on the sides and back of the head, as the paper asks (2.1). The
+the forehead and cheeks, coarse on the sides and back of the head, as the paper asks (2.1).
+Between the brows, where the corrugator folds the skin (paper 4), the spacing is finer again
+(``density.wrinkles``); the forehead above the brows, where the frontalis folds it, gets rows of
+vertices instead (rows.py). The
 samples are drawn on the subject's right half only and mirrored, so the mesh is exactly
 symmetric (vertex i on the right has a mirror vertex on the left), which the symmetry tests and
 any left/right comparison of muscles rely on. No vertex lies on the midline itself.
@@ -40,6 +43,9 @@ def spacing(points: np.ndarray, params: dict) -> np.ndarray:
     # forehead
     fh = front * _smooth((y - 4.0) / 1.0)
     s = s * (1 - fh) + d["forehead"] * fh
+    # the glabella, where the corrugator raises vertical wrinkles between the brows
+    glabella = front * _smooth((y - 3.4) / 0.4) * _smooth((5.6 - y) / 0.4) * _smooth((2.0 - ax) / 0.5)
+    s = s * (1 - glabella) + d["wrinkles"] * glabella
     # features: eyes, nose, mouth
     e = params["eyes"]
     ex, ey = e["centre"][0], e["centre"][1]
