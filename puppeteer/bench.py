@@ -3,8 +3,9 @@
 Two measurements, each as the median and spread (p10-p90) of many timed runs, all variants of one
 measurement interleaved run by run so that machine noise hits them alike:
 
-- ``solve_rows``: the full frame (all muscles at 0.5, parallel scheme, vertex normals) per level
-  of detail, with the cost per vertex to show how it scales.
+- ``solve_rows``: the full frame (all muscles at 0.5, parallel scheme, wrinkles and bulges of
+  paper 4, vertex normals) per level of detail, with the cost per vertex to show how it scales,
+  and the same frame without wrinkles beside it (``wrinkles=False`` measures only that).
 - ``table1_rows``: the paper's three rows on the default head, written in one plain style (a
   Python loop over steps and muscles, numpy over the vertices of one muscle) so that their ratios
   are fair, plus the project's own solver:
@@ -17,7 +18,7 @@ measurement interleaved run by run so that machine noise hits them alike:
       and the zone test on squared lengths with multiplications; roots and arc cosines only for
       the vertices found inside;
   (d) this project: ``FaceRig.solve`` + ``FaceRig.normals`` (precomputed pairs, one vectorised
-      step over all pairs).
+      step over all pairs), without wrinkles, so that all four compute the same face.
 
 The paper's frame rates include drawing on a 2003 GPU; ours time the deformation alone, so the
 ratios show what the techniques buy on the computation they change.
@@ -77,24 +78,33 @@ def machine() -> dict:
 
 # --- the full solve per level of detail --------------------------------------------------------
 
-def solve_rows(rigs: list[FaceRig], repeat: int) -> list[dict]:
-    """One row per rig: full-frame time (solve + normals) and its parts, and the cost per vertex."""
+def solve_rows(rigs: list[FaceRig], repeat: int, wrinkles: bool = True) -> list[dict]:
+    """One row per rig: full-frame time (solve + normals) and its parts, and the cost per vertex.
+
+    With ``wrinkles`` the frame includes them and ``no_wrinkles_median_ms`` is the same frame
+    without; otherwise only the frame without wrinkles is timed.
+    """
     rows = []
     for rig in rigs:
         levels = np.full(len(rig.controls), LEVEL)
         out = np.empty_like(rig.mesh.vertices)
-        posed = rig.solve(levels, out=out)
-
-        def frame() -> None:
-            rig.normals(rig.solve(levels, out=out))
-
-        times = time_interleaved({"frame": frame, "solve": lambda: rig.solve(levels, out=out),
-                                  "normals": lambda: rig.normals(posed)}, repeat)
+        posed = rig.solve(levels, out=out, wrinkles=wrinkles)
+        variants = {
+            "frame": lambda: rig.normals(rig.solve(levels, out=out, wrinkles=wrinkles)),
+            "solve": lambda: rig.solve(levels, out=out, wrinkles=wrinkles),
+            "normals": lambda: rig.normals(posed),
+        }
+        if wrinkles:
+            variants["plain"] = lambda: rig.normals(rig.solve(levels, out=out, wrinkles=False))
+        times = time_interleaved(variants, repeat)
         row = {"lod": int(rig.mesh.lod), "vertices": rig.mesh.n_vertices, "triangles": rig.mesh.n_triangles,
-               "muscles": len(rig.muscles), "pairs": rig.n_pairs,
+               "muscles": len(rig.muscles), "pairs": rig.n_pairs, "wrinkles": wrinkles,
+               "wrinkle_pairs": rig.wrinkle_field.size if wrinkles else 0,
                **spread(times["frame"]),
                "solve_median_ms": float(np.median(times["solve"]) * 1e3),
                "normals_median_ms": float(np.median(times["normals"]) * 1e3)}
+        if wrinkles:
+            row["no_wrinkles_median_ms"] = float(np.median(times["plain"]) * 1e3)
         row["us_per_vertex"] = row["median_ms"] * 1e3 / row["vertices"]
         rows.append(row)
     return rows
@@ -204,7 +214,7 @@ def table1_rows(rig: FaceRig, repeat: int) -> dict:
     out = np.empty_like(rig.mesh.vertices)
 
     def project() -> tuple[np.ndarray, np.ndarray]:
-        vertices = rig.solve(levels, out=out)
+        vertices = rig.solve(levels, out=out, wrinkles=False)
         return vertices, rig.normals(vertices)
 
     variants = {"before": plain.before, "cut-off": plain.cutoff, "all-5": plain.all_improvements,
@@ -234,9 +244,9 @@ def table1_rows(rig: FaceRig, repeat: int) -> dict:
             "agreement_cm": agreement, "before_differs_cm": uncut}
 
 
-def run(rigs: list[FaceRig], repeat: int, table_rig: FaceRig | None = None) -> dict:
+def run(rigs: list[FaceRig], repeat: int, table_rig: FaceRig | None = None, wrinkles: bool = True) -> dict:
     """Everything ``puppeteer bench`` reports, as one dict."""
     table_rig = table_rig or rigs[0]
     return {"machine": machine(), "repeat": repeat, "level": LEVEL, "combine": "parallel",
-            "dc": DEFAULT_DC, "solve": solve_rows(rigs, repeat),
+            "dc": DEFAULT_DC, "wrinkles": wrinkles, "solve": solve_rows(rigs, repeat, wrinkles),
             "table1": table1_rows(table_rig, max(5, math.ceil(repeat / 4)))}

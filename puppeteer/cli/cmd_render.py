@@ -36,13 +36,13 @@ def run(args: argparse.Namespace) -> int:
     if args.out.suffix.lower() != ".png":
         raise UserError(f"--out {str(args.out)!r} must name a .png file")
     options.check_combine_argument(args.combine)
-    state = options.state_from_items(args.sets, face_controls.default_space())
+    state = options.state_from_args(args, face_controls.default_space())
     rig = face_rig.default_rig(args.lod)
-    vertices = rig.solve(state, args.combine, dc=args.dc)
+    posed = rig.frame(state, args.combine, dc=args.dc, wrinkles=args.wrinkles)
     options.note_undriven(state, rig.controls + ("gaze_x", "gaze_y"))
     gaze = (state.get("gaze_x"), state.get("gaze_y"))
-    image = render_image(rig.mesh, vertices, rig.normals(vertices), size=size, view=args.view,
-                         gaze=gaze, iris=args.iris)
+    image = render_image(rig.mesh, posed.vertices, posed.normals, size=size, view=args.view,
+                         gaze=gaze, iris=args.iris, facets=posed.facets)
     try:
         image.save(args.out)
     except OSError as exc:

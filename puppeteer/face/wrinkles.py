@@ -93,6 +93,12 @@ def mirror_map(vertices: np.ndarray, tolerance: float = 1e-9) -> np.ndarray | No
     return index if len(vertices) and distance.max() <= tolerance else None
 
 
+def _keys(sorted_triangles: np.ndarray, n: int) -> np.ndarray:
+    """One int64 per triangle (corner indices sorted), to compare triangle sets."""
+    t = sorted_triangles.astype(np.int64)
+    return (t[:, 0] * n + t[:, 1]) * n + t[:, 2]
+
+
 def edge_scale(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
     """(N,) mean length of the edges at each vertex: how finely the mesh resolves a wrinkle there."""
     e = np.vstack([triangles[:, [0, 1]], triangles[:, [1, 2]], triangles[:, [2, 0]]])
@@ -137,24 +143,34 @@ class WrinkleField:
     def _setup_normals(self, vertices: np.ndarray, triangles: np.ndarray) -> None:
         """The triangles around the wrinkled vertices and an (S, T) incidence to sum their normals.
 
-        On a mirror-symmetric mesh the triangles are taken twice, as they are and mirrored
-        (triangle a b c becomes m(a) m(c) m(b), evaluated on the current positions): a
-        triangulation of mirrored points cannot itself be symmetric (the quads across the midline
-        are cyclic, and either diagonal breaks the symmetry), and without this a symmetric pose
-        would raise slightly asymmetric wrinkles along the two triangulations' normals.
+        On a mirror-symmetric mesh the normals are those of the triangulation and its mirror
+        image together (triangle a b c mirrors to m(a) m(c) m(b), evaluated on the current
+        positions): a triangulation of mirrored points cannot itself be symmetric (cyclic quads,
+        such as those across the midline, take one diagonal or the other), and without this a
+        symmetric pose would raise slightly asymmetric wrinkles. Triangles whose mirror image is
+        in the mesh count twice; the others once, plus their mirror image once. Only those few
+        extra triangles cost anything.
         """
-        member = np.zeros(self.n_vertices, dtype=bool)
-        member[self.vertices] = True
+        weight = np.ones(len(triangles))
         mirror = mirror_map(vertices)
         if mirror is not None:
-            triangles = np.vstack([triangles, mirror[triangles][:, ::-1]])
+            flipped = np.sort(mirror[triangles], axis=1)
+            mesh_keys = _keys(np.sort(triangles, axis=1), len(vertices))
+            mirrored = np.isin(_keys(flipped, len(vertices)), mesh_keys)
+            weight[mirrored] = 2.0
+            extra = mirror[triangles[~mirrored]][:, ::-1]
+            triangles = np.vstack([triangles, extra])
+            weight = np.r_[weight, np.ones(len(extra))]
+        member = np.zeros(self.n_vertices, dtype=bool)
+        member[self.vertices] = True
         around = np.flatnonzero(member[triangles].any(axis=1))
         self.triangles = np.ascontiguousarray(triangles[around])
         local = np.full(self.n_vertices, -1, dtype=np.intp)
         local[self.vertices] = np.arange(len(self.vertices))
         corner = local[self.triangles.reshape(-1)]
-        rows, cols = corner[corner >= 0], np.repeat(np.arange(len(around)), 3)[corner >= 0]
-        self.incidence = sp.csr_matrix((np.ones(len(rows)), (rows, cols)),
+        cols = np.repeat(np.arange(len(around)), 3)
+        ok = corner >= 0
+        self.incidence = sp.csr_matrix((np.repeat(weight[around], 3)[ok], (corner[ok], cols[ok])),
                                        shape=(len(self.vertices), len(around)))
 
     @property
@@ -175,7 +191,8 @@ class WrinkleField:
         """Raise the wrinkles on displaced ``positions`` (N, 3, in place) for (K,) contractions."""
         if not self.active(contractions):
             return
-        height, _ = self.amplitudes(contractions)
+        scale = np.clip(contractions, 0.0, 1.0)[self.pm]
+        height = np.maximum.reduceat(self.profile[0] * scale, self.starts)
         normals = geometry.vertex_normals(positions, self.triangles, self.incidence)
         positions[self.vertices] += height[:, None] * normals
 
