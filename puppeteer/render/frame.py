@@ -1,18 +1,21 @@
-"""One frame into a multisampled target, paying for multisampling only where the face is.
+"""One frame into a destination framebuffer, paying for multisampling only where the face is.
 
-On llvmpipe the cost of 4x MSAA is per sample and dominated by clearing and resolving the whole
-multisampled buffer (at 1280x720 about 3 ms to clear and 5.5 ms to resolve, more than the face
-itself). The face covers a third of the frame, so the frame is composed instead as:
+On llvmpipe the cost of 4x MSAA is per sample: clearing, drawing into and resolving a whole
+1280x720 multisampled buffer costs more than shading the face. The face covers a third of the
+frame, so a frame is composed instead:
 
 1. the backdrop, drawn once per size into a plain framebuffer, is copied into the destination
-   (a plain blit, about 0.1 ms);
-2. inside the scissor rectangle around the face's projected bounding box (a conservative bound:
-   the screen box of the projected corners contains the projection of everything inside), the
-   multisampled buffer is cleared and the backdrop, skin and eyes are drawn;
-3. only that rectangle is resolved into the destination.
+   (a plain blit, well under a millisecond);
+2. inside the scissor rectangle around the face's projected bounding box (conservative: the
+   screen box of the projected corners holds the projection of everything inside), the
+   multisampled buffer is cleared to transparent and the skin and eyes are drawn;
+3. one shader pass over that rectangle averages each pixel's samples (colour premultiplied by
+   coverage, alpha the fraction of samples the face covered) and blends the result over the
+   backdrop (ONE, ONE_MINUS_SRC_ALPHA): resolve and composite in one go.
 
-The backdrop is a function of pixel position alone, so the inside and outside of the rectangle
-meet without a seam, and edges inside it blend against the same backdrop colours.
+Blending the averaged samples over the backdrop gives the same pixel as resolving samples of
+face and backdrop together (both are the coverage-weighted mean), so silhouettes are
+antialiased against the real backdrop without drawing it into the multisampled buffer at all.
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ import numpy as np
 from puppeteer.face.eyes import GazePose
 from puppeteer.render.camera import Camera, box_corners
 from puppeteer.render.context import OffscreenTarget, Rect
+from puppeteer.render.programs import load_program, set_uniforms
 from puppeteer.render.scene import FaceScene
 
 PAD = 2  # pixels around the projected box: covers the MSAA edge filter and rounding
@@ -54,10 +58,13 @@ class FrameRenderer:
 
     def __init__(self, ctx: moderngl.Context, size: tuple[int, int], samples: int = 4) -> None:
         self.ctx = ctx
-        self.target = OffscreenTarget(ctx, size, samples)
+        self.target = OffscreenTarget(ctx, size, samples, sampleable=True)
         self.size = self.target.size
         self._backdrop: OffscreenTarget | None = None
         self._backdrop_of = None
+        self._composite = load_program(ctx, "background.vert", "composite.frag")
+        set_uniforms(self._composite, u_samples_tex=0, u_samples=max(self.target.samples, 1))
+        self._composite_vao = ctx.vertex_array(self._composite, [])
 
     def _backdrop_for(self, scene: FaceScene) -> moderngl.Framebuffer:
         if self._backdrop is None:
@@ -74,20 +81,41 @@ class FrameRenderer:
         Returns the multisampled rectangle (None when the face is off screen).
         """
         dst = self.target.resolved if dst is None else dst
+        if not self.target.samples:
+            dst.use()
+            dst.clear(depth=1.0)
+            scene.draw(camera, dst, pose)
+            return (0, 0, *self.size)
         rect = screen_rect(camera, *scene.bounds(), self.size)
         self.ctx.copy_framebuffer(dst, self._backdrop_for(scene))
         if rect is None:
             return None
-        fbo = self.target.fbo if self.target.samples else dst
+        fbo = self.target.fbo
         fbo.use()
         fbo.scissor = rect
         try:
-            fbo.clear(depth=1.0)
-            scene.draw(camera, fbo, pose)
+            fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+            scene.draw(camera, fbo, pose, background=False)
         finally:
             fbo.scissor = None
-        self.target.resolve(dst, rect)
+        self._resolve_over(dst, rect)
         return rect
+
+    def _resolve_over(self, dst: moderngl.Framebuffer, rect: Rect) -> None:
+        """Average the samples inside ``rect`` and blend them over ``dst`` (premultiplied)."""
+        dst.use()
+        old = dst.scissor
+        dst.scissor = rect
+        self.target.colour_texture.use(0)
+        self.ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        self.ctx.enable(moderngl.BLEND)
+        self.ctx.blend_func = moderngl.ONE, moderngl.ONE_MINUS_SRC_ALPHA
+        try:
+            self._composite_vao.render(moderngl.TRIANGLES, vertices=3)
+        finally:
+            self.ctx.disable(moderngl.BLEND)
+            self.ctx.blend_func = moderngl.DEFAULT_BLENDING
+            dst.scissor = old
 
     def read_image(self):
         """The last frame rendered into the target's own resolved framebuffer, as a PIL image."""
@@ -97,3 +125,5 @@ class FrameRenderer:
         self.target.release()
         if self._backdrop is not None:
             self._backdrop.release()
+        for obj in (self._composite_vao, self._composite):
+            obj.release()
