@@ -2,6 +2,7 @@
 
     python scripts/render_docs.py            # everything
     python scripts/render_docs.py views      # only docs/head-views.png and the single views
+    python scripts/render_docs.py expressions wrinkles   # docs/expressions.png, docs/wrinkles.png
 
 Each sheet is a row of labelled frames; run it after changing the face, its muscles or the
 shaders, then look at the images.
@@ -14,7 +15,11 @@ from pathlib import Path
 
 from PIL import Image, ImageDraw
 
+import numpy as np
+
+from puppeteer.face.controls import FaceState
 from puppeteer.face.rig import default_rig
+from puppeteer.render.camera import Camera, box_corners
 from puppeteer.render.offscreen import OffscreenRenderer
 
 DOCS = Path(__file__).resolve().parent.parent / "docs"
@@ -48,12 +53,60 @@ def muscles(rig) -> None:
     with OffscreenRenderer(rig.mesh, (360, 360)) as r:
         frames = [("neutral", r.render(view="front"))]
         for name in names:
-            v = rig.solve({name: 1.0})
-            frames.append((name.replace("_right", " (right)"), r.render(v, rig.normals(v), view="front")))
+            frames.append((name.replace("_right", " (right)"), render_state(r, rig, {name: 1.0})))
     sheet(frames, DOCS / "muscles.png", columns=4)
 
 
-JOBS = {"views": views, "muscles": muscles}
+# The contact sheet of docs/expressions.png: (label, {emotion: intensity}).
+EXPRESSIONS = [("neutral", {}), ("happiness", {"happiness": 1.0}), ("sadness", {"sadness": 1.0}),
+               ("surprise", {"surprise": 1.0}), ("fear", {"fear": 1.0}), ("anger", {"anger": 1.0}),
+               ("disgust", {"disgust": 1.0}), ("surprise 1.0 + happiness 0.8", {"surprise": 1.0, "happiness": 0.8}),
+               ("mild anger 0.35", {"anger": 0.35}), ("mild happiness 0.3", {"happiness": 0.3}),
+               ("sadness 0.5", {"sadness": 0.5}), ("fear 0.5 + surprise 0.5", {"fear": 0.5, "surprise": 0.5})]
+
+
+def expression_state(intensities: dict[str, float]) -> FaceState:
+    state = FaceState()
+    for name, value in intensities.items():
+        state.set(f"expression:{name}", value)
+    return state
+
+
+def render_state(r: OffscreenRenderer, rig, state, view="front", wrinkles=True):
+    posed = rig.frame(state, wrinkles=wrinkles)
+    gaze = (state.get("gaze_x"), state.get("gaze_y")) if isinstance(state, FaceState) else (0.0, 0.0)
+    return r.render(posed.vertices, posed.normals, view=view, gaze=gaze, facets=posed.facets)
+
+
+def expressions(rig) -> None:
+    with OffscreenRenderer(rig.mesh, (400, 400)) as r:
+        frames = [(label, render_state(r, rig, expression_state(e))) for label, e in EXPRESSIONS]
+    sheet(frames, DOCS / "expressions.png", columns=4)
+
+
+def close_up(r: OffscreenRenderer, lo, hi, azimuth=0.0, elevation=0.0) -> Camera:
+    lo, hi = np.asarray(lo, float), np.asarray(hi, float)
+    cam = Camera(target=(lo + hi) / 2, azimuth=azimuth, elevation=elevation,
+                 aspect=r.size[0] / r.size[1], radius=float(np.linalg.norm(hi - lo) / 2))
+    return cam.framed(box_corners(lo, hi), 1.02)
+
+
+def wrinkles(rig) -> None:
+    """Forehead wrinkles (surprise), glabella (anger) and cheek bulges (happiness), off and on."""
+    shots = [("forehead, surprise", {"surprise": 1.0}, ([-6.0, 3.0, 2.0], [6.0, 9.5, 6.5]), 0.0, 8.0),
+             ("between the brows, anger", {"anger": 1.0}, ([-3.2, 2.2, 4.5], [3.2, 6.0, 6.5]), 0.0, 5.0),
+             ("cheek, happiness", {"happiness": 1.0}, ([-6.5, -6.5, 2.0], [0.5, 1.0, 6.5]), -25.0, 0.0)]
+    frames = []
+    with OffscreenRenderer(rig.mesh, (420, 420)) as r:
+        for label, e, (lo, hi), azimuth, elevation in shots:
+            cam = close_up(r, lo, hi, azimuth, elevation)
+            state = expression_state(e)
+            for on in (False, True):
+                frames.append((f"{label}, wrinkles {'on' if on else 'off'}", render_state(r, rig, state, cam, on)))
+    sheet(frames, DOCS / "wrinkles.png", columns=2)
+
+
+JOBS = {"views": views, "muscles": muscles, "expressions": expressions, "wrinkles": wrinkles}
 
 if __name__ == "__main__":
     rig = default_rig(0)
