@@ -28,6 +28,11 @@ def face_normals(vertices: np.ndarray, triangles: np.ndarray, unit: bool = True)
     return n
 
 
+def normalise(n: np.ndarray) -> np.ndarray:
+    """Scale the rows of ``n`` (M, 3) to unit length in place and return it (zero rows stay zero)."""
+    return _normalise(n)
+
+
 def _normalise(n: np.ndarray) -> np.ndarray:
     """Scale the rows of ``n`` to unit length in place (zero rows stay zero)."""
     length = np.einsum("ij,ij->i", n, n)

@@ -136,6 +136,7 @@ class WrinkleField:
         order = np.lexsort((pm[keep], pv[keep]))
         self.pv, self.pm = pv[keep][order], pm[keep][order]
         self.profile = np.stack([height[keep][order], facet[keep][order]])      # (2, P)
+        self._height = np.ascontiguousarray(self.profile[0])
         self.vertices, self.starts = np.unique(self.pv, return_index=True)
         self.muscles = np.flatnonzero(has)
         self._setup_normals(vertices, triangles)
@@ -172,6 +173,19 @@ class WrinkleField:
         ok = corner >= 0
         self.incidence = sp.csr_matrix((np.repeat(weight[around], 3)[ok], (corner[ok], cols[ok])),
                                        shape=(len(self.vertices), len(around)))
+        # flat indices into positions.reshape(-1) of (coordinate, corner, triangle): one take
+        self._gather = (3 * self.triangles.T[None, :, :] + np.arange(3)[:, None, None]).astype(np.intp)
+
+    def _normals(self, positions: np.ndarray) -> np.ndarray:
+        """(S, 3) unit normals of the wrinkled vertices on ``positions`` (as geometry.vertex_normals)."""
+        g = positions.reshape(-1).take(self._gather)                     # (3, 3, T)
+        e1 = g[:, 1] - g[:, 0]
+        e2 = g[:, 2] - g[:, 0]
+        n = np.empty((len(self.triangles), 3))
+        np.subtract(e1[1] * e2[2], e1[2] * e2[1], out=n[:, 0])
+        np.subtract(e1[2] * e2[0], e1[0] * e2[2], out=n[:, 1])
+        np.subtract(e1[0] * e2[1], e1[1] * e2[0], out=n[:, 2])
+        return geometry.normalise(self.incidence @ n)
 
     @property
     def size(self) -> int:
@@ -191,10 +205,11 @@ class WrinkleField:
         """Raise the wrinkles on displaced ``positions`` (N, 3, in place) for (K,) contractions."""
         if not self.active(contractions):
             return
-        scale = np.clip(contractions, 0.0, 1.0)[self.pm]
-        height = np.maximum.reduceat(self.profile[0] * scale, self.starts)
-        normals = geometry.vertex_normals(positions, self.triangles, self.incidence)
-        positions[self.vertices] += height[:, None] * normals
+        scale = np.clip(contractions, 0.0, 1.0).take(self.pm)
+        height = np.maximum.reduceat(self._height * scale, self.starts)
+        normals = self._normals(np.ascontiguousarray(positions))
+        normals *= height[:, None]
+        positions[self.vertices] += normals
 
     def facets(self, contractions: np.ndarray) -> np.ndarray:
         """(N,) float32 facet weights in 0..1 for (K,) contractions (zero where there is no crease)."""
