@@ -126,6 +126,15 @@ def test_inner_feet_use_their_triangles_normals():
     assert np.allclose(corners[at_crest], posed.normals[tri][at_crest], atol=1e-12)
 
 
+def test_no_crease_shading_where_the_mesh_cannot_resolve_the_wrinkles():
+    # two vertices per wrinkle: the triangles at a foot span a whole bump, their normals would be facets
+    coarse = FaceRig(flat_patch(step_y=B, step_x=B), muscles_from_dict({"muscle": dict([muscle()])}))
+    fine = rig_of(muscle())
+    assert fine.frame({"m": 1.0}).facets.max() == pytest.approx(1.0)
+    assert coarse.frame({"m": 1.0}).facets.max() == 0.0
+    assert np.abs(coarse.solve({"m": 1.0})[:, 2]).max() > 0.05        # the wrinkles are still raised
+
+
 def test_no_crease_shading_at_rest_or_with_wrinkles_off():
     rig = rig_of(muscle())
     assert not rig.frame({"m": 0.0}).facets.any()

@@ -30,7 +30,9 @@ Shading fix (Figure 11): where the bumps meet, at the inner feet l = 2b, 4b, ...
 skin has a crease that the averaged vertex normal smooths away. Those vertices should be shaded
 with the normals of their own triangles. A vertex rarely lies exactly on a foot line, so each
 gets a *facet weight*: 1 on the line, falling linearly to 0 half an edge length away, times the
-angular fade, times the contraction (a resting face has no crease), maximum over the muscles.
+fade at the zone's sides, times how well the mesh resolves the wrinkle there (``resolved``: a
+triangle as wide as a bump would only show as a facet), times the contraction (a resting face
+has no crease), maximum over the muscles.
 The renderer blends each triangle's own normal into a corner by that weight (skin.frag) and
 ``geometry.corner_normals`` does the same in numpy (tests, OBJ export).
 """
@@ -99,11 +101,21 @@ def _keys(sorted_triangles: np.ndarray, n: int) -> np.ndarray:
     return (t[:, 0] * n + t[:, 1]) * n + t[:, 2]
 
 
+def resolved(period: np.ndarray, edge: np.ndarray) -> np.ndarray:
+    """How fully the shading fix applies where a wrinkle ``period`` meets mesh edges of ``edge``.
+
+    With four or more vertices per wrinkle the triangles at a foot lie on one flank each and
+    their own normals draw the crease; with two or fewer they span most of a bump and their
+    normals only show as facets. In between the fix fades in: clip((period / edge - 2) / 2, 0, 1).
+    """
+    return np.clip((period / edge - 2.0) / 2.0, 0.0, 1.0)
+
+
 def edge_scale(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
     """(N,) mean length of the edges at each vertex: how finely the mesh resolves a wrinkle there."""
     e = np.vstack([triangles[:, [0, 1]], triangles[:, [1, 2]], triangles[:, [2, 0]]])
     length = np.linalg.norm(vertices[e[:, 0]] - vertices[e[:, 1]], axis=1)
-    total = np.bincount(e.ravel(), np.r_[length, length], minlength=len(vertices))
+    total = np.bincount(e.ravel(), np.repeat(length, 2), minlength=len(vertices))
     count = np.bincount(e.ravel(), minlength=len(vertices))
     return total / np.maximum(count, 1)
 
@@ -130,8 +142,8 @@ class WrinkleField:
                                            muscles.omega[pm], muscles.rf[pm])
         count = muscles.wrinkle_count[pm].astype(np.float64)
         height = muscles.wrinkle_height[pm] * fade * parabola_train(l, length, count)
-        tolerance = 0.5 * edge_scale(vertices, triangles)[pv]
-        facet = fade * foot_weight(l, length, count, tolerance)
+        edge = edge_scale(vertices, triangles)[pv]
+        facet = fade * foot_weight(l, length, count, 0.5 * edge) * resolved(length / count, edge)
         keep = (height > 0.0) | (facet > 0.0)
         order = np.lexsort((pm[keep], pv[keep]))
         self.pv, self.pm = pv[keep][order], pm[keep][order]
