@@ -95,7 +95,7 @@ def wrinkles(rig) -> None:
     """Forehead wrinkles (surprise), glabella (anger) and cheek bulges (happiness), off and on."""
     shots = [("forehead, surprise", {"surprise": 1.0}, ([-6.0, 3.0, 2.0], [6.0, 9.5, 6.5]), 0.0, 8.0),
              ("between the brows, anger", {"anger": 1.0}, ([-3.2, 2.2, 4.5], [3.2, 6.0, 6.5]), 0.0, 5.0),
-             ("cheek, happiness", {"happiness": 1.0}, ([-6.5, -6.5, 2.0], [0.5, 1.0, 6.5]), -25.0, 0.0)]
+             ("cheek, happiness", {"happiness": 1.0}, ([-7.0, -8.0, 1.0], [2.0, 2.0, 7.0]), -35.0, 5.0)]
     frames = []
     with OffscreenRenderer(rig.mesh, (420, 420)) as r:
         for label, e, (lo, hi), azimuth, elevation in shots:
