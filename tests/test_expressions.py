@@ -59,8 +59,7 @@ def test_full_emotion_moves_its_prototype_muscles_and_no_unrelated_ones(emotion)
     proto = LAYER.rules.emfacs[EMOTIONS.index(emotion)]
     for au in proto:
         for control, gain in LAYER.aus.controls_of(au, SPACE).items():
-            if SPACE.control(control).kind == "vector":
-                assert levels[SPACE.index[control]] >= 0.3 * gain, (emotion, au, control)
+            assert levels[SPACE.index[control]] >= 0.3 * gain, (emotion, au, control)
     for name in UNRELATED[emotion]:
         assert level(levels, name) == 0.0, (emotion, name)
     # and in general: no muscle moves that none of the emotion's recruited AUs or controls name

@@ -142,7 +142,7 @@ class WrinkleField:
                                            muscles.omega[pm], muscles.rf[pm])
         count = muscles.wrinkle_count[pm].astype(np.float64)
         height = muscles.wrinkle_height[pm] * fade * parabola_train(l, length, count)
-        edge = edge_scale(vertices, triangles)[pv]
+        edge = np.maximum(edge_scale(vertices, triangles)[pv], 1e-9)
         facet = fade * foot_weight(l, length, count, 0.5 * edge) * resolved(length / count, edge)
         keep = (height > 0.0) | (facet > 0.0)
         order = np.lexsort((pm[keep], pv[keep]))
