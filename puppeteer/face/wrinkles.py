@@ -185,11 +185,13 @@ class WrinkleField:
         ok = corner >= 0
         self.incidence = sp.csr_matrix((np.repeat(weight[around], 3)[ok], (corner[ok], cols[ok])),
                                        shape=(len(self.vertices), len(around)))
-        # flat indices into positions.reshape(-1) of (coordinate, corner, triangle): one take
+        # flat indices into positions.reshape(-1) of (coordinate, corner, triangle): one take;
+        # and of (coordinate, wrinkled vertex), for the one scatter
         self._gather = (3 * self.triangles.T[None, :, :] + np.arange(3)[:, None, None]).astype(np.intp)
+        self._flat = (3 * self.vertices[None, :] + np.arange(3)[:, None]).astype(np.intp)
 
     def _normals(self, positions: np.ndarray) -> np.ndarray:
-        """(S, 3) unit normals of the wrinkled vertices on ``positions`` (as geometry.vertex_normals)."""
+        """(S, 3) area-weighted normal sums (not unit) of the wrinkled vertices on ``positions``."""
         g = positions.reshape(-1).take(self._gather)                     # (3, 3, T)
         e1 = g[:, 1] - g[:, 0]
         e2 = g[:, 2] - g[:, 0]
@@ -197,7 +199,7 @@ class WrinkleField:
         np.subtract(e1[1] * e2[2], e1[2] * e2[1], out=n[:, 0])
         np.subtract(e1[2] * e2[0], e1[0] * e2[2], out=n[:, 1])
         np.subtract(e1[0] * e2[1], e1[1] * e2[0], out=n[:, 2])
-        return geometry.normalise(self.incidence @ n)
+        return self.incidence @ n
 
     @property
     def size(self) -> int:
@@ -214,14 +216,19 @@ class WrinkleField:
         return np.maximum.reduceat(self.profile * scale, self.starts, axis=1)
 
     def apply(self, positions: np.ndarray, contractions: np.ndarray) -> None:
-        """Raise the wrinkles on displaced ``positions`` (N, 3, in place) for (K,) contractions."""
+        """Raise the wrinkles on displaced ``positions`` (N, 3) C-contiguous float64, in place,
+        for (K,) contractions."""
+        if not positions.flags.c_contiguous:
+            raise ValueError("positions must be C-contiguous (they are changed in place)")
         if not self.active(contractions):
             return
         scale = np.clip(contractions, 0.0, 1.0).take(self.pm)
         height = np.maximum.reduceat(self._height * scale, self.starts)
-        normals = self._normals(np.ascontiguousarray(positions))
-        normals *= height[:, None]
-        positions[self.vertices] += normals
+        n = self._normals(positions)                                      # (S, 3)
+        length = np.sqrt(np.einsum("ij,ij->i", n, n))
+        n *= (height / np.maximum(length, 1e-300))[:, None]              # unit normal times height
+        flat = positions.reshape(-1)
+        flat[self._flat] += n.T
 
     def facets(self, contractions: np.ndarray) -> np.ndarray:
         """(N,) float32 facet weights in 0..1 for (K,) contractions (zero where there is no crease)."""
