@@ -12,7 +12,7 @@ and action-unit intensities become control levels, so every caller of ``solve`` 
 ``frame`` returns what a renderer needs in one call: vertices, normals and the wrinkles' facet
 weights for the shading fix.
 
-More deformation stages (lip surface, jaw, eyelids, wrinkles) join the same parallel loop: build
+More deformation stages (lip surface, jaw, eyelids) join the same parallel loop: build
 them as ``puppeteer.face.solver.Stage`` subclasses and pass them as ``stages``; their controls are
 appended to the rig's controls and their motion bounds widen the muscles' candidate pairs.
 """
