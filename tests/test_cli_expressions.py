@@ -84,3 +84,15 @@ def test_export_writes_corner_normals_at_wrinkle_feet(tmp_path, capsys):
     faces = [line for line in on.read_text().splitlines() if line.startswith("f ")]
     assert len(faces) == rig.mesh.n_triangles
     assert "wrinkles on" in on.read_text() and "wrinkles off" in off.read_text()
+
+
+def test_bench_reports_the_frame_with_and_without_wrinkles(capsys):
+    import json
+    from puppeteer import bench
+    rig = default_rig(0)
+    rows = bench.solve_rows([rig], 3)
+    assert rows[0]["wrinkles"] and rows[0]["wrinkle_pairs"] == rig.wrinkle_field.size > 0
+    assert rows[0]["median_ms"] > 0 and rows[0]["no_wrinkles_median_ms"] > 0
+    plain = bench.solve_rows([rig], 3, wrinkles=False)
+    assert not plain[0]["wrinkles"] and "no_wrinkles_median_ms" not in plain[0]
+    json.dumps(rows)
