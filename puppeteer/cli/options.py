@@ -23,11 +23,12 @@ from puppeteer.face.solver import COMBINE, DEFAULT_DC
 
 EXAMPLE = "zygomatic_major_right=0.5"
 EXAMPLES = {"--set": EXAMPLE, "--expression": "happiness=0.8", "--au": "AU12=1"}
-AU_SCALES = {"1": 1.0, "5": action_units.OPENFACE_MAX}
+AU_SCALES = ("auto", "1", "5")     # as for OpenFace takes (puppeteer.takes.openface)
 
 
-def add_pose_arguments(parser: argparse.ArgumentParser) -> None:
-    """Add --set, --combine and --dc to a command's parser."""
+def add_pose_arguments(parser: argparse.ArgumentParser, au_scale: bool = True) -> None:
+    """Add --set, --expression, --au (and --au-scale unless the command has its own, as export
+    has for OpenFace takes), --combine, --dc and --no-wrinkles to a command's parser."""
     parser.add_argument("--set", dest="sets", action="append", default=[], metavar="NAME=LEVEL",
                         help=f"set a face control, expression:<name> or au:<AUn> (repeatable, "
                              f"or comma separated), e.g. {EXAMPLE}")
@@ -37,8 +38,10 @@ def add_pose_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--au", dest="aus", action="append", default=[], metavar="AUn=LEVEL",
                         help="set FACS action-unit intensities (repeatable, or comma separated), "
                              "e.g. AU12=1,AU6=0.6; OpenFace names (AU12_r) read 0..5")
-    parser.add_argument("--au-scale", default="1", choices=tuple(AU_SCALES),
-                        help="scale of --au levels: 1 (0..1, default) or 5 (OpenFace / FACS A-E, 0..5)")
+    if au_scale:
+        parser.add_argument("--au-scale", default="auto", choices=AU_SCALES,
+                            help="scale of --au levels: auto (default: 0..5 for OpenFace names AUnn_r, "
+                                 "else 0..1), 1 (all 0..1) or 5 (all 0..5, OpenFace / FACS A-E)")
     parser.add_argument("--combine", default="parallel", metavar="|".join(COMBINE),
                         help="how muscles are combined (default parallel, the paper's)")
     parser.add_argument("--dc", type=float, default=DEFAULT_DC,
@@ -100,8 +103,11 @@ def apply_expressions(state: FaceState, values: list[str]) -> None:
         state.set(f"expression:{name}", level)
 
 
-def apply_action_units(state: FaceState, values: list[str], scale: str = "1") -> None:
-    """Apply --au AUn=LEVEL items to ``state``: 0..1, or 0..5 for ``scale`` "5" or AUn_r names."""
+def apply_action_units(state: FaceState, values: list[str], scale: str = "auto") -> None:
+    """Apply --au AUn=LEVEL items to ``state``: 0..1, or 0..5 for ``scale`` "5" (or "auto" and an
+    OpenFace name AUn_r)."""
+    if scale not in AU_SCALES:
+        raise UserError(f"bad --au-scale {scale!r}; valid: {', '.join(AU_SCALES)}")
     for item in split_items(values, "--au"):
         name, level = parse_item(item, "--au")
         au, openface = action_units.canonical(name)
@@ -109,7 +115,7 @@ def apply_action_units(state: FaceState, values: list[str], scale: str = "1") ->
             valid = sorted(state.space.action_units, key=lambda a: int("".join(filter(str.isdigit, a)) or 0))
             raise UserError(f"unknown action unit {name!r}; valid: {', '.join(valid)} "
                             f"(OpenFace names such as AU12_r read 0..5)")
-        top = action_units.OPENFACE_MAX if openface else AU_SCALES[scale]
+        top = action_units.OPENFACE_MAX if scale == "5" or (scale == "auto" and openface) else 1.0
         if not 0.0 <= level <= top:
             hint = " (OpenFace scale)" if top != 1.0 else \
                 " (for OpenFace's 0..5 use --au-scale 5)" if 0.0 <= level <= action_units.OPENFACE_MAX else ""

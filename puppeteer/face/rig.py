@@ -129,15 +129,15 @@ class FaceRig:
         whatever was solved before. ``combine`` is "parallel" (the paper's), "sequential" or
         "sum", ``dc`` the contraction step; ``out`` (N, 3) float64 may be given to reuse an array
         in a render loop; ``wrinkles`` None takes the rig's setting. Unknown names and levels
-        outside a control's range raise UserError.
+        outside a control's range raise UserError. Stages that couple their controls (the
+        eyelids) see the coupled levels.
         """
         solver.check_combine(combine, dc)
         return self._solve(self.levels(state), combine, dc, out, wrinkles)
 
     def _solve(self, values: np.ndarray, combine: str, dc: float, out: np.ndarray | None,
                wrinkles: bool | None) -> np.ndarray:
-        out = solver.combine(self.mesh.vertices, self.stages, [values[b] for b in self._blocks],
-                             combine, dc, out)
+        out = solver.combine(self.mesh.vertices, self.stages, self._coupled(values), combine, dc, out)
         if self.wrinkles if wrinkles is None else wrinkles:
             self.wrinkle_field.apply(out, values[self._blocks[0]])
         return out
@@ -158,6 +158,13 @@ class FaceRig:
         values = self.levels(state)
         vertices = self._solve(values, combine, dc, out, wrinkles)
         return Posed(vertices, self.normals(vertices), self._facets(values, wrinkles))
+
+    def solved_levels(self, state: Levels) -> list[np.ndarray]:
+        """Per-stage levels as solved: validated, then coupled by each stage (``Stage.couple``)."""
+        return self._coupled(self.levels(state))
+
+    def _coupled(self, values: np.ndarray) -> list[np.ndarray]:
+        return [stage.couple(values[b]) for stage, b in zip(self.stages, self._blocks)]
 
     def normals(self, vertices: np.ndarray) -> np.ndarray:
         """(N, 3) unit area-weighted vertex normals of posed ``vertices``."""
