@@ -71,7 +71,7 @@ def main() -> int:
     for i in range(args.frames + 10):
         pose = scene.eyes.gaze_rotations(np.sin(i * 0.1), np.cos(i * 0.07)) if scene.eyes else None
         c0, t0 = time.process_time(), time.perf_counter()
-        scene.update(posed[i % 4], normals[i % 4], rigid)
+        scene.update(posed[i % 4], normals[i % 4], rigid=rigid)
         rect = frames.render(scene, camera, pose)
         ctx.finish()
         if i >= 10:

@@ -82,13 +82,14 @@ class OffscreenRenderer:
 
     def render(self, vertices: np.ndarray | None = None, normals: np.ndarray | None = None,
                view: str | Camera = "front", gaze=(0.0, 0.0), look_at=None,
-               rigid: dict[str, np.ndarray] | None = None) -> Image.Image:
+               facets: np.ndarray | None = None, rigid: dict[str, np.ndarray] | None = None) -> Image.Image:
         """One frame: posed vertices (rest if None), normals (computed if None), a view name or
-        a Camera, the gaze as controls, a GazePose, or a look-at point (cm), and the rigid
-        parts' transforms (``FaceRig.rigid(state)``: the jaw moves the lower teeth)."""
+        a Camera, the gaze as controls, a GazePose, or a look-at point (cm), the wrinkles'
+        facet weights (FaceRig.frame; none if None) and the rigid parts' transforms
+        (``FaceRig.rigid(state)``: the jaw moves the lower teeth; None: at rest)."""
         if vertices is None:
             vertices = self.mesh.vertices
-        self.scene.update(vertices, normals, rigid)
+        self.scene.update(vertices, normals, facets, rigid=rigid)
         camera = view if isinstance(view, Camera) else self.camera(view)
         self.frames.render(self.scene, camera, self.pose(gaze, look_at))
         return self.frames.read_image()
@@ -109,7 +110,7 @@ class OffscreenRenderer:
 def render_image(mesh: FaceMesh, vertices: np.ndarray | None = None, normals: np.ndarray | None = None,
                  size: tuple[int, int] = (800, 800), view: str = "front", gaze=(0.0, 0.0),
                  look_at=None, iris: str | None = None, samples: int = 4,
-                 rigid: dict[str, np.ndarray] | None = None) -> Image.Image:
+                 facets: np.ndarray | None = None, rigid: dict[str, np.ndarray] | None = None) -> Image.Image:
     """Render one frame headless and return it as a PIL RGB image (see OffscreenRenderer.render).
 
     ``view`` is one of VIEWS ("front", "three-quarter", "side"); an unknown name, iris colour
@@ -118,4 +119,4 @@ def render_image(mesh: FaceMesh, vertices: np.ndarray | None = None, normals: np
     if not isinstance(view, Camera) and view not in VIEWS:
         Camera.preset(view, mesh.vertices)  # raises the UserError naming the views
     with OffscreenRenderer(mesh, size, samples, iris) as renderer:
-        return renderer.render(vertices, normals, view, gaze, look_at, rigid)
+        return renderer.render(vertices, normals, view, gaze, look_at, facets, rigid)

@@ -52,10 +52,11 @@ class FaceScene:
             self.face.loops = [loop for loop in self.face.loops if not set(loop.tolist()) <= rim]
 
     def update(self, vertices: np.ndarray, normals: np.ndarray | None = None,
-               rigid: dict[str, np.ndarray] | None = None) -> None:
-        """This frame's posed vertices (N, 3), unit normals (computed if None) and the rigid
-        parts' transforms (``FaceRig.rigid``: the jaw moves the lower teeth; None: at rest)."""
-        self.face.update(vertices, normals)
+               facets: np.ndarray | None = None, rigid: dict[str, np.ndarray] | None = None) -> None:
+        """This frame's posed vertices (N, 3), unit normals (computed if None), wrinkle facet
+        weights (N,) (see FaceRig.frame; none if None) and the rigid parts' transforms
+        (``FaceRig.rigid``: the jaw moves the lower teeth; None: at rest)."""
+        self.face.update(vertices, normals, facets)
         if self.mouth is not None:
             self.mouth.update(vertices, rigid)
 
