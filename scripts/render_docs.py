@@ -2,6 +2,8 @@
 
     python scripts/render_docs.py            # everything
     python scripts/render_docs.py views      # only docs/head-views.png and the single views
+    python scripts/render_docs.py mouth      # docs/mouth-jaw.png, mouth-pucker.png, mouth-smile.png
+    python scripts/render_docs.py expressions wrinkles   # docs/expressions.png, docs/wrinkles.png
     python scripts/render_docs.py eyelids    # docs/eyelids*.png: closing, wink, wide, squeeze, gaze
 
 Each sheet is a row of labelled frames; run it after changing the face, its muscles or the
@@ -10,14 +12,16 @@ shaders, then look at the images.
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 from pathlib import Path
 
 import numpy as np
 from PIL import Image, ImageDraw
 
+from puppeteer.face.controls import FaceState
 from puppeteer.face.rig import default_rig
-from puppeteer.render.camera import Camera
+from puppeteer.render.camera import Camera, box_corners
 from puppeteer.render.offscreen import OffscreenRenderer
 
 DOCS = Path(__file__).resolve().parent.parent / "docs"
@@ -51,9 +55,89 @@ def muscles(rig) -> None:
     with OffscreenRenderer(rig.mesh, (360, 360)) as r:
         frames = [("neutral", r.render(view="front"))]
         for name in names:
-            v = rig.solve({name: 1.0})
-            frames.append((name.replace("_right", " (right)"), r.render(v, rig.normals(v), view="front")))
+            frames.append((name.replace("_right", " (right)"), render_state(r, rig, {name: 1.0})))
     sheet(frames, DOCS / "muscles.png", columns=4)
+
+
+def mouth_close_up(rig, view: str, aspect: float) -> Camera:
+    """A camera on the mouth (lips, chin, the lower nose), near and far planes of the whole head."""
+    frame = rig.mesh.landmarks
+    centre = 0.5 * (frame["mouth_corner_right"] + frame["mouth_corner_left"])
+    box = np.array([centre + [-3.6, -3.2, -1.0], centre + [3.6, 2.4, 3.0]])
+    camera = Camera.preset(view, box, aspect)
+    return dataclasses.replace(camera, radius=15.0)
+
+
+def pose_sheet(rig, poses: list[tuple[str, dict]], path: Path) -> None:
+    """Per pose: the head in front and three-quarter view and a close-up of the mouth."""
+    frames = []
+    with OffscreenRenderer(rig.mesh, (420, 420)) as r:
+        for label, levels in poses:
+            v, n, facets = rig.frame(levels)
+            rigid = rig.rigid(levels)
+            for name, view in (("front", "front"), ("three-quarter", "three-quarter"), ("side", "side"),
+                               ("mouth", mouth_close_up(rig, "front", 1.0))):
+                frames.append((f"{label}: {name}", r.render(v, n, view=view, facets=facets, rigid=rigid)))
+    sheet(frames, path, columns=4)
+
+
+def mouth(rig) -> None:
+    pose_sheet(rig, [("jaw_open 0.5", {"jaw_open": 0.5}), ("jaw_open 1", {"jaw_open": 1.0})],
+               DOCS / "mouth-jaw.png")
+    pose_sheet(rig, [("orbicularis_oris 1 (pucker)", {"orbicularis_oris": 1.0})], DOCS / "mouth-pucker.png")
+    smile = {"zygomatic_major_left": 0.9, "zygomatic_major_right": 0.9, "levator_anguli_oris_left": 0.3,
+             "levator_anguli_oris_right": 0.3, "jaw_open": 0.15}
+    pose_sheet(rig, [("smile, jaw_open 0.15", smile)], DOCS / "mouth-smile.png")
+
+
+# The contact sheet of docs/expressions.png: (label, {emotion: intensity}).
+EXPRESSIONS = [("neutral", {}), ("happiness", {"happiness": 1.0}), ("sadness", {"sadness": 1.0}),
+               ("surprise", {"surprise": 1.0}), ("fear", {"fear": 1.0}), ("anger", {"anger": 1.0}),
+               ("disgust", {"disgust": 1.0}), ("surprise 1.0 + happiness 0.8", {"surprise": 1.0, "happiness": 0.8}),
+               ("mild anger 0.35", {"anger": 0.35}), ("mild happiness 0.3", {"happiness": 0.3}),
+               ("sadness 0.5", {"sadness": 0.5}), ("fear 0.5 + surprise 0.5", {"fear": 0.5, "surprise": 0.5})]
+
+
+def expression_state(intensities: dict[str, float]) -> FaceState:
+    state = FaceState()
+    for name, value in intensities.items():
+        state.set(f"expression:{name}", value)
+    return state
+
+
+def render_state(r: OffscreenRenderer, rig, state, view="front", wrinkles=True):
+    posed = rig.frame(state, wrinkles=wrinkles)
+    gaze = (state.get("gaze_x"), state.get("gaze_y")) if isinstance(state, FaceState) else (0.0, 0.0)
+    return r.render(posed.vertices, posed.normals, view=view, gaze=gaze, facets=posed.facets,
+                    rigid=rig.rigid(state))
+
+
+def expressions(rig) -> None:
+    with OffscreenRenderer(rig.mesh, (400, 400)) as r:
+        frames = [(label, render_state(r, rig, expression_state(e))) for label, e in EXPRESSIONS]
+    sheet(frames, DOCS / "expressions.png", columns=4)
+
+
+def close_up(r: OffscreenRenderer, lo, hi, azimuth=0.0, elevation=0.0) -> Camera:
+    lo, hi = np.asarray(lo, float), np.asarray(hi, float)
+    cam = Camera(target=(lo + hi) / 2, azimuth=azimuth, elevation=elevation,
+                 aspect=r.size[0] / r.size[1], radius=float(np.linalg.norm(hi - lo) / 2))
+    return cam.framed(box_corners(lo, hi), 1.02)
+
+
+def wrinkles(rig) -> None:
+    """Forehead wrinkles (surprise), glabella (anger) and cheek bulges (happiness), off and on."""
+    shots = [("forehead, surprise", {"surprise": 1.0}, ([-6.0, 3.0, 2.0], [6.0, 9.5, 6.5]), 0.0, 8.0),
+             ("between the brows, anger", {"anger": 1.0}, ([-3.2, 2.2, 4.5], [3.2, 6.0, 6.5]), 0.0, 5.0),
+             ("cheek, happiness", {"happiness": 1.0}, ([-7.0, -8.0, 1.0], [2.0, 2.0, 7.0]), -35.0, 5.0)]
+    frames = []
+    with OffscreenRenderer(rig.mesh, (420, 420)) as r:
+        for label, e, (lo, hi), azimuth, elevation in shots:
+            cam = close_up(r, lo, hi, azimuth, elevation)
+            state = expression_state(e)
+            for on in (False, True):
+                frames.append((f"{label}, wrinkles {'on' if on else 'off'}", render_state(r, rig, state, cam, on)))
+    sheet(frames, DOCS / "wrinkles.png", columns=2)
 
 
 EYELID_POSES = [
@@ -103,7 +187,8 @@ def eyelids(rig) -> None:
               DOCS / "eyelids-face.png", columns=4)
 
 
-JOBS = {"views": views, "muscles": muscles, "eyelids": eyelids}
+JOBS = {"views": views, "muscles": muscles, "mouth": mouth, "eyelids": eyelids, "expressions": expressions,
+        "wrinkles": wrinkles}
 
 if __name__ == "__main__":
     rig = default_rig(0)

@@ -3,23 +3,45 @@
 // Back faces (the inside of the head) take the mouth-interior shade, so the program is also
 // correct drawn with culling off; FaceRenderer draws them with interior.frag instead, only
 // where an opening shows them.
+// Wrinkles' inner feet (v_facet > 0, paper 4's shading fix): the crease between two bumps would
+// be averaged away by the vertex normals, so there the skin is lit again with the triangle's own
+// normal (from the screen derivatives of the position) and blended in by the interpolated facet
+// weight. Elsewhere, almost every pixel, this costs one comparison.
 
 #include "common.glsl"
+#include "skin_light.glsl"
 
 in vec4 v_shade;
 in vec3 v_brow_shade;
 in vec2 v_brow;
+in float v_facet;
+in vec3 v_position;
+in vec4 v_tint;
 
 uniform vec3 u_interior;    // linear colour of the mouth interior
 
 out vec4 f_colour;
 
 void main() {
+    vec3 dx = dFdx(v_position);     // outside any branch: derivatives need uniform control flow
+    vec3 dy = dFdy(v_position);
+    vec3 skin = v_shade.rgb;
+    vec3 brow_shade = v_brow_shade;
+    if (v_facet > 0.002 && gl_FrontFacing) {
+        vec3 to_camera = u_camera_pos - v_position;
+        vec3 own = normalize(cross(dx, dy));
+        own = dot(own, to_camera) < 0.0 ? -own : own;       // a front face faces the camera
+        vec3 s, b;
+        skin_shade(own, normalize(to_camera), v_tint, s, b);
+        float w = clamp(v_facet, 0.0, 1.0);
+        skin = mix(skin, s, w);
+        brow_shade = mix(brow_shade, b, w);
+    }
     // The brow band, per pixel from the interpolated brow coordinate: a soft edge, thinning
     // hairs towards it (a cheap stripe pattern across the band breaks up the flat colour).
     float hairs = 0.85 + 0.15 * sin(gl_FragCoord.x * 2.3 + 7.0 * v_brow.x + 3.0 * sin(gl_FragCoord.y * 0.9));
     float brow = (1.0 - smoothstep(0.4, 1.0, length(v_brow))) * hairs;
-    vec3 c = gl_FrontFacing ? tone_map(mix(v_shade.rgb, v_brow_shade, brow))
+    vec3 c = gl_FrontFacing ? tone_map(mix(skin, brow_shade, brow))
                             : u_interior * (0.5 + 0.5 * v_shade.a);
     f_colour = vec4(encode_srgb(c), 1.0);
 }

@@ -3,40 +3,93 @@
 ``FaceRig.solve`` is what a frame costs: levels in, vertices out, a pure function (nothing is
 carried from one call to the next; only derived, level-independent data is cached). The rig holds
 the cached derived data of paper 5: the candidate (muscle, vertex) pairs and the vertex-triangle
-incidence matrix for the normals.
+incidence matrix for the normals, and the wrinkle profiles of paper 4 (puppeteer.face.wrinkles),
+raised after the parallel solve unless wrinkles are switched off (``wrinkles=False`` on the rig
+or on one solve, for comparison renders and benchmarks).
 
-More deformation stages (lip surface, jaw, eyelids, wrinkles) join the same parallel loop: build
+A FaceState goes through the expression layer first (puppeteer.face.expressions): its emotion
+and action-unit intensities become control levels, so every caller of ``solve`` gets them.
+``frame`` returns what a renderer needs in one call: vertices, normals and the wrinkles' facet
+weights for the shading fix.
+
+More deformation stages (lip surface, jaw, eyelids) join the same parallel loop: build
 them as ``puppeteer.face.solver.Stage`` subclasses and pass them as ``stages``; their controls are
 appended to the rig's controls and their motion bounds widen the muscles' candidate pairs.
+
+Stages with auxiliary points (the lips' control points) make the solve run over more points than
+the mesh has vertices: the rig lays them out after the vertices (``solver.Layout``), binds every
+stage to that layout, gives the muscles the auxiliary points' region flags, and returns only the
+vertices. Points a stage carries (the lip vertices, on their surface) are settled once: the rig's
+``mesh`` is the given mesh with those vertices where the carrying stage puts them at rest, so
+``solve`` at all levels zero returns ``rig.mesh.vertices`` exactly.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from dataclasses import replace
 from functools import cache
+from typing import NamedTuple
 
 import numpy as np
 
 from puppeteer.errors import UserError, unknown_name
 from puppeteer.face import geometry, solver
 from puppeteer.face.controls import FaceState
+from puppeteer.face.expressions import expression_layer
 from puppeteer.face.mesh import REGION_NUMBER, FaceMesh, plain_tint
 from puppeteer.face.muscles import MuscleSet, default_muscles, muscles_from_dict
 from puppeteer.face.solver import DEFAULT_DC, Stage
 from puppeteer.face.waters import MuscleStage
+from puppeteer.face.wrinkles import WrinkleField
 
 Levels = FaceState | Mapping[str, float] | Sequence[float] | np.ndarray
 
 
-class FaceRig:
-    """Mesh + muscles (+ later stages) with their precomputed pairs and incidence matrix."""
+class Posed(NamedTuple):
+    """One solved frame: (N, 3) vertices, (N, 3) unit normals, (N,) float32 facet weights."""
 
-    def __init__(self, mesh: FaceMesh, muscles: MuscleSet, stages: Sequence[Stage] = ()) -> None:
-        self.mesh = mesh
+    vertices: np.ndarray
+    normals: np.ndarray
+    facets: np.ndarray
+
+
+class FaceRig:
+    """Mesh + muscles (+ later stages) with their precomputed pairs, incidence matrix and wrinkles.
+
+    ``wrinkles`` is the rig's default for every solve (True: raise the muscles' wrinkles and
+    bulges); ``solve(..., wrinkles=False)`` overrides it for one call.
+    """
+
+    def __init__(self, mesh: FaceMesh, muscles: MuscleSet, stages: Sequence[Stage] = (),
+                 wrinkles: bool = True) -> None:
         self.muscles = muscles
-        extra = sum((s.motion_bound() for s in stages), np.zeros(mesh.n_vertices))
-        self.muscle_stage = MuscleStage(muscles, mesh.vertices, mesh.region, extra)
+        self.wrinkles = bool(wrinkles)
+        n = mesh.n_vertices
+        aux = [np.asarray(s.auxiliary(), dtype=np.float64).reshape(-1, 3) for s in stages]
+        sizes = np.cumsum([n] + [len(a) for a in aux])
+        rest = np.vstack([mesh.vertices, *aux]) if any(len(a) for a in aux) else np.array(mesh.vertices, np.float64)
+        for stage, first, stop in zip(stages, sizes[:-1], sizes[1:]):
+            stage.bind(solver.Layout(n, len(rest), slice(int(first), int(stop)), rest))
+        for stage in stages:                    # carried points take their rest place
+            stage.carry(rest)
+            stage.finish(rest)
+        rest.setflags(write=False)
+        self.rest_points = rest
+        self.n_auxiliary = len(rest) - n
+        self.mesh = mesh = mesh if np.array_equal(rest[:n], mesh.vertices) else replace(mesh, vertices=rest[:n])
+        lips = [mesh.subregions[n] for n in ("upper_lip", "lower_lip") if n in mesh.subregions]
+        self.wrinkle_field = WrinkleField(muscles, mesh.vertices, mesh.triangles, mesh.region,
+                                          np.logical_or.reduce(lips) if lips else None)
+        extra = sum((self._padded(s.motion_bound()) for s in stages), np.zeros(len(rest)))
+        skip = np.zeros(len(rest), dtype=bool)
+        for stage in stages:
+            skip[stage.carried()] = True
+        aux_regions = np.vstack([np.zeros((0, muscles.regions.shape[1]), bool),
+                                 *[s.auxiliary_regions() for s in stages]])
+        self.muscle_stage = MuscleStage(muscles, rest, mesh.region, extra,
+                                        aux_regions=aux_regions, skip=skip)
         self.stages: tuple[Stage, ...] = (self.muscle_stage, *stages)
         self.controls: tuple[str, ...] = tuple(n for s in self.stages for n in s.names)
         if len(set(self.controls)) != len(self.controls):
@@ -48,6 +101,12 @@ class FaceRig:
         self._blocks = [slice(a, b) for a, b in zip(bounds[:-1], bounds[1:])]
         self.incidence = geometry.incidence(mesh.n_vertices, mesh.triangles)
         self._space_map: tuple[object, np.ndarray] | None = None
+
+    def _padded(self, bound: np.ndarray) -> np.ndarray:
+        """A stage's (N,) or (P,) motion bound as (P,) (auxiliary points it never sees: zero)."""
+        out = np.zeros(len(self.rest_points))
+        out[:len(bound)] = bound
+        return out
 
     @property
     def n_pairs(self) -> int:
@@ -61,7 +120,9 @@ class FaceRig:
                 idx = np.array([state.space.index.get(n, -1) for n in self.controls], dtype=np.intp)
                 self._space_map = (state.space, idx)
             idx = self._space_map[1]
-            values = np.where(idx >= 0, state.levels[idx] if len(idx) else 0.0, 0.0)
+            resolved = expression_layer(state.space).resolve(state) \
+                if state.expressions or state.action_units else state.levels
+            values = np.where(idx >= 0, resolved[idx] if len(idx) else 0.0, 0.0)
         elif isinstance(state, Mapping):
             values = np.zeros(len(self.controls))
             for name, level in state.items():
@@ -93,22 +154,75 @@ class FaceRig:
         return float(level)
 
     def solve(self, state: Levels, combine: str = "parallel", dc: float = DEFAULT_DC,
-              out: np.ndarray | None = None) -> np.ndarray:
+              out: np.ndarray | None = None, wrinkles: bool | None = None) -> np.ndarray:
         """(N, 3) float64 posed vertices for a FaceState, {name: level} or (C,) levels.
 
         A pure function of its arguments: the same levels give the same vertices bit for bit,
         whatever was solved before. ``combine`` is "parallel" (the paper's), "sequential" or
         "sum", ``dc`` the contraction step; ``out`` (N, 3) float64 may be given to reuse an array
-        in a render loop. Unknown names and levels outside a control's range raise UserError.
-        Stages that couple their controls (the eyelids) see the coupled levels.
+        in a render loop; ``wrinkles`` None takes the rig's setting. Unknown names and levels
+        outside a control's range raise UserError. Stages that couple their controls (the
+        eyelids) see the coupled levels.
         """
         solver.check_combine(combine, dc)
-        return solver.combine(self.mesh.vertices, self.stages, self.solved_levels(state), combine, dc, out)
+        return self._solve(self.levels(state), combine, dc, out, wrinkles)
+
+    def _solve(self, values: np.ndarray, combine: str, dc: float, out: np.ndarray | None,
+               wrinkles: bool | None) -> np.ndarray:
+        n = self.mesh.n_vertices
+        if out is not None and (out.shape != (n, 3) or out.dtype != np.float64 or not out.flags.c_contiguous):
+            raise ValueError(f"out must be a C-contiguous float64 array of shape {(n, 3)}")
+        if not self.n_auxiliary:
+            out = solver.combine(self.rest_points, self.stages, self._coupled(values), combine, dc, out)
+        else:
+            points = solver.combine(self.rest_points, self.stages, self._coupled(values), combine, dc,
+                                    n_vertices=n)
+            if out is None:
+                out = points[:n]
+            else:
+                out[...] = points[:n]
+        if self.wrinkles if wrinkles is None else wrinkles:
+            self.wrinkle_field.apply(out, values[self._blocks[0]])
+        return out
+
+    def facets(self, state: Levels, wrinkles: bool | None = None) -> np.ndarray:
+        """(N,) float32 facet weights of the wrinkles' inner feet (zeros with wrinkles off)."""
+        return self._facets(self.levels(state), wrinkles)
+
+    def _facets(self, values: np.ndarray, wrinkles: bool | None) -> np.ndarray:
+        if not (self.wrinkles if wrinkles is None else wrinkles):
+            return np.zeros(self.mesh.n_vertices, dtype=np.float32)
+        return self.wrinkle_field.facets(values[self._blocks[0]])
+
+    def frame(self, state: Levels, combine: str = "parallel", dc: float = DEFAULT_DC,
+              out: np.ndarray | None = None, wrinkles: bool | None = None) -> Posed:
+        """Vertices, normals and facet weights of one frame (``solve`` + ``normals`` + ``facets``)."""
+        solver.check_combine(combine, dc)
+        values = self.levels(state)
+        vertices = self._solve(values, combine, dc, out, wrinkles)
+        return Posed(vertices, self.normals(vertices), self._facets(values, wrinkles))
 
     def solved_levels(self, state: Levels) -> list[np.ndarray]:
         """Per-stage levels as solved: validated, then coupled by each stage (``Stage.couple``)."""
-        values = self.levels(state)
+        return self._coupled(self.levels(state))
+
+    def _coupled(self, values: np.ndarray) -> list[np.ndarray]:
         return [stage.couple(values[b]) for stage, b in zip(self.stages, self._blocks)]
+
+    def solve_points(self, state: Levels, combine: str = "parallel", dc: float = DEFAULT_DC) -> np.ndarray:
+        """(P, 3) every point of the solve, before the wrinkles: the vertices, then the stages'
+        auxiliary points (in the order of ``rest_points``; the lip surface's control points)."""
+        solver.check_combine(combine, dc)
+        return solver.combine(self.rest_points, self.stages, self.solved_levels(state), combine, dc,
+                              n_vertices=self.mesh.n_vertices)
+
+    def rigid(self, state: Levels) -> dict[str, np.ndarray]:
+        """(4, 4) transforms of the rigid parts that follow the stages (the lower teeth follow
+        the jaw) for a state, by name; what the renderer needs besides the vertices."""
+        out: dict[str, np.ndarray] = {}
+        for stage, levels in zip(self.stages, self.solved_levels(state)):
+            out.update(stage.rigid(levels))
+        return out
 
     def normals(self, vertices: np.ndarray) -> np.ndarray:
         """(N, 3) unit area-weighted vertex normals of posed ``vertices``."""

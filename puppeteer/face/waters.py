@@ -75,8 +75,14 @@ def unit_axes(muscles: MuscleSet) -> np.ndarray:
     return axis / np.linalg.norm(axis, axis=1, keepdims=True)
 
 
-def flagged_pairs(muscles: MuscleSet, region: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(vertex, muscle) index arrays of every vertex in every muscle's flagged regions (the cut-off)."""
+def flagged_pairs(muscles: MuscleSet, region: np.ndarray, aux_regions: np.ndarray | None = None,
+                  skip: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """(point, muscle) index arrays of every point in every muscle's flagged regions (the cut-off).
+
+    Points are the N region-ordered vertices of ``region`` (one range per region), then the
+    auxiliary points, whose (A, R) ``aux_regions`` flags say which regions' muscles may move
+    them. ``skip`` (P,) bool drops points no muscle needs to move (carried by another stage).
+    """
     ranges = region_ranges(region, muscles.regions.shape[1])
     pv_parts, pm_parts = [np.zeros(0, dtype=np.intp)], [np.zeros(0, dtype=np.intp)]
     for m in range(len(muscles)):
@@ -84,12 +90,21 @@ def flagged_pairs(muscles: MuscleSet, region: np.ndarray) -> tuple[np.ndarray, n
             first, stop = ranges[r]
             pv_parts.append(np.arange(first, stop, dtype=np.intp))
             pm_parts.append(np.full(stop - first, m, dtype=np.intp))
-    return np.concatenate(pv_parts), np.concatenate(pm_parts)
+        if aux_regions is not None and len(aux_regions):
+            aux = len(region) + np.flatnonzero((aux_regions & muscles.regions[m]).any(axis=1))
+            pv_parts.append(aux.astype(np.intp))
+            pm_parts.append(np.full(len(aux), m, dtype=np.intp))
+    pv, pm = np.concatenate(pv_parts), np.concatenate(pm_parts)
+    if skip is not None:
+        keep = ~skip[pv]
+        pv, pm = pv[keep], pm[keep]
+    return pv, pm
 
 
 def candidate_pairs(muscles: MuscleSet, vertices: np.ndarray, region: np.ndarray,
-                    extra_motion: np.ndarray | None = None,
-                    distance_cut: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                    extra_motion: np.ndarray | None = None, distance_cut: bool = True,
+                    aux_regions: np.ndarray | None = None,
+                    skip: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The (vertex, muscle) pairs that can ever be in a zone, sorted by vertex then muscle, and B.
 
     After the region cut-off, a distance cut at rest that stays safe while vertices move: a vertex
@@ -99,25 +114,27 @@ def candidate_pairs(muscles: MuscleSet, vertices: np.ndarray, region: np.ndarray
     vertex never leaves the ball of radius B around its rest position (by induction over the
     steps), and a pair is needed only if its zone comes within B. B is found by iterating down from
     the sum over all flagged muscles; it only decreases, so this ends after a few rounds.
-    ``extra_motion`` (N,) is how far other stages can move each vertex. ``distance_cut=False``
-    keeps every flagged pair (to check that the cut changes nothing). Returns pv, pm, B (N,).
+    ``extra_motion`` (P,) is how far other stages can move each point (inf: unknown, every
+    flagged pair is kept). ``distance_cut=False`` keeps every flagged pair (to check that the cut
+    changes nothing). ``vertices`` may hold auxiliary points after the N of ``region``, see
+    ``flagged_pairs`` for them and ``skip``. Returns pv, pm and the muscles' own part of B (P,).
     """
     n = len(vertices)
     extra = np.zeros(n) if extra_motion is None else np.asarray(extra_motion, dtype=np.float64)
-    pv, pm = flagged_pairs(muscles, region)
+    pv, pm = flagged_pairs(muscles, region, aux_regions, skip)
     gap = zone_distance(vertices[pv], muscles.v1[pm], unit_axes(muscles)[pm], muscles.omega[pm],
                         muscles.rf[pm])
-    bound = extra + np.bincount(pv, muscles.k[pm], minlength=n)
+    own = np.bincount(pv, muscles.k[pm], minlength=n)
     while True:
-        near = gap <= bound[pv] * (1.0 + 1e-6) + 1e-6     # slack for the float32 step
-        new = extra + np.bincount(pv, muscles.k[pm] * near, minlength=n)
-        if np.array_equal(new, bound):
+        near = gap <= (extra + own)[pv] * (1.0 + 1e-6) + 1e-6     # slack for the float32 step
+        new = np.bincount(pv, muscles.k[pm] * near, minlength=n)
+        if np.array_equal(new, own):
             break
-        bound = new
+        own = new
     if not distance_cut:
         near = np.ones(len(pv), dtype=bool)
     order = np.lexsort((pm[near], pv[near]))
-    return pv[near][order], pm[near][order], bound
+    return pv[near][order], pm[near][order], own
 
 
 def muscle_table(muscles: MuscleSet) -> dict[str, np.ndarray]:
@@ -144,17 +161,35 @@ class PairBlock:
     pairs with no padding; a step gathers the U positions once, and both forming p -> v1 and
     summing per vertex are one slice operation per layer. Buffers are allocated once; a lock
     makes concurrent solves of one rig safe. ``pv``, ``pm`` must be sorted by vertex, then muscle.
+
+    A few points with far more pairs than the rest (the lips' control points on the midline,
+    which both sides' muscles reach) would add layers of a handful of pairs each, and every
+    layer costs two array operations per step. So a vertex's pairs are cut into rows of at most
+    ``cap`` (default: what 98% of the vertices need) and the rows are layered as above; the
+    rows past a vertex's first are summed into it with small scatters of their own.
     """
 
-    def __init__(self, table: dict[str, np.ndarray], pv: np.ndarray, pm: np.ndarray) -> None:
+    def __init__(self, table: dict[str, np.ndarray], pv: np.ndarray, pm: np.ndarray,
+                 cap: int | None = None) -> None:
         self.size = len(pv)
         self._lock = threading.Lock()
         if not self.size:
             return
         vertices, first, counts = np.unique(pv, return_index=True, return_counts=True)
-        order = np.argsort(-counts, kind="stable")
-        self.vertices = vertices[order]
-        counts, first = counts[order], first[order]
+        cap = int(np.ceil(np.percentile(counts, 98))) if cap is None else int(cap)
+        cap = max(cap, 1)
+        chunks = -(-counts // cap)
+        chunk = np.arange(int(chunks.sum())) - np.repeat(np.cumsum(chunks) - chunks, chunks)
+        row_vertex = np.repeat(vertices, chunks)
+        row_first = np.repeat(first, chunks) + chunk * cap
+        row_count = np.minimum(np.repeat(counts, chunks) - chunk * cap, cap)
+        order = np.argsort(-row_count, kind="stable")
+        self.vertices = row_vertex[order]              # one per row; a vertex may have several
+        counts, first, chunk = row_count[order], row_first[order], chunk[order]
+        self._extra = np.flatnonzero(chunk > 0)        # rows past their vertex's first
+        self._primary = np.flatnonzero(chunk == 0)
+        # the k-th rows of their vertices, k >= 1: each group scatters to distinct vertices
+        self._groups = [np.flatnonzero(chunk == k) for k in range(1, int(chunk.max()) + 1)]
         self.widths = [int(np.count_nonzero(counts > j)) for j in range(int(counts[0]))]
         self.offsets = np.concatenate([[0], np.cumsum(self.widths)]).astype(int).tolist()
         pair = np.concatenate([first[:n] + j for j, n in enumerate(self.widths)])
@@ -171,6 +206,8 @@ class PairBlock:
         self._products = np.empty((2, 3, self.size), F32)
         self._sums = np.empty((2, self.size), F32)
         self._flat = (3 * self.vertices[None, :] + np.arange(3)[:, None]).astype(np.intp)  # (3, U)
+        self._flat_primary = np.ascontiguousarray(self._flat[:, self._primary])
+        self._flat_groups = [np.ascontiguousarray(self._flat[:, g]) for g in self._groups]
         self._p = np.empty((3, len(self.vertices)))
         self._f = [np.empty(self.size, F32) for _ in range(5)]
         self._m = [np.empty(self.size, bool) for _ in range(2)]
@@ -236,21 +273,28 @@ class PairBlock:
         for j in range(1, len(widths)):
             s[:, : widths[j]] += d[:, offsets[j]:offsets[j + 1]]
         flat = delta.reshape(-1)
-        flat[self._flat] += s
+        if not len(self._extra):
+            flat[self._flat] += s
+            return
+        flat[self._flat_primary] += s[:, self._primary]
+        for rows, where in zip(self._groups, self._flat_groups):
+            flat[where] += s[:, rows]
 
 
 class MuscleStage(Stage):
     """The Waters vector muscles of a MuscleSet as one solver stage."""
 
+    sees_auxiliary = True   # a control point of the lips moves like a vertex at its place
+
     def __init__(self, muscles: MuscleSet, vertices: np.ndarray, region: np.ndarray,
-                 extra_motion: np.ndarray | None = None, distance_cut: bool = True) -> None:
+                 extra_motion: np.ndarray | None = None, distance_cut: bool = True,
+                 aux_regions: np.ndarray | None = None, skip: np.ndarray | None = None) -> None:
         self.muscles = muscles
         self.names = muscles.names
         self.low = np.zeros(len(muscles))
         self.high = np.ones(len(muscles))
-        self.pv, self.pm, bound = candidate_pairs(muscles, vertices, region, extra_motion,
-                                                    distance_cut)
-        self._own_bound = bound - (0.0 if extra_motion is None else extra_motion)
+        self.pv, self.pm, self._own_bound = candidate_pairs(muscles, vertices, region, extra_motion,
+                                                             distance_cut, aux_regions, skip)
         self._table = muscle_table(muscles)
         self.full = PairBlock(self._table, self.pv, self.pm)
         self._blocks: dict[bytes, PairBlock] = {}

@@ -16,6 +16,7 @@ import numpy as np
 from scipy.spatial import ConvexHull, cKDTree
 
 from puppeteer.face.head import loops as L
+from puppeteer.face.head import rows as R
 from puppeteer.face.head.flips import delaunay_flips
 from puppeteer.face.head.regions import assign_regions, brow_tint, lash_tint, lip_tint
 from puppeteer.face.head.sampling import fibonacci_sphere, poisson_half, spacing
@@ -44,12 +45,40 @@ def _lift(shape: HeadShape, xy: np.ndarray) -> np.ndarray:
     return _unit(_on_face(shape, xy) - shape.centre)
 
 
-def _triangulate(dirs: np.ndarray) -> np.ndarray:
-    tri = ConvexHull(dirs).simplices.astype(np.int64)
+def _wind_outwards(dirs: np.ndarray, tri: np.ndarray) -> np.ndarray:
+    """Triangles turned counter-clockwise seen from outside (the rays point outwards)."""
+    tri = np.array(tri, dtype=np.int64)
     a, b, c = dirs[tri[:, 0]], dirs[tri[:, 1]], dirs[tri[:, 2]]
     flip = (np.cross(b - a, c - a) * (a + b + c)).sum(1) < 0
     tri[flip] = tri[flip][:, ::-1]
     return tri
+
+
+def _stitch_mouth(dirs, xy, tri, in_mouth, grid, outer_ring) -> np.ndarray:
+    """The hull's triangles away from the mouth, the mouth's ring grid, and a strip between.
+
+    Every hull triangle touching a mouth-loop vertex is dropped; the grid covers the rings,
+    and the strip between the grid's outermost ring and the hull's remaining edge is zipped.
+    """
+    away = tri[~in_mouth[tri].any(axis=1)]
+    on_edge = np.zeros(len(dirs), bool)
+    on_edge[tri[in_mouth[tri].any(axis=1)].ravel()] = True
+    on_edge &= ~in_mouth
+    rim = L.ordered_boundary(away, on_edge)
+    # run both loops the same way round the mouth: by the sign of their areas in the front plane
+    def area(loop):
+        p = xy[loop]
+        return 0.5 * np.sum(p[:, 0] * np.roll(p[:, 1], -1) - np.roll(p[:, 0], -1) * p[:, 1])
+    ring = outer_ring[np.argsort(np.arctan2(xy[outer_ring, 1] - xy[outer_ring, 1].mean(),
+                                            xy[outer_ring, 0]), kind="stable")]
+    if np.sign(area(rim)) != np.sign(area(ring)):
+        rim = rim[::-1]
+    strip = L.zip_loops(ring, rim, xy)
+    return np.vstack([away, _wind_outwards(dirs, grid), _wind_outwards(dirs, strip)])
+
+
+def _triangulate(dirs: np.ndarray) -> np.ndarray:
+    return _wind_outwards(dirs, ConvexHull(dirs).simplices)
 
 
 def _remove_holes(tri, xy, hole_masks_polys):
@@ -99,10 +128,12 @@ def build_base(params: dict) -> dict:
     margin_e = 0.45 * spc
     keep_out = front & (L.inside(cxy, el.outer) | (L.polygon_distance(cxy, el.outer) < margin_e))
     keep_out |= front & (L.inside(cxy, ml.outer) | (L.polygon_distance(cxy, ml.outer) < margin_e))
+    row_margin = margin_e + 0.5 * params["forehead_rows"]["spacing"]
+    keep_out |= front & R.row_band(cxy, params, shape.brow_y, row_margin)
     chosen = poisson_half(cand_pts, cand, spc, keep_out)
 
-    # right half: free samples + right eye loops + right half of the mouth loops
-    free_dirs = cand[chosen]
+    # right half: free samples and forehead rows + right eye loops + right half of the mouth loops
+    free_dirs = np.vstack([cand[chosen], _lift(shape, R.row_points(params, shape.brow_y))])
     eye_dirs = _lift(shape, el.xy)
     mouth_dirs = _lift(shape, ml.xy[half_mouth])
     right = np.vstack([free_dirs, eye_dirs, mouth_dirs])
@@ -125,8 +156,15 @@ def build_base(params: dict) -> dict:
     loop_pts = _on_face(shape, np.vstack([el.xy, ml.xy[half_mouth]]))
     verts[on_loop] = np.vstack([loop_pts, loop_pts * MIRROR])
     tri = _triangulate(dirs)
-    # openings, judged in the front plane on the rest positions (mirror the polygons)
     xy = verts[:, :2]
+    # the mouth rings as a regular grid, so the lens opens all the way to the corners
+    mouth = np.flatnonzero(labels["kind"] == 2)
+    in_mouth = np.zeros(len(dirs), bool)
+    in_mouth[mouth] = True
+    grid = L.ring_grid_triangles(xy, labels["ring"], labels["upper"], mouth)
+    outer_ring = mouth[labels["ring"][mouth] == labels["ring"][mouth].max()]
+    tri = _stitch_mouth(dirs, xy, tri, in_mouth, grid, outer_ring)
+    # openings, judged in the front plane on the rest positions (mirror the polygons)
     is_eye0 = (labels["kind"] == 1) & (labels["ring"] == 0)
     is_lens = (labels["kind"] == 2) & (labels["ring"] == 0)
     side = np.r_[np.full(n_half, -1), np.full(n_half, 1)]

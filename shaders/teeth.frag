@@ -1,0 +1,10 @@
+#version 330 core
+// Enamel: the colour teeth.vert lit and encoded per vertex (see mouth.frag).
+
+in vec3 v_colour;
+
+out vec4 f_colour;
+
+void main() {
+    f_colour = vec4(v_colour, 1.0);
+}
