@@ -133,3 +133,15 @@ def test_a_resized_surface_gets_a_renderer_and_camera_of_its_size(loop, gl_ctx):
     loop.step()
     assert loop.frames.size == (200, 100) and loop.camera.aspect == pytest.approx(2.0)
     assert read_image(surface.fbo).size == (200, 100)
+
+
+def test_an_expression_alone_moves_the_face(loop):
+    loop.step()
+    neutral = np.asarray(read_image(loop.surface.fbo), dtype=int)
+    solves = loop.solves
+    name = loop.state.space.expressions[0]
+    loop.state.set(f"expression:{name}", 1.0)        # no muscle set directly: the layer resolves it
+    loop.step()
+    assert loop.solves == solves + 1
+    moved = np.abs(np.asarray(read_image(loop.surface.fbo), dtype=int) - neutral).max(axis=2) > 8
+    assert moved.sum() > 100

@@ -9,9 +9,10 @@ input), the *layers* drawn over the face before it is shown (the overlay and pan
 Input adapters run on their own threads and only ever put events on the queue; the loop drains
 it at the start of a frame, so every event drained for frame k is visible in frame k.
 
-Work is skipped when it would repeat the last frame's: the solver and the vertex upload run only
-when a control level changed, the gaze pose only when the gaze did. The arrays the solver fills
-are allocated once.
+Work is skipped when it would repeat the last frame's: the solver (vertices, normals, wrinkle
+facets, the jaw's rigid teeth) and the upload run only when a control level changed after the
+expression layer, the gaze pose only when the gaze did. The vertex array the solver fills is
+allocated once.
 """
 
 from __future__ import annotations
@@ -168,12 +169,14 @@ class FrameLoop:
         return frame
 
     def _solve(self) -> None:
+        # The rig's levels are the face state after the expression layer (emotions and action
+        # units resolved into control levels): equal levels are an equal face.
         levels = self.rig.levels(self.state)
         if self._levels is not None and np.array_equal(levels, self._levels):
             return
         self._levels = levels
-        vertices = self.rig.solve(levels, out=self._vertices)
-        self.scene.update(vertices, self.rig.normals(vertices))
+        posed = self.rig.frame(levels, out=self._vertices)
+        self.scene.update(posed.vertices, posed.normals, posed.facets, rigid=self.rig.rigid(levels))
         self.solves += 1
 
     def _gaze_pose(self):
