@@ -19,7 +19,8 @@ measurement interleaved run by run so that machine noise hits them alike:
       and the zone test on squared lengths with multiplications; roots and arc cosines only for
       the vertices found inside;
   (d) this project: ``FaceRig.solve`` + ``FaceRig.normals`` (precomputed pairs, one vectorised
-      step over all pairs), without wrinkles, so that all four compute the same face.
+      step over all pairs), the vector muscles only and without wrinkles, so that all four
+      compute the same face.
 
 The paper's frame rates include drawing on a 2003 GPU; ours time the deformation alone, so the
 ratios show what the techniques buy on the computation they change.
@@ -212,7 +213,9 @@ class PlainFrames:
 def table1_rows(rig: FaceRig, repeat: int) -> dict:
     """Time the four rows, check they compute the same face, and set them beside the paper."""
     plain = PlainFrames(rig)
-    levels = np.full(len(rig.controls), LEVEL)
+    # the paper's rows move the vector muscles only, so the project's row does the same here
+    levels = np.zeros(len(rig.controls))
+    levels[[rig.index[name] for name in rig.muscles.names]] = LEVEL
     out = np.empty_like(rig.mesh.vertices)
 
     def project() -> tuple[np.ndarray, np.ndarray]:
@@ -223,8 +226,17 @@ def table1_rows(rig: FaceRig, repeat: int) -> dict:
                 "project": project}
     results = {name: fn() for name, fn in variants.items()}
     reference_corners = results["all-5"][0][plain.corner_vertex]
+    # The project's lips follow the B-spline surface that the muscles move (paper 2.2), so there
+    # (and in the thin band that blends it into the skin) it differs from direct displacement.
+    mesh = rig.mesh
+    lips = mesh.subregions.get("upper_lip", np.zeros(mesh.n_vertices, bool)) | \
+        mesh.subregions.get("lower_lip", np.zeros(mesh.n_vertices, bool))
+    away = np.ones(mesh.n_vertices, bool)
+    if lips.any():
+        from scipy.spatial import cKDTree
+        away = cKDTree(mesh.vertices[lips]).query(mesh.vertices)[0] > 0.8
     agreement = max(float(np.abs(results["cut-off"][0] - reference_corners).max()),
-                    float(np.abs(results["project"][0] - results["all-5"][0]).max()))
+                    float(np.abs(results["project"][0] - results["all-5"][0])[away].max()))
     # (a) has no cut-off, so it differs wherever a zone reaches past its muscle's flagged regions.
     uncut = float(np.abs(results["before"][0] - reference_corners).max())
     times = time_interleaved(variants, repeat)

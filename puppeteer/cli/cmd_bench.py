@@ -62,7 +62,7 @@ def print_text(report: dict) -> None:
         paper = f"{r['paper_fps']:.1f} fps, {r['paper_ratio']:.2f}" if "paper_fps" in r else ""
         print(f"  {r['label']:<58} {r['median_ms']:>9.3f} {r['p10_ms']:>7.3f}-{r['p90_ms']:<7.3f}"
               f" {r['fps']:>8.0f} {r['ratio']:>6.2f}   {paper}")
-    print(f"  (b), (c) and (d) compute the same face to {t['agreement_cm']:.1e} cm; (a), without the cut-off,"
+    print(f"  (b), (c) and (d) compute the same face to {t['agreement_cm']:.1e} cm (d: away from the lips, which follow their B-spline surface); (a), without the cut-off,"
           f" differs by up to {t['before_differs_cm']:.2g} cm where zones reach past their flagged regions;"
           f" (d) without wrinkles, as the paper's rows")
 
