@@ -166,15 +166,6 @@ def test_play_opens_a_window_with_the_transport(xvfb_display):  # noqa: F811 (th
     assert "played 20 frames" in done.stdout and "space play / pause" in done.stdout
 
 
-def test_the_player_follows_a_transport_the_loop_advances():
-    class Advanced:               # the live app's kind: the loop moves ``position`` itself
-        position = 2.0
-    take = ramp_take()
-    state = FaceState(mapping_space())
-    TakePlayer(take, Advanced()).apply(123.0, state)
-    assert state.get("zygomatic_major_left") == pytest.approx(0.5)
-
-
 def test_the_live_apps_recorder_writes_takes_into_the_show_folder(tmp_path):
     from types import SimpleNamespace
 

@@ -2,7 +2,8 @@
 
 The names are those of mapping files (``action = "record"``) and of ``keys.py``: ``neutral``,
 ``preset:<name>``, ``blink``, ``record``, ``screenshot``, ``overlay``, ``panel``, ``help``,
-``fullscreen``, ``quit``, ``gaze``, ``camera``, ``learn``, ``play``, ``seek:<seconds>`` and
+``fullscreen``, ``quit``, ``gaze``, ``camera``, ``learn``, the transport of a playing take
+(``play``, ``seek:<seconds>``, ``goto:<seconds|start|end>``, ``loop``, ``speed:<x|faster|slower|reverse>``) and
 ``bank`` (the live app has no banks of mappings; it says so on screen). An action that cannot be done here (fullscreen
 offscreen, play without a take) is a message on screen, never an exception.
 """
@@ -70,19 +71,31 @@ class Actions:
     def do_record(self, arg: str, source: str) -> None:
         self.app.record.toggle()
 
-    def do_play(self, arg: str, source: str) -> None:
+    def _transport(self, name: str, arg: str) -> None:
+        """The transport commands of a playing take (``takes.transport.command``)."""
         transport = self.app.transport
         if transport is None:
-            self.app.messages.say("no take is playing (puppeteer play TAKE)", key="transport", ttl=2.0)
+            self.app.messages.say("no take is playing (puppeteer play TAKE, or a show's [take])",
+                                  key="transport", ttl=2.0)
             return
-        transport.toggle(self.app.loop.time)
+        from puppeteer.takes.transport import command
+        line = command(transport, name, arg, self.app.loop.time)
+        self.app.messages.say(f"take {line}", key="transport", ttl=1.5)
+
+    def do_play(self, arg: str, source: str) -> None:
+        self._transport("play", arg)
 
     def do_seek(self, arg: str, source: str) -> None:
-        transport = self.app.transport
-        if transport is None:
-            self.app.messages.say("no take is playing (puppeteer play TAKE)", key="transport", ttl=2.0)
-            return
-        transport.nudge(float(arg or 0.0), self.app.loop.time)
+        self._transport("seek", arg)
+
+    def do_goto(self, arg: str, source: str) -> None:
+        self._transport("goto", arg)
+
+    def do_loop(self, arg: str, source: str) -> None:
+        self._transport("loop", arg)
+
+    def do_speed(self, arg: str, source: str) -> None:
+        self._transport("speed", arg)
 
     # -- the window ------------------------------------------------------------------------
     def do_screenshot(self, arg: str, source: str) -> None:

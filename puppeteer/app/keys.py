@@ -14,7 +14,7 @@ from puppeteer.errors import UserError, unknown_name
 
 #: app actions a key can fire (the mapping layer's ACTIONS plus the app's own)
 APP_ACTIONS = ("record", "neutral", "preset", "blink", "learn", "screenshot", "overlay", "panel",
-               "help", "fullscreen", "quit", "gaze", "camera", "play", "seek", "none")
+               "help", "fullscreen", "quit", "gaze", "camera", "play", "seek", "goto", "loop", "speed", "none")
 KEY_NAMES = tuple("abcdefghijklmnopqrstuvwxyz0123456789") + tuple(f"f{i}" for i in range(1, 13)) + (
     "escape", "space", "tab", "enter", "backspace", "delete", "insert", "left", "right", "up", "down",
     "page_up", "page_down", "home", "end", "minus", "equal", "comma", "period", "slash")
@@ -32,7 +32,10 @@ DEFAULT_KEYS: dict[str, str] = {
     "g": "gaze",
     "c": "camera",
     "escape": "quit", "q": "quit",
-    "space": "play", "left": "seek:-5", "right": "seek:+5",
+    # the transport of a playing take (puppeteer play, a show's [take]); see takes/transport.py
+    "space": "play", "left": "seek:-5", "right": "seek:+5", "shift+left": "seek:-1", "shift+right": "seek:+1",
+    "home": "goto:start", "end": "goto:end", "l": "loop", "minus": "speed:slower", "equal": "speed:faster",
+    "backspace": "speed:1", "comma": "speed:reverse",
 }
 
 #: what each action does, for the help overlay
@@ -41,7 +44,10 @@ DESCRIPTIONS = {
     "screenshot": "screenshot (PNG)", "overlay": "overlay on/off", "panel": "control panel on/off",
     "help": "this help", "fullscreen": "fullscreen on/off", "gaze": "gaze follows the cursor on/off",
     "camera": "reset the camera", "quit": "quit (press twice)", "play": "play/pause the take",
-    "seek": "seek the take by", "learn": "learn the selected slider", "preset": "preset",
+    "seek": "seek the take by", "goto:start": "to the take's start", "goto:end": "to the take's end",
+    "goto": "to take time", "loop": "loop the take on/off", "speed:slower": "half the take's speed",
+    "speed:faster": "double the take's speed", "speed:1": "the take at normal speed",
+    "speed:reverse": "play the take backwards/forwards", "speed": "take speed", "learn": "learn the selected slider", "preset": "preset",
 }
 
 
@@ -75,6 +81,9 @@ def check_binding(key: str, action: str, presets: dict | None = None) -> None:
             float(arg)
         except ValueError:
             raise UserError(f"seek needs seconds, e.g. seek:+5 or seek:-5, got {action!r}") from None
+    if name in ("play", "goto", "loop", "speed"):
+        from puppeteer.takes.transport import Transport, command
+        command(Transport(1.0), name, arg, 0.0)     # the transport's own check of the argument
 
 
 class KeyMap:

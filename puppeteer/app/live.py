@@ -12,11 +12,12 @@ decisions that span them:
 - the GUI is not even started while overlay, panel and help are all hidden, so a clean stream
   output costs nothing for it.
 
-Other commands reuse it: ``puppeteer play`` can build a LiveApp with a take as a state source
-(``app.loop.sources``, a ``TakePlayer``), set ``app.transport`` (its
-``puppeteer.takes.transport.Transport``, driven on the loop's clock ``app.loop.time``) for the
-panel and keys, and pass a ``FixedClock``; the take recorder plugs in through
-``puppeteer.app.recording``.
+- a take can play underneath live input (``play_take``; the show's ``[take]`` at start and on
+  reload): its ``TakePlayer`` is the first state source, its ``Transport`` (``app.transport``)
+  runs on the loop's clock ``app.loop.time`` and the keys, the panel and controller actions drive it.
+
+``puppeteer play`` is this app with a take and no devices (``puppeteer.takes.playback``), on a
+``FixedClock`` offscreen; the take recorder plugs in through ``puppeteer.app.recording``.
 """
 
 from __future__ import annotations
@@ -97,7 +98,9 @@ class LiveApp:
         self.loop.sources += [self.presets, self.blink, self.gaze]
         self.record = RecordControl(self, self.messages)
         self.loop.hooks.append(self.record)
-        self.transport = None
+        self.transport = None            # of the take playing underneath (play_take)
+        self.player = None
+        self.take_name = ""
         self.keys = KeyMap(show.keys, self.preset_names())
         self.act = Actions(self)
         self.selected: str | None = None
@@ -114,6 +117,8 @@ class LiveApp:
         self.loop.layers.append(self._draw_gui)
         self.input = InputRouter(self)
         surface.set_input_handler(self.input)
+        if show.take is not None:
+            self._play_show_take(show.take)     # a bad take at start is the user's error: exit 2
         self.devices.open(show.devices)
 
     # -- configuration ---------------------------------------------------------------------
@@ -146,6 +151,7 @@ class LiveApp:
             if files:
                 from puppeteer.mapping.loader import load_mapping, merge
                 mapping = merge([load_mapping(p, self.state.space) for p in files])
+            take = self._open_show_take(new.take) if new.take != self.show.take and new.take else None
             self.devices.replace(new.devices)
         except UserError as exc:
             self.messages.say(f"{exc}; keeping the previous show", "error", key="show", sticky=True)
@@ -155,6 +161,11 @@ class LiveApp:
             self.engine.use(mapping)
         self.messages.clear("show")
         self.messages.clear("mapping")
+        if new.take != old.take:
+            if take is not None:
+                self.play_take(*take, new.take.path.name)
+            else:
+                self.stop_take()
         self.presets.presets, self.presets.ease = dict(new.presets), new.preset_ease
         self.keys = KeyMap(new.keys, self.preset_names())
         for attr, field in (("overlay_visible", "overlay"), ("panel_visible", "panel"), ("help_visible", "help")):
@@ -184,6 +195,29 @@ class LiveApp:
     def preset_names(self) -> list[str]:
         """The show's presets; a show without any gets one per expression (keys 1..9)."""
         return self.presets.names() or list(self.state.space.expressions)
+
+    # -- a take underneath live input ------------------------------------------------------
+    def play_take(self, player, transport, name: str = "take") -> None:
+        """Play ``player`` (a TakePlayer, a state source) under live input, driven by
+        ``transport``; it replaces the take playing before, if any."""
+        self.stop_take()
+        self.loop.sources.insert(0, player)
+        self.player, self.transport, self.take_name = player, transport, name
+
+    def stop_take(self) -> None:
+        if self.player is not None:
+            if self.player in self.loop.sources:
+                self.loop.sources.remove(self.player)
+            self.player.close()
+        self.player, self.transport, self.take_name = None, None, ""
+
+    @staticmethod
+    def _open_show_take(spec):
+        from puppeteer.takes.overdub import show_take
+        return show_take(spec)
+
+    def _play_show_take(self, spec) -> None:
+        self.play_take(*self._open_show_take(spec), spec.path.name)
 
     # -- the panel's side ------------------------------------------------------------------
     def set_from_panel(self, target: str, value: float) -> None:

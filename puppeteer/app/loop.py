@@ -11,7 +11,8 @@ it at the start of a frame, so every event drained for frame k is visible in fra
 
 Work is skipped when it would repeat the last frame's: the solver (vertices, normals, wrinkle
 facets, the jaw's rigid teeth) and the upload run only when a control level changed after the
-expression layer, the gaze pose only when the gaze did. The vertex array the solver fills is
+expression layer, the gaze pose only when the gaze did. The head pose controls turn the view
+(``render/head_pose.py``), as in playback and export. The vertex array the solver fills is
 allocated once.
 """
 
@@ -29,6 +30,7 @@ from puppeteer.face.controls import FaceState
 from puppeteer.inputs.events import EventQueue
 from puppeteer.render.camera import Camera
 from puppeteer.render.frame import FrameRenderer
+from puppeteer.render.head_pose import head_camera
 from puppeteer.render.offscreen import portrait_points
 from puppeteer.render.scene import FaceScene
 
@@ -87,6 +89,7 @@ class FrameLoop:
         self._gaze: tuple[float, float] | None = None
         self._pose = None
         self._gaze_idx = tuple(state.space.index.get(n) for n in ("gaze_x", "gaze_y"))
+        self._head_idx = tuple(state.space.index.get(n) for n in ("head_yaw", "head_pitch"))
         self._screenshot: list = []
         self._last_swap: float | None = None
         self._phase = time.perf_counter
@@ -145,7 +148,7 @@ class FrameLoop:
         t1 = phase()
         self._solve()
         t2 = phase()
-        rect = self.frames.render(self.scene, self.camera, self._gaze_pose(), dst=self.surface.fbo)
+        rect = self.frames.render(self.scene, self._view(), self._gaze_pose(), dst=self.surface.fbo)
         t3 = phase()
         for layer in self.layers:
             self._guard(f"layer {getattr(layer, '__name__', type(layer).__name__)}", layer, self, dt)
@@ -178,6 +181,13 @@ class FrameLoop:
         posed = self.rig.frame(levels, out=self._vertices)
         self.scene.update(posed.vertices, posed.normals, posed.facets, rigid=self.rig.rigid(levels))
         self.solves += 1
+
+    def _view(self):
+        """The camera as drawn: the user's (orbit, zoom) turned against the head pose controls."""
+        iy, ip = self._head_idx
+        levels = self.state.levels
+        return head_camera(self.camera, float(levels[iy]) if iy is not None else 0.0,
+                           float(levels[ip]) if ip is not None else 0.0)
 
     def _gaze_pose(self):
         if self.eyes is None:

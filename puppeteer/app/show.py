@@ -23,7 +23,7 @@ from puppeteer.render.offscreen import parse_size
 
 _AT_LINE = re.compile(r"\s*\(at line (\d+), column (\d+)\)")
 TOP = ("title", "doc", "mappings", "window", "device", "presets", "keys", "overlay", "gaze",
-       "blink", "learn", "record", "screenshot", "preset_ease")
+       "blink", "learn", "record", "screenshot", "preset_ease", "take")
 WINDOW = ("size", "fullscreen", "monitor", "msaa", "vsync", "fps", "title", "view")
 DEVICE = ("url", "mapping", "label")
 OVERLAY = ("visible", "panel", "help")
@@ -31,6 +31,7 @@ GAZE = ("follow_cursor",)
 BLINK = ("auto", "seed")
 LEARN = ("mapping",)
 FOLDER = ("folder",)
+TAKE = ("path", "mode", "loop", "speed", "start", "play", "release")
 MAX_FILE = 1 << 20       # a show file is a page of text; anything bigger is not one
 
 
@@ -39,6 +40,24 @@ class DeviceSpec:
     url: str
     mapping: Path | None          # None: no mapping of its own
     label: str
+
+
+@dataclass(frozen=True)
+class TakeSpec:
+    """The show's ``[take]``: a take (or OpenFace .csv) playing underneath live input.
+
+    ``mode`` says who wins per control (``puppeteer.takes.player``): ``override`` (a control
+    the performer moves is live until it rests for ``release`` seconds), ``add`` (the take's
+    offset from rest is added to the live value, clipped to the range) or ``take`` (the take
+    writes everything it has)."""
+
+    path: Path
+    mode: str = "override"
+    loop: bool = True
+    speed: float = 1.0
+    start: float = 0.0
+    play: bool = True             # playing from the first frame (else paused until play)
+    release: float = 0.5
 
 
 @dataclass(frozen=True)
@@ -68,6 +87,7 @@ class Show:
     learn_mapping: Path | None = None
     record_folder: Path = Path("takes")
     screenshot_folder: Path = Path(".")
+    take: TakeSpec | None = None
 
     def mapping_files(self) -> tuple[Path, ...]:
         """Every mapping file the show plays, each once, devices' first."""
@@ -180,6 +200,35 @@ def default_mapping_for(url: str) -> Path | None:
         return None
     path = profile.mapping_path()
     return path if path is not None and path.exists() else None
+
+
+def _take(table: Any, where: _Where, base: Path) -> TakeSpec:
+    from puppeteer.takes.player import MODES
+    from puppeteer.takes.transport import Transport
+    _typed(table, dict, "[take]", where, "take", None)
+    _keys(table, TAKE, where, "take")
+    if "path" not in table:
+        raise where.error("[take] needs path = \"...\" (a take file or an OpenFace .csv)", None, "take")
+    path = base / Path(_typed(table["path"], str, "path", where, "path", "take")).expanduser()
+    if not path.is_file():
+        raise where.error(f"take file {str(path)!r} does not exist", "path", "take")
+    out: dict[str, Any] = {"path": path}
+    if "mode" in table:
+        mode = _typed(table["mode"], str, "mode", where, "mode", "take")
+        if mode not in MODES:
+            raise where.error(str(unknown_name("take mode", mode, MODES)), "mode", "take")
+        out["mode"] = mode
+    for key in ("loop", "play"):
+        if key in table:
+            out[key] = _typed(table[key], bool, key, where, key, "take")
+    for key, low, high in (("speed", Transport.MIN_SPEED, Transport.MAX_SPEED), ("start", 0.0, 1e7),
+                           ("release", 0.0, 60.0)):
+        if key in table:
+            value = float(_typed(table[key], (int, float), key, where, key, "take"))
+            if not low <= value <= high:
+                raise where.error(f"{key} {value:g} is out of range {low:g}..{high:g}", key, "take")
+            out[key] = value
+    return TakeSpec(**out)
 
 
 def load_show(path: Path | str, space: ControlSpace | None = None) -> Show:
@@ -324,6 +373,8 @@ def load_show(path: Path | str, space: ControlSpace | None = None) -> Show:
         _keys(section, FOLDER, where, table)
         if "folder" in section:
             out[attr] = base / Path(_typed(section["folder"], str, "folder", where, "folder", table)).expanduser()
-    if not out["devices"] and "mappings" not in out and not out["presets"]:
+    if "take" in data:
+        out["take"] = _take(data["take"], where, base)
+    if not out["devices"] and "mappings" not in out and not out["presets"] and "take" not in out:
         raise where.error("the show has no [[device]], no mappings and no presets: nothing to perform with")
     return Show(path=path, **out)

@@ -1,10 +1,12 @@
-"""``puppeteer play TAKE``: play a take, an OpenFace CSV or a MIDI file in a window with a transport.
+"""``puppeteer play TAKE``: play a take, an OpenFace CSV or a MIDI file in the live app's window.
 
-Keys: space play/pause, left/right seek (shift: 5 s), home/end, l loop, -/= speed, 1 normal
-speed, r reverse, escape or q quit. ``--offscreen --frames N [--screenshot FILE]`` plays headless
-on a fixed clock (tests, servers, bug reports). A ``.mid`` file is played through ``--mapping``
-(the mapping engine turns its controller events into the face); ``--mapping`` with a take replays
-the take's raw events through another mapping.
+The window, overlay, control panel, keys and offscreen mode are the live app's
+(``puppeteer.takes.playback``); the take plays as its state source with a transport: space
+play/pause, left/right seek 5 s (shift: 1 s), home/end, l loop, -/= slower/faster, backspace
+normal speed, comma reverse; the panel has a transport bar, H lists every key. ``--offscreen
+--frames N [--screenshot FILE]`` plays headless on a fixed clock (tests, servers, bug reports).
+A ``.mid`` file is played through ``--mapping`` (the mapping engine turns its controller events
+into the face); ``--mapping`` with a take replays the take's raw events through another mapping.
 """
 
 from __future__ import annotations
@@ -32,7 +34,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--frames", type=int, default=None, help="frames to play (offscreen default: the whole take)")
     parser.add_argument("--fps", type=float, default=60.0, help="offscreen frame rate (default 60)")
     parser.add_argument("--screenshot", type=Path, metavar="FILE.png", help="offscreen: write the last frame")
-    parser.add_argument("--exit-at-end", action="store_true", help="window: close when the take ends")
+    parser.add_argument("--exit-at-end", action="store_true", help="close when the take ends")
+    parser.add_argument("--paused", action="store_true", help="start paused (space plays)")
+    parser.add_argument("--no-overlay", action="store_true", help="start with the overlay hidden (O shows it)")
+    parser.add_argument("--no-panel", action="store_true", help="start with the control panel hidden (P shows it)")
 
 
 def load(args: argparse.Namespace):
@@ -64,32 +69,53 @@ def load(args: argparse.Namespace):
 
 
 def run(args: argparse.Namespace) -> int:
+    from puppeteer.app.clock import FixedClock
+    from puppeteer.app.surface import OffscreenSurface, display_available
     from puppeteer.render.offscreen import parse_size
-    from puppeteer.takes.playback import KEYS, PlayOptions, play_offscreen, play_window
+    from puppeteer.takes.playback import PlayOptions, key_lines, play
     from puppeteer.takes.transport import Transport
 
     size = parse_size(args.size)
     Transport._check_speed(args.speed)
+    if args.samples not in (0, 1, 2, 4, 8, 16):
+        raise UserError(f"--samples {args.samples} is not a sample count; valid: 0, 2, 4, 8, 16")
     if args.screenshot is not None and not args.offscreen:
         raise UserError("--screenshot needs --offscreen")
+    if args.screenshot is not None and not args.screenshot.parent.is_dir():
+        raise UserError(f"cannot write screenshot {str(args.screenshot)!r}: no folder {str(args.screenshot.parent)!r}")
+    if args.frames is not None and args.frames < 1:
+        raise UserError(f"bad --frames {args.frames}; expected at least 1")
+    if args.offscreen and not args.fps > 0:
+        raise UserError(f"bad --fps {args.fps:g}; expected a positive number")
+    if not args.offscreen and not display_available():
+        raise UserError("no display to open a window on; use --offscreen (e.g. --offscreen --screenshot last.png)")
     take = load(args)
     print(f"{args.take}: {take.summary()}")
     for problem in take.problems:
         print(f"note: {problem}")
-    options = PlayOptions(size, args.samples, args.speed, args.loop, args.start, args.view)
+    options = PlayOptions(size, args.samples, args.speed, args.loop, args.start, args.view,
+                          overlay=not args.no_overlay, panel=not args.no_panel, paused=args.paused)
     if args.offscreen:
-        if not args.fps > 0:
-            raise UserError(f"bad --fps {args.fps:g}; expected a positive number")
         frames = args.frames if args.frames is not None else int(take.duration / abs(args.speed) * args.fps) + 1
-        if frames < 1:
-            raise UserError(f"bad --frames {frames}; expected at least 1")
-        hashes = play_offscreen(take, frames, args.fps, options, args.screenshot)
-        print(f"played {len(hashes)} frames offscreen" + (f", last frame in {args.screenshot}" if args.screenshot else ""))
+        surface = OffscreenSurface(size)
+        try:
+            drawn = play(take, surface, options, FixedClock(args.fps), frames, args.screenshot, args.exit_at_end)
+        finally:
+            surface.close()
+        print(f"played {drawn} frames offscreen" + (f", last frame in {args.screenshot}" if args.screenshot else ""))
         return 0
-    import os
-    if not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY"):
-        raise UserError("no display to open a window on; use --offscreen (e.g. --offscreen --screenshot last.png)")
-    print("keys: " + "; ".join(f"{k} {v}" for k, v in KEYS.items()))
-    drawn = play_window(take, options, exit_at_end=args.exit_at_end, max_frames=args.frames)
-    print(f"played {drawn} frames")
+    from puppeteer.app.surface import WindowSurface
+    from puppeteer.render.context import RenderUnavailable
+    try:
+        surface = WindowSurface(size, title=f"puppeteer play {args.take.name}")
+    except RenderUnavailable as exc:
+        raise UserError(f"{exc}; or run with --offscreen") from None
+    print("keys: " + "; ".join(key_lines()) + "; h all keys")
+    try:
+        drawn = play(take, surface, options, frames=args.frames, exit_at_end=args.exit_at_end)
+    except KeyboardInterrupt:
+        drawn = -1
+    finally:
+        surface.close()
+    print(f"played {drawn} frames" if drawn >= 0 else "stopped")
     return 0

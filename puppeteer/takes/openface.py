@@ -36,11 +36,11 @@ import numpy as np
 from puppeteer.errors import UserError
 from puppeteer.face.controls import ControlSpace
 from puppeteer.mapping.space import mapping_space
+from puppeteer.render.head_pose import HEAD_RANGE  # degrees at head_* = 1
 from puppeteer.takes import format as fmt
 from puppeteer.takes.take import Take
 
 AU_COLUMN = re.compile(r"^AU(\d+)_r$")
-HEAD_RANGE = 45.0   # degrees at head_* = 1
 AU_SCALES = ("auto", "1", "5")
 HEADS = ("centre", "camera")
 

@@ -94,15 +94,8 @@ class TakePlayer:
             self._mix(time, state, row)
 
     def _position(self, time: float) -> float:
-        """Take time for loop time ``time``: from the transport if there is one.
-
-        Two kinds of transport are understood: ``takes.transport.Transport`` (``position(now)``,
-        a function of the clock) and one the frame loop advances itself, whose ``position`` is
-        an attribute in seconds (the live app's)."""
-        if self.transport is None:
-            return time
-        position = self.transport.position
-        return float(position(time) if callable(position) else position)
+        """Take time for loop time ``time``: the transport's, or ``time`` itself without one."""
+        return time if self.transport is None else self.transport.position(time)
 
     def close(self) -> None:
         self._written.clear()

@@ -11,15 +11,14 @@ screen while the rig stays the rig; the gaze controls aim the eyes.
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 from typing import Iterator
 
 import numpy as np
 
 from puppeteer.face.controls import FaceState
 from puppeteer.face.rig import default_rig
-from puppeteer.render.camera import MAX_ELEVATION, VIEWS
-from puppeteer.takes.openface import HEAD_RANGE
+from puppeteer.render.camera import VIEWS
+from puppeteer.render.head_pose import head_camera, head_levels
 from puppeteer.takes.player import TakePlayer
 from puppeteer.takes.take import Take
 
@@ -27,17 +26,6 @@ from puppeteer.takes.take import Take
 def flip(raw: bytes, size: tuple[int, int]) -> np.ndarray:
     """Bottom-up packed RGB bytes -> (height, width, 3) top row first."""
     return np.frombuffer(raw, np.uint8).reshape(size[1], size[0], 3)[::-1]
-
-
-def head_camera(base, state: FaceState):
-    """``base`` orbited against the head pose of ``state`` (head_yaw, head_pitch; -1..1 = 45 degrees)."""
-    space = state.space
-    yaw = float(state.levels[space.index["head_yaw"]]) if "head_yaw" in space.index else 0.0
-    pitch = float(state.levels[space.index["head_pitch"]]) if "head_pitch" in space.index else 0.0
-    if not yaw and not pitch:
-        return base
-    elevation = float(np.clip(base.elevation - pitch * HEAD_RANGE, -MAX_ELEVATION, MAX_ELEVATION))
-    return replace(base, azimuth=base.azimuth - yaw * HEAD_RANGE, elevation=elevation)
 
 
 def frame_count(duration: float, fps: float) -> int:
@@ -68,13 +56,14 @@ class TakeRenderer:
         self._vertices = np.empty_like(self.rig.mesh.vertices)
 
     def camera(self, state: FaceState):
-        return head_camera(self.base, state)
+        return head_camera(self.base, *head_levels(state))
 
     def render_raw(self, state: FaceState) -> bytes:
         """One face state as packed RGB bytes, bottom row first (as GL reads them; no copy)."""
         r = self.renderer
-        vertices = self.rig.solve(state, out=self._vertices)
-        r.scene.update(vertices, self.rig.normals(vertices))
+        levels = self.rig.levels(state)            # as the live loop: wrinkle facets, the jaw's teeth
+        posed = self.rig.frame(levels, out=self._vertices)
+        r.scene.update(posed.vertices, posed.normals, posed.facets, rigid=self.rig.rigid(levels))
         r.frames.render(r.scene, self.camera(state), r.pose((state.get("gaze_x"), state.get("gaze_y"))))
         return r.frames.target.resolved.read(components=3, alignment=1)
 

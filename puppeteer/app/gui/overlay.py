@@ -1,6 +1,7 @@
 """The overlay: what a performer glances at mid-show, in the top-left corner over the face.
 
-Title, frame time and fps, a REC badge; each device with its state (connected / lost /
+Title, frame time and fps, a REC badge; the take playing underneath with its position, speed
+and loop; each device with its state (connected / lost /
 connecting), event count, losses and junk counters; the physical controls moved in the last
 few seconds with their value; the face targets away from rest with their level; and the
 messages (device lost, bad config, recording, learn). It takes no mouse input, so dragging
@@ -43,6 +44,12 @@ def draw_overlay(app) -> None:
         imgui.text_colored(RED, "  REC")
     rows = app.devices.rows()
     imgui.separator()
+    if app.transport is not None:
+        from puppeteer.takes.transport import status
+        imgui.text_colored(AMBER if app.transport.playing else GREY, f"take {app.take_name}")
+        imgui.text(status(app.transport, app.loop.time))
+        if rows:
+            imgui.separator()
     if rows:
         for label, status, events, losses, bad in rows:
             imgui.text_colored(STATUS_COLOUR.get(status, GREY), f"{status:>10}")
@@ -50,7 +57,7 @@ def draw_overlay(app) -> None:
             extra = f"  lost {losses}x" if losses else ""
             extra += f"  junk {bad}" if bad else ""
             imgui.text(f"{label}  {events} ev{extra}")
-    else:
+    elif app.transport is None:
         imgui.text_colored(AMBER, "no devices: play the face with the panel (P)")
     _controls(app)
     _targets(app)

@@ -5,7 +5,8 @@ A slider writes the face state directly; the mapping engine notices the change a
 again by each binding's soft-takeover mode, so the fader and the mouse never fight. "learn"
 arms MIDI learn (``Learner``) for that target: the next control that clearly moves is written
 into the show's learn file and plays at once. When a take is playing, a transport bar sits on
-top (play/pause, position, loop, speed) driving the take's ``Transport`` on the loop's clock.
+top (start, play/pause, end, position, loop, reverse, speed) driving the take's ``Transport``
+on the loop's clock.
 """
 
 from __future__ import annotations
@@ -42,7 +43,7 @@ def draw_panel(app) -> None:
     imgui.begin("Controls", None, imgui.WindowFlags_.no_saved_settings | imgui.WindowFlags_.no_collapse
                 | imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_resize)
     if app.transport is not None:
-        _transport(app.transport, panel, app.loop.time)
+        _transport(app, panel)
     if imgui.button("Neutral"):
         app.act("neutral")
     for name in app.preset_names():
@@ -91,27 +92,41 @@ def _slider(app, target: str, low: float, high: float, armed: str | None, width:
     imgui.pop_id()
 
 
-SPEEDS = (0.25, 0.5, 1.0, 1.5, 2.0)
+SPEEDS = (0.25, 0.5, 1.0, 2.0, 4.0)
 
 
-def _transport(transport, width: float, now: float) -> None:
-    """Play/pause, position, loop and speed of a ``puppeteer.takes.transport.Transport``."""
-    if imgui.button("Pause" if transport.playing else "Play"):
-        transport.toggle(now)
+def _transport(app, width: float) -> None:
+    """The playing take's transport (``puppeteer.takes.transport``): start / play-pause / end,
+    the position slider, loop, reverse and the speed. The buttons fire the same actions as the
+    keys, so the panel, keys and controllers share one transport."""
+    transport, now = app.transport, app.loop.time
+    imgui.text_colored(AMBER, f"Take  {app.take_name}")
+    if imgui.button("|<"):
+        app.act("goto:start", "panel")
     imgui.same_line()
-    imgui.set_next_item_width(width * 0.5)
+    if imgui.button("Pause" if transport.playing else "Play "):
+        app.act("play", "panel")
+    imgui.same_line()
+    if imgui.button(">|"):
+        app.act("goto:end", "panel")
+    imgui.same_line()
+    imgui.set_next_item_width(-1.0)
     position = transport.position(now)
-    changed, position = imgui.slider_float("##pos", position, 0.0, max(transport.duration, 1e-3), "%.1f s")
+    changed, position = imgui.slider_float("##pos", position, 0.0, max(transport.duration, 1e-3),
+                                           f"%.1f / {transport.duration:.1f} s")
     if changed:
         transport.seek(position, now)
-    imgui.same_line()
-    changed, loop = imgui.checkbox("loop", transport.loop)
+    changed, _ = imgui.checkbox("loop", transport.loop)
     if changed:
-        transport.set_loop(loop, now)
-    for i, speed in enumerate(SPEEDS):
-        if i:
-            imgui.same_line()
-        if imgui.radio_button(f"{speed:g}x", abs(transport.speed - speed) < 1e-9):
-            transport.set_speed(speed, now)
-    imgui.text_colored(GREY, f"{transport.position(now):.1f} / {transport.duration:.1f} s")
+        app.act("loop", "panel")
+    imgui.same_line()
+    changed, _ = imgui.checkbox("reverse", transport.speed < 0)
+    if changed:
+        app.act("speed:reverse", "panel")
+    imgui.text_colored(GREY, "speed")
+    sign = -1.0 if transport.speed < 0 else 1.0
+    for speed in SPEEDS:
+        imgui.same_line()
+        if imgui.radio_button(f"{speed:g}x", abs(abs(transport.speed) - speed) < 1e-9):
+            transport.set_speed(sign * speed, now)
     imgui.separator()
