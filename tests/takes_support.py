@@ -70,3 +70,19 @@ def run_cli(*args: str, preexec=None, timeout: float = 60.0) -> subprocess.Compl
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     return subprocess.run([sys.executable, "-m", "puppeteer", *args], cwd=ROOT, env=env, capture_output=True,
                           text=True, timeout=timeout, preexec_fn=preexec)
+
+
+def write_take(path: Path, levels: dict[str, list[float]], fps: float = 30.0) -> Path:
+    """A take file whose frames hold ``levels`` (target -> one level per frame), via the recorder."""
+    from puppeteer.mapping.space import mapping_space
+    from puppeteer.takes.recorder import TakeRecorder
+    state = FaceState(mapping_space())
+    recorder = TakeRecorder(state.space, path, fps)
+    assert recorder.start(), recorder.message
+    frames = len(next(iter(levels.values())))
+    for i in range(frames):
+        for target, values in levels.items():
+            state.set(target, values[i])
+        recorder.on_frame(Frame(i, i / fps, state, []))
+    recorder.stop()
+    return path

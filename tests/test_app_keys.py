@@ -48,5 +48,5 @@ def test_bad_bindings_are_one_line(key, action, words):
 def test_split_key_and_all_actions_valid():
     assert split_key("Ctrl+Shift+S") == (frozenset({"ctrl", "shift"}), "s")
     for action in APP_ACTIONS:
-        arg = {"preset": ":expression:happiness", "seek": ":+5"}.get(action, "")
+        arg = {"preset": ":expression:happiness", "seek": ":+5", "speed": ":faster"}.get(action, "")
         check_binding("a", action + arg, {})

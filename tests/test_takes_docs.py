@@ -7,7 +7,7 @@ import pytest
 from puppeteer.mapping.space import mapping_space
 from puppeteer.takes import format as fmt
 from puppeteer.takes.player import INTERPOLATIONS, MODES
-from puppeteer.takes.playback import KEYS
+from puppeteer.takes.playback import TRANSPORT_KEYS
 
 DOC = (Path(__file__).resolve().parent.parent / "docs" / "takes.md").read_text()
 
@@ -33,7 +33,6 @@ def test_options_are_documented(option):
     assert option in DOC
 
 
-def test_every_transport_key_is_documented():
-    for keys in KEYS:
-        for key in keys.split(" / "):
-            assert key in DOC, key
+@pytest.mark.parametrize("key", sorted(TRANSPORT_KEYS))
+def test_every_transport_key_is_documented(key):
+    assert f"`{key}`" in DOC

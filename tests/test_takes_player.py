@@ -15,10 +15,10 @@ from puppeteer.face.controls import FaceState
 from puppeteer.inputs.events import ControlEvent
 from puppeteer.mapping.space import mapping_space
 from puppeteer.takes.player import TakePlayer
-from puppeteer.takes.playback import key_action
+from puppeteer.takes.playback import TRANSPORT_KEYS
 from puppeteer.takes.recorder import TakeRecorder
 from puppeteer.takes.take import Take
-from puppeteer.takes.transport import Transport
+from puppeteer.takes.transport import Transport, command, stepped
 from tests.headless import xvfb_display  # noqa: F401
 from tests.takes_support import OPENFACE, ROOT, run_cli
 
@@ -56,19 +56,39 @@ def test_transport_loops_and_reverses():
 
 
 @settings(max_examples=60, deadline=None)
-@given(st.lists(st.tuples(st.sampled_from(["space", "left", "right", "home", "end", "l", "-", "=", "1", "r"]),
-                          st.floats(0.0, 3.0), st.booleans()), max_size=25))
-def test_any_key_sequence_keeps_the_position_in_the_take_and_replays_identically(keys):
+@given(st.lists(st.tuples(st.sampled_from(sorted(set(TRANSPORT_KEYS.values()))), st.floats(0.0, 3.0)), max_size=25))
+def test_any_transport_command_sequence_keeps_the_position_in_the_take_and_replays_identically(actions):
     def run():
         t, now, seen = Transport(7.0), 0.0, []
-        for name, wait, shift in keys:
+        for action, wait in actions:
             now += wait
-            key_action(t, name, now, shift)
+            name, _, arg = action.partition(":")
+            command(t, name, arg, now)
             seen.append(t.position(now))
         return seen
     first = run()
     assert all(0.0 <= p <= 7.0 for p in first)
     assert first == run()
+
+
+def test_transport_commands_do_what_they_say():
+    t = Transport(10.0, playing=False)
+    assert command(t, "goto", "end", 0.0) == "at 10.0 s" and command(t, "goto", "start", 0.0) == "at 0.0 s"
+    command(t, "goto", "4", 0.0)
+    command(t, "seek", "-1.5", 0.0)
+    assert t.position(0.0) == 2.5
+    assert command(t, "loop", "", 0.0) == "loop on" and t.loop
+    assert command(t, "speed", "faster", 0.0) == "speed 2x"
+    assert command(t, "speed", "reverse", 0.0) == "speed -2x"
+    assert command(t, "speed", "slower", 0.0) == "speed -1x"
+    assert command(t, "play", "", 0.0) == "playing"
+    assert t.position(1.0) == 1.5                     # backwards at 1x
+    assert stepped(8.0, True) == 8.0 and stepped(0.125, False) == 0.125
+    for name, arg, words in (("speed", "fast", "unknown speed"), ("speed", "99", "bad speed"),
+                             ("goto", "middle", "goto needs seconds"), ("loop", "maybe", "valid: on, off"),
+                             ("rewind", "", "unknown transport command")):
+        with pytest.raises(UserError, match=words):
+            command(t, name, arg, 0.0)
 
 
 def test_player_follows_the_transport():
@@ -163,7 +183,7 @@ def test_play_without_a_display_says_so_in_one_line():
 def test_play_opens_a_window_with_the_transport(xvfb_display):  # noqa: F811 (the fixture)
     done = run_cli("play", str(OPENFACE), "--size", "320x180", "--frames", "20", "--start", "30.9")
     assert done.returncode == 0, done.stderr
-    assert "played 20 frames" in done.stdout and "space play / pause" in done.stdout
+    assert "played 20 frames" in done.stdout and "space play/pause the take" in done.stdout
 
 
 def test_the_live_apps_recorder_writes_takes_into_the_show_folder(tmp_path):

@@ -208,6 +208,7 @@ class LiveApp:
         if self.player is not None:
             if self.player in self.loop.sources:
                 self.loop.sources.remove(self.player)
+            self.player.withdraw(self.state)      # its values leave the face; live ones stay
             self.player.close()
         self.player, self.transport, self.take_name = None, None, ""
 

@@ -9,8 +9,8 @@ Under live input (the overdub of the live app) the ``mode`` decides who wins, pe
 
 - ``take``: the take writes every target it has (plain playback);
 - ``override``: a target that something else (the mapping engine, the panel) changed since the
-  player last wrote it is left to the live value until it has been still for ``release``
-  seconds, then the take takes it back;
+  player last wrote it (or, before its first write, that is away from rest) is left to the live
+  value until it has been still for ``release`` seconds, then the take takes it back;
 - ``add``: the take's offset from rest is added to the live value (clipped to the range).
 """
 
@@ -97,6 +97,16 @@ class TakePlayer:
         """Take time for loop time ``time``: the transport's, or ``time`` itself without one."""
         return time if self.transport is None else self.transport.position(time)
 
+    def withdraw(self, state: FaceState) -> None:
+        """Take the take's values out of ``state`` (when it stops or another replaces it): each
+        target still holding what the player last wrote goes back to rest; what live input holds
+        stays."""
+        for j, kind, key, _low, _high in self._targets_for(state):
+            written = self._written.get(j)
+            if written is not None and self._read(state, kind, key) == written:
+                self._put(state, kind, key, float(self._rest[j]))
+        self._written.clear()
+
     def close(self) -> None:
         self._written.clear()
 
@@ -136,15 +146,22 @@ class TakePlayer:
             table.pop(key, None)  # as FaceState keeps them: an intensity of 0 is no entry
 
     def _write_all(self, state: FaceState, row: np.ndarray) -> None:
+        written = self._written
         for j, kind, key, low, high in self._targets_for(state):
             v = float(row[j])
-            self._put(state, kind, key, v if low <= v <= high else min(high, max(low, v)))
+            v = v if low <= v <= high else min(high, max(low, v))
+            self._put(state, kind, key, v)
+            written[j] = v
 
     def _mix(self, time: float, state: FaceState, row: np.ndarray) -> None:
         for j, kind, key, low, high in self._targets_for(state):
             now = self._read(state, kind, key)
             written = self._written.get(j)
-            outside = written is not None and now != written
+            # moved by something else: since the player wrote it, or (the first time it is seen) away from rest
+            if written is not None:
+                outside = now != written
+            else:
+                outside = j not in self._seen and now != self._rest[j]
             if self.mode == "override":
                 if outside or (j in self._live and now != self._seen.get(j)):
                     self._live[j] = time             # live moved it: keep hands off
