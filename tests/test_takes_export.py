@@ -23,9 +23,10 @@ def clip():
     return load_openface(OPENFACE)
 
 
-def hashes(take, start, end, fps=30):
+def hashes(take, start, end, fps=30, **options):
     with TakeRenderer(SIZE, samples=4) as renderer:
-        return [hashlib.sha256(raw).hexdigest() for _, _, raw in renderer.frames(take, fps, start, end, raw=True)]
+        return [hashlib.sha256(raw).hexdigest()
+                for _, _, raw in renderer.frames(take, fps, start, end, raw=True, **options)]
 
 
 def test_rendering_a_take_twice_gives_identical_frames(clip):
@@ -33,6 +34,20 @@ def test_rendering_a_take_twice_gives_identical_frames(clip):
     second = hashes(clip, 7.0, 7.6)
     assert first == second
     assert len(set(first)) > len(first) // 2     # and the face does move from frame to frame
+
+
+def test_the_pipelined_render_and_reused_buffers_give_the_same_frames_as_one_at_a_time(clip):
+    one_at_a_time = hashes(clip, 7.0, 7.6, pipelined=False)
+    assert hashes(clip, 7.0, 7.6, pipelined=True, buffers=3) == one_at_a_time
+    with TakeRenderer(SIZE, samples=4) as renderer:
+        singles = [hashlib.sha256(renderer.render_raw(state)).hexdigest()
+                   for state in (renderer_state(clip, 7.0 + i / 30) for i in range(3))]
+    assert singles == one_at_a_time[:3]
+
+
+def renderer_state(take, t):
+    from puppeteer.takes.player import TakePlayer
+    return TakePlayer(take).state_at(float(take.times[0]) + t)
 
 
 def test_the_head_pose_turns_the_view(clip):

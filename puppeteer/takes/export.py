@@ -1,7 +1,8 @@
 """Render a take once into every requested output (video, PNG sequence), with progress and timing.
 
-One render pass feeds all writers, so ``--video`` and ``--frames`` together cost one render. The
-result says how long it took and the speed as a multiple of real time (what the benchmark and
+One render pass feeds all writers, so ``--video`` and ``--frames`` together cost one render
+(``TakeRenderer.frames``: the next frame is solved while llvmpipe draws this one, pixels are read
+into reused buffers, x264 encodes in FFmpeg's own process). The result says how long it took and the speed as a multiple of real time (what the benchmark and
 the command print).
 """
 
@@ -31,8 +32,12 @@ class ExportResult:
 def export_take(take: Take, video: Path | None = None, frames: Path | None = None, fps: float = 30.0,
                 size: tuple[int, int] = (1280, 720), samples: int = 4, preset: str = "ultrafast",
                 view: str = "front", start: float = 0.0, end: float | None = None, progress: bool = True,
-                stream=None) -> ExportResult:
-    """Render ``take`` at ``fps`` from ``start`` to ``end`` into an MP4 and/or a PNG folder."""
+                stream=None, pipelined: bool = True) -> ExportResult:
+    """Render ``take`` at ``fps`` from ``start`` to ``end`` into an MP4 and/or a PNG folder.
+
+    ``pipelined`` (the default; False only for the benchmark's before/after): the next frame is
+    solved while the GPU threads draw this one, and frames are read into reused buffers.
+    """
     if video is not None:
         check_size(size)
     end = take.duration if end is None else min(end, take.duration)
@@ -47,7 +52,9 @@ def export_take(take: Take, video: Path | None = None, frames: Path | None = Non
             bar = Progress(total, fps, stream=stream) if progress else None
             began = time.perf_counter()
             done = 0
-            for i, _, raw in renderer.frames(take, fps, start, end, raw=True):
+            # the video writer holds a frame until its feeder has piped it: reuse buffers only after that
+            buffers = VideoWriter.queue_frames + 3 if pipelined else 0
+            for i, _, raw in renderer.frames(take, fps, start, end, raw=True, pipelined=pipelined, buffers=buffers):
                 for w in writers:
                     w.write(raw)
                 done = i + 1

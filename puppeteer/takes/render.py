@@ -10,6 +10,8 @@ screen while the rig stays the rig; the gaze controls aim the eyes.
 
 from __future__ import annotations
 
+import ctypes
+import ctypes.util
 import math
 from typing import Iterator
 
@@ -26,6 +28,18 @@ from puppeteer.takes.take import Take
 def flip(raw: bytes, size: tuple[int, int]) -> np.ndarray:
     """Bottom-up packed RGB bytes -> (height, width, 3) top row first."""
     return np.frombuffer(raw, np.uint8).reshape(size[1], size[0], 3)[::-1]
+
+
+def _gl_flush():
+    """glFlush: hands the queued draw calls to llvmpipe's threads now rather than at the read."""
+    try:
+        lib = ctypes.CDLL(ctypes.util.find_library("OpenGL") or "libOpenGL.so.0")
+        return lib.glFlush
+    except (OSError, AttributeError):   # no GLVND library: the read flushes, a little later
+        return lambda: None
+
+
+_flush = _gl_flush()
 
 
 def frame_count(duration: float, fps: float) -> int:
@@ -45,43 +59,84 @@ class TakeRenderer:
 
     def __init__(self, size: tuple[int, int] = (1280, 720), view: str = "front", samples: int = 4,
                  lod: int = 0, iris: str | None = None) -> None:
+        from puppeteer.app.camera import LiveCamera
         from puppeteer.render.camera import Camera
-        from puppeteer.render.offscreen import OffscreenRenderer
+        from puppeteer.render.offscreen import OffscreenRenderer, portrait_points
         if view not in VIEWS:
             Camera.preset(view, np.zeros((1, 3)))  # raises the UserError naming the views
         self.rig = default_rig(lod)
         self.renderer = OffscreenRenderer(self.rig.mesh, size, samples, iris)
-        self.base = self.renderer.camera(view)
         self.size = self.renderer.size
+        # the live loop's camera: its matrices are computed once per pose, not per draw call
+        self.base = LiveCamera.preset(view, portrait_points(self.rig.mesh), aspect=self.size[0] / self.size[1])
         self._vertices = np.empty_like(self.rig.mesh.vertices)
 
     def camera(self, state: FaceState):
         return head_camera(self.base, *head_levels(state))
 
-    def render_raw(self, state: FaceState) -> bytes:
-        """One face state as packed RGB bytes, bottom row first (as GL reads them; no copy)."""
-        r = self.renderer
-        levels = self.rig.levels(state)            # as the live loop: wrinkle facets, the jaw's teeth
+    # -- one frame in three steps: prepare (numpy), draw (GL commands), read (waits for GL) ------
+    def _prepare(self, state: FaceState):
+        """What the draw needs, all on the CPU: the solve as the live loop does it (wrinkle facets,
+        the jaw's teeth), the camera and the gaze pose."""
+        levels = self.rig.levels(state)
         posed = self.rig.frame(levels, out=self._vertices)
-        r.scene.update(posed.vertices, posed.normals, posed.facets, rigid=self.rig.rigid(levels))
-        r.frames.render(r.scene, self.camera(state), r.pose((state.get("gaze_x"), state.get("gaze_y"))))
-        return r.frames.target.resolved.read(components=3, alignment=1)
+        gaze = self.renderer.pose((state.get("gaze_x"), state.get("gaze_y")))
+        return posed, self.rig.rigid(levels), self.camera(state), gaze
+
+    def _draw(self, prepared) -> None:
+        posed, rigid, camera, gaze = prepared
+        r = self.renderer
+        r.scene.update(posed.vertices, posed.normals, posed.facets, rigid=rigid)
+        r.frames.render(r.scene, camera, gaze)
+        _flush()
+
+    def _read(self, into: bytearray | None = None):
+        target = self.renderer.frames.target.resolved
+        if into is None:
+            return target.read(components=3, alignment=1)
+        target.read_into(into, components=3, alignment=1)
+        return into
+
+    def render_raw(self, state: FaceState) -> bytes:
+        """One face state as packed RGB bytes, bottom row first (as GL reads them)."""
+        self._draw(self._prepare(state))
+        return self._read()
 
     def render(self, state: FaceState) -> np.ndarray:
         """(height, width, 3) uint8 RGB of one face state, top row first."""
         return flip(self.render_raw(state), self.size)
 
     def frames(self, take: Take, fps: float, start: float = 0.0, end: float | None = None,
-               player: TakePlayer | None = None, raw: bool = False) -> Iterator[tuple[int, float, np.ndarray]]:
+               player: TakePlayer | None = None, raw: bool = False, pipelined: bool = True,
+               buffers: int = 0) -> Iterator[tuple[int, float, np.ndarray]]:
         """(index, take time, pixels) for every export frame of ``take`` from ``start`` to ``end``
-        (``raw``: the bottom-up bytes of ``render_raw`` instead of an array)."""
+        (``raw``: the bottom-up bytes of ``render_raw`` instead of an array).
+
+        ``pipelined``: frame i+1 is sampled and solved while llvmpipe's threads still draw frame
+        i (its commands are flushed first, the read waits for them), so the solver's numpy work
+        and the rasterizer overlap on two cores; the pixels are the same either way (the same
+        states reach the same draw calls). ``buffers`` > 0: raw frames are read into that many
+        reused bytearrays in turn, so a consumer must be done with a frame ``buffers`` frames
+        later (the video writer's queue is sized for it); 0: a new bytes object per frame.
+        """
         player = player or TakePlayer(take)
         end = take.duration if end is None else min(end, take.duration)
+        origin = float(take.times[0])
+        n = frame_count(max(0.0, end - start), fps)
         state = FaceState(take.space)
-        for i in range(frame_count(max(0.0, end - start), fps)):
-            t = start + i / fps
-            player.state_at(float(take.times[0]) + t, state)
-            yield i, t, (self.render_raw(state) if raw else self.render(state))
+        ring = [bytearray(self.size[0] * self.size[1] * 3) for _ in range(buffers)]
+
+        def prepare(i: int):
+            return self._prepare(player.state_at(origin + start + i / fps, state))
+        following = prepare(0) if n else None
+        for i in range(n):
+            self._draw(following)
+            if pipelined and i + 1 < n:
+                following = prepare(i + 1)
+            pixels = self._read(ring[i % buffers] if ring else None)
+            if not pipelined and i + 1 < n:
+                following = prepare(i + 1)
+            yield i, start + i / fps, (pixels if raw else flip(pixels, self.size))
 
     def release(self) -> None:
         self.renderer.release()
