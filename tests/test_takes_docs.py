@@ -36,3 +36,16 @@ def test_options_are_documented(option):
 @pytest.mark.parametrize("key", sorted(TRANSPORT_KEYS))
 def test_every_transport_key_is_documented(key):
     assert f"`{key}`" in DOC
+
+
+def test_docs_hold_a_contact_sheet_and_a_clip_of_the_shared_openface_file():
+    import imageio_ffmpeg
+    import numpy as np
+    from PIL import Image
+    docs = Path(__file__).resolve().parent.parent / "docs"
+    sheet = np.asarray(Image.open(docs / "openface-sheet.png").convert("RGB"), dtype=np.int16)
+    assert sheet.shape[0] >= 360 and sheet.std() > 20            # frames of a face, not a blank image
+    frames, seconds = imageio_ffmpeg.count_frames_and_secs(str(docs / "openface-clip.mp4"))
+    assert frames >= 60 and seconds >= 2.0
+    for name in ("openface-sheet.png", "openface-clip.mp4", "render_takes_docs.py"):
+        assert name in DOC
