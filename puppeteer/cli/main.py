@@ -25,6 +25,7 @@ COMMANDS: dict[str, str] = {
     "live": "perform the face live with controllers in a window (or --offscreen)",
     "record": "record a take (raw events and face states) from devices, headless",
     "play": "play a take, an OpenFace CSV or a MIDI file, in a window with transport or offscreen",
+    "rig": "rig any face mesh (OBJ + landmark file) into a RIGDIR for --face",
 }
 
 
