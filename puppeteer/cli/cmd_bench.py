@@ -15,6 +15,7 @@ import json
 
 from puppeteer import bench
 from puppeteer.cli.cmd_info import LODS
+from puppeteer.cli import options
 from puppeteer.errors import UserError
 from puppeteer.face import rig as face_rig
 
@@ -24,6 +25,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--repeat", type=int, default=200, metavar="N", help="timed runs per measurement (default 200)")
     parser.add_argument("--lod", type=int, action="append", choices=LODS, metavar="N",
                         help=f"levels of detail to time (repeatable; default all of {', '.join(map(str, LODS))})")
+    options.add_face_argument(parser)
     parser.add_argument("--no-wrinkles", dest="wrinkles", action="store_false",
                         help="time the frame without wrinkles and bulges only")
 
@@ -70,9 +72,15 @@ def print_text(report: dict) -> None:
 def run(args: argparse.Namespace) -> int:
     if args.repeat < 1:
         raise UserError(f"--repeat {args.repeat} must be at least 1")
-    lods = sorted(set(args.lod or LODS))
-    rigs = [face_rig.default_rig(lod) for lod in lods]
-    table_rig = rigs[0] if lods[0] == 0 else face_rig.default_rig(0)
+    if args.face:
+        if args.lod:
+            raise UserError("--lod is for the default head; a --face RIGDIR has its own mesh (drop --lod)")
+        rigs = [options.face_rig_from_args(args)]
+        table_rig = rigs[0]
+    else:
+        lods = sorted(set(args.lod or LODS))
+        rigs = [face_rig.default_rig(lod) for lod in lods]
+        table_rig = rigs[0] if lods[0] == 0 else face_rig.default_rig(0)
     report = bench.run(rigs, args.repeat, table_rig, args.wrinkles)
     if args.json:
         print(json.dumps(report, indent=2))

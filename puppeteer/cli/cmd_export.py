@@ -55,6 +55,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--obj", type=Path, metavar="FILE.obj", help="write the posed mesh as Wavefront OBJ")
     parser.add_argument("--rig", type=Path, metavar="FILE.json", help="write mesh, regions and muscles as JSON")
     parser.add_argument("--lod", type=int, default=0, choices=LODS, help="level of detail (default 0)")
+    options.add_face_argument(parser)
     options.add_pose_arguments(parser, au_scale=False)
 
 
@@ -106,7 +107,7 @@ def run(args: argparse.Namespace) -> int:
                         "and/or --rig FILE.json")
     options.check_combine_argument(args.combine)
     state = options.state_from_args(args, face_controls.default_space())
-    rig = face_rig.default_rig(args.lod)
+    rig = options.face_rig_from_args(args)
     if args.obj is not None:
         posed = rig.frame(state, args.combine, dc=args.dc, wrinkles=args.wrinkles)
         options.note_undriven(state, rig.controls)
@@ -153,7 +154,8 @@ def export_take(args: argparse.Namespace) -> None:
     if args.video is not None or args.frames is not None:
         from puppeteer.takes.export import export_take as render
         result = render(take, args.video, args.frames, args.fps, size, args.samples, args.preset, args.view,
-                        args.start, args.end, progress=not args.quiet)
+                        args.start, args.end, progress=not args.quiet,
+                        rig=options.face_rig_from_args(args) if args.face else None)
         where = " and ".join(str(p) for p in (args.video, args.frames) if p is not None)
         print(f"wrote {where} ({result.frames} frames at {args.fps:g} fps, {size[0]}x{size[1]}, "
               f"{result.seconds:.1f} s, {result.speed:.2f}x real time)")

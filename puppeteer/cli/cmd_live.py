@@ -19,6 +19,7 @@ import logging
 import sys
 from pathlib import Path
 
+from puppeteer.cli import options
 from puppeteer.errors import UserError
 
 WAIT_DEVICES = 5.0   # seconds a fixed-length run waits for its devices before the first frame
@@ -37,6 +38,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-vsync", action="store_true", help="do not wait for the display (measure raw speed)")
     parser.add_argument("--fps", type=float, default=None, help="pace an --offscreen run to this frame rate")
     parser.add_argument("--no-overlay", action="store_true", help="start with the overlay hidden")
+    options.add_face_argument(parser)
     parser.add_argument("--panel", action="store_true", help="start with the control panel open")
 
 
@@ -128,7 +130,7 @@ def _perform(args: argparse.Namespace, screenshot: Path | None) -> int:
     from puppeteer.app.live import LiveApp
     app = None
     try:
-        app = LiveApp(show, surface)
+        app = LiveApp(show, surface, rig=options.face_rig_from_args(args, lod=0))
         if args.frames is None or args.frames >= 40:
             app.stats.warmup = 10          # start-up frames (shader compiles, first events) aside
         for line in notes:

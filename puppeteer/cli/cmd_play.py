@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from puppeteer.cli import options as options_mod
 from puppeteer.errors import UserError
 
 
@@ -32,6 +33,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--frames", type=int, default=None, help="frames to play (offscreen default: the whole take)")
     parser.add_argument("--fps", type=float, default=60.0, help="offscreen frame rate (default 60)")
     parser.add_argument("--screenshot", type=Path, metavar="FILE.png", help="offscreen: write the last frame")
+    options_mod.add_face_argument(parser)
     parser.add_argument("--exit-at-end", action="store_true", help="window: close when the take ends")
 
 
@@ -51,7 +53,8 @@ def load(args: argparse.Namespace):
     if recorded_on:
         from puppeteer.face.rig import default_rig
         from puppeteer.takes.format import rig_identity
-        if recorded_on != rig_identity(default_rig(0)):
+        if recorded_on != rig_identity(options_mod.face_rig_from_args(args, lod=0) if getattr(args, "face", None)
+                                       else default_rig(0)):
             take.problems.append(f"recorded on another rig ({recorded_on}); the levels are played by name")
     if take.unplayable:
         take.problems.append(f"not in this face: {', '.join(take.unplayable)} (ignored)")
@@ -76,7 +79,8 @@ def run(args: argparse.Namespace) -> int:
     print(f"{args.take}: {take.summary()}")
     for problem in take.problems:
         print(f"note: {problem}")
-    options = PlayOptions(size, args.samples, args.speed, args.loop, args.start, args.view)
+    rig = options_mod.face_rig_from_args(args, lod=0) if args.face else None
+    options = PlayOptions(size, args.samples, args.speed, args.loop, args.start, args.view, rig)
     if args.offscreen:
         if not args.fps > 0:
             raise UserError(f"bad --fps {args.fps:g}; expected a positive number")

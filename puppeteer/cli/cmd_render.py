@@ -13,7 +13,6 @@ from puppeteer.cli import options
 from puppeteer.cli.cmd_info import LODS
 from puppeteer.errors import UserError
 from puppeteer.face import controls as face_controls
-from puppeteer.face import rig as face_rig
 from puppeteer.render.camera import VIEWS
 
 
@@ -24,6 +23,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="camera preset (default front)")
     parser.add_argument("--lod", type=int, default=0, choices=LODS, help="level of detail (default 0)")
     parser.add_argument("--iris", default=None, metavar="COLOUR", help="iris colour from configs/face/eyes.toml")
+    options.add_face_argument(parser)
     options.add_pose_arguments(parser)
 
 
@@ -37,7 +37,7 @@ def run(args: argparse.Namespace) -> int:
         raise UserError(f"--out {str(args.out)!r} must name a .png file")
     options.check_combine_argument(args.combine)
     state = options.state_from_args(args, face_controls.default_space())
-    rig = face_rig.default_rig(args.lod)
+    rig = options.face_rig_from_args(args)
     posed = rig.frame(state, args.combine, dc=args.dc, wrinkles=args.wrinkles)
     options.note_undriven(state, rig.controls + ("gaze_x", "gaze_y"))
     gaze = (state.get("gaze_x"), state.get("gaze_y"))

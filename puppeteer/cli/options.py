@@ -26,6 +26,23 @@ EXAMPLES = {"--set": EXAMPLE, "--expression": "happiness=0.8", "--au": "AU12=1"}
 AU_SCALES = ("auto", "1", "5")     # as for OpenFace takes (puppeteer.takes.openface)
 
 
+def add_face_argument(parser: argparse.ArgumentParser) -> None:
+    """Add --face RIGDIR: pose a face rigged by ``puppeteer rig`` instead of the default head."""
+    parser.add_argument("--face", default=None, metavar="RIGDIR",
+                        help="a rigged face made by `puppeteer rig` (default: the built-in head)")
+
+
+def face_rig_from_args(args: argparse.Namespace, lod: int | None = None):
+    """The FaceRig a command poses: --face RIGDIR when given, else the default head at ``lod``
+    (``args.lod`` when the command has it). A RIGDIR has one level of detail, its own mesh."""
+    from puppeteer.face import rig as face_rig
+    face = getattr(args, "face", None)
+    if face:
+        from puppeteer.face.anymesh.rigdir import face_rig as rigdir_rig
+        return rigdir_rig(face)
+    return face_rig.default_rig(getattr(args, "lod", 0) if lod is None else lod)
+
+
 def add_pose_arguments(parser: argparse.ArgumentParser, au_scale: bool = True) -> None:
     """Add --set, --expression, --au (and --au-scale unless the command has its own, as export
     has for OpenFace takes), --combine, --dc and --no-wrinkles to a command's parser."""

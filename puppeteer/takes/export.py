@@ -31,13 +31,13 @@ class ExportResult:
 def export_take(take: Take, video: Path | None = None, frames: Path | None = None, fps: float = 30.0,
                 size: tuple[int, int] = (1280, 720), samples: int = 4, preset: str = "ultrafast",
                 view: str = "front", start: float = 0.0, end: float | None = None, progress: bool = True,
-                stream=None) -> ExportResult:
+                stream=None, rig=None) -> ExportResult:
     """Render ``take`` at ``fps`` from ``start`` to ``end`` into an MP4 and/or a PNG folder."""
     if video is not None:
         check_size(size)
     end = take.duration if end is None else min(end, take.duration)
     total = frame_count(max(0.0, end - start), fps)
-    with TakeRenderer(size, view, samples) as renderer:
+    with TakeRenderer(size, view, samples, rig=rig) as renderer:
         writers = []
         try:
             if video is not None:

@@ -39,6 +39,7 @@ class PlayOptions:
     loop: bool = False
     start: float = 0.0
     view: str = "front"
+    rig: object = None          # a FaceRig to play on (``--face RIGDIR``); None: the default head
 
 
 def key_action(transport: Transport, key: str, now: float, shift: bool = False) -> bool:
@@ -86,7 +87,7 @@ def play_offscreen(take: Take, frames: int, fps: float = 60.0, options: PlayOpti
     state = FaceState(take.space)
     hashes = []
     raw = b""
-    with TakeRenderer(options.size, options.view, options.samples) as renderer:
+    with TakeRenderer(options.size, options.view, options.samples, rig=options.rig) as renderer:
         for i in range(frames):
             player.apply(i / fps, state)
             raw = renderer.render_raw(state)
@@ -111,7 +112,7 @@ def play_window(take: Take, options: PlayOptions | None = None, title: str = "pu
     from puppeteer.render.window import GlfwWindow
 
     options = options or PlayOptions()
-    rig = default_rig(0)
+    rig = options.rig if options.rig is not None else default_rig(0)
     transport = Transport(take.duration, options.speed, options.loop, start=options.start)
     player = TakePlayer(take, transport)
     state = FaceState(take.space)

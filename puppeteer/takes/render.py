@@ -53,15 +53,16 @@ class TakeRenderer:
         view: camera preset (VIEWS) the head pose turns from.
         samples: MSAA samples (4 as the live window; 0 for speed).
         lod: level of detail of the default head.
+        rig: a FaceRig to draw instead (an imported face, ``--face RIGDIR``).
     """
 
     def __init__(self, size: tuple[int, int] = (1280, 720), view: str = "front", samples: int = 4,
-                 lod: int = 0, iris: str | None = None) -> None:
+                 lod: int = 0, iris: str | None = None, rig=None) -> None:
         from puppeteer.render.camera import Camera
         from puppeteer.render.offscreen import OffscreenRenderer
         if view not in VIEWS:
             Camera.preset(view, np.zeros((1, 3)))  # raises the UserError naming the views
-        self.rig = default_rig(lod)
+        self.rig = rig if rig is not None else default_rig(lod)
         self.renderer = OffscreenRenderer(self.rig.mesh, size, samples, iris)
         self.base = self.renderer.camera(view)
         self.size = self.renderer.size
