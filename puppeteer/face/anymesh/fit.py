@@ -124,6 +124,15 @@ def _landmarks(ref: FaceMesh, own: dict[str, np.ndarray], spline: ThinPlate, sim
     return out
 
 
+def _drop_unused(v: np.ndarray, tris: np.ndarray, found: list[cut.Opening]):
+    """Vertices left inside a cut opening (no triangle uses them) dropped, indices renumbered."""
+    kept = np.zeros(len(v), dtype=bool)
+    kept[tris.reshape(-1)] = True
+    new = np.cumsum(kept) - 1
+    found = [o._replace(upper=new[o.upper], lower=new[o.lower]) for o in found]
+    return v[kept], new[tris], found, np.flatnonzero(kept)
+
+
 def rig_face(vertices: np.ndarray, triangles: np.ndarray, marks: LandmarkFile,
              source: str = "<mesh>") -> RiggedFace:
     """The rigged face of a mesh (file units and numbering) and its landmark file."""
@@ -139,16 +148,16 @@ def rig_face(vertices: np.ndarray, triangles: np.ndarray, marks: LandmarkFile,
     points = {n: placement(p) for n, p in raw_points.items()}
     tris = topology.outward(v, surf.triangles)
     tris, found = cut.open_up(v, tris, index, source)
+    v, tris, found, kept = _drop_unused(v, tris, found)
+    original = surf.original[kept]
     names = list(vocabulary())
     src = np.array([reference[n] for n in names])
     dst = np.array([points[n] for n in names])
     spline, sim = ThinPlate.fit(src, dst), Similarity.fit(src, dst)
     region, sub, tint = transfer.regions_of(ref, spline(ref.vertices), v, tris, found)
-    used = np.zeros(len(v), dtype=bool)
-    used[tris.reshape(-1)] = True
-    landmarks = _landmarks(ref, points, spline, sim, v, used)
-    order, new = transfer.region_order(v, region)
+    landmarks = _landmarks(ref, points, spline, sim, v, np.ones(len(v), dtype=bool))
+    order, new = transfer.region_order(region)
     mesh = FaceMesh(vertices=v[order], triangles=new[tris].astype(np.int32), region=region[order].astype(np.int8),
                     subregions={k: sub[k][order] for k in SUBREGIONS}, tint=tint[order], landmarks=landmarks, lod=0)
     return RiggedFace(mesh, _muscles(ref_muscles, spline, sim.scale, f"{source} (fitted)"),
-                      surf.original[order], tuple(o.name for o in found if o.cut), placement)
+                      original[order], tuple(o.name for o in found if o.cut), placement)

@@ -41,7 +41,8 @@ OPENINGS = {
 
 
 class Opening(NamedTuple):
-    """One opening: its name, upper and lower margin vertices (corner to corner) and whether it was cut."""
+    """One opening: its name, upper and lower margin vertices (corner to corner; empty when the
+    opening was there already) and whether it was cut."""
 
     name: str
     upper: np.ndarray
@@ -120,11 +121,11 @@ def open_up(vertices: np.ndarray, triangles: np.ndarray, marks: dict[str, int],
     for name, names in OPENINGS.items():
         where = f"{name.replace('_', ' ')} contour of {source}"
         corners = tuple(marks[n] for n in names)
-        upper, lower = trace(vertices, tris, corners, where)
         rim = boundary_vertices(tris, len(vertices))
         if rim[corners[1]] and rim[corners[3]]:
-            openings.append(Opening(name, np.array(upper), np.array(lower), False))
+            openings.append(Opening(name, np.zeros(0, np.int64), np.zeros(0, np.int64), False))
             continue
+        upper, lower = trace(vertices, tris, corners, where)
         loop = upper + lower[::-1][1:-1]
         edges = {tuple(sorted((loop[i], loop[(i + 1) % len(loop)]))) for i in range(len(loop))}
         inside = _enclosed(tris, edges)

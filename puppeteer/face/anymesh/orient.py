@@ -70,6 +70,9 @@ def place(points: dict[str, np.ndarray], marks: LandmarkFile, reference: dict[st
     if not p["eye_left_outer"][0] > p["eye_right_outer"][0]:
         raise UserError(f"{marks.source}: the left eye comes out on the subject's right (-x): the mesh is "
                         "mirrored or the right/left landmark names are swapped")
+    if not p["nose_tip"][2] > 0.5 * (p["eye_right_outer"][2] + p["eye_left_outer"][2]):
+        raise UserError(f"{marks.source}: the nose comes out behind the eyes: the mesh is mirrored, the "
+                        "right/left landmark names are swapped, or [mesh] out is wrong")
     if not p["forehead_top"][1] > p["chin"][1]:
         raise UserError(f"{marks.source}: the forehead comes out below the chin: check [mesh] up")
     return result

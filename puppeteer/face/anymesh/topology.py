@@ -40,7 +40,7 @@ def check_triangles(vertices: np.ndarray, triangles: np.ndarray, source: str) ->
     repeated = (t[:, 0] == t[:, 1]) | (t[:, 1] == t[:, 2]) | (t[:, 0] == t[:, 2])
     if repeated.any():
         i = int(np.flatnonzero(repeated)[0])
-        raise UserError(f"{source}: degenerate input: triangle {i} uses vertex {int(t[i][np.argmax(np.bincount(t[i]))])} "
+        raise UserError(f"{source}: degenerate input: triangle {i} uses vertex {int(np.bincount(t[i]).argmax()) + 1} "
                         f"twice ({', '.join(str(int(v) + 1) for v in t[i])}, 1-based)")
     p = np.asarray(vertices)[t]
     area = 0.5 * np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1)

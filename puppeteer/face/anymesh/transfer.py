@@ -6,16 +6,15 @@ thin-plate spline through the landmarks) and giving each vertex the region, sub-
 tint (lip red, brow coordinates) of the nearest warped default-head vertex. So the regions are
 defined relative to the landmarks, and the default head mapped onto itself keeps its own.
 
-Three corrections follow, because a nearest-vertex copy knows nothing of the new mesh's
-connectivity:
+Two corrections follow (for meshes whose openings were cut), because a nearest-vertex copy knows
+nothing of the new mesh's connectivity:
 - cut openings: the margins traced along the landmark contours go into the lids and lips (the
   upper eyelid / lower eyelid regions; the upper lip in the middle face, the lower lip with the
   corners in the lower face, which the jaw carries), so the lid and lip models find them;
-- sub-regions stay inside their regions (upper lip in the middle face, lower lip in the lower
-  face, eyebrows in the upper face);
 - islands: a connected piece of a region smaller than that region's largest piece joins the
   region most of its neighbours are in, so every region is one piece of skin.
-Then the vertices are reordered by region (paper 2.1), as the default head's are.
+Then the vertices are reordered by region (paper 2.1), keeping the file's order inside a region
+(a stable sort: the default head, already ordered, keeps its numbering).
 """
 
 from __future__ import annotations
@@ -28,11 +27,6 @@ from scipy.spatial import cKDTree
 from puppeteer.face.anymesh.openings import Opening
 from puppeteer.face.eyelids.geometry import adjacency
 from puppeteer.face.mesh import REGION_NUMBER, SUBREGIONS, FaceMesh
-
-HOMES = {"upper_lip": ("right_middle_face", "left_middle_face"),
-         "lower_lip": ("right_lower_face", "left_lower_face"),
-         "eyebrows": ("right_upper_face", "left_upper_face")}
-
 
 def _side(x: np.ndarray, base: str) -> np.ndarray:
     return np.where(x < 0.0, REGION_NUMBER[f"right_{base}"], REGION_NUMBER[f"left_{base}"])
@@ -67,11 +61,6 @@ def force_margins(vertices: np.ndarray, region: np.ndarray, sub: dict, tint: np.
             tint[np.r_[top, bottom], 0] = np.maximum(tint[np.r_[top, bottom], 0], 1.0)
 
 
-def keep_in_homes(region: np.ndarray, sub: dict) -> None:
-    for name, homes in HOMES.items():
-        sub[name] &= np.isin(region, [REGION_NUMBER[h] for h in homes])
-
-
 def merge_islands(region: np.ndarray, adj: sp.csr_matrix, rounds: int = 8) -> None:
     """Every region one connected piece: smaller pieces join their neighbours' commonest region."""
     coo = adj.tocoo()
@@ -104,14 +93,12 @@ def regions_of(reference: FaceMesh, warped: np.ndarray, vertices: np.ndarray, tr
     if any(o.cut for o in openings):
         merge_islands(region, adjacency(triangles, len(vertices)))
         force_margins(vertices, region, sub, tint, openings)
-    keep_in_homes(region, sub)
     return region, sub, tint
 
 
-def region_order(vertices: np.ndarray, region: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(order, rank): the vertices sorted by region, then top to bottom, then right to left (as
-    the default head), and each old vertex's new index."""
-    order = np.lexsort((vertices[:, 0], -vertices[:, 1], region))
+def region_order(region: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(order, rank): the vertices sorted by region (stable) and each old vertex's new index."""
+    order = np.argsort(region, kind="stable")
     rank = np.empty_like(order)
     rank[order] = np.arange(len(order))
     return order, rank
