@@ -8,9 +8,10 @@ from pathlib import Path
 
 import numpy as np
 
-DATA = Path(__file__).resolve().parents[1].parent.parent / "shared" / "data" / "meshes"
-if not (DATA / "mediapipe_canonical_face.obj").is_file():          # worktrees live in /work/wt/<name>
-    DATA = Path("/work/shared/data/meshes")
+ROOT = Path(__file__).resolve().parents[1]
+DATA = ROOT.parent / "shared" / "data" / "meshes"                   # ../shared, as in CI
+if not DATA.is_dir():                                               # a worktree one level further down
+    DATA = ROOT.parent.parent / "shared" / "data" / "meshes"
 MP_OBJ = DATA / "mediapipe_canonical_face.obj"
 MP_LANDMARKS = DATA / "mediapipe_canonical_face.landmarks.toml"
 

@@ -30,7 +30,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="time the frame without wrinkles and bulges only")
 
 
-def print_text(report: dict) -> None:
+def print_text(report: dict, face: str = "the default head") -> None:
     m = report["machine"]
     first_row = report["solve"][0] if report["solve"] else {}
     print(f"puppeteer bench: {m['cpus']} cpus, Python {m['python']}, numpy {m['numpy']}; "
@@ -50,14 +50,14 @@ def print_text(report: dict) -> None:
     if first is not None:
         verdict = "met" if first["median_ms"] <= 1.0 else "NOT met"
         what = "with wrinkles" if wrinkles else "without wrinkles"
-        print(f"  target, full solve of the default head ({what}) at or under 1 ms median: {verdict} "
+        print(f"  target, full solve of {face} ({what}) at or under 1 ms median: {verdict} "
               f"({first['median_ms']:.3f} ms)")
     if len(rows) > 1:
         growth = rows[-1]["us_per_vertex"] / rows[0]["us_per_vertex"]
         shape = "falls: sub-linear" if growth < 0.95 else "flat: linear" if growth <= 1.25 else "grows: super-linear"
         print(f"  cost per vertex from lod {rows[0]['lod']} to lod {rows[-1]['lod']}: x{growth:.2f} ({shape})")
     t = report["table1"]
-    print(f"paper's Table 1 on the default head ({t['vertices']} vertices, {t['corners']} triangle corners), "
+    print(f"paper's Table 1 on {face} ({t['vertices']} vertices, {t['corners']} triangle corners), "
           f"deformation + normals only:")
     print(f"  {'':58} {'median ms':>9} {'p10-p90 ms':>15} {'fps':>8} {'ratio':>6}   paper")
     for r in t["rows"]:
@@ -85,5 +85,5 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(report, indent=2))
     else:
-        print_text(report)
+        print_text(report, f"the face in {args.face}" if args.face else "the default head")
     return 0

@@ -37,6 +37,8 @@ def face_rig_from_args(args: argparse.Namespace, lod: int | None = None):
     (``args.lod`` when the command has it). A RIGDIR has one level of detail, its own mesh."""
     from puppeteer.face import rig as face_rig
     face = getattr(args, "face", None)
+    if face and (lod or getattr(args, "lod", 0)) not in (0, None, []):
+        raise UserError(f"--lod is for the default head; --face {face} has its own mesh (drop --lod)")
     if face:
         from puppeteer.face.anymesh.rigdir import face_rig as rigdir_rig
         return rigdir_rig(face)
