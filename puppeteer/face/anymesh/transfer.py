@@ -28,13 +28,20 @@ from puppeteer.face.anymesh.openings import Opening
 from puppeteer.face.eyelids.geometry import adjacency
 from puppeteer.face.mesh import REGION_NUMBER, SUBREGIONS, FaceMesh
 
+#: |x| (cm) under which a vertex is on the midline; midline vertices go to the subject's right,
+#: whatever the rounding of their x (the default head has no midline vertices to copy from)
+MIDLINE = 1e-7
+
+
 def _side(x: np.ndarray, base: str) -> np.ndarray:
-    return np.where(x < 0.0, REGION_NUMBER[f"right_{base}"], REGION_NUMBER[f"left_{base}"])
+    return np.where(x < MIDLINE, REGION_NUMBER[f"right_{base}"], REGION_NUMBER[f"left_{base}"])
 
 
 def nearest(reference: FaceMesh, warped: np.ndarray, vertices: np.ndarray):
     """Region, sub-region masks and tint of each vertex from its nearest warped reference vertex."""
-    _, j = cKDTree(warped).query(vertices)
+    query = np.array(vertices, dtype=np.float64)
+    query[np.abs(query[:, 0]) < MIDLINE, 0] = -1e-4          # the right one of two mirror neighbours
+    _, j = cKDTree(warped).query(query)
     region = np.asarray(reference.region, dtype=np.int64)[j]
     sub = {name: np.asarray(reference.subregions[name])[j].copy() for name in SUBREGIONS}
     return region, sub, np.asarray(reference.tint, dtype=np.float32)[j].copy()
