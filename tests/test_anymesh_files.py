@@ -153,3 +153,22 @@ def test_rig_refuses_a_directory_that_is_not_a_rig_and_face_needs_a_rigdir(tmp_p
     assert (other / "keep.txt").read_text() == "mine"
     assert main(["render", "--face", str(other), "--out", str(tmp_path / "x.png")]) == 2
     assert "not a rig directory: missing mesh.obj" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("content,words", [
+    (b"", "empty file"),
+    (b"\x89PNG\r\n\x1a\n\x00\x00", "binary"),
+    (b"[landmarks\n", "not valid TOML"),
+    (b"title = 'x'\n", "no \\[landmarks\\] table"),
+])
+def test_bad_landmark_files(tmp_path, content, words):
+    path = tmp_path / "l.toml"
+    path.write_bytes(content)
+    with pytest.raises(UserError, match=words):
+        load_landmarks(path)
+
+
+def test_two_landmarks_on_one_vertex():
+    marks = parse_landmarks(_mp_text().replace("chin                = 152", "chin                = 4"), "l.toml")
+    with pytest.raises(UserError, match="nose_tip and chin are the same vertex 4"):
+        check_range(marks, 468)
