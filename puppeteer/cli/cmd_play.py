@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from puppeteer.cli import options as options_mod
 from puppeteer.errors import UserError
 
 
@@ -34,6 +35,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--frames", type=int, default=None, help="frames to play (offscreen default: the whole take)")
     parser.add_argument("--fps", type=float, default=60.0, help="offscreen frame rate (default 60)")
     parser.add_argument("--screenshot", type=Path, metavar="FILE.png", help="offscreen: write the last frame")
+    options_mod.add_face_argument(parser)
     parser.add_argument("--exit-at-end", action="store_true", help="close when the take ends")
     parser.add_argument("--paused", action="store_true", help="start paused (space plays)")
     parser.add_argument("--no-overlay", action="store_true", help="start with the overlay hidden (O shows it)")
@@ -56,7 +58,8 @@ def load(args: argparse.Namespace):
     if recorded_on:
         from puppeteer.face.rig import default_rig
         from puppeteer.takes.format import rig_identity
-        if recorded_on != rig_identity(default_rig(0)):
+        if recorded_on != rig_identity(options_mod.face_rig_from_args(args, lod=0) if getattr(args, "face", None)
+                                       else default_rig(0)):
             take.problems.append(f"recorded on another rig ({recorded_on}); the levels are played by name")
     if take.unplayable:
         take.problems.append(f"not in this face: {', '.join(take.unplayable)} (ignored)")
@@ -93,8 +96,9 @@ def run(args: argparse.Namespace) -> int:
     print(f"{args.take}: {take.summary()}")
     for problem in take.problems:
         print(f"note: {problem}")
+    rig = options_mod.face_rig_from_args(args, lod=0) if args.face else None
     options = PlayOptions(size, args.samples, args.speed, args.loop, args.start, args.view,
-                          overlay=not args.no_overlay, panel=not args.no_panel, paused=args.paused)
+                          overlay=not args.no_overlay, panel=not args.no_panel, paused=args.paused, rig=rig)
     if args.offscreen:
         frames = args.frames if args.frames is not None else int(take.duration / abs(args.speed) * args.fps) + 1
         surface = OffscreenSurface(size)

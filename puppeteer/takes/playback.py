@@ -38,6 +38,7 @@ class PlayOptions:
     overlay: bool = True
     panel: bool = True
     paused: bool = False
+    rig: object = None          # a FaceRig to play on (``--face RIGDIR``); None: the default head
 
 
 def key_lines() -> list[str]:
@@ -65,7 +66,7 @@ def play(take: Take, surface, options: PlayOptions | None = None, clock=None, fr
     from puppeteer.app.live import LiveApp
     options = options or PlayOptions()
     name = take.path.name if take.path is not None else "take"
-    app = LiveApp(play_show(options, title or f"puppeteer play {name}"), surface, clock=clock)
+    app = LiveApp(play_show(options, title or f"puppeteer play {name}"), surface, clock=clock, rig=options.rig)
     try:
         player, transport = take_player(take, "take", options.loop, options.speed, options.start,
                                         playing=not options.paused)
