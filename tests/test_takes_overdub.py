@@ -167,3 +167,16 @@ def test_play_state_follows_the_transport(gl_ctx, tmp_path):
     finally:
         app.close()
         surface.close()
+
+
+def test_the_controllers_play_and_forward_buttons_drive_the_take(overdub):
+    """The nanoKONTROL2's transport buttons (the shipped mapping's actions) through the real adapter."""
+    from puppeteer import resources
+    app = overdub("take", ["0.0 play 1.0", "0.05 play 0.0", "0.1 forward 1.0", "0.15 forward 0.0"],
+                  extra="play = false\nloop = false")
+    app.engine.load(resources.config_path("mappings", "nanokontrol2.toml"))
+    assert not app.transport.playing
+    settle(app, 4)
+    assert app.transport.playing
+    assert app.transport.duration < 5.0                                       # forward: +5 s, to the end
+    assert app.transport.position(app.loop.time) == app.transport.duration

@@ -17,7 +17,7 @@ from puppeteer.mapping.curves import CURVES, check_table
 MODES = ("absolute", "relative") + envelopes.MODES
 ON_LOST = ("hold", "neutral")
 ACTIONS = ("record", "neutral", "preset", "blink", "learn", "screenshot", "overlay", "panel",
-           "fullscreen", "quit", "bank")
+           "fullscreen", "quit", "bank", "play", "seek", "goto", "loop", "speed")   # the last five: a take's transport
 SMOOTHING_KEYS = ("min_cutoff", "beta", "d_cutoff")
 
 
