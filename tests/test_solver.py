@@ -66,7 +66,9 @@ def test_overlapping_zones_schemes_differ_only_in_the_overlap():
     for other in (seq, add):
         gap = np.linalg.norm(par - other, axis=1)
         assert gap[both].max() > 1e-3                     # the schemes disagree in the overlap ...
-        np.testing.assert_allclose(par[~both], other[~both], rtol=0, atol=1e-12)  # ... only there
+        # ... only there, up to float32 rounding (under 1e-6 cm): a step from rest is the precomputed
+        # float64 rest field, later steps run in float32, and the schemes start at rest differently
+        np.testing.assert_allclose(par[~both], other[~both], rtol=0, atol=1e-6)
     assert np.linalg.norm(seq - add, axis=1)[both].max() > 1e-3
 
 
@@ -78,7 +80,8 @@ def test_separate_zones_all_schemes_agree():
     par = rig.solve(levels, "parallel")
     assert np.abs(par - MESH.vertices).max() > 0.1
     for scheme in ("sequential", "sum"):
-        np.testing.assert_allclose(rig.solve(levels, scheme), par, rtol=0, atol=1e-12)
+        # to float32 rounding: see test_overlapping_zones_schemes_differ_only_in_the_overlap
+        np.testing.assert_allclose(rig.solve(levels, scheme), par, rtol=0, atol=1e-6)
 
 
 def test_sequential_depends_on_order_parallel_does_not():

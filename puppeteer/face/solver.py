@@ -87,13 +87,17 @@ def schedule(levels: np.ndarray, dc: float) -> np.ndarray:
     """(S, C) increments per step for (C,) signed levels: |increment| <= dc, rows sum to levels."""
     levels = np.asarray(levels, dtype=np.float64)
     size = np.abs(levels)
-    steps = np.ceil(size / dc - _STEP_EPS).astype(np.int64)
-    steps[size == 0.0] = 0
+    steps = np.ceil(size / dc - _STEP_EPS)             # 0 for a zero level (ceil of -1e-9)
     n = int(steps.max()) if len(steps) else 0
-    done = np.arange(n)[:, None] * dc
-    amounts = np.clip(size[None, :] - done, 0.0, dc)
-    amounts[np.arange(n)[:, None] >= steps[None, :]] = 0.0
-    return amounts * np.sign(levels)[None, :]
+    if n <= 0:
+        return np.zeros((0, len(levels)))
+    done = np.arange(n, dtype=np.float64)[:, None]
+    in_run = done < steps                              # the control still advances in this step
+    done *= dc
+    amounts = np.subtract(size, done)                  # > 0 wherever in_run
+    np.minimum(amounts, dc, out=amounts)
+    amounts *= np.copysign(in_run, levels)             # the sign; zero once the level is reached
+    return amounts
 
 
 @dataclass(frozen=True)
@@ -184,6 +188,15 @@ class Stage(ABC):
         (see the module docstring; both read only). Override when the motion depends on them."""
         self.add_displacement(positions, amounts, delta, only)
 
+    def add_rest_step(self, rest: np.ndarray, done: np.ndarray, amounts: np.ndarray, delta: np.ndarray,
+                      only: int | None = None, target: np.ndarray | None = None) -> None:
+        """``add_step`` for a step that ``combine`` knows starts from the rest positions: the
+        parallel scheme's first step, every control's first in the sum scheme and the first of
+        the sequential one. ``rest`` is then the very array the solve started from (read only).
+        A stage whose step at rest is linear in its increments may precompute it (the vector
+        muscles keep it as one sparse matrix); the default is ``add_step``."""
+        self.add_step(rest, done, amounts, delta, only, target)
+
     def couple(self, levels: np.ndarray) -> np.ndarray:
         """(C,) levels to solve for the (C,) levels set: identity unless the stage couples its
         controls. Must be a pure function, within ``low``/``high``; never modifies ``levels``."""
@@ -226,27 +239,17 @@ def combine(rest: np.ndarray, stages: Sequence[Stage], levels: Sequence[np.ndarr
     out[...] = rest
     delta = np.empty(rest.shape)
     if scheme == "parallel":
-        plans = [stage_schedule(stage, lv, dc) for stage, lv in zip(stages, levels)]
-        done = [np.zeros(len(lv)) for lv in levels]
-        for s in range(max((len(p) for p in plans), default=0)):
-            delta.fill(0.0)
-            for stage, plan, reached, lv in zip(stages, plans, done, levels):
-                if s < len(plan):
-                    stage.add_step(seen(stage, out), reached, plan[s], seen(stage, delta), target=lv)
-            for stage in carriers:
-                stage.carry(delta)
-            out += delta
-            for plan, reached in zip(plans, done):
-                if s < len(plan):
-                    reached += plan[s]
+        _parallel(stages, levels, dc, rest, out, delta, seen, carriers)
         for stage in finishers:
             stage.finish(out)
         return out
     moved = np.zeros_like(rest) if scheme == "sum" else None
+    pristine = True                            # nothing has moved yet: the next step starts at rest
     for stage, lv in zip(stages, levels):
         reached = np.zeros(len(lv))
         for j in np.flatnonzero(lv):
             own = rest.copy() if scheme == "sum" else out
+            pristine = pristine or scheme == "sum"
             amounts = np.zeros(len(lv))
             if moved is not None:
                 reached.fill(0.0)
@@ -256,7 +259,12 @@ def combine(rest: np.ndarray, stages: Sequence[Stage], levels: Sequence[np.ndarr
             for a in (schedule(lv[j:j + 1], dc)[:, 0] if stepped else lv[j:j + 1]):
                 amounts[j] = a
                 delta.fill(0.0)
-                stage.add_step(seen(stage, own), reached, amounts, seen(stage, delta), only=int(j), target=goal)
+                if pristine:
+                    stage.add_rest_step(seen(stage, rest), reached, amounts, seen(stage, delta), only=int(j),
+                                        target=goal)
+                else:
+                    stage.add_step(seen(stage, own), reached, amounts, seen(stage, delta), only=int(j), target=goal)
+                pristine = False
                 for carrier in carriers:
                     carrier.carry(delta)
                 own += delta
@@ -268,3 +276,41 @@ def combine(rest: np.ndarray, stages: Sequence[Stage], levels: Sequence[np.ndarr
     for stage in finishers:
         stage.finish(out)
     return out
+
+
+def _parallel(stages: Sequence[Stage], levels: Sequence[np.ndarray], dc: float, rest: np.ndarray,
+              out: np.ndarray, delta: np.ndarray, seen, carriers: Sequence[Stage]) -> None:
+    """The paper's scheme, in place on ``out``: one schedule for every stage's controls at once
+    (columns are independent, so this is each stage's ``stage_schedule`` side by side), each
+    stage called for the steps its own controls take."""
+    values = np.concatenate(levels) if len(levels) > 1 else np.asarray(levels[0], dtype=np.float64)
+    marks = [stage.stepped for stage in stages]
+    if any(m is not None for m in marks):
+        stepped = np.concatenate([np.ones(len(lv), bool) if m is None else m for m, lv in zip(marks, levels)])
+        plan = schedule(np.where(stepped, values, 0.0), dc)
+        once = np.where(stepped, 0.0, values)
+        if once.any():
+            if not len(plan):
+                plan = np.zeros((1, len(values)))
+            plan[0] += once
+    else:
+        plan = schedule(values, dc)
+    if not len(plan):
+        return
+    # reached before each step: the increments summed in order, as the steps add them
+    reached = np.zeros_like(plan)
+    np.cumsum(plan[:-1], axis=0, out=reached[1:])
+    bounds = np.cumsum([0] + [len(lv) for lv in levels]).tolist()
+    moving = plan != 0.0
+    runs = [int(np.count_nonzero(moving[:, a:b].any(axis=1))) for a, b in zip(bounds[:-1], bounds[1:])]
+    for s in range(len(plan)):
+        delta.fill(0.0)
+        for stage, lv, a, b, run in zip(stages, levels, bounds[:-1], bounds[1:], runs):
+            if s < run:
+                step = stage.add_rest_step if s == 0 else stage.add_step
+                step(seen(stage, rest if s == 0 else out), reached[s, a:b], plan[s, a:b], seen(stage, delta),
+                     target=lv)
+        for stage in carriers:
+            stage.carry(delta)
+        out += delta
+

@@ -30,6 +30,7 @@ from __future__ import annotations
 import threading
 
 import numpy as np
+import scipy.sparse as sp
 
 from puppeteer.face.muscles import MuscleSet
 from puppeteer.face.solver import Stage
@@ -151,6 +152,28 @@ def muscle_table(muscles: MuscleSet) -> dict[str, np.ndarray]:
     return table
 
 
+def rest_field(muscles: MuscleSet, pv: np.ndarray, pm: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """(3, P) displacement of point pv[i] by muscle pm[i] per unit of contraction, at ``points``.
+
+    The formulas of the module docstring in float64, zero outside the zone. A step from the rest
+    positions is this field times the increments, since the positions it is evaluated at do not
+    depend on them: ``MuscleStage`` keeps it as one sparse matrix for the solve's first step.
+    """
+    to_v1 = muscles.v1[pm] - points[pv]
+    d2 = np.einsum("ij,ij->i", to_v1, to_v1)
+    dist = np.sqrt(d2)
+    axis = unit_axes(muscles)[pm]
+    along = -np.einsum("ij,ij->i", to_v1, axis)                # (v1 -> p) . (v1 -> v2) / |v1 v2|
+    omega, rs, rf = muscles.omega[pm], muscles.rs[pm], muscles.rf[pm]
+    inside = (d2 <= rf * rf) & (along * np.abs(along) >= np.cos(omega) ** 2 * d2) & (dist > 0.0)
+    safe = np.where(inside, dist, 1.0)
+    cos_a = np.clip(along / safe, -1.0, 1.0)
+    angular = cos_a * np.cos(np.arccos(cos_a) / omega * (np.pi / 2))
+    radial = np.cos(np.where(dist <= rs, (1.0 - dist / rs), (dist - rs) / (rf - rs)) * (np.pi / 2))
+    scale = np.where(inside, muscles.k[pm] * angular * radial / safe, 0.0)
+    return (to_v1 * scale[:, None]).T
+
+
 class PairBlock:
     """A set of (muscle, vertex) pairs laid out for the vectorised step, with its scratch buffers.
 
@@ -187,9 +210,6 @@ class PairBlock:
         self.vertices = row_vertex[order]              # one per row; a vertex may have several
         counts, first, chunk = row_count[order], row_first[order], chunk[order]
         self._extra = np.flatnonzero(chunk > 0)        # rows past their vertex's first
-        self._primary = np.flatnonzero(chunk == 0)
-        # the k-th rows of their vertices, k >= 1: each group scatters to distinct vertices
-        self._groups = [np.flatnonzero(chunk == k) for k in range(1, int(chunk.max()) + 1)]
         self.widths = [int(np.count_nonzero(counts > j)) for j in range(int(counts[0]))]
         self.offsets = np.concatenate([[0], np.cumsum(self.widths)]).astype(int).tolist()
         pair = np.concatenate([first[:n] + j for j, n in enumerate(self.widths)])
@@ -198,7 +218,10 @@ class PairBlock:
             setattr(self, name, table[name][muscle])
         self.k = table["k"][muscle]
         self.muscle_of = muscle
-        self.v1 = np.ascontiguousarray(table["v1"][muscle].T)
+        self.vertex_of = np.concatenate([self.vertices[:n] for n in self.widths]).astype(np.intp)
+        # the constants the in-zone pairs need, one row per pair: one gather compacts them all
+        self._inner = np.ascontiguousarray(np.stack([self.rs, self.nfin, self.fout, self.ang, self.k], axis=1))
+        self.v1 = np.ascontiguousarray(table["v1"][muscle].T.astype(F32))
         # _da[0] is p -> v1, rewritten every step; _da[1] the muscle axis, constant. One product
         # _da[0] * _da and two additions give D^2 and the axial projection together.
         self._da = np.empty((2, 3, self.size), F32)
@@ -206,12 +229,11 @@ class PairBlock:
         self._products = np.empty((2, 3, self.size), F32)
         self._sums = np.empty((2, self.size), F32)
         self._flat = (3 * self.vertices[None, :] + np.arange(3)[:, None]).astype(np.intp)  # (3, U)
-        self._flat_primary = np.ascontiguousarray(self._flat[:, self._primary])
-        self._flat_groups = [np.ascontiguousarray(self._flat[:, g]) for g in self._groups]
-        self._p = np.empty((3, len(self.vertices)))
-        self._f = [np.empty(self.size, F32) for _ in range(5)]
+        self._p64 = np.empty((3, len(self.vertices)))
+        self._p = np.empty((3, len(self.vertices)), F32)
+        self._f = [np.empty(self.size, F32) for _ in range(2)]
         self._m = [np.empty(self.size, bool) for _ in range(2)]
-        self._s = np.empty((3, len(self.vertices)), F32)
+        self._scratch = np.empty(14 * self.size, F32)
 
     def add_displacement(self, positions: np.ndarray, amounts: np.ndarray | float, delta: np.ndarray) -> None:
         """Add into ``delta`` (N, 3) the displacement for the increments ``amounts``.
@@ -226,12 +248,12 @@ class PairBlock:
             self._step(positions, amounts, delta)
 
     def _step(self, positions: np.ndarray, amounts: np.ndarray | float, delta: np.ndarray) -> None:
-        d, (t1, t2, t3, inv, w), (mask, m2) = self._da[0], self._f, self._m
-        p, widths, offsets = self._p, self.widths, self.offsets
-        positions.reshape(-1).take(self._flat, out=p)                       # (3, U) sorted vertices
-        for j, n in enumerate(widths):                                      # p -> v1, layer by layer
-            np.subtract(self.v1[:, offsets[j]:offsets[j + 1]], p[:, :n], out=d[:, offsets[j]:offsets[j + 1]],
-                        casting="same_kind")
+        d, (t1, t2), (mask, m2) = self._da[0], self._f, self._m
+        p, v1, offsets = self._p, self.v1, self.offsets
+        positions.reshape(-1).take(self._flat, out=self._p64)               # (3, U) sorted vertices
+        np.copyto(p, self._p64, casting="same_kind")
+        for j, n in enumerate(self.widths):                                 # p -> v1, layer by layer
+            np.subtract(v1[:, offsets[j]:offsets[j + 1]], p[:, :n], out=d[:, offsets[j]:offsets[j + 1]])
         products, sums = self._products, self._sums
         np.multiply(d, self._da, out=products)
         np.add(products[:, 0], products[:, 1], out=sums)
@@ -245,40 +267,41 @@ class PairBlock:
         np.multiply(self.cos2, d2, out=t2)
         np.greater_equal(t1, t2, out=m2)
         mask &= m2
-        dist = np.sqrt(d2, out=d2)
-        np.add(dist, _TINY, out=inv)
+        inside = np.flatnonzero(mask)          # about a quarter of the candidates at a time:
+        n = len(inside)                        # the rest of the step runs over those alone
+        if not n:
+            return
+        buf = self._scratch
+        rs, nfin, fout, ang, k = self._inner.take(inside, axis=0, out=buf[:5 * n].reshape(n, 5)).T
+        dist = d2.take(inside, out=buf[5 * n:6 * n])
+        cos_a = dot.take(inside, out=buf[6 * n:7 * n])
+        np.sqrt(dist, out=dist)
+        inv = np.add(dist, _TINY, out=buf[7 * n:8 * n])
         np.divide(_ONE, inv, out=inv)
-        cos_a = np.multiply(dot, inv, out=dot)
-        np.clip(cos_a, -_ONE, _ONE, out=cos_a)
-        angular = np.arccos(cos_a, out=t1)                                  # alpha
-        angular *= self.ang
+        cos_a *= inv                                   # >= 0 in the zone; <= 1 up to rounding
+        np.minimum(cos_a, _ONE, out=cos_a)
+        angular = np.arccos(cos_a, out=buf[8 * n:9 * n])                    # alpha
+        angular *= ang
         np.cos(angular, out=angular)
         angular *= cos_a                                                    # A
-        x = np.subtract(dist, self.rs, out=t2)                              # R = cos(|t|) with t
-        np.multiply(x, self.fout, out=t3)                                   # the fall-off argument
-        np.multiply(x, self.nfin, out=x)                                    # of whichever side D
-        radial = np.maximum(x, t3, out=x)                                   # is on
+        x = np.subtract(dist, rs, out=buf[9 * n:10 * n])                    # R = cos(|t|) with t
+        t = np.multiply(x, fout, out=buf[10 * n:11 * n])                    # the fall-off argument
+        np.multiply(x, nfin, out=x)                                         # of whichever side D
+        radial = np.maximum(x, t, out=x)                                    # is on
         np.cos(radial, out=radial)
+        w = t
         if isinstance(amounts, np.ndarray):
-            np.multiply(amounts.astype(F32)[self.muscle_of], self.k, out=w)
+            np.multiply(k, amounts.astype(F32)[self.muscle_of[inside]], out=w)
         else:
-            np.multiply(self.k, F32(amounts), out=w)
+            np.multiply(k, F32(amounts), out=w)
         w *= angular
         w *= radial
         w *= inv
-        w *= mask
-        d *= w
-        s = self._s
-        np.copyto(s, d[:, : widths[0]])
-        for j in range(1, len(widths)):
-            s[:, : widths[j]] += d[:, offsets[j]:offsets[j + 1]]
-        flat = delta.reshape(-1)
-        if not len(self._extra):
-            flat[self._flat] += s
-            return
-        flat[self._flat_primary] += s[:, self._primary]
-        for rows, where in zip(self._groups, self._flat_groups):
-            flat[where] += s[:, rows]
+        moved = d.take(inside, axis=1, out=buf[11 * n:14 * n].reshape(3, n))
+        moved *= w
+        vertex = self.vertex_of[inside]
+        for c in range(3):                                                  # summed per vertex
+            delta[:, c] += np.bincount(vertex, weights=moved[c], minlength=len(delta))
 
 
 class MuscleStage(Stage):
@@ -297,6 +320,12 @@ class MuscleStage(Stage):
                                                              distance_cut, aux_regions, skip)
         self._table = muscle_table(muscles)
         self.full = PairBlock(self._table, self.pv, self.pm)
+        self._rest = vertices
+        field = rest_field(muscles, self.pv, self.pm, np.asarray(vertices, dtype=np.float64))
+        used = np.flatnonzero(np.any(field != 0.0, axis=0))
+        rows = (3 * self.pv[used][None, :] + np.arange(3)[:, None]).ravel()
+        self._at_rest = sp.csr_matrix((field[:, used].ravel(), (rows, np.tile(self.pm[used], 3))),
+                                      shape=(3 * len(vertices), len(muscles)))
         self._blocks: dict[bytes, PairBlock] = {}
         self._blocks_lock = threading.Lock()
 
@@ -321,6 +350,19 @@ class MuscleStage(Stage):
                     self._blocks.clear()
                 self._blocks[key] = found
         return found
+
+    def add_rest_step(self, rest: np.ndarray, done: np.ndarray, amounts: np.ndarray, delta: np.ndarray,
+                      only: int | None = None, target: np.ndarray | None = None) -> None:
+        """A step from the rest positions the stage was built on: the rest field times the
+        increments, one sparse product (the zone tests and fall-offs at rest are rig data)."""
+        if rest is not self._rest and not (rest.shape == self._rest.shape and np.array_equal(rest, self._rest)):
+            self.add_step(rest, done, amounts, delta, only, target)
+            return
+        if only is not None:
+            one = np.zeros(len(amounts))
+            one[only] = amounts[only]
+            amounts = one
+        delta.reshape(-1)[...] += self._at_rest @ amounts
 
     def add_displacement(self, positions: np.ndarray, amounts: np.ndarray, delta: np.ndarray,
                          only: int | None = None) -> None:
