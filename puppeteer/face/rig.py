@@ -136,12 +136,12 @@ class FaceRig:
                 raise UserError(f"levels must be numbers, got {state!r}") from None
             if values.shape != (len(self.controls),):
                 raise UserError(f"expected {len(self.controls)} levels (one per control), got shape {values.shape}")
-        if not np.all(np.isfinite(values)):
-            i = int(np.flatnonzero(~np.isfinite(values))[0])
-            raise UserError(f"level {float(values[i])} for {self.controls[i]} is not a number")
-        bad = ~((values >= self.low) & (values <= self.high))
-        if bad.any():
-            i = int(np.flatnonzero(bad)[0])
+        good = (values >= self.low) & (values <= self.high)     # False for NaN too: one test per frame
+        if not good.all():
+            if not np.all(np.isfinite(values)):
+                i = int(np.flatnonzero(~np.isfinite(values))[0])
+                raise UserError(f"level {float(values[i])} for {self.controls[i]} is not a number")
+            i = int(np.flatnonzero(~good)[0])
             raise UserError(f"level {values[i]:g} for {self.controls[i]} is outside "
                             f"[{self.low[i]:g}, {self.high[i]:g}]")
         return values

@@ -57,10 +57,19 @@ closed-form function of its levels can then place it exactly in one step, and sa
 ``Stage.stepped`` (False for those controls): they then take their whole level in the run's
 first step instead of ceil(level / dc) steps, which spares the loop its empty steps. The default
 ``add_step`` ignores ``done`` and ``target`` and calls ``add_displacement``.
+
+A third hook, ``Stage.add_rest_step``, is called instead of ``add_step`` for the steps that
+``combine`` knows start from the rest positions (the parallel scheme's first step, the first of
+every control in the sum scheme, the very first of the sequential one), with the solve's own rest
+array: a stage whose step there is linear in its increments may keep it precomputed (the vector
+muscles do; the default calls ``add_step``). The parallel scheme makes one schedule for every
+stage's controls at once; the columns are independent, so it is each stage's schedule side by
+side, and a stage is called for the steps its own controls take.
 """
 
 from __future__ import annotations
 
+import itertools
 import math
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
@@ -300,9 +309,10 @@ def _parallel(stages: Sequence[Stage], levels: Sequence[np.ndarray], dc: float, 
     # reached before each step: the increments summed in order, as the steps add them
     reached = np.zeros_like(plan)
     np.cumsum(plan[:-1], axis=0, out=reached[1:])
-    bounds = np.cumsum([0] + [len(lv) for lv in levels]).tolist()
-    moving = plan != 0.0
-    runs = [int(np.count_nonzero(moving[:, a:b].any(axis=1))) for a, b in zip(bounds[:-1], bounds[1:])]
+    bounds = list(itertools.accumulate((len(lv) for lv in levels), initial=0))
+    # steps each stage takes: its controls' nonzero increments come first, then zeros
+    steps = np.count_nonzero(plan, axis=0)
+    runs = [int(steps[a:b].max()) if b > a else 0 for a, b in zip(bounds[:-1], bounds[1:])]
     for s in range(len(plan)):
         delta.fill(0.0)
         for stage, lv, a, b, run in zip(stages, levels, bounds[:-1], bounds[1:], runs):

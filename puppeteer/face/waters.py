@@ -16,13 +16,21 @@ shape near the axis and reaches zero, with a finite slope, exactly at the edge.
 Speed (paper 5): the cut-off (a muscle only meets vertices of its flagged regions, which are
 contiguous index ranges) and a safe distance cut are applied once, when the stage is built
 (``candidate_pairs``). The surviving (muscle, vertex) pairs are stored as flat per-pair arrays of
-the constants a step needs, layered so that summing per vertex is a few slice additions
-(``PairBlock``). A step is one gather of positions, a fixed sequence of about fifty array
-operations over all pairs at once (zone test with squared lengths and no division, then the
-fall-off factors), the per-vertex sums and one scatter: no Python loop per muscle or per vertex.
-The fall-off factors are computed in float32 (float32 trigonometry is SIMD in numpy and about
-fifteen times faster than float64); positions and p -> v1 are formed in float64, and the result
-agrees with the float64 reference to well under 1e-5 cm.
+the constants a step needs, layered so that forming p -> v1 is a few slice subtractions
+(``PairBlock``). A step runs the zone test (squared lengths, no division) over all candidate
+pairs at once; only about a quarter of them are inside a zone at any time (the distance cut is
+safe, so it is generous), so the fall-off factors, with their roots and trigonometry, run over
+those pairs alone, gathered by one index array, and are summed per vertex by ``bincount``. No
+Python loop per muscle or per vertex. The fall-off factors are computed in float32 (float32
+trigonometry is SIMD in numpy and about fifteen times faster than float64), and so is p -> v1,
+from positions rounded to float32 after the gather (under 1e-6 cm at a head's coordinates); the
+result agrees with the float64 reference to well under 1e-5 cm.
+
+The solve's first step starts from the rest positions, whatever the levels, so its zone tests
+and fall-offs are rig data: the displacement per unit of each muscle's contraction at rest is
+kept as one sparse matrix (``rest_field``), and that step is one sparse product in float64
+(``MuscleStage.add_rest_step``). With the paper's dc = 0.2 a face at levels up to 0.2 is solved
+by that product alone, and a face at 0.5 takes one product and two full steps instead of three.
 """
 
 from __future__ import annotations
@@ -180,16 +188,18 @@ class PairBlock:
     Layout: the U vertices that have pairs are sorted by how many they have, most first (then by
     index); layer j holds the j-th muscle of every vertex with more than j, so layer j covers the
     first n_j sorted vertices (n_0 >= n_1 >= ...). The layers are stored one after another in
-    flat (P,) arrays of per-pair constants, so every operation of a step runs over exactly the P
-    pairs with no padding; a step gathers the U positions once, and both forming p -> v1 and
-    summing per vertex are one slice operation per layer. Buffers are allocated once; a lock
-    makes concurrent solves of one rig safe. ``pv``, ``pm`` must be sorted by vertex, then muscle.
+    flat (P,) arrays of per-pair constants, so the zone test runs over exactly the P pairs with
+    no padding; a step gathers the U positions once and forms p -> v1 with one slice operation
+    per layer. The pairs inside a zone are then compacted (one ``take`` of a (P, 5) table of the
+    constants the fall-off needs) and their displacements summed per vertex with ``bincount``.
+    Buffers are allocated once; a lock makes concurrent solves of one rig safe. ``pv``, ``pm``
+    must be sorted by vertex, then muscle.
 
     A few points with far more pairs than the rest (the lips' control points on the midline,
     which both sides' muscles reach) would add layers of a handful of pairs each, and every
-    layer costs two array operations per step. So a vertex's pairs are cut into rows of at most
-    ``cap`` (default: what 98% of the vertices need) and the rows are layered as above; the
-    rows past a vertex's first are summed into it with small scatters of their own.
+    layer costs an array operation per step. So a vertex's pairs are cut into rows of at most
+    ``cap`` (default: what 98% of the vertices need) and the rows are layered as above; the sum
+    per vertex gathers a vertex's rows together again.
     """
 
     def __init__(self, table: dict[str, np.ndarray], pv: np.ndarray, pm: np.ndarray,

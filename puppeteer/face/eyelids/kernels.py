@@ -125,6 +125,26 @@ class SqueezeZone:
         self._m = np.empty((3, n))
         self._b = [np.empty(n) for _ in range(3)]
 
+    def rest(self, points: np.ndarray) -> None:
+        """Keep the motion per unit of squeeze at ``points`` (3N,), the rest positions: a step
+        from there is that field times the increments (``at_rest``)."""
+        self._rest_xyz = points.take(self.flat)
+        unit = np.zeros_like(points)
+        self(points, np.ones(2), unit)
+        self._rest_field = unit.take(self.flat)
+        self._scaled = np.empty_like(self._rest_field)
+
+    def at_rest(self, points: np.ndarray, amounts: np.ndarray, flat: np.ndarray) -> None:
+        """As a call, for a step from the rest positions given to ``rest`` (checked on the zone's
+        vertices, the only ones the motion depends on; otherwise the full evaluation)."""
+        if not len(self.vertices):
+            return
+        if not np.array_equal(points.take(self.flat), self._rest_xyz):
+            self(points, amounts, flat)
+            return
+        np.multiply(self._rest_field, amounts.take(self.eye), out=self._scaled)
+        flat[self.flat] += self._scaled
+
     def __call__(self, points: np.ndarray, amounts: np.ndarray, flat: np.ndarray) -> None:
         """Add to ``flat`` the sphincter motion at ``points`` for increments ``amounts`` (2,) per eye."""
         if not len(self.vertices):
@@ -182,7 +202,9 @@ class EyeballGuard:
         ahead = points.take(self.flat, out=self._p)
         ahead += flat.take(self.flat, out=self._d)
         ahead -= self.centres
-        np.einsum("ij,ij->j", ahead, ahead, out=self._r2)
+        r2 = np.multiply(ahead[0], ahead[0], out=self._r2)       # three products beat einsum here
+        r2 += ahead[1] * ahead[1]
+        r2 += ahead[2] * ahead[2]
         inside = self._r2 < self.radius * self.radius
         if inside.any():
             push = ahead[:, inside] * (self.radius / np.sqrt(self._r2[inside]) - 1.0)

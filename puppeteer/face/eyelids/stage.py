@@ -136,6 +136,7 @@ class EyelidStage(Stage):
             skin, se, np.array([z.centre for z in zs]).reshape(-1, 2), 0.5 * (inv_lat + inv_med),
             np.array([z.side for z in zs]) * 0.5 * (inv_lat - inv_med), np.array([1.0 / z.vertical for z in zs]),
             np.array([z.inner for z in zs]), np.array([z.gain for z in zs]), np.array([z.bulge for z in zs]))
+        self.zone_kernel.rest(np.ascontiguousarray(mesh.vertices, dtype=np.float64).reshape(-1))
         self.vertices = np.union1d(lid, zone_idx)
         squeeze_reach = np.zeros(n)                   # how far the sphincter can move each vertex
         squeeze_reach[skin] = max(z.gain * z.longest + z.bulge for z in self.zones)
@@ -231,6 +232,15 @@ class EyelidStage(Stage):
         Only the squeeze moves a vertex nearer an eyeball and nothing else moves these vertices
         afterwards, so guarding once, after its last increment, keeps the final face outside.
         """
+        self._step(positions, done, amounts, delta, target, self.zone_kernel)
+
+    def add_rest_step(self, rest: np.ndarray, done: np.ndarray, amounts: np.ndarray, delta: np.ndarray,
+                      only: int | None = None, target: np.ndarray | None = None) -> None:
+        """As ``add_step``, with the squeeze of the skin around the lids taken from its field at
+        rest (linear in the increments there)."""
+        self._step(rest, done, amounts, delta, target, self.zone_kernel.at_rest)
+
+    def _step(self, positions, done, amounts, delta, target, squeeze) -> None:
         steps = amounts.tolist()
         if not any(steps):
             return
@@ -243,7 +253,7 @@ class EyelidStage(Stage):
                 self.lid_kernel(self._pose(done), self._pose(np.asarray(target, dtype=np.float64)), flat)
             if squeezing:
                 points = positions.reshape(-1)
-                self.zone_kernel(points, amounts[SQUEEZE:SQUEEZE + 2], flat)
+                squeeze(points, amounts[SQUEEZE:SQUEEZE + 2], flat)
                 if target is None or self._squeeze_ends(done, steps, target):
                     self.guard_kernel(points, flat)
 
