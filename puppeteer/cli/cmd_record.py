@@ -10,6 +10,7 @@ reported in one line and recording carries on in memory until it can write again
 from __future__ import annotations
 
 import argparse
+import math
 import signal
 import sys
 from pathlib import Path
@@ -92,7 +93,8 @@ def run(args: argparse.Namespace) -> int:
     def progress(frames: int, t: float) -> None:
         if not args.quiet:
             w = recorder.writer
-            disk = f"{w.durable_time:.2f}" if w and w.durable_time is not None else "0.00"
+            # rounded down: the line never claims a frame that is not yet durable
+            disk = f"{math.floor(w.durable_time * 100) / 100:.2f}" if w and w.durable_time is not None else "0.00"
             print(f"{t:7.2f} s  {frames} frames  {w.events if w else 0} events  on disk up to {disk} s",
                   flush=True)
 
