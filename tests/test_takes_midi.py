@@ -100,7 +100,12 @@ def test_a_mid_through_the_mapping_engine_gives_the_face_of_the_original_events(
     from_file = take_from_events(read_midi(tmp_path / "t.mid"), [MAPPING], fps=60)
     direct = remap(recorded, [MAPPING], fps=60)
     n = min(from_file.n_frames, direct.n_frames)
-    assert np.abs(from_file.values[:n] - direct.values[:n]).max() < 2e-3   # event times within a tick
+    # event times come back within a tick (0.5 ms): an event that close to a frame boundary may
+    # land in the neighbouring frame, so each frame must match the direct one at most a frame away
+    a, b = from_file.values[1:n - 1], direct.values[:n]
+    near = np.min([np.abs(a - b[k:k + n - 2]) for k in range(3)], axis=0)
+    assert near.max() < 2e-3
+    assert np.mean(np.abs(a - b[1:n - 1]) < 2e-3) > 0.95                 # and almost always in it
     moved = np.ptp(direct.values, axis=0) > 0
     assert moved.sum() >= 3                                               # the performance moves the face
 
