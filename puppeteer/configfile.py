@@ -388,6 +388,8 @@ class Table:
 
     def table(self, key: str, default: Any = _MISSING) -> "Table":
         """The sub-table ``key`` (an empty one when absent and ``default`` is ``{}``)."""
+        if key not in self.data and default is _MISSING:
+            raise self.error(None, f"missing table [{dotted(self.keypath + (key,))}]")
         value = self.typed(key, dict, f"a table [{dotted(self.keypath + (key,))}]", default)
         return Table(self.doc, self.keypath + (key,), value)
 

@@ -130,7 +130,7 @@ def test_a_bad_timing_file_is_one_user_error(tmp_path):
     path = tmp_path / "blink.toml"
     path.write_text('rate = 17.0\nmin_interval = 0.8\ninterval_shape = 2.0\nclose = [0.2, 0.1]\n'
                     'hold = [0.0, 0.03]\nopen = [0.15, 0.25]\n')
-    with pytest.raises(UserError, match="close must be"):
+    with pytest.raises(UserError, match=r"blink.toml:4:1: close: .*low <= high"):
         load_timing(path)
     path.write_text('rate = 17.0\nmin_interval = 0.1\ninterval_shape = 2.0\nclose = [0.1, 0.15]\n'
                     'hold = [0.0, 0.03]\nopen = [0.15, 0.25]\n')

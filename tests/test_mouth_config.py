@@ -25,11 +25,11 @@ def test_default_config_parses_with_a_realistic_jaw():
 
 
 @pytest.mark.parametrize("section, key, value, words", [
-    ("lips", "grid", [24], "grid must be a list of two numbers"),
+    ("lips", "grid", [24], "expected a list of 2 numbers"),
     ("lips", "grid", [24.5, 6], "whole numbers"),
-    ("lips", "reach", "far", "reach must be a number"),
-    ("jaw", "max_angle_deg", 80, "max_angle_deg = 80 is outside"),
-    ("jaw", "corner_share", True, "corner_share must be a number"),
+    ("lips", "reach", "far", "expected a number, got 'far' (a string)"),
+    ("jaw", "max_angle_deg", 80, "80 is outside [0, 45]"),
+    ("jaw", "corner_share", True, "expected a number, got True (a boolean)"),
     ("orbicularis_oris", "skin_fade", [1.0, 0.5], "skin_fade must rise"),
 ])
 def test_bad_values_name_section_and_key(section, key, value, words):
@@ -38,13 +38,13 @@ def test_bad_values_name_section_and_key(section, key, value, words):
     with pytest.raises(UserError) as info:
         mouth_config.parse(doc, "mouth.toml")
     message = str(info.value)
-    assert words in message and f"[{section}]" in message and "\n" not in message
+    assert words in message and f"{section}.{key}:" in message and "\n" not in message
 
 
 def test_missing_section_and_broken_file(tmp_path):
     doc = default_doc()
     del doc["jaw"]
-    with pytest.raises(UserError, match=r"missing section \[jaw\]"):
+    with pytest.raises(UserError, match=r"missing table \[jaw\]"):
         mouth_config.parse(doc)
     bad = tmp_path / "mouth.toml"
     bad.write_text("[lips\n")

@@ -30,14 +30,13 @@ same clock.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 
 import numpy as np
 
-from puppeteer import resources
+from puppeteer import configfile, resources
 from puppeteer.errors import UserError, unknown_name
 from puppeteer.face.controls import FaceState
 
@@ -60,32 +59,28 @@ class BlinkTiming:
         return 60.0 / self.rate
 
 
-def _range(value, key: str, where: str) -> tuple[float, float]:
-    ok = (isinstance(value, list) and len(value) == 2
-          and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
-          and 0.0 <= value[0] <= value[1] <= 5.0)
-    if not ok:
-        raise UserError(f"{where}: {key} must be [low, high] seconds with 0 <= low <= high <= 5, got {value!r}")
-    return float(value[0]), float(value[1])
+NUMBERS = (("rate", 0.5, 120.0), ("min_interval", 0.0, 60.0), ("interval_shape", 0.2, 100.0))
+RANGES = ("close", "hold", "open")
+
+
+def _range(table: configfile.Table, key: str) -> tuple[float, float]:
+    low, high = table.numbers(key, 2, 0.0, 5.0)
+    if not low <= high:
+        raise table.error(key, f"expected [low, high] seconds with low <= high, got {[low, high]}")
+    return low, high
 
 
 def load_timing(path: Path | None = None) -> BlinkTiming:
     """Read and check a blink.toml (default: configs/face/blink.toml)."""
     path = resources.config_path("face", "blink.toml") if path is None else Path(path)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (OSError, tomllib.TOMLDecodeError) as exc:
-        raise UserError(f"{path}: {exc}") from None
-    numbers = {}
-    for key, low, high in (("rate", 0.5, 120.0), ("min_interval", 0.0, 60.0), ("interval_shape", 0.2, 100.0)):
-        value = data.get(key)
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not low <= value <= high:
-            raise UserError(f"{path}: {key} must be a number in [{low:g}, {high:g}], got {value!r}")
-        numbers[key] = float(value)
-    timing = BlinkTiming(**numbers, **{k: _range(data.get(k), k, str(path)) for k in ("close", "hold", "open")})
+    doc = configfile.read(path, "blink file")
+    top = doc.root
+    top.check_keys([k for k, _, _ in NUMBERS] + list(RANGES), required=[k for k, _, _ in NUMBERS] + list(RANGES))
+    numbers = {key: top.number(key, low, high) for key, low, high in NUMBERS}
+    timing = BlinkTiming(**numbers, **{k: _range(top, k) for k in RANGES})
     longest = timing.close[1] + timing.hold[1] + timing.open[1]
     if not longest < timing.min_interval < timing.mean_interval:
-        raise UserError(f"{path}: need the longest blink ({longest:g} s) < min_interval "
+        raise doc.error(("min_interval",), f"need the longest blink ({longest:g} s) < min_interval "
                         f"({timing.min_interval:g} s) < 60 / rate ({timing.mean_interval:g} s)")
     return timing
 

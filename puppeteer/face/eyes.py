@@ -20,14 +20,13 @@ Two ways to aim, both independent of the muscles:
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 
 import numpy as np
 
-from puppeteer import resources
+from puppeteer import configfile, resources
 from puppeteer.errors import UserError, unknown_name
 
 SIDES = ("right", "left")
@@ -120,48 +119,44 @@ class EyeConfig:
         return self.irises[name]
 
 
-def _number(table: dict, key: str, where: str, positive: bool = True) -> float:
-    value = table.get(key)
-    if not isinstance(value, (int, float)) or isinstance(value, bool) or (positive and not value > 0):
-        raise UserError(f"{where}: {key} must be a {'positive ' if positive else ''}number, got {value!r}")
-    return float(value)
-
-
-def _colour(value, where: str) -> tuple[float, float, float]:
-    if (not isinstance(value, list) or len(value) != 3
-            or not all(isinstance(c, (int, float)) and 0.0 <= c <= 1.0 for c in value)):
-        raise UserError(f"{where} must be three numbers in 0..1, got {value!r}")
-    return tuple(float(c) for c in value)
+SIZES = ("radius", "iris_radius", "pupil_radius")
+AXES = ("yaw", "up", "down")
+IRIS = ("pupil_side", "outer", "limbus")
 
 
 def load_config(path: Path | None = None) -> EyeConfig:
     """Read and check an eyes.toml (default: configs/face/eyes.toml)."""
     path = resources.config_path("face", "eyes.toml") if path is None else Path(path)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (OSError, tomllib.TOMLDecodeError) as exc:
-        raise UserError(f"{path}: {exc}") from None
-    ball = data.get("eyeball", {})
-    sizes = {k: _number(ball, k, f"{path} [eyeball]") for k in ("radius", "iris_radius", "pupil_radius")}
+    doc = configfile.read(path, "eyes file")
+    top = doc.root
+    top.check_keys(("eyeball", "range", "iris"), required=("eyeball", "range", "iris"))
+    ball = top.table("eyeball")
+    ball.check_keys(SIZES, required=SIZES)
+    sizes = {k: ball.number(k, above=0.0) for k in SIZES}
     if not sizes["pupil_radius"] < sizes["iris_radius"] < sizes["radius"]:
-        raise UserError(f"{path} [eyeball]: need pupil_radius < iris_radius < radius, got {sizes}")
-    base = data.get("range", {})
+        raise ball.error(None, f"need pupil_radius < iris_radius < radius, got {sizes}")
+    base = top.table("range")
+    base.check_keys(AXES + SIDES)
     ranges = {}
     for side in SIDES:
-        table = {**{k: v for k, v in base.items() if not isinstance(v, dict)}, **base.get(side, {})}
-        where = f"{path} [range{'.' + side if side in base else ''}]"
-        ranges[side] = RotationRange(*(_number(table, k, where) for k in ("yaw", "up", "down")))
-        if max(ranges[side].yaw, ranges[side].up, ranges[side].down) >= 90.0:
-            raise UserError(f"{where}: half-axes must be below 90 degrees, got {ranges[side]}")
-    iris = data.get("iris", {})
-    irises = {name: IrisColour(*(_colour(c.get(k), f"{path} [iris.colours.{name}] {k}")
-                                 for k in ("pupil_side", "outer", "limbus")))
-              for name, c in iris.get("colours", {}).items()}
+        own = base.table(side, {})
+        own.check_keys(AXES)
+        axes = []
+        for k in AXES:
+            table = own if k in own else base
+            axes.append(table.number(k, high=90.0, above=0.0))
+            if axes[-1] >= 90.0:
+                raise table.error(k, f"half-axes must be below 90 degrees, got {axes[-1]:g}")
+        ranges[side] = RotationRange(*axes)
+    iris = top.table("iris")
+    iris.check_keys(("default", "colours"), required=("colours",))
+    irises = {}
+    for name, colour in iris.table("colours").tables():
+        colour.check_keys(IRIS, required=IRIS)
+        irises[name] = IrisColour(*(colour.numbers(k, 3, 0.0, 1.0) for k in IRIS))
     if not irises:
-        raise UserError(f"{path}: no [iris.colours.<name>] tables")
-    default = iris.get("default", next(iter(irises)))
-    if default not in irises:
-        raise unknown_name(f"default iris colour in {path}", str(default), irises)
+        raise iris.error("colours", "no [iris.colours.<name>] tables")
+    default = iris.string("default", next(iter(irises)), choices=irises, kind="default iris colour")
     return EyeConfig(ranges=ranges, irises=irises, default_iris=default, **sizes)
 
 

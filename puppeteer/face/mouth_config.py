@@ -8,13 +8,11 @@ inside a stage.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 
-from puppeteer import resources
-from puppeteer.errors import UserError
+from puppeteer import configfile, resources
 
 
 @dataclass(frozen=True)
@@ -54,57 +52,40 @@ class MouthConfig:
     oris: OrisParams
 
 
-def _number(table: dict, key: str, where: str, low: float = -math.inf, high: float = math.inf) -> float:
-    value = table.get(key)
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise UserError(f"{where}: {key} must be a number, got {value!r}")
-    if not low <= value <= high:
-        raise UserError(f"{where}: {key} = {value} is outside [{low:g}, {high:g}]")
-    return float(value)
+KEYS = {"lips": ("grid", "reach", "gamma", "middle_density", "smoothing", "seam_weight"),
+        "jaw": ("max_angle_deg", "glide", "corner_share", "cheek_band", "neck_band", "lip_reach"),
+        "orbicularis_oris": ("narrow", "opening", "thicken", "protrude", "evert_deg", "skin_fade")}
 
 
-def _pair(table: dict, key: str, where: str, low: float = 0.0) -> tuple[float, float]:
-    value = table.get(key)
-    if not isinstance(value, list) or len(value) != 2:
-        raise UserError(f"{where}: {key} must be a list of two numbers, got {value!r}")
-    return tuple(_number({key: v}, key, where, low) for v in value)  # type: ignore[return-value]
-
-
-def parse(doc: dict, source: str = "mouth.toml") -> MouthConfig:
-    """A MouthConfig from the parsed file; UserError naming the section and key when wrong."""
-    try:
-        lips, jaw, oris = doc["lips"], doc["jaw"], doc["orbicularis_oris"]
-    except KeyError as exc:
-        raise UserError(f"{source}: missing section [{exc.args[0]}]") from None
-    w = f"{source} [lips]"
-    grid = _pair(lips, "grid", w, 4)
+def parse(doc: configfile.Document | dict, source: str = "mouth.toml") -> MouthConfig:
+    """A MouthConfig from the parsed file; a ConfigError naming the file, table and key when wrong."""
+    if isinstance(doc, dict):
+        doc = configfile.Document(Path(source), "", doc, "mouth file")
+    top = doc.root
+    top.check_keys(KEYS, kind="table")
+    lips, jaw, oris = (top.table(name) for name in KEYS)
+    for table, name in ((lips, "lips"), (jaw, "jaw"), (oris, "orbicularis_oris")):
+        table.check_keys(KEYS[name], required=KEYS[name])
+    grid = lips.numbers("grid", 2, 4.0)
     if any(g != int(g) for g in grid):
-        raise UserError(f"{w}: grid must be two whole numbers, got {lips['grid']!r}")
-    lip = LipParams((int(grid[0]), int(grid[1])), _number(lips, "reach", w, 1.01, 5.0),
-                    _number(lips, "gamma", w, 0.3, 3.0), _number(lips, "middle_density", w, 0.0, 0.95),
-                    _number(lips, "smoothing", w, 0.0),
-                    _number(lips, "seam_weight", w, 0.0))
-    w = f"{source} [jaw]"
-    jw = JawParams(math.radians(_number(jaw, "max_angle_deg", w, 0.0, 45.0)),
-                   _number(jaw, "glide", w, 0.0, 3.0), _number(jaw, "corner_share", w, 0.0, 1.0), _number(jaw, "cheek_band", w, 0.1),
-                   _number(jaw, "neck_band", w, 0.1), _number(jaw, "lip_reach", w, 1.0))
-    w = f"{source} [orbicularis_oris]"
-    fade = _pair(oris, "skin_fade", w)
+        raise lips.error("grid", f"expected two whole numbers, got {lips.data['grid']!r}")
+    lip = LipParams((int(grid[0]), int(grid[1])), lips.number("reach", 1.01, 5.0),
+                    lips.number("gamma", 0.3, 3.0), lips.number("middle_density", 0.0, 0.95),
+                    lips.number("smoothing", 0.0), lips.number("seam_weight", 0.0))
+    jw = JawParams(math.radians(jaw.number("max_angle_deg", 0.0, 45.0)),
+                   jaw.number("glide", 0.0, 3.0), jaw.number("corner_share", 0.0, 1.0),
+                   jaw.number("cheek_band", 0.1), jaw.number("neck_band", 0.1), jaw.number("lip_reach", 1.0))
+    fade = oris.numbers("skin_fade", 2, 0.0)
     if not fade[0] < fade[1]:
-        raise UserError(f"{w}: skin_fade must rise, got {oris['skin_fade']!r}")
-    oo = OrisParams(_number(oris, "narrow", w, 0.2, 1.0), _pair(oris, "opening", w),
-                    _number(oris, "thicken", w, 0.5, 3.0), _number(oris, "protrude", w, 0.0, 3.0),
-                    math.radians(_number(oris, "evert_deg", w, -60.0, 60.0)), fade)
+        raise oris.error("skin_fade", f"skin_fade must rise, got {oris.data['skin_fade']!r}")
+    oo = OrisParams(oris.number("narrow", 0.2, 1.0), oris.numbers("opening", 2, 0.0),
+                    oris.number("thicken", 0.5, 3.0), oris.number("protrude", 0.0, 3.0),
+                    math.radians(oris.number("evert_deg", -60.0, 60.0)), fade)
     return MouthConfig(lip, jw, oo)
 
 
 def load(path: Path) -> MouthConfig:
-    try:
-        with path.open("rb") as fh:
-            doc = tomllib.load(fh)
-    except tomllib.TOMLDecodeError as exc:
-        raise UserError(f"{path}: {exc}") from None
-    return parse(doc, str(path))
+    return parse(configfile.read(path, "mouth file"))
 
 
 @cache
