@@ -136,9 +136,9 @@ def test_not_a_table():
 
 
 def test_file_level_errors(tmp_path):
-    with pytest.raises(UserError, match="muscle file not found"):
+    with pytest.raises(UserError, match="cannot read muscle file"):
         load_muscles(tmp_path / "absent.toml")
-    with pytest.raises(UserError, match=r"muscles.toml: .*"):
+    with pytest.raises(UserError, match=r"muscles.toml:1:10: TOML syntax error"):
         load_muscles(write(tmp_path, "[muscle.a\n"))
     with pytest.raises(UserError, match="no \\[muscle.<name>\\] tables"):
         load_muscles(write(tmp_path, "title = 'x'\n"))
@@ -149,5 +149,5 @@ def test_placeholder_entry_reports_first_missing_key(tmp_path):
     path = write(tmp_path, "[muscle.frontalis_inner_right]\n")
     with pytest.raises(UserError) as info:
         load_muscles(path)
-    assert str(info.value) == (f"{path}: muscle frontalis_inner_right: missing key 'attachment' "
+    assert str(info.value) == (f"{path}:1:1: muscle.frontalis_inner_right: missing key 'attachment' "
                                "(required: attachment, insertion, zone_angle, rs, rf, k, regions, au)")

@@ -31,7 +31,6 @@ from __future__ import annotations
 
 import math
 import re
-import tomllib
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
@@ -39,7 +38,7 @@ from typing import Any
 
 import numpy as np
 
-from puppeteer import resources
+from puppeteer import configfile, resources
 from puppeteer.errors import UserError, closest, unknown_name
 from puppeteer.face.mesh import REGION_NUMBER, REGIONS
 
@@ -123,39 +122,42 @@ class MuscleSet:
         return out
 
 
-def _fail(source: str, muscle: str, message: str) -> UserError:
+def _fail(source, muscle: str, message: str, key: str | None = None) -> UserError:
+    """``source`` is a label (``FILE: muscle NAME: ...``) or the file's Document (with positions)."""
+    if isinstance(source, configfile.Document):
+        return source.error(("muscle", muscle) + ((key,) if key else ()), message)
     return UserError(f"{source}: muscle {muscle}: {message}")
 
 
 def _number(source: str, muscle: str, key: str, value: Any) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise _fail(source, muscle, f"{key} must be a finite number, got {value!r}")
+        raise _fail(source, muscle, f"{key} must be a finite number, got {value!r}", key)
     return float(value)
 
 
 def _point(source: str, muscle: str, key: str, value: Any) -> list[float]:
     if not isinstance(value, list) or len(value) != 3:
-        raise _fail(source, muscle, f"{key} must be a list of three numbers [x, y, z] in cm, got {value!r}")
+        raise _fail(source, muscle, f"{key} must be a list of three numbers [x, y, z] in cm, got {value!r}", key)
     return [_number(source, muscle, key, v) for v in value]
 
 
 def _strings(source: str, muscle: str, key: str, value: Any) -> list[str]:
     if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
-        raise _fail(source, muscle, f"{key} must be a list of strings, got {value!r}")
+        raise _fail(source, muscle, f"{key} must be a list of strings, got {value!r}", key)
     return value
 
 
 def _regions(source: str, muscle: str, value: Any) -> np.ndarray:
     names = _strings(source, muscle, "regions", value)
     if not names:
-        raise _fail(source, muscle, f"regions is empty; valid: {', '.join(REGIONS.values())}")
+        raise _fail(source, muscle, f"regions is empty; valid: {', '.join(REGIONS.values())}", "regions")
     flags = np.zeros(N_REGIONS, dtype=bool)
     for region in names:
         if region not in REGION_NUMBER:
             near = closest(region, REGION_NUMBER)
             hint = f"; did you mean {', '.join(near)}?" if near else ""
             raise _fail(source, muscle, f"unknown region {region!r} in regions{hint} valid: "
-                                        f"{', '.join(REGIONS.values())}")
+                                        f"{', '.join(REGIONS.values())}", "regions")
         flags[REGION_NUMBER[region] - 1] = True
     return flags
 
@@ -168,51 +170,59 @@ def _one(source: str, name: str, entry: Any) -> dict[str, Any]:
         if key not in REQUIRED and key not in OPTIONAL:
             near = closest(key, REQUIRED + OPTIONAL)
             hint = f"; did you mean {', '.join(near)}?" if near else ""
-            raise _fail(source, name, f"unknown key {key!r}{hint} valid: {', '.join(REQUIRED + OPTIONAL)}")
+            raise _fail(source, name, f"unknown key {key!r}{hint} valid: {', '.join(REQUIRED + OPTIONAL)}", key)
     for key in REQUIRED:
         if key not in entry:
             raise _fail(source, name, f"missing key {key!r} (required: {', '.join(REQUIRED)})")
     v1 = _point(source, name, "attachment", entry["attachment"])
     v2 = _point(source, name, "insertion", entry["insertion"])
     if v1 == v2:
-        raise _fail(source, name, f"attachment and insertion are the same point {v1}; the muscle needs a direction")
+        raise _fail(source, name, f"attachment and insertion are the same point {v1}; the muscle needs a direction",
+                    "insertion")
     zone = _number(source, name, "zone_angle", entry["zone_angle"])
     if not 0.0 < zone <= 90.0:
-        raise _fail(source, name, f"zone_angle {zone:g} must be in (0, 90] degrees")
+        raise _fail(source, name, f"zone_angle {zone:g} must be in (0, 90] degrees", "zone_angle")
     rs = _number(source, name, "rs", entry["rs"])
     rf = _number(source, name, "rf", entry["rf"])
     if rs <= 0.0:
-        raise _fail(source, name, f"rs {rs:g} must be greater than 0")
+        raise _fail(source, name, f"rs {rs:g} must be greater than 0", "rs")
     if rs >= rf:
-        raise _fail(source, name, f"rs {rs:g} must be less than rf {rf:g}")
+        raise _fail(source, name, f"rs {rs:g} must be less than rf {rf:g}", "rs")
     k = _number(source, name, "k", entry["k"])
     if k < 0.0:
-        raise _fail(source, name, f"k {k:g} must be 0 or more (cm at full contraction)")
+        raise _fail(source, name, f"k {k:g} must be 0 or more (cm at full contraction)", "k")
     aus = _strings(source, name, "au", entry["au"])
     for au in aus:
         if not _AU.match(au):
-            raise _fail(source, name, f"au {au!r} is not a FACS action unit name like 'AU12'")
+            raise _fail(source, name, f"au {au!r} is not a FACS action unit name like 'AU12'", "au")
     doc = entry.get("doc", "")
     if not isinstance(doc, str):
-        raise _fail(source, name, f"doc must be a string, got {doc!r}")
+        raise _fail(source, name, f"doc must be a string, got {doc!r}", "doc")
     height = _number(source, name, "wrinkle_height", entry.get("wrinkle_height", 0.0))
     count = entry.get("wrinkle_count", 0)
     if "wrinkle_height" in entry or "wrinkle_count" in entry:
         if height < 0.0:
-            raise _fail(source, name, f"wrinkle_height {height:g} must be 0 or more (cm)")
+            raise _fail(source, name, f"wrinkle_height {height:g} must be 0 or more (cm)", "wrinkle_height")
         if isinstance(count, bool) or not isinstance(count, int) or count < 1:
-            raise _fail(source, name, f"wrinkle_count must be a whole number of at least 1, got {count!r}")
+            raise _fail(source, name, f"wrinkle_count must be a whole number of at least 1, got {count!r}", "wrinkle_count")
     return {"v1": v1, "v2": v2, "omega": math.radians(zone), "rs": rs, "rf": rf, "k": k,
             "regions": _regions(source, name, entry["regions"]), "au": tuple(aus), "doc": doc,
             "wrinkle_height": height, "wrinkle_count": int(count)}
 
 
-def muscles_from_dict(data: dict[str, Any], source: str = "<memory>") -> MuscleSet:
-    """Build a MuscleSet from the parsed TOML (``{"muscle": {name: table}}``)."""
+def muscles_from_dict(data: dict[str, Any], source: str = "<memory>", doc: configfile.Document | None = None
+                      ) -> MuscleSet:
+    """Build a MuscleSet from the parsed TOML (``{"muscle": {name: table}}``); with the file's
+    ``doc``, errors carry the line and column of the key."""
     table = data.get("muscle") if isinstance(data, dict) else None
     if not isinstance(table, dict):
+        if doc is not None:
+            raise doc.error(("muscle",), "no [muscle.<name>] tables found")
         raise UserError(f"{source}: no [muscle.<name>] tables found")
-    rows = [_one(source, name, entry) for name, entry in table.items()]
+    if doc is not None:
+        doc.root.check_keys(("muscle",), kind="table")
+    where = doc if doc is not None else source
+    rows = [_one(where, name, entry) for name, entry in table.items()]
     col = lambda key, dtype=np.float64: np.array([r[key] for r in rows], dtype=dtype)  # noqa: E731
     k = len(rows)
     return MuscleSet(
@@ -228,15 +238,8 @@ def muscles_from_dict(data: dict[str, Any], source: str = "<memory>") -> MuscleS
 
 def load_muscles(path: Path | str) -> MuscleSet:
     """Read and validate a muscles TOML file."""
-    path = Path(path)
-    try:
-        with path.open("rb") as fh:
-            data = tomllib.load(fh)
-    except FileNotFoundError:
-        raise UserError(f"{path}: muscle file not found") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise UserError(f"{path}: {exc}") from None
-    return muscles_from_dict(data, str(path))
+    doc = configfile.read(path, "muscle file", "it needs [muscle.<name>] tables")
+    return muscles_from_dict(doc.data, str(doc.path), doc)
 
 
 @cache
