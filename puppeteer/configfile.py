@@ -275,11 +275,12 @@ class Document:
     def root(self) -> "Table":
         return Table(self, (), self.data)
 
-    def error(self, keypath: Iterable, message: str) -> ConfigError:
-        """One line at ``keypath``'s position: ``FILE:LINE:COL: key.path: message``."""
+    def error(self, keypath: Iterable, message: str, named: bool = True) -> ConfigError:
+        """One line at ``keypath``'s position: ``FILE:LINE:COL: key.path: message`` (without the
+        key path when ``named`` is False: the message names the key itself)."""
         keypath = tuple(keypath)
         line, col = self.positions.of(keypath)
-        name = dotted(keypath)
+        name = dotted(keypath) if named else ""
         return ConfigError(self.path, f"{name}: {message}" if name else message, line, col)
 
     def line_of(self, keypath: Iterable) -> int:
@@ -322,8 +323,8 @@ class Table:
         allowed = list(allowed)
         for key in self.data:
             if key not in allowed:
-                bad = unknown_name(f"{kind} in {self.name}", key, allowed)
-                raise self.error(key, str(bad))
+                bad = str(unknown_name(kind, key, allowed)).replace(f"{key!r}", f"{key!r} in {self.name}", 1)
+                raise self.doc.error(self.keypath + (key,), bad, named=False)
         for key in required:
             if key not in self.data:
                 raise self.error(None, f"missing key {key!r} in {self.name} (required: {', '.join(required)})")

@@ -15,15 +15,14 @@ them ("AU12"), OpenFace's columns ("AU12_r", zero-padded "AU01_r") or a bare num
 
 from __future__ import annotations
 
-import math
 import re
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from puppeteer.errors import UserError, unknown_name
+from puppeteer import configfile
+from puppeteer.errors import unknown_name
 from puppeteer.face.controls import ControlSpace
 
 OPENFACE_MAX = 5.0
@@ -70,45 +69,35 @@ class ActionUnits:
         return {space.controls[i].name: float(row[i]) for i in np.flatnonzero(row)}
 
 
-def parse(data: dict, space: ControlSpace, source: str) -> ActionUnits:
-    """Validate the parsed TOML against ``space`` (UserError naming file, AU and key)."""
-    table = data.get("au") if isinstance(data, dict) else None
-    if not isinstance(table, dict) or not table:
-        raise UserError(f"{source}: no [au.<AUn>] tables found")
-    gains = np.zeros((len(table), len(space.controls)))
+def parse(data: configfile.Document | dict, space: ControlSpace, source: str = "<memory>") -> ActionUnits:
+    """Validate the parsed file against ``space`` (a ConfigError naming file, AU and key)."""
+    doc = data if isinstance(data, configfile.Document) else configfile.Document(Path(source), "", data)
+    if not isinstance(doc.data.get("au"), dict) or not doc.data["au"]:
+        raise doc.error(("au",), "no [au.<AUn>] tables found")
+    doc.root.check_keys(("au",), kind="table")
+    table = doc.root.table("au")
+    gains = np.zeros((len(table.data), len(space.controls)))
     titles = []
-    for row, (au, entry) in enumerate(table.items()):
-        where = f"{source}: [au.{au}]"
+    for row, au in enumerate(table.data):
         if canonical(au)[0] != au or not au.startswith("AU"):
-            raise UserError(f"{where}: name must be written AU<number>, e.g. AU12")
-        if not isinstance(entry, dict):
-            raise UserError(f"{where}: must be a table")
-        for key in entry:
-            if key not in KEYS:
-                raise UserError(f"{where}: unknown key {key!r}; valid: {', '.join(KEYS)}")
-        controls = entry.get("controls")
+            raise table.error(au, "name must be written AU<number>, e.g. AU12")
+        entry = table.table(au)
+        entry.check_keys(KEYS)
+        controls = entry.raw("controls", None)
         if not isinstance(controls, dict) or not controls:
-            raise UserError(f"{where}: controls must be a table {{control = gain, ...}}")
+            raise entry.error("controls", "controls must be a table {control = gain, ...}")
         for name, gain in controls.items():
             targets = space.sides(name)
             if not targets:
-                raise unknown_name(f"control in {where}", name, space.names)
-            if isinstance(gain, bool) or not isinstance(gain, (int, float)) or not (
-                    math.isfinite(gain) and 0.0 < gain <= 1.0):
-                raise UserError(f"{where}: gain {gain!r} for {name} must be a number in (0, 1]")
+                raise entry.table("controls").error(name, str(unknown_name("control", name, space.names)))
+            configfile.check_number(gain, 0.0, 1.0, 0.0, lambda m: entry.table("controls").error(
+                name, f"gain {gain!r} for {name} must be a number in (0, 1]"))
             for target in targets:
                 gains[row, space.index[target]] = gain
-        titles.append(str(entry.get("name", "")))
-    return ActionUnits(tuple(table), tuple(titles), gains)
+        titles.append(entry.string("name", ""))
+    return ActionUnits(tuple(table.data), tuple(titles), gains)
 
 
 def load(path: Path, space: ControlSpace) -> ActionUnits:
     """Read and validate an action-unit file."""
-    try:
-        with path.open("rb") as fh:
-            data = tomllib.load(fh)
-    except FileNotFoundError:
-        raise UserError(f"{path}: action-unit file not found") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise UserError(f"{path}: {exc}") from None
-    return parse(data, space, str(path))
+    return parse(configfile.read(path, "action-unit file", "it needs [au.<AUn>] tables"), space)

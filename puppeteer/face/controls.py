@@ -10,15 +10,14 @@ Keeping the vocabulary in one place is what lets a mapping file be checked befor
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
 
 import numpy as np
 
-from puppeteer import resources
-from puppeteer.errors import UserError, unknown_name
+from puppeteer import configfile, resources
+from puppeteer.errors import unknown_name
 
 
 @dataclass(frozen=True)
@@ -88,12 +87,29 @@ class ControlSpace:
         return target
 
 
-def _load_toml(path: Path) -> dict:
-    try:
-        with path.open("rb") as fh:
-            return tomllib.load(fh)
-    except tomllib.TOMLDecodeError as exc:
-        raise UserError(f"{path}: {exc}") from None
+CONTROL_KEYS = ("kind", "low", "high", "rest", "doc")
+
+
+def load_controls(path: Path) -> tuple[Control, ...]:
+    """The [control.<name>] tables of a controls.toml (the controls that are not vector muscles)."""
+    doc = configfile.read(path, "controls file", "it needs [control.<name>] tables")
+    doc.root.check_keys(("control",), required=("control",), kind="table")
+    out = []
+    for name, c in doc.root.table("control").tables():
+        c.check_keys(CONTROL_KEYS, required=("kind",))
+        low, high = c.number("low", default=0.0), c.number("high", default=1.0)
+        if not low < high:
+            raise c.error("high", f"high {high:g} must be above low {low:g}")
+        out.append(Control(name, c.string("kind"), low, high, c.number("rest", low, high, default=0.0),
+                           c.string("doc", "")))
+    return tuple(out)
+
+
+def _names(path: Path, table: str) -> tuple[str, ...]:
+    """The names of the [<table>.<name>] tables of a file (expressions, action units), if it exists."""
+    if not path.exists():
+        return ()
+    return tuple(name for name, _ in configfile.read(path).root.table(table, {}).tables())
 
 
 @cache
@@ -104,16 +120,16 @@ def default_space() -> ControlSpace:
 
 def load_space(configs: Path) -> ControlSpace:
     """Build the control space from a configs folder."""
-    muscles = _load_toml(configs / "face" / "muscles.toml")
-    others = _load_toml(configs / "face" / "controls.toml")
-    controls = [Control(name, "vector", doc=m.get("doc", "")) for name, m in muscles["muscle"].items()]
-    for name, c in others["control"].items():
-        controls.append(Control(name, c["kind"], c.get("low", 0.0), c.get("high", 1.0),
-                                c.get("rest", 0.0), c.get("doc", "")))
-    expr_path = configs / "expressions.toml"
-    au_path = configs / "action_units.toml"
-    expressions = tuple(_load_toml(expr_path).get("emotion", {})) if expr_path.exists() else ()
-    aus = tuple(_load_toml(au_path).get("au", {})) if au_path.exists() else ()
+    from puppeteer.face.muscles import load_muscles
+    muscles = load_muscles(configs / "face" / "muscles.toml")
+    controls = [Control(name, "vector", doc=doc) for name, doc in zip(muscles.names, muscles.doc)]
+    controls += load_controls(configs / "face" / "controls.toml")
+    names = {c.name for c in controls}
+    if len(names) != len(controls):
+        dup = next(c.name for c in controls if sum(d.name == c.name for d in controls) > 1)
+        raise configfile.ConfigError(configs / "face" / "controls.toml", f"control {dup!r} is also a muscle")
+    expressions = _names(configs / "expressions.toml", "emotion")
+    aus = _names(configs / "action_units.toml", "au")
     return ControlSpace(tuple(controls), expressions, aus)
 
 

@@ -19,14 +19,13 @@ face. docs/expressions.md lists the rules and why.
 
 from __future__ import annotations
 
-import math
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from puppeteer.errors import UserError, unknown_name
+from puppeteer import configfile
+from puppeteer.errors import unknown_name
 
 KEYS = ("doc", "emfacs", "recruit", "suppress")
 RULE_KEYS = ("level", "onset", "full")
@@ -73,64 +72,53 @@ class EmotionRules:
         return out
 
 
-def _number(where: str, key: str, value, low: float, high: float) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
-            or not low <= value <= high:
-        raise UserError(f"{where}: {key} {value!r} must be a number in [{low:g}, {high:g}]")
-    return float(value)
+def _number(table: configfile.Table, key: str, low: float, high: float) -> float:
+    value = table.raw(key)
+    return float(configfile.check_number(value, low, high, None, lambda m: table.error(
+        key, f"{key} {value!r} must be a number in [{low:g}, {high:g}]")))
 
 
-def parse(data: dict, targets: dict[str, tuple[int, ...]], source: str) -> EmotionRules:
-    """Validate the parsed TOML; ``targets`` maps each valid rule name to its target indices."""
-    table = data.get("emotion") if isinstance(data, dict) else None
-    if not isinstance(table, dict) or not table:
-        raise UserError(f"{source}: no [emotion.<name>] tables found")
+def parse(data: configfile.Document | dict, targets: dict[str, tuple[int, ...]], source: str = "<memory>"
+          ) -> EmotionRules:
+    """Validate the parsed file; ``targets`` maps each valid rule name to its target indices."""
+    doc = data if isinstance(data, configfile.Document) else configfile.Document(Path(source), "", data)
+    top = doc.root
+    if not isinstance(doc.data.get("emotion"), dict) or not doc.data["emotion"]:
+        raise doc.error(("emotion",), "no [emotion.<name>] tables found")
+    top.check_keys(("emotion",), kind="table")
+    table = top.table("emotion")
     n_targets = 1 + max(i for idx in targets.values() for i in idx)
     rules: list[tuple[int, int, float, float, float]] = []
-    suppress = np.zeros((len(table), n_targets))
+    suppress = np.zeros((len(table.data), n_targets))
     emfacs = []
-    for e, (name, entry) in enumerate(table.items()):
-        where = f"{source}: [emotion.{name}]"
-        if not isinstance(entry, dict):
-            raise UserError(f"{where}: must be a table")
-        for key in entry:
-            if key not in KEYS:
-                raise UserError(f"{where}: unknown key {key!r}; valid: {', '.join(KEYS)}")
-        recruit = entry.get("recruit")
+    for e, (name, entry) in enumerate(table.tables()):
+        entry.check_keys(KEYS)
+        recruit = entry.raw("recruit", None)
         if not isinstance(recruit, dict) or not recruit:
-            raise UserError(f"{where}: recruit must be a table of rules {{target = {{level, onset, full}}}}")
-        for target, rule in recruit.items():
+            raise entry.error("recruit", "recruit must be a table of rules {target = {level, onset, full}}")
+        for target, rule in entry.table("recruit").data.items():
+            where = entry.table("recruit")
             if target not in targets:
-                raise unknown_name(f"target in {where}.recruit", target, targets)
+                raise where.error(target, str(unknown_name("target", target, targets)))
             if not isinstance(rule, dict) or set(rule) != set(RULE_KEYS):
-                raise UserError(f"{where}.recruit.{target}: must be {{level = .., onset = .., full = ..}}")
-            level = _number(f"{where}.recruit.{target}", "level", rule["level"], 0.0, 1.0)
-            onset = _number(f"{where}.recruit.{target}", "onset", rule["onset"], 0.0, 1.0)
-            full = _number(f"{where}.recruit.{target}", "full", rule["full"], 0.0, 1.0)
+                raise where.error(target, "must be {level = .., onset = .., full = ..}")
+            rule = where.table(target)
+            level, onset, full = (_number(rule, k, 0.0, 1.0) for k in RULE_KEYS)
             if not onset < full:
-                raise UserError(f"{where}.recruit.{target}: onset {onset:g} must be below full {full:g}")
+                raise rule.error("onset", f"onset {onset:g} must be below full {full:g}")
             rules += [(e, t, level, onset, full) for t in targets[target]]
-        for target, strength in (entry.get("suppress") or {}).items():
+        against = entry.table("suppress", {})
+        for target in against:
             if target not in targets:
-                raise unknown_name(f"target in {where}.suppress", target, targets)
-            suppress[e, list(targets[target])] = _number(f"{where}.suppress", target, strength, 0.0, 1.0)
-        proto = entry.get("emfacs", [])
-        if not isinstance(proto, list) or not all(isinstance(a, str) for a in proto):
-            raise UserError(f"{where}: emfacs must be a list of AU names")
-        emfacs.append(tuple(proto))
+                raise against.error(target, str(unknown_name("target", target, targets)))
+            suppress[e, list(targets[target])] = _number(against, target, 0.0, 1.0)
+        emfacs.append(tuple(entry.strings("emfacs", [])))
     cols = list(zip(*rules))
-    return EmotionRules(tuple(table), tuple(emfacs), np.array(cols[0], dtype=np.intp),
+    return EmotionRules(tuple(table.data), tuple(emfacs), np.array(cols[0], dtype=np.intp),
                         np.array(cols[1], dtype=np.intp), np.array(cols[2]), np.array(cols[3]),
                         np.array(cols[4]), suppress, n_targets)
 
 
 def load(path: Path, targets: dict[str, tuple[int, ...]]) -> EmotionRules:
     """Read and validate an expressions file."""
-    try:
-        with path.open("rb") as fh:
-            data = tomllib.load(fh)
-    except FileNotFoundError:
-        raise UserError(f"{path}: expressions file not found") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise UserError(f"{path}: {exc}") from None
-    return parse(data, targets, str(path))
+    return parse(configfile.read(path, "expressions file", "it needs [emotion.<name>] tables"), targets)

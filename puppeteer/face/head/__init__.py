@@ -10,21 +10,28 @@ from __future__ import annotations
 import hashlib
 import io
 import os
-import tomllib
 from functools import cache
 from pathlib import Path
 
 import numpy as np
 
-from puppeteer import resources
+from puppeteer import configfile, resources
 from puppeteer.face.mesh import FaceMesh
 
 _BUILD_VERSION = "1"
 
 
-def head_params() -> dict:
-    with resources.config_path("face", "head.toml").open("rb") as fh:
-        return tomllib.load(fh)
+def head_params(path: Path | None = None) -> dict:
+    """The proportions in configs/face/head.toml, or in a copy of it at ``path``.
+
+    Every key of the file is a number the build reads, so the shipped file is the schema of a
+    copy: the same tables and keys, each value of the same kind (see configfile.conform).
+    """
+    shipped = resources.config_path("face", "head.toml")
+    doc = configfile.read(shipped if path is None else path, "head file")
+    if path is not None and Path(path) != shipped:
+        configfile.conform(doc.root, configfile.read(shipped, "head file").data)
+    return doc.data
 
 
 def _cache_dir() -> Path:
