@@ -41,7 +41,7 @@ def test_every_name_of_a_profile_exists_on_its_real_descriptor(name):
 def test_profile_errors_name_the_file_and_the_problem(tmp_path):
     bad = tmp_path / "pad.toml"
     bad.write_text('name = "x"\nkind = "hid"\nids = ["zz:01"]\n[controls]\n')
-    with pytest.raises(UserError, match=r"pad\.toml: bad device id 'zz:01'"):
+    with pytest.raises(UserError, match=r"pad\.toml:3:1: ids: bad device id 'zz:01'"):
         load_profile(bad)
     bad.write_text('name = "x"\nkind = "hid"\nids = ["0001:0002"]\n[controls]\n'
                    '[calibration.x]\nminimum = 10\nmaximum = 5\n')

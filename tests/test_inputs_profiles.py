@@ -77,9 +77,9 @@ def test_bad_profiles_say_what_is_wrong(tmp_path):
 
 
 def test_profiles_of_other_kinds_are_kept_loosely(tmp_path):
-    p = parse_profile(tmp_path / "pad.toml", {"name": "pad", "kind": "hid", "vendor_id": 0x54C,
-                                              "controls": {"cross": {"usage": "button:2", "type": "button"}}})
-    assert p.kind == "hid" and p.data["vendor_id"] == 0x54C
+    p = parse_profile(tmp_path / "pad.toml", {"name": "pad", "kind": "hid", "ids": ["054c:09cc"],
+                                              "controls": {"cross": {"type": "button"}}})
+    assert p.kind == "hid" and p.data["ids"] == ["054c:09cc"]
     assert p.address_of("cross") == "cross"
     with pytest.raises(UserError, match="did you mean cross"):
         p.address_of("crosss")

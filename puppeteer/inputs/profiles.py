@@ -24,16 +24,22 @@ motor); ``on``/``off`` give the values that light/unlight an LED (default 127/0)
 from __future__ import annotations
 
 import fnmatch
-import tomllib
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
 
-from puppeteer import resources
+from puppeteer import configfile, resources
 from puppeteer.errors import UserError, unknown_name
 from puppeteer.inputs.midi import address as midi_address
 
 TYPES = ("fader", "knob", "encoder", "button", "pad", "wheel", "axis")
+COMMON = ("name", "title", "kind", "ports", "output_ports", "mapping", "controls")
+KIND_KEYS = {                    # the keys each kind's adapter reads (hid/profile.py, serial/profile.py)
+    "midi": (),
+    "hid": ("ids", "sticks", "triggers", "invert", "calibration", "trigger_dead_zone"),
+    "serial": ("protocol", "baud", "ids", "range", "channels"),
+}
+CONTROL_KEYS = ("address", "type", "feedback", "encoding", "on", "off")
 
 
 @dataclass(frozen=True)
@@ -90,48 +96,57 @@ class Profile:
         return self.controls[name] if name else None
 
 
-def parse_profile(path: Path, data: dict) -> Profile:
-    """Build a profile from parsed TOML; UserError naming the file for anything wrong.
+def parse_profile(path: Path, data: configfile.Document | dict) -> Profile:
+    """Build a profile from the parsed file; a ConfigError naming the file and key for anything wrong.
 
-    MIDI profiles are checked strictly (every control needs a valid address and type). Profiles
-    of other kinds belong to their adapters: their controls are kept as far as they fit
-    (a control without an address is addressed by its name) and the rest stays in ``data``.
+    The keys of every kind are checked here (``KIND_KEYS``); MIDI controls are checked strictly
+    (every control needs a valid address). Controls of other kinds belong to their adapters: a
+    control without an address is addressed by its name, and the kind's own keys stay in ``data``.
     """
-    if not isinstance(data.get("name"), str):
-        raise UserError(f"{path}: profile needs 'name' (str)")
-    kind = data.get("kind", "midi")
+    doc = data if isinstance(data, configfile.Document) else configfile.Document(Path(path), "", data)
+    top = doc.root
+    kind = top.string("kind", "midi", choices=KIND_KEYS, kind="device kind")
+    top.check_keys(COMMON + KIND_KEYS[kind])
+    if not isinstance(doc.data.get("name"), str):
+        raise top.error("name", "profile needs 'name' (str)")
+    name = top.string("name")
     strict = kind == "midi"
-    table = data.get("controls", {} if not strict else None)
-    if not isinstance(table, dict):
-        raise UserError(f"{path}: profile needs 'controls' (a table of control names)")
+    if strict and "controls" not in top:
+        raise top.error(None, "profile needs 'controls' (a table of control names)")
+    table = top.table("controls", {})
     controls: dict[str, ProfileControl] = {}
-    for cname, spec in table.items():
-        spec = {"address": spec} if isinstance(spec, str) else dict(spec) if isinstance(spec, dict) else {}
-        ctype = spec.get("type", "fader")
-        if strict and ctype not in TYPES:
-            raise unknown_name(f"control type in {path} ({cname})", ctype, TYPES)
-        if strict and "address" not in spec:
-            raise UserError(f"{path}: control {cname!r} has no address")
+    for cname, spec in table.data.items():
+        if isinstance(spec, str):
+            spec = {"address": spec}
+            c = configfile.Table(doc, table.keypath + (cname,), spec)
+        else:
+            c = table.table(cname)
+        c.check_keys(CONTROL_KEYS)
+        ctype = c.string("type", "fader", choices=TYPES, kind=f"control type in {path} ({cname})")
+        if strict and "address" not in c:
+            raise c.error(None, f"control {cname!r} has no address")
+        address = c.string("address", cname)
         if strict:
             try:
-                midi_address.parse(spec["address"])
+                midi_address.parse(address)
             except ValueError as exc:
-                raise UserError(f"{path}: control {cname!r}: {exc}") from None
-        controls[cname] = ProfileControl(cname, str(spec.get("address", cname)), str(ctype),
-                                         bool(spec.get("feedback", False)), spec.get("encoding"),
-                                         int(spec.get("on", 127)), int(spec.get("off", 0)))
-    ports = tuple(data.get("ports", ()))
-    return Profile(data["name"], data.get("title", data["name"]), kind, ports,
-                   tuple(data.get("output_ports", ports)), data.get("mapping"), controls, path, data)
+                raise c.error("address", f"control {cname!r}: {exc}") from None
+        controls[cname] = ProfileControl(cname, address, ctype, c.boolean("feedback", False),
+                                         c.string("encoding", None), c.integer("on", 0, 16383, 127),
+                                         c.integer("off", 0, 16383, 0))
+    ports = tuple(top.strings("ports", []))
+    return Profile(name, top.string("title", name), kind, ports,
+                   tuple(top.strings("output_ports", list(ports))), top.string("mapping", None), controls,
+                   Path(path), doc.data)
+
+
+def read_profile(path: Path) -> configfile.Document:
+    """The parsed profile file (the HID and serial loaders read through this too)."""
+    return configfile.read(path, "device profile", "a profile needs name, kind and [controls]")
 
 
 def load_profile(path: Path) -> Profile:
-    try:
-        with path.open("rb") as fh:
-            data = tomllib.load(fh)
-    except tomllib.TOMLDecodeError as exc:
-        raise UserError(f"{path}: {exc}") from None
-    return parse_profile(path, data)
+    return parse_profile(path, read_profile(path))
 
 
 @lru_cache(maxsize=8)

@@ -13,12 +13,11 @@ generic names, with (x, y) and (z, rz) as sticks.
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from puppeteer import resources
-from puppeteer.errors import UserError
+from puppeteer import configfile, resources
+from puppeteer.inputs import profiles as common
 from puppeteer.inputs.hid.shaping import AxisCalibration
 
 DEFAULT_DEAD_ZONE = 0.08
@@ -57,52 +56,48 @@ def generic_profile(name: str = "gamepad") -> PadProfile:
     return PadProfile(name, sticks=[Stick("x", "y"), Stick("z", "rz")])
 
 
-def _calibration(path: Path, name: str, table: dict) -> AxisCalibration:
-    try:
-        low, high = float(table["minimum"]), float(table["maximum"])
-        centre = float(table.get("centre", (low + high) / 2))
-    except (KeyError, TypeError, ValueError):
-        raise UserError(f"{path}: calibration.{name} needs numbers minimum, maximum "
-                        f"(and optionally centre)") from None
+def _calibration(table: configfile.Table) -> AxisCalibration:
+    table.check_keys(("minimum", "maximum", "centre"), required=("minimum", "maximum"))
+    low, high = table.number("minimum"), table.number("maximum")
+    centre = table.number("centre", default=(low + high) / 2)
     if not low <= centre <= high or low == high:
-        raise UserError(f"{path}: calibration.{name} must have minimum <= centre <= maximum, "
-                        f"got {low}, {centre}, {high}")
+        raise table.error(None, f"calibration.{table.keypath[-1]} must have minimum <= centre <= maximum, "
+                                f"got {low}, {centre}, {high}")
     return AxisCalibration(low, centre, high)
 
 
-def _vid_pid(path: Path, text: str) -> tuple[int, int]:
-    vid, _, pid = str(text).partition(":")
+def vid_pid(table: configfile.Table, key: str, text: str, what: str = "device id",
+            example: str = "054c:09cc") -> tuple[int, int]:
+    """A "VID:PID" string in hex as lsusb prints it."""
+    vid, sep, pid = str(text).partition(":")
     try:
+        if not sep:
+            raise ValueError(text)
         return int(vid, 16), int(pid, 16)
     except ValueError:
-        raise UserError(f"{path}: bad device id {text!r}; expected VID:PID in hex like 054c:09cc") from None
+        raise table.error(key, f"bad {what} {text!r}; expected VID:PID in hex like {example}") from None
 
 
 def load_profile(path: Path) -> PadProfile | None:
     """Read one profile file; None when the file describes another kind of device."""
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as exc:
-        raise UserError(f"{path}: {exc}") from None
-    if data.get("kind") != "hid":
+    doc = common.read_profile(path)
+    base = common.parse_profile(path, doc)        # the common keys and controls, checked
+    if base.kind != "hid":
         return None
-    try:
-        sticks = [Stick(s["x"], s["y"], float(s.get("dead_zone", DEFAULT_DEAD_ZONE)))
-                  for s in data.get("sticks", {}).values()]
-        names = {str(spec["address"]): str(control) for control, spec in data["controls"].items()}
-        profile = PadProfile(
-            name=str(data["name"]), ids=tuple(_vid_pid(path, i) for i in data["ids"]),
-            names=names, sticks=sticks, triggers=[str(t) for t in data.get("triggers", [])],
-            invert=[str(t) for t in data.get("invert", [])],
-            trigger_dead_zone=float(data.get("trigger_dead_zone", 0.02)), path=path)
-    except (KeyError, TypeError, ValueError) as exc:
-        raise UserError(f"{path}: bad or missing HID profile entry {exc}; a HID profile needs "
-                        f"name, ids and [controls] of name = {{ address = ..., type = ... }}") from None
-    for s in sticks:
-        if not 0.0 <= s.dead_zone < 1.0:
-            raise UserError(f"{path}: stick dead_zone {s.dead_zone} outside 0..1")
-    profile.calibration = {name: _calibration(path, name, table)
-                           for name, table in data.get("calibration", {}).items()}
+    top = doc.root
+    top.check_keys(common.COMMON + common.KIND_KEYS["hid"], required=("name", "ids", "controls"))
+    sticks = []
+    for _, s in top.table("sticks", {}).tables():
+        s.check_keys(("x", "y", "dead_zone"), required=("x", "y"))
+        sticks.append(Stick(s.string("x"), s.string("y"), s.number("dead_zone", 0.0, 1.0, DEFAULT_DEAD_ZONE)))
+        if not sticks[-1].dead_zone < 1.0:
+            raise s.error("dead_zone", f"stick dead_zone {sticks[-1].dead_zone} outside 0..1")
+    names = {c.address: name for name, c in base.controls.items()}
+    profile = PadProfile(
+        name=base.name, ids=tuple(vid_pid(top, "ids", i) for i in top.strings("ids")),
+        names=names, sticks=sticks, triggers=top.strings("triggers", []), invert=top.strings("invert", []),
+        trigger_dead_zone=top.number("trigger_dead_zone", 0.0, 1.0, 0.02), path=path)
+    profile.calibration = {name: _calibration(table) for name, table in top.table("calibration", {}).tables()}
     return profile
 
 

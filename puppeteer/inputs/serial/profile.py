@@ -10,11 +10,12 @@ protocol reader a profile (or a URL's query) asks for.
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from puppeteer import resources
+from puppeteer.inputs import profiles as common
+from puppeteer.inputs.hid.profile import vid_pid
 from puppeteer.errors import UserError, unknown_name
 from puppeteer.inputs.serial.firmata import FirmataPacketizer
 from puppeteer.inputs.serial.framed import FramedPacketizer
@@ -57,39 +58,26 @@ def make_packetizer(protocol: str, channels: int | None = None, low: float = 0.0
     raise unknown_name("serial protocol", protocol, PROTOCOLS)
 
 
-def _ids(path: Path, items) -> tuple[tuple[int, int], ...]:
-    out = []
-    for text in items:
-        vid, _, pid = str(text).partition(":")
-        try:
-            out.append((int(vid, 16), int(pid, 16)))
-        except ValueError:
-            raise UserError(f"{path}: bad USB id {text!r}; expected VID:PID in hex like 2341:0043") from None
-    return tuple(out)
-
-
 def load_profile(path: Path) -> SerialProfile | None:
     """Read one profile; None when it describes another kind of device."""
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as exc:
-        raise UserError(f"{path}: {exc}") from None
-    if data.get("kind") != "serial":
+    doc = common.read_profile(path)
+    base = common.parse_profile(path, doc)        # the common keys and controls, checked
+    if base.kind != "serial":
         return None
-    try:
-        low, high = (float(v) for v in data.get("range", [0, 1023]))
-        names = {int(spec["address"]): str(name) for name, spec in data.get("controls", {}).items()}
-        profile = SerialProfile(str(data["name"]), str(data.get("title", data["name"])),
-                                str(data.get("protocol", "deej")), int(data.get("baud", 9600)),
-                                _ids(path, data.get("ids", [])), low, high,
-                                int(data["channels"]) if "channels" in data else (len(names) or None),
-                                names, path)
-    except (KeyError, TypeError, ValueError) as exc:
-        raise UserError(f"{path}: bad serial profile entry {exc}; needs name, and channel "
-                        f"addresses that are numbers") from None
-    if profile.protocol not in PROTOCOLS:
-        raise UserError(f"{path}: {unknown_name('serial protocol', profile.protocol, PROTOCOLS)}")
-    return profile
+    top = doc.root
+    low, high = top.numbers("range", 2, default=(0.0, 1023.0))
+    names = {}
+    for name, control in base.controls.items():
+        if not control.address.isdigit():
+            raise top.table("controls").error(name, f"the address of a serial control is its channel number "
+                                                    f"counting from 0, like \"0\"; got {control.address!r}")
+        names[int(control.address)] = name
+    channels = top.integer("channels", 1, 64) if "channels" in top else (len(names) or None)
+    return SerialProfile(base.name, base.title, top.string("protocol", "deej", choices=PROTOCOLS,
+                                                           kind="serial protocol"),
+                         top.integer("baud", 50, 10_000_000, 9600),
+                         tuple(vid_pid(top, "ids", i, "USB id", "2341:0043") for i in top.strings("ids", [])),
+                         low, high, channels, names, path)
 
 
 def load_profiles(folder: Path | None = None) -> list[SerialProfile]:
