@@ -62,7 +62,8 @@ def test_a_good_file_resolves_names_defaults_and_channels():
 def test_syntax_error_names_the_line(tmp_path):
     text = GOOD.replace('target = "jaw_open"', 'target = jaw_open"')
     message = error_of(text, tmp_path)
-    assert f":{line_of(text, 'jaw_open')}: TOML syntax error" in message
+    column = text.splitlines()[line_of(text, 'jaw_open') - 1].index("jaw_open") + 1
+    assert f":{line_of(text, 'jaw_open')}:{column}: TOML syntax error" in message
 
 
 def test_unknown_target_gives_line_and_closest_names(tmp_path):
@@ -85,7 +86,7 @@ def test_unknown_expression(tmp_path):
 def test_bad_curve_names_the_choices(tmp_path):
     text = GOOD.replace("curve = [[0, 0], [0.5, 0.2], [1, 1]]", 'curve = "cubic"')
     message = error_of(text, tmp_path)
-    assert f":{line_of(text, 'cubic')}: curve:" in message and "s-curve" in message
+    assert f":{line_of(text, 'cubic')}:1: map[2].curve: unknown value 'cubic'" in message and "s-curve" in message
 
 
 def test_bad_curve_table(tmp_path):
