@@ -1,8 +1,8 @@
 """The show file: which devices a performance uses, their mappings, presets, keys and the window.
 
 A show is a TOML file (format in ``docs/live.md``); ``load_show`` validates all of it before
-anything is used and fails with one line, ``file:line: what is wrong``, with the valid choices
-for names. The live app hot-reloads it: a show that fails to load leaves the running one in
+anything is used and fails with one line, ``file:line:col: key: what is wrong`` (read and
+placed by ``puppeteer.configfile``), with the valid choices for names. The live app hot-reloads it: a show that fails to load leaves the running one in
 place (see ``live.py``). Relative paths are relative to the show file; a mapping name that is
 not a file there is looked up in ``configs/mappings/`` (so ``mapping = "nanokontrol2.toml"``
 means the shipped default).
@@ -10,18 +10,15 @@ means the shipped default).
 
 from __future__ import annotations
 
-import re
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from puppeteer import resources
+from puppeteer import configfile, resources
 from puppeteer.errors import UserError, unknown_name
 from puppeteer.face.controls import ControlSpace
 from puppeteer.render.offscreen import parse_size
 
-_AT_LINE = re.compile(r"\s*\(at line (\d+), column (\d+)\)")
 TOP = ("title", "doc", "mappings", "window", "device", "presets", "keys", "overlay", "gaze",
        "blink", "learn", "record", "screenshot", "preset_ease")
 WINDOW = ("size", "fullscreen", "monitor", "msaa", "vsync", "fps", "title", "view")
@@ -31,7 +28,7 @@ GAZE = ("follow_cursor",)
 BLINK = ("auto", "seed")
 LEARN = ("mapping",)
 FOLDER = ("folder",)
-MAX_FILE = 1 << 20       # a show file is a page of text; anything bigger is not one
+EMPTY_HINT = "it needs at least one [[device]] or mappings = [...]"
 
 
 @dataclass(frozen=True)
@@ -79,53 +76,18 @@ class Show:
 
 
 class _Where:
-    """Finds the line of a key inside a table of the show text, for error messages."""
+    """Errors at a key of the show, placed by the file's Document (``device`` is an array of tables)."""
 
-    def __init__(self, text: str, path: Path) -> None:
-        self.lines = text.splitlines()
-        self.path = path
-
-    def line(self, key: str | None = None, table: str | None = None, index: int = 0) -> int:
-        start = 0
-        if table is not None:
-            header = re.compile(rf"^\s*\[\[?\s*{re.escape(table)}\s*\]\]?")
-            hits = [i for i, line in enumerate(self.lines) if header.match(line)]
-            if hits:
-                start = hits[min(index, len(hits) - 1)]
-        if key is not None:
-            pat = re.compile(rf"^\s*\"?{re.escape(key)}\"?\s*=")
-            for i in range(start, len(self.lines)):
-                if i > start and table is not None and self.lines[i].lstrip().startswith("["):
-                    break
-                if pat.match(self.lines[i]):
-                    return i + 1
-        return start + 1
+    def __init__(self, doc: configfile.Document) -> None:
+        self.doc = doc
 
     def error(self, message: str, key: str | None = None, table: str | None = None, index: int = 0) -> UserError:
-        return UserError(f"{self.path}:{self.line(key, table, index)}: {message}")
-
-
-def _read(path: Path) -> tuple[str, dict]:
-    try:
-        raw = path.read_bytes()
-    except OSError as exc:
-        raise UserError(f"{path}: cannot read show file ({exc.strerror or exc})") from None
-    if len(raw) > MAX_FILE:
-        raise UserError(f"{path}: {len(raw)} bytes is too big for a show file (at most {MAX_FILE})")
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        line = raw[: exc.start].count(b"\n") + 1
-        raise UserError(f"{path}:{line}: not UTF-8 text (byte {exc.start}); a show file is TOML") from None
-    if not text.strip():
-        raise UserError(f"{path}:1: empty show file; it needs at least one [[device]] or mappings = [...]")
-    try:
-        return text, tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        message = str(exc)
-        m = _AT_LINE.search(message)
-        line = m.group(1) if m else "1"
-        raise UserError(f"{path}:{line}: TOML syntax error: {_AT_LINE.sub('', message)}") from None
+        keypath: tuple = ()
+        if table is not None:
+            keypath = tuple(table.split(".", 1)) + ((index,) if table == "device" else ())
+        if key is not None:
+            keypath += (key,)
+        return self.doc.error(keypath, message)
 
 
 def _keys(table: dict, allowed: tuple[str, ...], where: _Where, name: str | None, index: int = 0) -> None:
@@ -188,8 +150,8 @@ def load_show(path: Path | str, space: ControlSpace | None = None) -> Show:
     from puppeteer.mapping.space import mapping_space
     path = Path(path)
     space = space or mapping_space()
-    text, data = _read(path)
-    where = _Where(text, path)
+    doc = configfile.read(path, "show file", EMPTY_HINT)
+    data, where = doc.data, _Where(doc)
     base = path.parent
     _keys(data, TOP, where, None)
     out: dict[str, Any] = {}

@@ -19,15 +19,14 @@ mapping name that is not a file there is taken from configs/mappings/. Mistakes 
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from puppeteer import resources
+from puppeteer import configfile, resources
 from puppeteer.errors import UserError
 
-TOP = ("title", "preset_ease", "mappings", "window", "device", "presets", "keys", "overlay", "gaze", "learn",
-       "record", "screenshot")
+TOP = ("title", "doc", "preset_ease", "mappings", "window", "device", "presets", "keys", "overlay", "gaze",
+       "blink", "learn", "record", "screenshot")     # the live app's (puppeteer.app.show.TOP)
 
 
 @dataclass(frozen=True)
@@ -62,40 +61,23 @@ def load_show(path: Path | str) -> ShowInputs:
 
 
 def _read(path: Path) -> ShowInputs:
-    try:
-        with path.open("rb") as fh:
-            data = tomllib.load(fh)
-    except OSError as exc:
-        raise UserError(f"cannot read show file {path}: {exc.strerror or exc}") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise UserError(f"{path}: {exc}") from None
-    unknown = sorted(set(data) - set(TOP))
-    if unknown:
-        raise UserError(f"{path}: unknown key {unknown[0]!r}; valid: {', '.join(TOP)}")
+    top = configfile.read(path, "show file", "it needs at least one [[device]] or mappings = [...]").root
+    top.check_keys(TOP)                  # the live app's tables this reader does not use are left alone
     near = path.parent
     urls, mappings, defaults = [], [], []
-    devices = data.get("device", [])
-    if not isinstance(devices, list):
-        raise UserError(f"{path}: [[device]] must be an array of tables")
-    for i, dev in enumerate(devices, 1):
-        url = dev.get("url") if isinstance(dev, dict) else None
-        if not isinstance(url, str) or not url:
-            raise UserError(f"{path}: device {i} has no url (e.g. url = \"midi:nanokontrol2\")")
+    for dev in top.array("device"):
+        url = dev.string("url")
+        if not url:
+            raise dev.error("url", "a device needs a url (e.g. url = \"midi:nanokontrol2\")")
         urls.append(url)
-        mapping = dev.get("mapping")
+        mapping = dev.string("mapping", None)
         if mapping is None:
             defaults.append(url)
         elif mapping != "none":
-            mappings.append(find_mapping(str(mapping), near))
-    extra = data.get("mappings", [])
-    if isinstance(extra, str):
-        extra = [extra]
-    if not isinstance(extra, list) or not all(isinstance(m, str) for m in extra):
-        raise UserError(f"{path}: mappings must be a list of file names")
+            mappings.append(find_mapping(mapping, near))
+    extra = [top.raw("mappings")] if isinstance(top.raw("mappings", []), str) else top.strings("mappings", [])
     mappings += [find_mapping(m, near) for m in extra]
-    fps = data.get("window", {}).get("fps", 60.0)
-    if isinstance(fps, bool) or not isinstance(fps, (int, float)) or not 1 <= fps <= 1000:
-        raise UserError(f"{path}: [window] fps must be a number from 1 to 1000, got {fps!r}")
-    folder = Path(data.get("record", {}).get("folder", "takes"))
+    fps = top.table("window", {}).number("fps", 1.0, 1000.0, 60.0)
+    folder = Path(top.table("record", {}).string("folder", "takes"))
     return ShowInputs(path, tuple(urls), tuple(mappings), float(fps),
                       folder if folder.is_absolute() else near / folder, tuple(defaults))
