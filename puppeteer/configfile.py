@@ -79,11 +79,12 @@ def kind_of(value: Any) -> str:
 
 
 # -- reading ----------------------------------------------------------------------------------
-def read(path: Path | str, what: str = "config file", empty_hint: str = "") -> "Document":
+def read(path: Path | str, what: str = "config file", empty_hint: str = "", allow_empty: bool = False
+         ) -> "Document":
     """Read and parse the TOML file at ``path``; ConfigError for anything that is not a TOML table.
 
     ``what`` names the kind of file in messages ("mapping file"); ``empty_hint`` says what an
-    empty one should hold.
+    empty one should hold; ``allow_empty`` accepts one (a file about to be written into).
     """
     path = Path(path)
     try:
@@ -94,11 +95,11 @@ def read(path: Path | str, what: str = "config file", empty_hint: str = "") -> "
     if len(raw) > MAX_BYTES:
         raise ConfigError(path, f"too big for a {what}: more than {MAX_BYTES} bytes "
                                 f"({MAX_BYTES // (1024 * 1024)} MiB is the limit)")
-    return parse(raw, path, what, empty_hint)
+    return parse(raw, path, what, empty_hint, allow_empty)
 
 
 def parse(source: bytes | str, path: Path | str = "<config>", what: str = "config file",
-          empty_hint: str = "") -> "Document":
+          empty_hint: str = "", allow_empty: bool = False) -> "Document":
     """Parse TOML bytes or text already read (same checks and messages as ``read``)."""
     path = Path(path)
     if isinstance(source, bytes):
@@ -110,7 +111,7 @@ def parse(source: bytes | str, path: Path | str = "<config>", what: str = "confi
     if text.startswith("\ufeff"):
         text = text[1:]                     # a byte-order mark some editors write
     hint = f"; {empty_hint}" if empty_hint else ""
-    if not text.strip():
+    if not text.strip() and not allow_empty:
         raise ConfigError(path, f"empty {what}{hint}", 1, 1)
     try:
         data = tomllib.loads(text)
@@ -118,7 +119,7 @@ def parse(source: bytes | str, path: Path | str = "<config>", what: str = "confi
         raise _syntax(exc, path, text) from None
     except RecursionError:
         raise ConfigError(path, "TOML syntax error: values nested too deeply", 1, 1) from None
-    if not data:
+    if not data and not allow_empty:
         raise ConfigError(path, f"empty {what}: only comments, no settings{hint}", 1, 1)
     return Document(path, text, data, what)
 

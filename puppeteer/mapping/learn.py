@@ -23,6 +23,7 @@ from typing import Callable
 import tomlkit
 import tomlkit.exceptions
 
+from puppeteer import configfile
 from puppeteer.errors import UserError, unknown_name
 from puppeteer.inputs import profiles
 from puppeteer.inputs.events import ControlEvent
@@ -120,12 +121,13 @@ class Learner:
         name = profile.name_of(address) if profile else None
         device = profile.name if profile and name else ev.device
         control = name or address
-        text = path.read_text(encoding="utf-8") if path.exists() else (
+        text = configfile.read(path, "mapping file", allow_empty=True).text if path.exists() else (
             "# Mapping written by MIDI learn. Format: docs/mappings.md.\n")
         try:
-            doc = tomlkit.parse(text)
+            doc = tomlkit.parse(text)        # checked above; tomlkit keeps the comments when written back
         except tomlkit.exceptions.ParseError as exc:
-            raise UserError(f"{path}:{exc.line}: TOML syntax error: {str(exc).split(' at line')[0]}") from None
+            raise configfile.ConfigError(path, f"TOML syntax error: {str(exc).split(' at line')[0]}",
+                                         exc.line, exc.col) from None
         write_binding(doc, device, control, target, action)
         _atomic_write(path, tomlkit.dumps(doc))
         files = self.engine.mapping.files if self.engine.mapping else ()

@@ -78,6 +78,6 @@ def _read(path: Path) -> ShowInputs:
     extra = [top.raw("mappings")] if isinstance(top.raw("mappings", []), str) else top.strings("mappings", [])
     mappings += [find_mapping(m, near) for m in extra]
     fps = top.table("window", {}).number("fps", 1.0, 1000.0, 60.0)
-    folder = Path(top.table("record", {}).string("folder", "takes"))
+    folder = Path(top.table("record", {}).string("folder", "takes")).expanduser()
     return ShowInputs(path, tuple(urls), tuple(mappings), float(fps),
                       folder if folder.is_absolute() else near / folder, tuple(defaults))
