@@ -66,6 +66,7 @@ def _read(path: Path) -> ShowInputs:
     near = path.parent
     urls, mappings, defaults = [], [], []
     for dev in top.array("device"):
+        dev.check_keys(("url", "mapping", "label"), required=("url",))
         url = dev.string("url")
         if not url:
             raise dev.error("url", "a device needs a url (e.g. url = \"midi:nanokontrol2\")")
