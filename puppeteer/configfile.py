@@ -62,6 +62,11 @@ def describe(value: Any) -> str:
     return f"{text} ({kind_of(value)})"
 
 
+def a(what: str) -> str:
+    """``what`` with its indefinite article: "a mapping file", "an expressions file"."""
+    return f"{'an' if what[:1].lower() in 'aeiou' else 'a'} {what}"
+
+
 def kind_of(value: Any) -> str:
     if isinstance(value, bool):
         return "a boolean"
@@ -93,7 +98,7 @@ def read(path: Path | str, what: str = "config file", empty_hint: str = "", allo
     except OSError as exc:
         raise ConfigError(path, f"cannot read {what} ({exc.strerror or exc})") from None
     if len(raw) > MAX_BYTES:
-        raise ConfigError(path, f"too big for a {what}: more than {MAX_BYTES} bytes "
+        raise ConfigError(path, f"too big for {a(what)}: more than {MAX_BYTES} bytes "
                                 f"({MAX_BYTES // (1024 * 1024)} MiB is the limit)")
     return parse(raw, path, what, empty_hint, allow_empty)
 
@@ -104,7 +109,7 @@ def parse(source: bytes | str, path: Path | str = "<config>", what: str = "confi
     path = Path(path)
     if isinstance(source, bytes):
         if len(source) > MAX_BYTES:
-            raise ConfigError(path, f"too big for a {what}: more than {MAX_BYTES} bytes")
+            raise ConfigError(path, f"too big for {a(what)}: more than {MAX_BYTES} bytes")
         text = _decode(source, path, what)
     else:
         text = source
@@ -133,7 +138,7 @@ def _decode(raw: bytes, path: Path, what: str) -> str:
         return raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         line, col = _line_col(raw, exc.start)
-        raise ConfigError(path, f"not UTF-8 text (byte 0x{raw[exc.start]:02x}); a {what} is TOML, "
+        raise ConfigError(path, f"not UTF-8 text (byte 0x{raw[exc.start]:02x}); {a(what)} is TOML, "
                                 f"saved as UTF-8", line, col) from None
 
 
@@ -209,7 +214,7 @@ class Positions:
                     in_string = quote
             if in_string:
                 continue
-            clean = _STRING.sub('""', _strip_comment(rest))
+            clean = _STRING.sub(lambda m: '"' + " " * (len(m.group()) - 2) + '"', _strip_comment(rest))
             depth = _depth(rest)
             if clean.lstrip().startswith("{"):
                 offset = line.index(rest)
@@ -316,7 +321,7 @@ class Table:
         if key in self.data:
             return self.data[key]
         if default is _MISSING:
-            raise self.error(None, f"missing key {key!r} in {self.name}")
+            raise self.doc.error(self.keypath, f"missing key {key!r} in {self.name}", named=False)
         return default
 
     def check_keys(self, allowed: Iterable[str], required: Iterable[str] = (), kind: str = "key") -> None:
@@ -328,7 +333,8 @@ class Table:
                 raise self.doc.error(self.keypath + (key,), bad, named=False)
         for key in required:
             if key not in self.data:
-                raise self.error(None, f"missing key {key!r} in {self.name} (required: {', '.join(required)})")
+                raise self.doc.error(self.keypath, f"missing key {key!r} in {self.name} "
+                                                   f"(required: {', '.join(required)})", named=False)
 
     # -- typed values -------------------------------------------------------------------------------
     def typed(self, key: str, kinds: type | tuple, expected: str, default: Any = _MISSING) -> Any:
@@ -391,7 +397,7 @@ class Table:
     def table(self, key: str, default: Any = _MISSING) -> "Table":
         """The sub-table ``key`` (an empty one when absent and ``default`` is ``{}``)."""
         if key not in self.data and default is _MISSING:
-            raise self.error(None, f"missing table [{dotted(self.keypath + (key,))}]")
+            raise self.doc.error(self.keypath, f"missing table [{dotted(self.keypath + (key,))}]", named=False)
         value = self.typed(key, dict, f"a table [{dotted(self.keypath + (key,))}]", default)
         return Table(self.doc, self.keypath + (key,), value)
 

@@ -24,6 +24,6 @@ def unknown_name(kind: str, name: str, choices: Iterable[str]) -> UserError:
     """Build the error for a name that is not one of ``choices``."""
     choices = sorted(choices)
     near = closest(name, choices)
-    hint = f"; did you mean {', '.join(near)}?" if near else ""
+    hint = f"; did you mean {', '.join(near)}?" if near else ";"
     listing = ", ".join(choices) if len(choices) <= 12 else ", ".join(choices[:12]) + f", ... ({len(choices)} in all)"
     return UserError(f"unknown {kind} {name!r}{hint} valid: {listing}")

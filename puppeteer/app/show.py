@@ -93,8 +93,11 @@ class _Where:
 def _keys(table: dict, allowed: tuple[str, ...], where: _Where, name: str | None, index: int = 0) -> None:
     for key in table:
         if key not in allowed:
-            what = f"key in [{name}]" if name else "top-level key"
-            raise where.error(str(unknown_name(what, key, allowed)), key, name, index)
+            what = "top-level key" if name is None else "key"
+            message = str(unknown_name(what, key, allowed))
+            if name is not None:
+                message = message.replace(f"{key!r}", f"{key!r} in [{name}]", 1)
+            raise where.error(message, key, name, index)
 
 
 def _typed(value: Any, kind, what: str, where: _Where, key: str, table: str | None, index: int = 0):
