@@ -1,0 +1,69 @@
+"""A broken show or mapping file on the command line: one line on stderr, exit status 2, no traceback.
+
+Run through the real entry point in a fresh interpreter (``python -m puppeteer``), as a user runs it.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from puppeteer import resources
+
+ROOT = Path(__file__).resolve().parents[1]
+SHOW = resources.config_path("shows", "demo.toml").read_text(encoding="utf-8")
+MAPPING = resources.config_path("mappings", "nanokontrol2.toml").read_text(encoding="utf-8")
+
+
+def puppeteer(*argv: str, cwd: Path) -> subprocess.CompletedProcess:
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    return subprocess.run([sys.executable, "-m", "puppeteer", *map(str, argv)], cwd=cwd, env=env,
+                          capture_output=True, text=True, timeout=120)
+
+
+def assert_one_line_exit_2(result: subprocess.CompletedProcess, path: Path, words: str) -> None:
+    assert result.returncode == 2, result.stderr
+    assert result.stderr.count("\n") == 1 and "Traceback" not in result.stderr, result.stderr
+    assert result.stderr.startswith(f"{path}:") or f" {path}:" in result.stderr, result.stderr
+    assert words in result.stderr, result.stderr
+
+
+@pytest.mark.parametrize("data, words", [
+    (SHOW.encode()[: len(SHOW) // 2] + b" = ", "TOML syntax error"),
+    (b"\x89PNG\r\n\x1a\n\x00\x00", "binary data"),
+    (SHOW.replace("[window]", "[window]\nsizee = 1").encode(), "unknown key 'sizee' in [window]"),
+])
+def test_live_with_a_broken_show(tmp_path, data, words):
+    show = tmp_path / "broken.toml"
+    show.write_bytes(data)
+    result = puppeteer("live", "--config", show, "--offscreen", "--frames", "1", cwd=tmp_path)
+    assert_one_line_exit_2(result, show, words)
+
+
+def test_live_with_a_show_whose_mapping_is_broken(tmp_path):
+    mapping = tmp_path / "rig.toml"
+    mapping.write_text(MAPPING.replace('control = "fader1"', "control = [1]", 1))
+    show = tmp_path / "show.toml"
+    show.write_text('[[device]]\nurl = "sim:nanokontrol2?pattern=sweep"\nmapping = "rig.toml"\n')
+    result = puppeteer("live", "--config", show, "--offscreen", "--frames", "1", cwd=tmp_path)
+    line = next(i for i, text in enumerate(mapping.read_text().splitlines(), 1) if "control = [1]" in text)
+    assert_one_line_exit_2(result, mapping, f"{mapping}:{line}:1: map[1].control:")
+
+
+def test_record_with_a_broken_show(tmp_path):
+    show = tmp_path / "show.toml"
+    show.write_bytes(b"# caf\xe9\n" + SHOW.encode())
+    result = puppeteer("record", "--out", tmp_path / "take", "--config", show, "--duration", "0.1", cwd=tmp_path)
+    assert_one_line_exit_2(result, show, f"{show}:1:6: not UTF-8 text")
+    assert not (tmp_path / "take").exists()
+
+
+def test_simulate_with_an_empty_mapping(tmp_path):
+    mapping = tmp_path / "empty.toml"
+    mapping.write_text("# nothing yet\n")
+    result = puppeteer("simulate", "nanokontrol2", "--mapping", mapping, "--seconds", "0.1", cwd=tmp_path)
+    assert_one_line_exit_2(result, mapping, "empty mapping file")
