@@ -68,7 +68,7 @@ BAD = [
     ('[[device]]\nurl = "sim:nanokontrol2"\n[overlay]\nvisble = true\n', 4, "did you mean visible"),
     ('device = 3\n', 1, "[[device]]"),
     ('[[device]]\nurl = "sim:nanokontrol2"\n[blink]\nauto = 1\n', 4, "true or false"),
-    ('[[device]]\nurl = "sim:nanokontrol2"\n[blink]\nrate = 1\n', 4, "unknown key in [blink]"),
+    ('[[device]]\nurl = "sim:nanokontrol2"\n[blink]\nrate = 1\n', 4, "unknown key 'rate' in [blink]"),
     ('[window\nsize = 1\n', 1, "TOML syntax error"),
     ('[window]\nsize = "640x360"\n', 1, "nothing to perform with"),
 ]
