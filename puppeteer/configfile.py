@@ -26,6 +26,7 @@ from typing import Any, Iterable
 from puppeteer.errors import UserError, unknown_name
 
 MAX_BYTES = 4 * 1024 * 1024      # no hand-written config comes near this; larger is not a config
+MAX_COUNT = 10_000               # conform: whole numbers of a reference file are counts (rows, points)
 _AT = re.compile(r"\s*\(at line (\d+), column (\d+)\)")
 _AT_END = re.compile(r"\s*\(at end of document\)")
 _MISSING = object()
@@ -461,6 +462,8 @@ def _same_kind(table: Table, key: str, value: Any, ref: Any) -> None:
         raise table.error(key, f"expected {expected}, got {describe(value)}")
     if isinstance(value, float) and not math.isfinite(value):
         raise table.error(key, f"expected a finite number, got {value!r}")
+    if _kind(ref) == "integer" and ref >= 1 and not 1 <= value <= MAX_COUNT:
+        raise table.error(key, f"{value} is outside [1, {MAX_COUNT}] (a count, like the shipped {ref})")
     if isinstance(ref, list) and ref:
         nested = isinstance(ref[0], list)
         if not nested and len(value) != len(ref):

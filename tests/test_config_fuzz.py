@@ -235,3 +235,29 @@ def test_random_byte_mutations_only_ever_raise_user_errors(name, changes):
             loader.load(path)
         except UserError as exc:
             assert "\n" not in str(exc) and str(path) in str(exc), str(exc)
+
+
+VALUES = ('"text"', '""', "0", "-1", "-0.5", "1e400", "nan", "true", "[]", '[1, "a"]', "[[1, 2]]",
+          "[0.0, 0.0, 0.0]", "{}", "{ a = 1 }", "99999999999999999999", '"cc:1:999"')
+
+
+def _value_lines(text: str) -> list[int]:
+    return [i for i, line in enumerate(text.splitlines()) if re.match(r"""^\s*[\w"'-]+\s*=\s*\S""", line)]
+
+
+@pytest.mark.parametrize("name", sorted(set(LOADERS) - {"learn"}))
+@settings(max_examples=25, deadline=None)
+@given(data=st.data())
+def test_any_kind_of_value_at_any_key_is_loaded_or_one_user_error(name, data):
+    loader = LOADERS[name]
+    lines = loader.sample.read_text(encoding="utf-8").splitlines()
+    i = data.draw(st.sampled_from(_value_lines("\n".join(lines))))
+    key = lines[i].partition("=")[0]
+    lines[i] = f"{key}= {data.draw(st.sampled_from(VALUES))}"
+    with tempfile.TemporaryDirectory() as folder:
+        path = copy_sample(loader, Path(folder))
+        path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+        try:
+            loader.load(path)
+        except UserError as exc:
+            assert "\n" not in str(exc) and str(path) in str(exc), str(exc)

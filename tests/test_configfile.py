@@ -184,6 +184,8 @@ def test_conform_checks_a_copy_against_the_shape_of_a_reference():
         text = re.sub(rf"^{key} = .*$", bad, good.text, flags=re.MULTILINE) if key != "extra" else good.text + bad
         with pytest.raises(ConfigError, match=re.escape(words)):
             configfile.conform(doc_of(text).root, reference)
+    with pytest.raises(ConfigError, match=re.escape(f"a.n: {10**20} is outside [1, {configfile.MAX_COUNT}]")):
+        configfile.conform(doc_of(good.text.replace("n = 4", f"n = {10**20}")).root, reference)
     with pytest.raises(ConfigError, match="missing key 'x'"):
         configfile.conform(doc_of("[a]\nn = 1\n").root, reference)
 

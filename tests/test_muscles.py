@@ -123,7 +123,8 @@ def test_unknown_key_suggests_closest():
     ({"regions": "right_lower_face"}, "regions must be a list of strings"),
     ({"au": ["smile"]}, "'smile' is not a FACS action unit"),
     ({"doc": 3}, "doc must be a string"),
-    ({"wrinkle_count": 0}, "wrinkle_count must be a whole number of at least 1"),
+    ({"wrinkle_count": 0}, "wrinkle_count must be a whole number from 1 to"),
+    ({"wrinkle_count": 10**20}, "wrinkle_count must be a whole number from 1 to"),
     ({"wrinkle_height": -1.0, "wrinkle_count": 2}, "wrinkle_height -1 must be 0 or more"),
 ])
 def test_bad_values(changes, words):

@@ -45,6 +45,7 @@ from puppeteer.face.mesh import REGION_NUMBER, REGIONS
 N_REGIONS = len(REGIONS)
 REQUIRED = ("attachment", "insertion", "zone_angle", "rs", "rf", "k", "regions", "au")
 OPTIONAL = ("doc", "wrinkle_height", "wrinkle_count")
+MAX_WRINKLES = 100         # furrows along one muscle; far more than skin shows
 _AU = re.compile(r"^AU[0-9]+[A-Z]?$")
 
 
@@ -203,8 +204,9 @@ def _one(source: str, name: str, entry: Any) -> dict[str, Any]:
     if "wrinkle_height" in entry or "wrinkle_count" in entry:
         if height < 0.0:
             raise _fail(source, name, f"wrinkle_height {height:g} must be 0 or more (cm)", "wrinkle_height")
-        if isinstance(count, bool) or not isinstance(count, int) or count < 1:
-            raise _fail(source, name, f"wrinkle_count must be a whole number of at least 1, got {count!r}", "wrinkle_count")
+        if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= MAX_WRINKLES:
+            raise _fail(source, name, f"wrinkle_count must be a whole number from 1 to {MAX_WRINKLES}, "
+                                      f"got {count!r}", "wrinkle_count")
     return {"v1": v1, "v2": v2, "omega": math.radians(zone), "rs": rs, "rf": rf, "k": k,
             "regions": _regions(source, name, entry["regions"]), "au": tuple(aus), "doc": doc,
             "wrinkle_height": height, "wrinkle_count": int(count)}

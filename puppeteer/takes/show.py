@@ -60,6 +60,14 @@ def load_show(path: Path | str) -> ShowInputs:
                       float(show.fps or 60.0), Path(show.record_folder))
 
 
+def _find(table: configfile.Table, key: str, name: str, near: Path) -> Path:
+    """``find_mapping``, its error placed at the show file's key."""
+    try:
+        return find_mapping(name, near)
+    except UserError as exc:
+        raise table.error(key, str(exc)) from None
+
+
 def _read(path: Path) -> ShowInputs:
     top = configfile.read(path, "show file", "it needs at least one [[device]] or mappings = [...]").root
     top.check_keys(TOP)                  # the live app's tables this reader does not use are left alone
@@ -75,9 +83,9 @@ def _read(path: Path) -> ShowInputs:
         if mapping is None:
             defaults.append(url)
         elif mapping != "none":
-            mappings.append(find_mapping(mapping, near))
+            mappings.append(_find(dev, "mapping", mapping, near))
     extra = [top.raw("mappings")] if isinstance(top.raw("mappings", []), str) else top.strings("mappings", [])
-    mappings += [find_mapping(m, near) for m in extra]
+    mappings += [_find(top, "mappings", m, near) for m in extra]
     fps = top.table("window", {}).number("fps", 1.0, 1000.0, 60.0)
     folder = Path(top.table("record", {}).string("folder", "takes")).expanduser()
     return ShowInputs(path, tuple(urls), tuple(mappings), float(fps),
