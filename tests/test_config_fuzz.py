@@ -202,7 +202,7 @@ def test_the_registry_covers_every_module_that_reads_toml():
     readers = set()
     for path in PACKAGE.rglob("*.py"):
         module = ".".join(path.relative_to(PACKAGE.parent).with_suffix("").parts).removesuffix(".__init__")
-        if module != "puppeteer.configfile" and _reads_toml(path.read_text(encoding="utf-8")):
+        if not module.startswith("puppeteer.configfile") and _reads_toml(path.read_text(encoding="utf-8")):
             readers.add(module)
     assert readers, "the scan found no loader at all"
     assert readers <= {loader.module for loader in LOADERS.values()}, (
@@ -212,7 +212,7 @@ def test_the_registry_covers_every_module_that_reads_toml():
 def test_only_configfile_parses_toml():
     users = [p.relative_to(PACKAGE) for p in PACKAGE.rglob("*.py")
              if re.search(r"^\s*(import|from) tomllib", p.read_text(encoding="utf-8"), re.MULTILINE)]
-    assert users == [Path("configfile.py")]
+    assert users == [Path("configfile", "reader.py")]
 
 
 MUTATED = ("mapping", "show", "blink", "eyes", "profile", "hid_profile", "muscles")

@@ -37,7 +37,7 @@ from pathlib import Path
 import numpy as np
 
 from puppeteer import configfile, resources
-from puppeteer.errors import UserError, unknown_name
+from puppeteer.errors import unknown_name
 from puppeteer.face.controls import FaceState
 
 ACTIONS = ("trigger", "toggle", "on", "off")   # arguments of the app action "blink"

@@ -29,7 +29,7 @@ from functools import lru_cache
 from pathlib import Path
 
 from puppeteer import configfile, resources
-from puppeteer.errors import UserError, unknown_name
+from puppeteer.errors import unknown_name
 from puppeteer.inputs.midi import address as midi_address
 
 TYPES = ("fader", "knob", "encoder", "button", "pad", "wheel", "axis")

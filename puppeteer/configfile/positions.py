@@ -1,0 +1,108 @@
+"""Where each key of a TOML text is: a light line scan, so errors found after parsing can point
+at the key's own line and column (tomllib keeps no positions)."""
+
+from __future__ import annotations
+
+import re
+from typing import Iterable
+
+_HEADER = re.compile(r"^\s*(\[\[?)\s*([^\[\]]+?)\s*\]\]?\s*(#.*)?$")
+_KEY = re.compile(r"""^\s*((?:[A-Za-z0-9_-]+|"[^"]*"|'[^']*')(?:\s*\.\s*(?:[A-Za-z0-9_-]+|"[^"]*"|'[^']*'))*)\s*=""")
+_INLINE_KEY = re.compile(r"""(?:^|[{,])\s*([A-Za-z0-9_-]+|"[^"]*")\s*=""")
+_STRING = re.compile(r'"(?:[^"\\]|\\.)*"|\'[^\']*\'')
+
+
+def _parts(key: str) -> list[str]:
+    return [p.strip().strip("\"'") for p in re.findall(r'"[^"]*"|\'[^\']*\'|[^.]+', key) if p.strip()]
+
+
+class Positions:
+    """(line, column) of each key and table header in TOML text, found by a light scan.
+
+    Handles tables, arrays of tables (their entries indexed from 0), dotted keys, one level of
+    inline tables and values spanning lines (arrays, triple-quoted strings). Anything it cannot
+    place falls back to the nearest enclosing table it did place.
+    """
+
+    def __init__(self, text: str) -> None:
+        self.at: dict[tuple, tuple[int, int]] = {}
+        counts: dict[tuple, int] = {}
+        table: tuple = ()
+        depth, in_string = 0, None
+        for n, line in enumerate(text.splitlines(), 1):
+            if in_string:
+                if line.count(in_string) % 2:
+                    in_string = None
+                continue
+            if depth > 0:
+                depth += _depth(line)
+                continue
+            header = _HEADER.match(line)
+            if header and not _KEY.match(line):
+                parts = _parts(header.group(2))
+                table = self._resolve(parts, counts)
+                if header.group(1) == "[[":
+                    index = counts.get(table, -1) + 1
+                    counts[table] = index
+                    self.at.setdefault(table, (n, line.index("[") + 1))
+                    table = table + (index,)
+                self.at.setdefault(table, (n, line.index("[") + 1))
+                continue
+            key = _KEY.match(line)
+            if not key:
+                continue
+            path = table + tuple(_parts(key.group(1)))
+            self.at.setdefault(path, (n, len(line) - len(line.lstrip()) + 1))
+            rest = line[key.end():]
+            for quote in ('"""', "'''"):
+                if rest.count(quote) % 2:
+                    in_string = quote
+            if in_string:
+                continue
+            clean = _STRING.sub(lambda m: '"' + " " * (len(m.group()) - 2) + '"', _strip_comment(rest))
+            depth = _depth(rest)
+            if clean.lstrip().startswith("{"):
+                offset = key.end()
+                for inner in _INLINE_KEY.finditer(clean):
+                    name = inner.group(1).strip("\"'")
+                    self.at.setdefault(path + (name,), (n, offset + inner.start(1) + 1))
+
+    def _resolve(self, parts: list[str], counts: dict[tuple, int]) -> tuple:
+        """A header's key path, with the current index of every array of tables it passes."""
+        out: tuple = ()
+        for i, p in enumerate(parts):
+            out = out + (p,)
+            if out in counts and i < len(parts) - 1:
+                out = out + (counts[out],)
+        return out
+
+    def of(self, keypath: Iterable) -> tuple[int, int]:
+        """The position of ``keypath``, else of its nearest placed parent, else (1, 1)."""
+        path = tuple(keypath)
+        while path:
+            if path in self.at:
+                return self.at[path]
+            path = path[:-1]
+        return 1, 1
+
+
+def _strip_comment(text: str) -> str:
+    out, quote = [], None
+    for ch in text:
+        if quote:
+            out.append(ch)
+            if ch == quote:
+                quote = None
+        elif ch in "\"'":
+            quote = ch
+            out.append(ch)
+        elif ch == "#":
+            break
+        else:
+            out.append(ch)
+    return "".join(out)
+
+
+def _depth(text: str) -> int:
+    clean = _STRING.sub('""', _strip_comment(text))
+    return clean.count("[") + clean.count("{") - clean.count("]") - clean.count("}")
