@@ -156,9 +156,9 @@ def test_rig_refuses_a_directory_that_is_not_a_rig_and_face_needs_a_rigdir(tmp_p
 
 
 @pytest.mark.parametrize("content,words", [
-    (b"", "empty file"),
+    (b"", "empty landmark file"),
     (b"\x89PNG\r\n\x1a\n\x00\x00", "binary"),
-    (b"[landmarks\n", "not valid TOML"),
+    (b"[landmarks\n", "TOML syntax error"),
     (b"title = 'x'\n", "no \\[landmarks\\] table"),
 ])
 def test_bad_landmark_files(tmp_path, content, words):

@@ -24,6 +24,7 @@ from hypothesis import strategies as st
 import puppeteer
 from puppeteer import configfile, resources
 from puppeteer.errors import UserError
+from tests.anymesh_support import MP_LANDMARKS
 
 PACKAGE = Path(puppeteer.__file__).parent
 
@@ -109,6 +110,9 @@ LOADERS = {
     "serial_profile": Loader("puppeteer.inputs.serial.profile",
                              _call("puppeteer.inputs.serial.profile", "load_profile"),
                              resources.device_path("sliderbox8.toml"), "baud"),
+    "landmarks": Loader("puppeteer.face.anymesh.landmark_file",
+                        _call("puppeteer.face.anymesh.landmark_file", "load_landmarks"),
+                        MP_LANDMARKS, "nose_tip"),
     "show": Loader("puppeteer.app.show", _show, _config("shows", "demo.toml"), "url"),
     "record_show": Loader("puppeteer.takes.show", _record_show, _config("shows", "demo.toml"), "url"),
 }
@@ -215,7 +219,7 @@ def test_only_configfile_parses_toml():
     assert users == [Path("configfile", "reader.py")]
 
 
-MUTATED = ("mapping", "show", "blink", "eyes", "profile", "hid_profile", "muscles")
+MUTATED = ("mapping", "show", "blink", "eyes", "profile", "hid_profile", "muscles", "landmarks")
 edits = st.lists(st.tuples(st.floats(0.0, 1.0), st.integers(0, 8), st.binary(max_size=6)), min_size=1, max_size=4)
 
 

@@ -17,26 +17,28 @@ range for the mesh, a bad unit or axis.
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 
 import numpy as np
 
-from puppeteer import resources
+from puppeteer import configfile, resources
 from puppeteer.errors import UserError, unknown_name
-from puppeteer.face.anymesh.obj import read_text
 
 UNITS = {"mm": 0.1, "cm": 1.0, "m": 100.0, "in": 2.54}
+MESH_KEYS = ("units", "scale", "up", "out")
+EMPTY_HINT = "expected a landmark TOML with a [landmarks] table"
 AXES = ("+x", "-x", "+y", "-y", "+z", "-z")
 
 
 @cache
 def vocabulary() -> dict[str, str]:
     """Landmark name -> what it marks, in the order of configs/face/landmarks.toml."""
-    with resources.config_path("face", "landmarks.toml").open("rb") as fh:
-        return dict(tomllib.load(fh)["landmarks"])
+    top = configfile.read(resources.config_path("face", "landmarks.toml"), "landmark vocabulary").root
+    top.check_keys(("landmarks",), required=("landmarks",), kind="table")
+    table = top.table("landmarks")
+    return {name: table.string(name) for name in table}
 
 
 @dataclass(frozen=True)
@@ -62,72 +64,60 @@ def axis_vector(text: str, source: str, key: str) -> np.ndarray:
     return v
 
 
-def _mesh_table(table: object, source: str) -> tuple[float | None, str | None, str | None]:
-    if not isinstance(table, dict):
-        raise UserError(f"{source}: [mesh] must be a table with units/scale, up and out")
-    for key in table:
-        if key not in ("units", "scale", "up", "out"):
-            raise unknown_name(f"key in [mesh] of {source}", key, ("units", "scale", "up", "out"))
+def _mesh_table(table: configfile.Table) -> tuple[float | None, str | None, str | None]:
+    table.check_keys(MESH_KEYS)
     scale = None
     if "units" in table:
-        if table["units"] not in UNITS:
-            raise UserError(f"{source}: [mesh] units = {table['units']!r}; valid: {', '.join(UNITS)}")
-        scale = UNITS[table["units"]]
+        scale = UNITS[table.string("units", choices=UNITS, kind="unit")]
     if "scale" in table:
-        s = table["scale"]
-        if isinstance(s, bool) or not isinstance(s, (int, float)) or not s > 0 or s == float("inf"):
-            raise UserError(f"{source}: [mesh] scale = {s!r} must be a positive number (cm per mesh unit)")
-        scale = float(s)
-    up, out = table.get("up"), table.get("out")
+        scale = table.number("scale", above=0.0)
+    up, out = table.string("up", None), table.string("out", None)
     if (up is None) != (out is None):
-        raise UserError(f"{source}: [mesh] needs both up and out (or neither, to infer them)")
+        raise table.error(None, "[mesh] needs both up and out (or neither, to infer them)")
     if up is not None:
-        u, o = axis_vector(up, source, "up"), axis_vector(out, source, "out")
+        where = str(table.doc.path)
+        try:
+            u, o = axis_vector(up, where, "up"), axis_vector(out, where, "out")
+        except UserError as exc:
+            raise table.error("up" if up not in AXES else "out", str(exc).removeprefix(f"{where}: ")) from None
         if abs(float(u @ o)) > 0.5:
-            raise UserError(f"{source}: [mesh] up = {up!r} and out = {out!r} must be different axes")
+            raise table.error("out", f"[mesh] up = {up!r} and out = {out!r} must be different axes")
     return scale, up, out
 
 
 def parse_landmarks(text: str, source: str = "<landmarks>") -> LandmarkFile:
     """Parse landmark TOML text (indices not yet checked against a mesh: see ``check_range``)."""
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise UserError(f"{source}: not valid TOML: {exc}") from None
-    table = data.get("landmarks")
+    return _parse(configfile.parse(text, source, "landmark file", EMPTY_HINT))
+
+
+def _parse(doc: configfile.Document) -> LandmarkFile:
     names = vocabulary()
-    if not isinstance(table, dict):
-        raise UserError(f"{source}: no [landmarks] table; it needs name = vertex index for: {', '.join(names)}")
-    for key in data:
-        if key not in ("landmarks", "mesh"):
-            raise unknown_name(f"table in {source}", key, ("landmarks", "mesh"))
-    for name in table:
-        if name not in names:
-            raise unknown_name(f"landmark in {source}", name, names)
+    if not isinstance(doc.data.get("landmarks"), dict):
+        raise doc.error((), f"no [landmarks] table; it needs name = vertex index for: {', '.join(names)}")
+    top = doc.root
+    top.check_keys(("landmarks", "mesh"), kind="table")
+    table = top.table("landmarks")
+    table.check_keys(names, kind="landmark")
     missing = [n for n in names if n not in table]
     if missing:
-        raise UserError(f"{source}: missing landmark{'s' if len(missing) > 1 else ''} {', '.join(missing)}; "
-                        f"every one of these is needed: {', '.join(names)}")
+        raise table.error(None, f"missing landmark{'s' if len(missing) > 1 else ''} {', '.join(missing)}; "
+                                f"every one of these is needed: {', '.join(names)}")
     indices = {}
     for name in names:
-        value = table[name]
-        if isinstance(value, list) and len(value) == 3 and all(
-                isinstance(c, (int, float)) and not isinstance(c, bool) and abs(c) < float("inf") for c in value):
-            indices[name] = tuple(float(c) for c in value)
+        value = table.raw(name)
+        if isinstance(value, list):
+            indices[name] = table.numbers(name, 3)
             continue
         if isinstance(value, bool) or not isinstance(value, int) or value < 0:
-            raise UserError(f"{source}: landmark {name} = {value!r} must be a vertex index (a whole number "
-                            ">= 0) or a position [x, y, z]")
+            raise table.error(name, f"landmark {name} = {value!r} must be a vertex index (a whole number "
+                                    ">= 0) or a position [x, y, z]")
         indices[name] = value
-    scale, up, out = _mesh_table(data.get("mesh", {}), source)
-    return LandmarkFile(indices, scale, up, out, source)
+    scale, up, out = _mesh_table(top.table("mesh", {}))
+    return LandmarkFile(indices, scale, up, out, str(doc.path))
 
 
 def load_landmarks(path: Path | str) -> LandmarkFile:
-    text = read_text(path, "landmark file")
-    if not text.strip():
-        raise UserError(f"{path}: empty file, expected a landmark TOML with a [landmarks] table")
-    return parse_landmarks(text, str(path))
+    return _parse(configfile.read(path, "landmark file", EMPTY_HINT))
 
 
 def check_range(marks: LandmarkFile, n_vertices: int) -> None:
