@@ -67,3 +67,25 @@ def test_simulate_with_an_empty_mapping(tmp_path):
     mapping.write_text("# nothing yet\n")
     result = puppeteer("simulate", "nanokontrol2", "--mapping", mapping, "--seconds", "0.1", cwd=tmp_path)
     assert_one_line_exit_2(result, mapping, "empty mapping file")
+
+
+def test_rig_with_a_broken_landmark_file(tmp_path):
+    from tests.anymesh_support import MP_LANDMARKS, MP_OBJ
+    marks = tmp_path / "l.toml"
+    marks.write_text(MP_LANDMARKS.read_text(encoding="utf-8").replace("[landmarks]", "[landmarks]\nnose_tipp = 1"))
+    result = puppeteer("rig", MP_OBJ, "--landmarks", marks, "--out", tmp_path / "rig", cwd=tmp_path)
+    assert_one_line_exit_2(result, marks, "unknown landmark 'nose_tipp' in [landmarks]; did you mean nose_tip?")
+    assert not (tmp_path / "rig").exists()
+
+
+def test_render_a_rig_whose_muscles_file_is_broken(tmp_path):
+    from tests.anymesh_support import MP_LANDMARKS, MP_OBJ
+    rig = tmp_path / "rig"
+    assert puppeteer("rig", MP_OBJ, "--landmarks", MP_LANDMARKS, "--out", rig, cwd=tmp_path).returncode == 0
+    muscles = rig / "muscles.toml"
+    text = muscles.read_text(encoding="utf-8")
+    muscles.write_text(text[: text.index("zone_angle = ") + len("zone_angle = ")])
+    result = puppeteer("render", "--face", rig, "--out", tmp_path / "x.png", cwd=tmp_path)
+    lines = muscles.read_text(encoding="utf-8").splitlines()
+    assert_one_line_exit_2(result, muscles, f"{muscles}:{len(lines)}:{len(lines[-1]) + 1}: TOML syntax error")
+    assert not (tmp_path / "x.png").exists()
