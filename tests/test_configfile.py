@@ -107,6 +107,7 @@ def test_whole_file_problems(tmp_path):
     huge = write(tmp_path, b"#" * (configfile.MAX_BYTES + 1))
     assert error(configfile.read, huge).startswith(f"{huge}: too big") and str(configfile.MAX_BYTES) in error(
         configfile.read, huge)
+    assert error(configfile.parse, "#" * (configfile.MAX_BYTES + 1), "t.toml").startswith("t.toml: too big")
     text = b"a = 1\nb = 'caf\xe9'\n"
     message = error(configfile.read, write(tmp_path, text))
     column = text.splitlines()[1].index(0xE9) + 1

@@ -28,22 +28,21 @@ def read(path: Path | str, what: str = "config file", empty_hint: str = "", allo
             raw = fh.read(MAX_BYTES + 1)
     except OSError as exc:
         raise ConfigError(path, f"cannot read {what} ({exc.strerror or exc})") from None
-    if len(raw) > MAX_BYTES:
-        raise ConfigError(path, f"too big for {a(what)}: more than {MAX_BYTES} bytes "
-                                f"({MAX_BYTES // (1024 * 1024)} MiB is the limit)")
     return parse(raw, path, what, empty_hint, allow_empty)
+
+
+def _too_big(path: Path, what: str) -> ConfigError:
+    return ConfigError(path, f"too big for {a(what)}: more than {MAX_BYTES} bytes "
+                             f"({MAX_BYTES // (1024 * 1024)} MiB is the limit)")
 
 
 def parse(source: bytes | str, path: Path | str = "<config>", what: str = "config file",
           empty_hint: str = "", allow_empty: bool = False) -> "Document":
     """Parse TOML bytes or text already read (same checks and messages as ``read``)."""
     path = Path(path)
-    if isinstance(source, bytes):
-        if len(source) > MAX_BYTES:
-            raise ConfigError(path, f"too big for {a(what)}: more than {MAX_BYTES} bytes")
-        text = _decode(source, path, what)
-    else:
-        text = source
+    if len(source) > MAX_BYTES:
+        raise _too_big(path, what)
+    text = _decode(source, path, what) if isinstance(source, bytes) else source
     if text.startswith("\ufeff"):
         text = text[1:]                     # a byte-order mark some editors write
     hint = f"; {empty_hint}" if empty_hint else ""
