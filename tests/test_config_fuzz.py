@@ -199,7 +199,8 @@ def test_a_broken_file_is_one_user_error_line_naming_it(name, broken, tmp_path):
 
 
 def _reads_toml(source: str) -> bool:
-    return bool(re.search(r"^\s*import tomllib|configfile\.(read|parse)\(|tomlkit\.(parse|load)", source, re.MULTILINE))
+    return bool(re.search(r"^\s*(import|from)\s+(tomllib|tomli|toml)\b|configfile\.(read|parse)\(|tomlkit\.(parse|load)",
+                          source, re.MULTILINE))
 
 
 def test_the_registry_covers_every_module_that_reads_toml():
@@ -215,7 +216,7 @@ def test_the_registry_covers_every_module_that_reads_toml():
 
 def test_only_configfile_parses_toml():
     users = [p.relative_to(PACKAGE) for p in PACKAGE.rglob("*.py")
-             if re.search(r"^\s*(import|from) tomllib", p.read_text(encoding="utf-8"), re.MULTILINE)]
+             if re.search(r"^\s*(import|from)\s+(tomllib|tomli|toml)\b", p.read_text(encoding="utf-8"), re.MULTILINE)]
     assert users == [Path("configfile", "reader.py")]
 
 
