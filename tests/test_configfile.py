@@ -8,7 +8,7 @@ import tomllib
 
 import pytest
 
-from puppeteer import configfile
+from puppeteer import configfile, resources
 from puppeteer.configfile import ConfigError, Positions
 from puppeteer.errors import UserError
 
@@ -200,3 +200,31 @@ def test_check_number_bounds():
         configfile.check_number(0.0, -math.inf, math.inf, 0.0, fail)
     with pytest.raises(ValueError, match="expected a number"):
         configfile.check_number(True, 0.0, 1.0, None, fail)
+
+
+def _leaves(data, path=()):
+    """Every key path of parsed TOML, arrays of tables entered (index), other arrays as leaves."""
+    for key, value in data.items():
+        here = path + (key,)
+        yield here
+        if isinstance(value, dict):
+            yield from _leaves(value, here)
+        elif isinstance(value, list) and value and all(isinstance(v, dict) for v in value):
+            for i, item in enumerate(value):
+                yield from _leaves(item, here + (i,))
+
+
+SHIPPED = sorted(p for folder in ("configs", "devices") for p in resources.folder(folder).rglob("*.toml"))
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.name)
+def test_every_key_of_every_shipped_file_is_placed_on_its_own_line(path):
+    text = path.read_text(encoding="utf-8")
+    where, lines = Positions(text), text.splitlines()
+    for keypath in _leaves(tomllib.loads(text)):
+        line, col = where.of(keypath)
+        name = keypath[-1]
+        assert keypath in where.at, keypath
+        assert lines[line - 1][col - 1:].lstrip("[\"'").startswith(str(name)) or (
+            f"{name} =" in lines[line - 1] or f'"{name}"' in lines[line - 1] or f"[{name}" in lines[line - 1]
+            or f".{name}" in lines[line - 1]), (keypath, line, lines[line - 1])

@@ -44,15 +44,14 @@ class Positions:
                 if header.group(1) == "[[":
                     index = counts.get(table, -1) + 1
                     counts[table] = index
-                    self.at.setdefault(table, (n, line.index("[") + 1))
                     table = table + (index,)
-                self.at.setdefault(table, (n, line.index("[") + 1))
+                self._place(table, (n, line.index("[") + 1))
                 continue
             key = _KEY.match(line)
             if not key:
                 continue
             path = table + tuple(_parts(key.group(1)))
-            self.at.setdefault(path, (n, len(line) - len(line.lstrip()) + 1))
+            self._place(path, (n, len(line) - len(line.lstrip()) + 1))
             rest = line[key.end():]
             for quote in ('"""', "'''"):
                 if rest.count(quote) % 2:
@@ -66,6 +65,11 @@ class Positions:
                 for inner in _INLINE_KEY.finditer(clean):
                     name = inner.group(1).strip("\"'")
                     self.at.setdefault(path + (name,), (n, offset + inner.start(1) + 1))
+
+    def _place(self, path: tuple, at: tuple[int, int]) -> None:
+        """``path`` and its parents not placed yet (``[a.b]`` also defines ``a``) are at ``at``."""
+        for end in range(1, len(path) + 1):
+            self.at.setdefault(path[:end], at)
 
     def _resolve(self, parts: list[str], counts: dict[tuple, int]) -> tuple:
         """A header's key path, with the current index of every array of tables it passes."""
