@@ -199,8 +199,8 @@ def test_a_broken_file_is_one_user_error_line_naming_it(name, broken, tmp_path):
 
 
 def _reads_toml(source: str) -> bool:
-    return bool(re.search(r"^\s*(import|from)\s+(tomllib|tomli|toml)\b|configfile\.(read|parse)\(|tomlkit\.(parse|load)",
-                          source, re.MULTILINE))
+    pattern = r"^\s*(import|from)\s+(tomllib|tomli|toml)\b|configfile\.(read|parse)\(|tomlkit\.(parse|load)"
+    return bool(re.search(pattern, source, re.MULTILINE))
 
 
 def test_the_registry_covers_every_module_that_reads_toml():

@@ -2,8 +2,8 @@
 
 A show is a TOML file (format in ``docs/live.md``); ``load_show`` validates all of it before
 anything is used and fails with one line, ``file:line:col: key: what is wrong`` (read and
-placed by ``puppeteer.configfile``), with the valid choices for names. The live app hot-reloads it: a show that fails to load leaves the running one in
-place (see ``live.py``). Relative paths are relative to the show file; a mapping name that is
+placed by ``puppeteer.configfile``), with the valid choices for names. The live app hot-reloads
+it: a show that fails to load leaves the running one in place (see ``live.py``). Relative paths are relative to the show file; a mapping name that is
 not a file there is looked up in ``configs/mappings/`` (so ``mapping = "nanokontrol2.toml"``
 means the shipped default).
 """
@@ -105,7 +105,8 @@ def _typed(value: Any, kind, what: str, where: _Where, key: str, table: str | No
     if not ok:
         names = {str: "a string", bool: "true or false", int: "an integer", (int, float): "a number",
                  list: "a list", dict: "a table"}
-        raise where.error(f"{what} must be {names.get(kind, kind)}, got {value!r}", key, table, index)
+        raise where.error(f"{what} must be {names.get(kind, kind)}, got {configfile.describe(value)}",
+                          key, table, index)
     return value
 
 

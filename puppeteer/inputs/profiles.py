@@ -122,7 +122,7 @@ def parse_profile(path: Path, data: configfile.Document | dict) -> Profile:
         else:
             c = table.table(cname)
         c.check_keys(CONTROL_KEYS)
-        ctype = c.string("type", "fader", choices=TYPES, kind=f"control type in {path} ({cname})")
+        ctype = c.string("type", "fader", choices=TYPES, kind="control type")
         if strict and "address" not in c:
             raise c.error(None, f"control {cname!r} has no address")
         address = c.string("address", cname)
