@@ -54,6 +54,21 @@ def _wind_outwards(dirs: np.ndarray, tri: np.ndarray) -> np.ndarray:
     return tri
 
 
+def _wind_as_one(dirs: np.ndarray, tri: np.ndarray) -> np.ndarray:
+    """A consistently oriented patch turned outwards as a whole.
+
+    The mouth's grid and strip come consistently oriented from their construction (every inner
+    edge runs once each way), so only the patch's sense is in question; it is taken from the
+    sum of the triangles' signed areas in ray space. Judging each triangle on its own, as
+    ``_wind_outwards`` does, fails on the thin ones: where three rays are nearly in line the
+    sign of their triple product says nothing, and such a triangle came out wound against its
+    neighbours.
+    """
+    tri = np.array(tri, dtype=np.int64)
+    a, b, c = dirs[tri[:, 0]], dirs[tri[:, 1]], dirs[tri[:, 2]]
+    return tri if (np.cross(b - a, c - a) * (a + b + c)).sum() > 0 else tri[:, ::-1].copy()
+
+
 def _stitch_mouth(dirs, xy, tri, in_mouth, grid, outer_ring) -> np.ndarray:
     """The hull's triangles away from the mouth, the mouth's ring grid, and a strip between.
 
@@ -74,7 +89,7 @@ def _stitch_mouth(dirs, xy, tri, in_mouth, grid, outer_ring) -> np.ndarray:
     if np.sign(area(rim)) != np.sign(area(ring)):
         rim = rim[::-1]
     strip = L.zip_loops(ring, rim, xy)
-    return np.vstack([away, _wind_outwards(dirs, grid), _wind_outwards(dirs, strip)])
+    return np.vstack([away, _wind_as_one(dirs, grid), _wind_as_one(dirs, strip)])
 
 
 def _triangulate(dirs: np.ndarray) -> np.ndarray:

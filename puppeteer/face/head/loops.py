@@ -87,13 +87,29 @@ def _branch_s(n: int) -> np.ndarray:
     return 0.55 * u + 0.45 * (2 / np.pi) * np.arcsin(u)
 
 
+def _cap(x: np.ndarray, w: float, radius: float) -> np.ndarray:
+    """Height above the seam of a circle of ``radius`` about a lens tip (at |x| = w), 0 off it."""
+    return np.sqrt(np.clip(radius ** 2 - (np.abs(x) - w) ** 2, 0, None))
+
+
 def mouth_loops(mouth: MouthShape, p: dict) -> Loops:
-    """Loops around the mouth: the seam lens, rings across the red of the lips, skin rings."""
+    """Loops around the mouth: the seam lens, rings across the red of the lips, skin rings.
+
+    Across the middle of the lips the red rings divide the vermilion evenly. Towards a corner
+    the vermilion pinches to nothing and the lens is as tall as the red, so rings following it
+    would be nested thin wedges, offset along their own axis: the triangles between them are
+    slivers (3D angles under 2 degrees) that fold over when the seam is closed. Instead ring k
+    wraps the lens tip at ``k * corner_step``: its corner lies that far beyond the tip and its
+    points keep at least that distance from the tip (a circle about it), so around each corner
+    the rings and the columns form a fan of well-shaped cells. The skin rings grow from the
+    outermost red ring.
+    """
     w = p["half_width"]
     gap = p["lens_gap"]
     n = p["loop_points"]           # per branch, even (no vertex on the midline)
     s = _branch_s(n)
     red_rings = p["red_rings"]
+    step = p["corner_step"]
     pts, ring, up = [], [], []
 
     def add(xs, yu, yl, k, xc):
@@ -112,22 +128,26 @@ def mouth_loops(mouth: MouthShape, p: dict) -> Loops:
     ys0 = mouth.seam_y(x0)
     hole = add(x0, ys0 + g / 2, ys0 - g / 2, 0, w)
     # rings across the vermilion, to the border (which reaches a little past the corner)
+    reach = max(p["border_overhang"], red_rings * step)     # the outermost red ring's corner
     for k in range(1, red_rings + 1):
         f = k / red_rings
-        xc = w + p["border_overhang"] * f
+        radius = max(p["border_overhang"] * f, k * step)
+        xc = w + radius
         xs = s * xc
         ysk = mouth.seam_y(xs)
         gk = gap * np.sqrt(np.clip(1 - s ** 2, 0, 1)) * (1 - f)
-        yu = ysk + gk / 2 + f * mouth.upper_red(xs) * np.clip(1 - np.abs(s) ** 6, 0.15, 1)
-        yl = ysk - gk / 2 - f * mouth.lower_red(xs) * np.clip(1 - np.abs(s) ** 6, 0.15, 1)
+        cap = _cap(xs, w, radius)
+        yu = ysk + np.maximum(gk / 2 + f * mouth.upper_red(xs) * np.clip(1 - np.abs(s) ** 6, 0.15, 1), cap)
+        yl = ysk - np.maximum(gk / 2 + f * mouth.lower_red(xs) * np.clip(1 - np.abs(s) ** 6, 0.15, 1), cap)
         border = add(xs, yu, yl, k, xc)
     # skin rings, growing and rounding out
     outer = border
     for j, d in enumerate(p["skin_offsets"], start=red_rings + 1):
-        xc = w + p["border_overhang"] + 1.15 * d
+        xc = w + reach + 1.15 * d
         xs = s * xc
-        base_u = mouth.seam_y(xs) + mouth.upper_red(xs / xc * w) * np.clip(1 - np.abs(s) ** 6, 0.15, 1)
-        base_l = mouth.seam_y(xs) - mouth.lower_red(xs / xc * w) * np.clip(1 - np.abs(s) ** 6, 0.15, 1)
+        cap = _cap(s * (w + reach), w, reach)
+        base_u = mouth.seam_y(xs) + np.maximum(mouth.upper_red(xs / xc * w) * np.clip(1 - np.abs(s) ** 6, 0.15, 1), cap)
+        base_l = mouth.seam_y(xs) - np.maximum(mouth.lower_red(xs / xc * w) * np.clip(1 - np.abs(s) ** 6, 0.15, 1), cap)
         env = np.sqrt(np.clip(1 - s ** 2, 0, 1))
         yu = base_u + d * (0.35 + 0.65 * env)
         yl = base_l - d * (0.35 + 0.65 * env)
@@ -157,7 +177,10 @@ def polygon_distance(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
 
 
 def ring_grid_triangles(xy: np.ndarray, ring: np.ndarray, upper: np.ndarray, members: np.ndarray) -> np.ndarray:
-    """(T, 3) triangles between consecutive mouth rings, quad by quad (winding not fixed).
+    """(T, 3) triangles between consecutive mouth rings, quad by quad, consistently oriented.
+
+    Every quad is split the same way round, so each inner edge runs once in each direction;
+    which sense is outwards is left to the caller, who turns the grid as a whole.
 
     The mouth rings all have the same number of points at the same places along the mouth
     (``mouth_loops``), so the annulus between the seam lens and the outermost ring is a regular
@@ -216,7 +239,8 @@ def zip_loops(inner: np.ndarray, outer: np.ndarray, xy: np.ndarray) -> np.ndarra
     """(T, 3) triangles filling the strip between two closed loops running the same way round.
 
     Walks both loops together from their closest pair, each time taking the shorter of the two
-    possible new edges (the classic contour-stitching rule); winding is fixed by the caller.
+    possible new edges (the classic contour-stitching rule). The strip comes consistently
+    oriented; which sense is outwards is left to the caller.
     """
     n_i, n_o = len(inner), len(outer)
     d = np.linalg.norm(xy[inner][:, None] - xy[outer][None], axis=-1)
