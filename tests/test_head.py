@@ -140,3 +140,77 @@ def test_level_of_detail_is_the_same_face(head, lod, low, high):
     on_face = np.abs(v[:, 2] - shape.face_height(v[:, 0], v[:, 1])) < 1e-6
     assert np.all(on_surface | on_face)
     assert np.median(np.abs(shape.field(big.vertices))) < 1e-4
+
+
+def triangle_normals(mesh):
+    v, t = mesh.vertices, mesh.triangles
+    return np.cross(v[t[:, 1]] - v[t[:, 0]], v[t[:, 2]] - v[t[:, 0]]), v[t].mean(axis=1)
+
+
+def min_angles(mesh):
+    """(T,) smallest corner angle of every triangle, in degrees (on the surface, in 3D)."""
+    p = mesh.vertices[mesh.triangles]
+    out = []
+    for i in range(3):
+        u, w = p[:, (i + 1) % 3] - p[:, i], p[:, (i + 2) % 3] - p[:, i]
+        cos = (u * w).sum(1) / (np.linalg.norm(u, axis=1) * np.linalg.norm(w, axis=1))
+        out.append(np.degrees(np.arccos(np.clip(cos, -1, 1))))
+    return np.min(out, axis=0)
+
+
+def near_mouth(mesh, centroids):
+    """Triangles on the lips and the skin around them (the mouth rings and their stitching)."""
+    ys = head_params()["mouth"]["centre_y"]
+    return (np.abs(centroids[:, 0]) < 4.5) & (np.abs(centroids[:, 1] - ys) < 1.8) & (centroids[:, 2] > 0)
+
+
+@pytest.mark.parametrize("lod", [0, 1])
+def test_every_triangle_is_wound_outwards(lod):
+    """One orientation throughout, and it is the outward one.
+
+    Consistency: in an oriented manifold every inner edge is used once in each direction, so no
+    directed edge may occur twice (a triangle wound against its neighbour repeats the shared
+    edge's direction) and every edge used twice must be used both ways. Outward: the signed
+    volume is positive. Facing out: around the mouth the face is a height field over the front
+    plane (closing the seam only shifts y monotonically), so every triangle there faces +z; and
+    the head is star-shaped about its centre, so a triangle facing away from the centre is
+    folded over even if its winding agrees with its neighbours'. At level of detail 0 that holds
+    for every triangle; subdivision is checked here around the mouth, the part this guards.
+    """
+    from puppeteer.face.head import build_head
+    mesh = build_head(lod)
+    t = mesh.triangles
+    directed = np.vstack([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]])
+    pairs, counts = np.unique(directed, axis=0, return_counts=True)
+    assert counts.max() == 1
+    undirected, both = np.unique(np.sort(pairs, axis=1), axis=0, return_counts=True)
+    edges, uses = edges_with_counts(t)
+    assert np.array_equal(undirected, edges) and np.array_equal(both, uses)
+    v = mesh.vertices
+    volume = np.einsum("ij,ij->i", v[t[:, 0]], np.cross(v[t[:, 1]], v[t[:, 2]])).sum() / 6
+    assert volume > 0
+    normals, centroids = triangle_normals(mesh)
+    mouth = near_mouth(mesh, centroids)
+    assert mouth.sum() > 300 * 4 ** lod / 2
+    assert np.all(normals[mouth, 2] > 0)
+    facing = np.einsum("ij,ij->i", normals, centroids - np.array(head_params()["volume"]["centre"])) > 0
+    assert np.all(facing if lod == 0 else facing[mouth])
+
+
+# Smallest corner angle allowed at the mouth corners. A triangle whose smallest angle is a is
+# at least 1 / sin(a) times as long as it is high (10 degrees: under 6); the Poisson-sampled
+# front of the face has about 1 % of its triangles below 12 degrees, and the slivers that drew a
+# dark line past each corner had 1.8 degrees (0.3 at level of detail 1).
+MIN_CORNER_ANGLE = 10.0
+
+
+@pytest.mark.parametrize("lod", [0, 1])
+def test_no_slivers_at_the_mouth_corners(lod):
+    from puppeteer.face.head import build_head
+    mesh = build_head(lod)
+    _, centroids = triangle_normals(mesh)
+    angle = min_angles(mesh)
+    for side in ("right", "left"):
+        near = np.linalg.norm(centroids - mesh.landmarks[f"mouth_corner_{side}"], axis=1) < 1.0
+        assert near.sum() >= 20
+        assert angle[near].min() > MIN_CORNER_ANGLE, side
