@@ -246,3 +246,26 @@ def test_reload_opens_added_devices_and_closes_removed_ones(app_factory, tmp_pat
     for thread in app.devices._closing:
         thread.join(5.0)
     assert second.status == "closed" and first.status == "connected"
+
+
+def test_a_learn_file_with_only_comments_is_nothing_learned_yet(gl_ctx, tmp_path, sim):
+    # all learned bindings removed leaves comments: the show must still start, and a real
+    # mistake in the learn file must still stop it with one line
+    from puppeteer.app.live import LiveApp
+    from puppeteer.app.show import Show
+    from puppeteer.app.surface import OffscreenSurface
+    from puppeteer.errors import UserError
+    learned = tmp_path / "learned.toml"
+    learned.write_text("# bindings learned with the panel's Learn button\n\n")
+    show = Show(path=None, size=SIZE, msaa=0, learn_mapping=learned)
+    surface = OffscreenSurface(SIZE, ctx=gl_ctx)
+    try:
+        app = LiveApp(show, surface)
+        assert learned not in app.mapping_files(show)
+        app.loop.step()
+        app.close()
+        learned.write_text("[[map]]\ncontrol = 3\n")
+        with pytest.raises(UserError, match="learned.toml"):
+            LiveApp(show, surface)
+    finally:
+        surface.close()
