@@ -114,7 +114,7 @@ def test_editing_the_take_table_swaps_the_take_and_a_bad_one_keeps_it(overdub, t
     ('[take]\npath = "under.jsonl"\nmode = "mix"', "unknown take mode 'mix'.*valid: add, override, take"),
     ('[take]\npath = "under.jsonl"\nspeed = 20', "out of range"),
     ('[take]\npath = "under.jsonl"\nloop = "yes"', "true or false"),
-    ('[take]\npath = "under.jsonl"\ntempo = 1', "unknown key in \\[take\\] .tempo.")])
+    ('[take]\npath = "under.jsonl"\ntempo = 1', "unknown key .tempo. in \\[take\\]; valid: loop, mode, path")])
 def test_bad_take_tables_are_one_line_with_the_line_number(tmp_path, table, words):
     from puppeteer.app.show import load_show
     write_take(tmp_path / "under.jsonl", {"jaw_open": [0.1, 0.2]}, FPS)
@@ -122,7 +122,7 @@ def test_bad_take_tables_are_one_line_with_the_line_number(tmp_path, table, word
     with pytest.raises(UserError, match=words) as info:
         load_show(path)
     message = str(info.value)
-    assert "\n" not in message and re.match(rf"{re.escape(str(path))}:\d+: ", message)
+    assert "\n" not in message and re.match(rf"{re.escape(str(path))}:\d+(:\d+)?: ", message)
 
 
 def test_play_is_the_live_app_on_a_fixed_clock(gl_ctx, tmp_path):

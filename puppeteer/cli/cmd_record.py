@@ -93,7 +93,7 @@ def run(args: argparse.Namespace) -> int:
     def progress(frames: int, t: float) -> None:
         if not args.quiet:
             w = recorder.writer
-            # rounded down: "on disk up to" must never claim more than is there
+            # rounded down: the line never claims a frame that is not yet durable
             disk = f"{math.floor(w.durable_time * 100) / 100:.2f}" if w and w.durable_time is not None else "0.00"
             print(f"{t:7.2f} s  {frames} frames  {w.events if w else 0} events  on disk up to {disk} s",
                   flush=True)
