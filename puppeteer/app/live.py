@@ -24,7 +24,7 @@ from __future__ import annotations
 import logging
 from pathlib import Path
 
-from puppeteer import configfile, resources
+from puppeteer import resources
 from puppeteer.app.actions import Actions
 from puppeteer.app.blinker import BlinkSource, face_blinker
 from puppeteer.app.clock import WallClock
@@ -43,6 +43,7 @@ from puppeteer.errors import UserError
 from puppeteer.face.controls import FaceState
 from puppeteer.inputs.events import EventQueue
 from puppeteer.mapping.engine import MappingEngine
+from puppeteer.mapping.loader import holds_anything
 from puppeteer.mapping.space import mapping_space
 
 log = logging.getLogger(__name__)
@@ -58,18 +59,6 @@ def learn_file(show: Show) -> Path:
     if len(show.mapping_files()) == 1 and own:
         return own[0]
     return show.path.parent / "learned.toml"
-
-
-def _learned_anything(path: Path) -> bool:
-    """Whether the learn file holds bindings to load: a missing file or one with nothing but
-    comments (all learned bindings removed) means nothing learned yet, not a broken mapping. A
-    file that does not parse counts, so the mapping loader reports it."""
-    if not path.exists():
-        return False
-    try:
-        return bool(configfile.read(path, "mapping file", allow_empty=True).data)
-    except UserError:
-        return True
 
 
 class LiveApp:
@@ -131,7 +120,7 @@ class LiveApp:
     # -- configuration ---------------------------------------------------------------------
     def mapping_files(self, show: Show) -> tuple[Path, ...]:
         files = list(show.mapping_files())
-        if self.learn_path not in files and _learned_anything(self.learn_path):
+        if self.learn_path not in files and holds_anything(self.learn_path):
             files.append(self.learn_path)
         return tuple(files)
 

@@ -59,6 +59,19 @@ def merge(mappings: list[Mapping]) -> Mapping:
                    tuple(p for m in mappings for p in m.files))
 
 
+def holds_anything(path: Path | str) -> bool:
+    """Whether a mapping file exists with anything in it to load. A learn file with nothing but
+    comments (every learned binding removed) is nothing learned yet, not a broken mapping; a file
+    that does not parse counts, so that ``load_mapping`` reports it."""
+    path = Path(path)
+    if not path.exists():
+        return False
+    try:
+        return bool(configfile.read(path, "mapping file", allow_empty=True).data)
+    except UserError:
+        return True
+
+
 def load_mapping(path: Path | str, space: ControlSpace | None = None) -> Mapping:
     return _parse(configfile.read(path, "mapping file", EMPTY_HINT), space)
 
