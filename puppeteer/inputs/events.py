@@ -45,7 +45,8 @@ class EventQueue:
 
     ``put`` from any thread; ``drain`` from the main loop returns everything queued since the last
     drain, in arrival order. ``dropped`` counts events lost with the reason, so every event is
-    accounted for: ``accepted == drained + len(queue) + dropped['queue_full']``.
+    accounted for: ``accepted == drained + len(queue) + dropped['queue_full']``;
+    ``dropped_by_device`` splits the same losses by the ``device`` the events carried.
     """
 
     def __init__(self, maxlen: int = 65536) -> None:
@@ -56,12 +57,14 @@ class EventQueue:
         self.accepted = 0
         self.drained = 0
         self.dropped: Counter[str] = Counter()
+        self.dropped_by_device: Counter[str] = Counter()
 
     def put(self, event: ControlEvent) -> None:
         with self._lock:
             if len(self._items) >= self._maxlen:
-                self._items.popleft()
+                lost = self._items.popleft()
                 self.dropped["queue_full"] += 1
+                self.dropped_by_device[lost.device] += 1
             self._items.append(event)
             self.accepted += 1
             self._ready.notify_all()

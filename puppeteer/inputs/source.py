@@ -12,6 +12,11 @@ The thread reconnects after a loss every ``reconnect_interval`` seconds, so unpl
 replugging a controller mid-show needs nothing from the performer. Junk from a device is the
 subclass's to count in ``self.bad`` (never raise for it). Nothing here blocks the main loop.
 
+Accounting: ``events`` counts every event handed to the queue and ``emitted`` the same by the
+``device`` the events carry; a subclass counts what came off the wire in its own units
+(messages, frames, reports) in ``intake``, with every unit that produced no event under a
+reason (``unchanged``, ``junk``, ...), so a soak can check that nothing vanished unnoticed.
+
 Optional overrides: ``device_status()`` for a source that reads several devices (all MIDI ports
 matching a pattern), so the mapping layer can hold or ease exactly the lost device's controls;
 ``send_feedback()`` for devices that can show values. ``wait_until(predicate, timeout)`` lets
@@ -52,6 +57,8 @@ class InputSource:
         self.status = "connecting"
         self.message = ""
         self.events = 0
+        self.emitted: Counter[str] = Counter()
+        self.intake: Counter[str] = Counter()
         self.bad: Counter[str] = Counter()
         self.losses = 0
         self._stop = threading.Event()
@@ -100,6 +107,7 @@ class InputSource:
     def emit(self, event: ControlEvent) -> None:
         """Queue one event (subclasses may call this from ``_read`` instead of returning)."""
         self.events += 1
+        self.emitted[event.device] += 1
         self.queue.put(event)
 
     # -- subclass hooks --------------------------------------------------------------------

@@ -44,6 +44,7 @@ class MappingEngine:
         self.bindings: list[Binding] = []
         self.sources: list = []
         self.stats: Counter[str] = Counter()
+        self.by_device: defaultdict[str, Counter[str]] = defaultdict(Counter)   # matched/unmatched
         self.unhandled_actions: Counter[str] = Counter()
         self.activity: OrderedDict[tuple[str, str], tuple[float, float]] = OrderedDict()
         self._actions: dict[str, list[ActionCallback]] = defaultdict(list)
@@ -127,7 +128,9 @@ class MappingEngine:
                 continue
             matched = True
             self._feed(b, ev, now)
-        self.stats["matched" if matched else "unmatched"] += 1
+        outcome = "matched" if matched else "unmatched"
+        self.stats[outcome] += 1
+        self.by_device[ev.device][outcome] += 1
 
     def _feed(self, b: Binding, ev: ControlEvent, now: float) -> None:
         current = b.reference(self.state)

@@ -22,16 +22,20 @@ from puppeteer.takes.writer import reason
 
 
 class LiveRecorder:
-    """The live app's Recorder: ``start() -> str``, ``stop() -> str``, ``recording``, a FrameHook."""
+    """The live app's Recorder: ``start() -> str``, ``stop() -> str``, ``recording``, a FrameHook.
 
-    def __init__(self, app) -> None:
+    ``writer_options`` go to the TakeWriter (``opener``, ``max_backlog``): a soak registers
+    ``lambda app: LiveRecorder(app, opener=...)`` to put the take on a disk it can fill.
+    """
+
+    def __init__(self, app, **writer_options) -> None:
         self.app = app
         self.folder = Path(getattr(app.show, "record_folder", None) or "takes")
         self._lines: deque[str] = deque(maxlen=64)
         self.recorder = TakeRecorder(app.state.space, self.folder, float(getattr(app.show, "fps", None) or 60.0),
                                      fmt.rig_identity(app.rig), getattr(app.engine, "mapping", None),
                                      {"kind": "live", "show": str(getattr(app.show, "path", None) or "")},
-                                     on_message=self._lines.append)
+                                     on_message=self._lines.append, **writer_options)
 
     @property
     def recording(self) -> bool:

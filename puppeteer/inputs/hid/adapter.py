@@ -9,6 +9,10 @@ silent one never holds the thread. A read error is a lost pad; the base class re
 it is back. The PadModel survives the reconnect, so the last values hold and only real changes
 are sent after it.
 
+``intake`` counts the ``reports`` read and, of those, ``changed`` (at least one event),
+``unchanged`` (the same values again), ``ignored`` (a report with nothing for us, e.g. vendor
+data) and ``junk`` (a report the decoder could not use).
+
 The backend is hidapi by default and anything with the same interface otherwise, e.g. the
 hid-recorder replay backend: the code below does not know which one it talks to.
 """
@@ -100,6 +104,11 @@ class HidSource(WaitableStatus, InputSource):
         self.info: dict = {}
         self._device = None
 
+    @property
+    def backend(self):
+        """The HID backend this source reads through (hidapi, or a replay backend)."""
+        return self._backend
+
     def _get_backend(self):
         if self._backend is None:
             try:
@@ -147,12 +156,18 @@ class HidSource(WaitableStatus, InputSource):
     def _read(self, timeout: float) -> list[ControlEvent]:
         device, model = self._device, self.model
         out: list[ControlEvent] = []
+        intake = self.intake
         try:
             report = device.read(REPORT_BUFFER, max(1, int(timeout * 1000)))
             count = 0
-            while report and count < DRAIN_LIMIT:
-                out.extend(model.feed(report))
+            while report:
+                events = model.feed(report)
+                intake["reports"] += 1
+                intake[model.last_outcome] += 1
+                out.extend(events)
                 count += 1
+                if count >= DRAIN_LIMIT:     # never read a report that would not be fed
+                    break
                 report = device.read(REPORT_BUFFER)
         except (OSError, ValueError) as exc:
             raise DeviceLost(f"{describe(self.info)}: {exc}") from None

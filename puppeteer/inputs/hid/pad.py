@@ -50,6 +50,7 @@ class PadModel:
                                       for d in HAT_DIRECTIONS})
         self.raw: dict[str, int] = {}
         self.values: dict[str, float] = {}
+        self.last_outcome = ""     # of the last report fed: changed, unchanged, junk, ignored
 
     @property
     def bad(self):
@@ -74,8 +75,10 @@ class PadModel:
 
     def feed(self, report, timestamp: float | None = None) -> list[ControlEvent]:
         """Events for every control whose normalised value changed with this report."""
+        junk = self.decoder.bad.total()
         raw = self.decoder.decode(report)
         if not raw:
+            self.last_outcome = "junk" if self.decoder.bad.total() != junk else "ignored"
             return []
         now = time.monotonic() if timestamp is None else timestamp
         named = {self._friendly[k]: v for k, v in raw.items()}
@@ -86,6 +89,7 @@ class PadModel:
                 self.values[name] = value
                 out.append(ControlEvent(self.device, self._address[name], float(raw_value), value, now,
                                         kind=kind, velocity=value if kind == "button" else 0.0))
+        self.last_outcome = "changed" if out else "unchanged"
         return out
 
     def _shape(self, named: dict[str, int]):

@@ -9,7 +9,9 @@ per input report. ``ReplayBackend`` reads such files and offers hidapi's device 
 the reader asks).
 
 For tests of unplugging, ``unplug(path)`` makes the open device's reads fail and new opens fail
-until ``replug(path)``, as a pulled USB cable does.
+until ``replug(path)``, as a pulled USB cable does. ``fail_reads(seconds)`` makes every read fail
+for a while with the device still listed and openable, as a pad with a flaky connection does
+(hidapi's ``read error``). ``delivered`` counts the reports handed out.
 """
 
 from __future__ import annotations
@@ -133,6 +135,7 @@ class ReplayDevice:
             self._wait(delay)
             self._check()
         self._next += 1
+        self._backend.delivered += 1
         return list(report[:max_length])
 
     def close(self) -> None:
@@ -148,6 +151,8 @@ class ReplayDevice:
             raise ValueError("read from a closed device")
         if self._backend.is_unplugged(self._path):
             raise OSError("read error (device unplugged)")
+        if time.monotonic() < self._backend.failing_until:
+            raise OSError("read error")
 
 
 class ReplayBackend:
@@ -159,6 +164,8 @@ class ReplayBackend:
         self.speed, self.loop = float(speed), loop
         self._devices: dict[bytes, Recording] = {}
         self._unplugged: set[bytes] = set()
+        self.delivered = 0
+        self.failing_until = 0.0
         self._events: dict[bytes, threading.Event] = {}
         for file in files:
             path = Path(file)
@@ -205,6 +212,10 @@ class ReplayBackend:
         for p in [path] if path else list(self._devices):
             self._unplugged.discard(p)
             self._events[p] = threading.Event()
+
+    def fail_reads(self, seconds: float) -> None:
+        """Every read of every device fails for ``seconds`` from now (the device stays listed)."""
+        self.failing_until = time.monotonic() + seconds
 
     def is_unplugged(self, path: bytes) -> bool:
         return path in self._unplugged

@@ -35,6 +35,7 @@ class SimDevice:
         self.stream = ByteStream(max_sysex)
         self.plugged = False
         self.received: deque[mido.Message] = deque(maxlen=4096)
+        self.sent: Counter[str] = Counter()
         self._inputs: list[Input] = []
         self._got = threading.Condition(threading.Lock())
 
@@ -43,10 +44,18 @@ class SimDevice:
         return self.stream.bad
 
     def send_bytes(self, data) -> int:
-        """Put raw bytes on the wire; returns the number of messages they completed."""
+        """Put raw bytes on the wire; returns the number of messages they completed.
+
+        ``sent`` counts each completed message once: ``delivered`` (to at least one open
+        input), ``unplugged`` (the cable was out) or ``no_listener`` (plugged, no port open yet).
+        """
         with _lock:
             messages = self.stream.feed(data)
             listeners = list(self._inputs) if self.plugged else []
+            if messages:
+                self.sent["sent"] += len(messages)
+                fate = "delivered" if listeners else ("no_listener" if self.plugged else "unplugged")
+                self.sent[fate] += len(messages)
         for port in listeners:
             port._deliver(messages)
         return len(messages)

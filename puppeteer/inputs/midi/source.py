@@ -9,6 +9,9 @@ that appears (a replug, or a new controller) is opened. When every port is gone 
 whole is lost and the base class retries ``_open``. Feedback requests from the main loop are
 queued and sent from the reader thread, so a slow output never stalls a frame. Nothing a device
 sends can raise out of here: junk is counted in ``bad``, ignored system messages in ``ignored``.
+``intake`` accounts for every message delivered (``received``): ``decoded``, ``undecodable``,
+``overrun`` (dropped for a newer one), ``port_closed`` (its port closed before it was read),
+``left_at_close``.
 """
 
 from __future__ import annotations
@@ -86,14 +89,18 @@ class MidiSource(InputSource):
     def _read(self, timeout: float) -> list[ControlEvent]:
         batch = self._wait(timeout)
         events: list[ControlEvent] = []
+        intake = self.intake
         for port_name, msg, stamp in batch:
             port = self._ports.get(port_name)
-            if port is None:
+            if port is None:        # arrived just before its port was closed (an unplug)
+                intake["port_closed"] += 1
                 continue
             try:
                 events.extend(port.decoder.decode(msg, stamp))
+                intake["decoded"] += 1
             except Exception:  # a message mido accepted but we cannot use: count, never crash
                 self._own_bad["undecodable"] += 1
+                intake["undecodable"] += 1
         now = time.monotonic()
         for port in self._ports.values():
             events.extend(port.decoder.flush(now))
@@ -105,6 +112,10 @@ class MidiSource(InputSource):
         return events
 
     def _close(self) -> None:
+        if self._stop.is_set():
+            with self._cv:      # messages that arrived after the last read: never decoded
+                self.intake["left_at_close"] += len(self._incoming)
+                self._incoming.clear()
         for name in list(self._ports):
             self._close_port(name, "closed" if self._stop.is_set() else "lost")
 
@@ -186,8 +197,10 @@ class MidiSource(InputSource):
     def _on_message(self, port_name: str, msg) -> None:
         """Backend callback thread: stamp and hand over, nothing else."""
         with self._cv:
+            self.intake["received"] += 1
             if len(self._incoming) == self.max_backlog:
                 self._own_bad["overrun"] += 1   # a flood faster than we decode: drop the oldest
+                self.intake["overrun"] += 1
             self._incoming.append((port_name, msg, time.monotonic()))
             self._cv.notify()
 

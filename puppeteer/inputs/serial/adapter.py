@@ -8,6 +8,10 @@ emits an event for every channel whose value changed. Events name a channel by i
 its number from 0 (the profile's ``[controls]`` give the names, ``slider1`` ...; ``name_of``). Junk is the packetizer's to count (its
 ``bad`` is this source's ``bad``); a failing read (cable pulled: EIO) is a lost device, reopened
 by the base class when the port is back, with the last values held in between.
+
+``intake`` counts ``bytes`` read, ``frames`` decoded and, of those, ``changed`` (at least one
+event) and ``unchanged`` (every value as before: no event), and ``bytes_cut``: the start of a
+frame held when the port was lost, whose rest went with the cable.
 """
 
 from __future__ import annotations
@@ -65,6 +69,7 @@ class SerialSource(WaitableStatus, InputSource):
         except (serial.SerialException, OSError) as exc:
             port.close()
             raise DeviceUnavailable(f"serial port {path}: {_reason(exc)}") from None
+        self.intake["bytes_cut"] += getattr(self.packetizer, "buffered", 0)
         self.packetizer.reset()
         self._serial, self.device_path = port, path
 
@@ -79,15 +84,20 @@ class SerialSource(WaitableStatus, InputSource):
         if not data:
             return []
         now = time.monotonic()
+        intake = self.intake
+        intake["bytes"] += len(data)
         out = []
         for frame in self.packetizer.feed(data):
             items = frame.items() if isinstance(frame, dict) else enumerate(frame)
+            before = len(out)
             for index, value in items:
                 if self.values.get(index) != value:
                     self.values[index] = value
                     raw = value * self.profile.high if self.profile.protocol != "numbers" else \
                         self.profile.low + value * (self.profile.high - self.profile.low)
                     out.append(ControlEvent(self.name, str(index), raw, value, now, kind="slider"))
+            intake["frames"] += 1
+            intake["changed" if len(out) > before else "unchanged"] += 1
         return out
 
     def _close(self) -> None:

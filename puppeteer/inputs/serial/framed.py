@@ -74,6 +74,11 @@ class FramedPacketizer:
     def reset(self) -> None:
         self._buffer = bytearray()
 
+    @property
+    def buffered(self) -> int:
+        """Bytes held waiting for the rest of their frame (lost if the port closes now)."""
+        return len(self._buffer)
+
     def greeting(self) -> bytes:
         return b""
 

@@ -36,6 +36,11 @@ class LinePacketizer:
         self._skip_first = True
         self._discarding = False
 
+    @property
+    def buffered(self) -> int:
+        """Bytes held waiting for the rest of their frame (lost if the port closes now)."""
+        return len(self._buffer)
+
     def greeting(self) -> bytes:
         """Bytes to send to the device after opening (none for line protocols)."""
         return b""

@@ -9,15 +9,26 @@ USB cable is pulled; ``replug`` makes a new pty and points the link at it.
 Patterns: ``sweep`` (each slider a triangle wave, phase-shifted), ``random`` (a random walk),
 ``script`` (a text file of frames, one line of values 0..1 per frame, looped), or none (the
 caller sends frames with ``send`` / ``write``).
+
+The pattern thread keeps its rate on a fixed schedule (frame k is due at k / rate seconds), sending
+every frame that is due when it wakes, so 500 frames a second are 500, not fewer because each
+wait overshoots. What happens to each frame is counted in ``counts``: ``sent`` (on the line),
+``line_full`` (the pty did not take it, as a UART drops bytes with a full buffer), ``unplugged``
+(no cable); bytes written are in ``bytes_sent``, and ``lost_in_cable`` holds the bytes still
+unread in the pty when it was unplugged (gone with the cable, as on real hardware).
 """
 
 from __future__ import annotations
 
+import fcntl
 import os
 import random
 import tempfile
+import termios
 import threading
+import time
 import tty
+from collections import Counter
 from pathlib import Path
 
 from puppeteer.errors import UserError
@@ -77,8 +88,9 @@ class SliderBoxSimulator:
         self._slave: int | None = None
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
-        self.sent = 0
-        self.dropped = 0
+        self.counts: Counter[str] = Counter()
+        self.bytes_sent = 0
+        self.lost_in_cable = 0
 
     # -- the cable ------------------------------------------------------------------------
     def plug(self) -> None:
@@ -95,6 +107,8 @@ class SliderBoxSimulator:
 
     def unplug(self) -> None:
         with self._lock:
+            if self._slave is not None:
+                self.lost_in_cable += _unread(self._slave)
             for fd in (self._master, self._slave):
                 if fd is not None:
                     os.close(fd)
@@ -109,18 +123,28 @@ class SliderBoxSimulator:
         return self._master is not None
 
     # -- sending --------------------------------------------------------------------------
-    def write(self, data: bytes) -> None:
-        """Write raw bytes (frames or junk) to the line; nothing when unplugged."""
-        with self._lock:
-            if self._master is not None:
-                try:
-                    os.write(self._master, data)
-                except (BlockingIOError, OSError):
-                    self.dropped += 1
+    @property
+    def sent(self) -> int:
+        return self.counts["sent"]
 
-    def send(self, values: list[float]) -> None:
-        self.write(frame_bytes(self.protocol, values))
-        self.sent += 1
+    def write(self, data: bytes) -> str:
+        """Write raw bytes (frames or junk) to the line; nothing when unplugged. Returns what
+        became of them: ``sent``, ``line_full`` or ``unplugged``. A pty that takes only part
+        of the bytes has the rest dropped (``line_full``); the reader counts the cut frame."""
+        with self._lock:
+            if self._master is None:
+                return "unplugged"
+            try:
+                n = os.write(self._master, data)
+            except OSError:      # BlockingIOError: the line is full
+                return "line_full"
+            self.bytes_sent += n
+            return "sent" if n == len(data) else "line_full"
+
+    def send(self, values: list[float]) -> str:
+        fate = self.write(frame_bytes(self.protocol, values))
+        self.counts[fate] += 1
+        return fate
 
     def next_values(self, step: int) -> list[float]:
         if self.pattern == "script":
@@ -134,9 +158,14 @@ class SliderBoxSimulator:
 
     def _run(self) -> None:
         step = 0
-        while not self._stop.wait(1.0 / self.rate):
-            self.send(self.next_values(step))
-            step += 1
+        start = time.monotonic()
+        while not self._stop.is_set():
+            due = int((time.monotonic() - start) * self.rate)
+            while step < due and not self._stop.is_set():
+                self.send(self.next_values(step))
+                step += 1
+            if self._stop.wait(max(0.0, start + (step + 1) / self.rate - time.monotonic())):
+                break
 
     def start(self) -> "SliderBoxSimulator":
         self.plug()
@@ -158,3 +187,11 @@ class SliderBoxSimulator:
 
     def __exit__(self, *exc) -> None:
         self.stop()
+
+
+def _unread(fd: int) -> int:
+    """Bytes waiting to be read on the slave side of the pty (what a pulled cable loses)."""
+    try:
+        return int.from_bytes(fcntl.ioctl(fd, termios.FIONREAD, b"\0\0\0\0"), "little")
+    except OSError:
+        return 0
