@@ -3,7 +3,8 @@
 Each ``[[device]]`` of a show becomes one InputSource (``open_source(url, queue)``) feeding the
 loop's single EventQueue and attached to the mapping engine (device status, feedback). Sources
 run their own reader threads and reconnect by themselves; this class only opens and closes
-them, turns status changes into overlay messages ("nanokontrol2 lost: ..."), and on a reload
+them, turns status changes into overlay messages ("nanokontrol2 lost: ..."), says when a device
+sends junk or floods SysEx (at most once a second each), and on a reload
 keeps every source whose URL is unchanged (a performer's controller is not reset because a
 preset was edited), stops the removed ones and opens the new ones.
 """
@@ -12,6 +13,7 @@ from __future__ import annotations
 
 import logging
 import threading
+import time
 from dataclasses import dataclass
 
 from puppeteer.app.show import DeviceSpec
@@ -20,6 +22,7 @@ from puppeteer.inputs.events import EventQueue
 from puppeteer.inputs.open import open_source
 
 log = logging.getLogger(__name__)
+NOT_JUNK = ("partial_line", "open_failed")   # counted, but expected: a line cut by opening the port
 
 
 @dataclass
@@ -27,6 +30,9 @@ class Device:
     spec: DeviceSpec
     source: object
     last_status: str = "connecting"
+    junk_seen: int = 0          # junk (bad) and ignored SysEx counts already reported
+    sysex_seen: int = 0
+    next_junk_report: float = 0.0
 
 
 class DeviceSet:
@@ -84,9 +90,14 @@ class DeviceSet:
             self.engine.sources.remove(device.source)
         self.messages.clear(f"device:{device.spec.url}")
 
-    def check(self) -> None:
-        """Turn status changes into overlay messages (call once per frame; cheap)."""
+    junk_interval = 1.0          # seconds between two junk reports of one device
+
+    def check(self, now: float | None = None) -> None:
+        """Turn status changes and junk into overlay messages (call once per frame; cheap)."""
+        now = time.monotonic() if now is None else now
         for device in self.devices:
+            if now >= device.next_junk_report:
+                self._report_junk(device, now)
             source = device.source
             status = source.status
             if status == device.last_status:
@@ -103,6 +114,27 @@ class DeviceSet:
             elif status == "connected":
                 self.messages.clear(key)
             device.last_status = status
+
+    def _report_junk(self, device: Device, now: float) -> None:
+        """Say so when a device sends junk (garbage bytes, bad frames) or floods SysEx: the
+        show goes on, but the performer should know the cable or the box is acting up."""
+        source = device.source
+        bad = {k: v for k, v in dict(source.bad).items() if k not in NOT_JUNK}
+        junk = sum(bad.values())
+        sysex = getattr(source, "ignored", {}).get("sysex", 0)
+        new_junk, new_sysex = junk - device.junk_seen, sysex - device.sysex_seen
+        device.junk_seen, device.sysex_seen = junk, sysex
+        if new_junk <= 0 and new_sysex <= 0:
+            return
+        device.next_junk_report = now + self.junk_interval
+        parts = []
+        if new_junk > 0:
+            top = ", ".join(f"{k} {v}" for k, v in sorted(bad.items(), key=lambda kv: -kv[1])[:3])
+            parts.append(f"{new_junk} bad input ignored ({top} so far)")
+        if new_sysex > 0:
+            parts.append(f"{new_sysex} SysEx messages ignored")
+        self.messages.say(f"{device.spec.label}: {'; '.join(parts)}", "warning",
+                          key=f"junk:{device.spec.url}", ttl=3.0)
 
     def wait_connected(self, timeout: float) -> list[str]:
         """Block until every device is connected (or ``timeout`` s); labels still missing."""

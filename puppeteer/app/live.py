@@ -21,6 +21,7 @@ panel and keys, and pass a ``FixedClock``; the take recorder plugs in through
 
 from __future__ import annotations
 
+import gc
 import logging
 from pathlib import Path
 
@@ -58,6 +59,20 @@ def learn_file(show: Show) -> Path:
     if len(show.mapping_files()) == 1 and own:
         return own[0]
     return show.path.parent / "learned.toml"
+
+
+def freeze_startup_objects() -> None:
+    """Keep the garbage collector off everything built before the show starts.
+
+    The rig, the meshes, the configs and the imported modules are hundreds of thousands of
+    objects that live as long as the app; a full collection walks all of them and stops every
+    Python thread meanwhile, the render thread included (a quarter of a second measured in a
+    soak on two cores). ``gc.freeze`` moves them out of the collector's sight, so collections
+    only look at what the show allocates. Called once, before the first frame.
+    """
+    if gc.get_freeze_count() == 0:
+        gc.collect()
+        gc.freeze()
 
 
 class LiveApp:
@@ -250,6 +265,7 @@ class LiveApp:
     def run(self, frames: int | None = None, screenshot: Path | None = None) -> int:
         """Perform until quit, the window closes, or ``frames`` frames ran (the last one then
         written to ``screenshot``). Returns the number of frames drawn."""
+        freeze_startup_objects()
         if frames is None:
             return self.loop.run(None, lambda: self._quit)
         ran = self.loop.run(max(0, frames - 1), lambda: self._quit)

@@ -76,6 +76,11 @@ class EventQueue:
             self.drained += len(out)
             return out
 
+    def peek(self) -> list[ControlEvent]:
+        """What is queued now, without taking it (accounting at the end of a run)."""
+        with self._lock:
+            return list(self._items)
+
     def wait(self, timeout: float) -> bool:
         """Block until at least one event is queued or ``timeout`` passes (tests, headless loops)."""
         deadline = time.monotonic() + timeout

@@ -7,6 +7,8 @@ the master side, and publishes the slave side under a stable path: a symlink (li
 USB cable is pulled; ``replug`` makes a new pty and points the link at it.
 
 Patterns: ``sweep`` (each slider a triangle wave, phase-shifted), ``random`` (a random walk),
+``hands`` (two sliders at a time move, the others rest where they were left, as under a
+performer's two hands: the firmware still sends every slider in every frame),
 ``script`` (a text file of frames, one line of values 0..1 per frame, looped), or none (the
 caller sends frames with ``send`` / ``write``).
 
@@ -14,17 +16,16 @@ The pattern thread keeps its rate on a fixed schedule (frame k is due at k / rat
 every frame that is due when it wakes, so 500 frames a second are 500, not fewer because each
 wait overshoots. What happens to each frame is counted in ``counts``: ``sent`` (on the line),
 ``line_full`` (the pty did not take it, as a UART drops bytes with a full buffer), ``unplugged``
-(no cable); bytes written are in ``bytes_sent``, and ``lost_in_cable`` holds the bytes still
+(no cable); bytes written are in ``bytes_sent`` (``bytes_raw`` of them by ``write``), and ``lost_in_cable`` holds the bytes still
 unread in the pty when it was unplugged (gone with the cable, as on real hardware).
 """
 
 from __future__ import annotations
 
-import fcntl
+import math
 import os
 import random
 import tempfile
-import termios
 import threading
 import time
 import tty
@@ -34,7 +35,7 @@ from pathlib import Path
 from puppeteer.errors import UserError
 from puppeteer.inputs.serial.framed import encode
 
-PATTERNS = ("sweep", "random", "script")
+PATTERNS = ("sweep", "random", "script", "hands")
 
 
 def frame_bytes(protocol: str, values: list[float], maximum: int = 1023) -> bytes:
@@ -83,14 +84,17 @@ class SliderBoxSimulator:
         self.path = str(link) if link else os.path.join(self._dir.name, "sliderbox")
         self._rng = random.Random(seed)
         self._values = [0.5] * channels
+        self._turn = -1                                   # the "hands" pattern's current pair
+        self._glides: dict[int, tuple[float, float]] = {}
         self._lock = threading.Lock()
         self._master: int | None = None
         self._slave: int | None = None
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
         self.counts: Counter[str] = Counter()
-        self.bytes_sent = 0
-        self.lost_in_cable = 0
+        self.bytes_sent = 0         # everything that reached the line
+        self.bytes_raw = 0          # of which written with ``write`` (junk)
+        self.bytes_partial = 0      # of which the first part of a frame the line cut short
 
     # -- the cable ------------------------------------------------------------------------
     def plug(self) -> None:
@@ -107,8 +111,6 @@ class SliderBoxSimulator:
 
     def unplug(self) -> None:
         with self._lock:
-            if self._slave is not None:
-                self.lost_in_cable += _unread(self._slave)
             for fd in (self._master, self._slave):
                 if fd is not None:
                     os.close(fd)
@@ -128,9 +130,12 @@ class SliderBoxSimulator:
         return self.counts["sent"]
 
     def write(self, data: bytes) -> str:
-        """Write raw bytes (frames or junk) to the line; nothing when unplugged. Returns what
-        became of them: ``sent``, ``line_full`` or ``unplugged``. A pty that takes only part
-        of the bytes has the rest dropped (``line_full``); the reader counts the cut frame."""
+        """Write raw bytes (junk, a handmade frame) to the line; nothing when unplugged. Returns
+        what became of them: ``sent``, ``line_full`` or ``unplugged``; the bytes that reached
+        the line are counted in ``bytes_sent`` and ``bytes_raw``."""
+        return self._write(data, frame=False)
+
+    def _write(self, data: bytes, frame: bool) -> str:
         with self._lock:
             if self._master is None:
                 return "unplugged"
@@ -139,22 +144,43 @@ class SliderBoxSimulator:
             except OSError:      # BlockingIOError: the line is full
                 return "line_full"
             self.bytes_sent += n
+            if not frame:
+                self.bytes_raw += n
+            elif n < len(data):  # a pty that takes part of a frame: the rest is dropped
+                self.bytes_partial += n
             return "sent" if n == len(data) else "line_full"
 
     def send(self, values: list[float]) -> str:
-        fate = self.write(frame_bytes(self.protocol, values))
+        """Send one frame of ``values``; counted in ``counts`` by what became of it."""
+        fate = self._write(frame_bytes(self.protocol, values), frame=True)
         self.counts[fate] += 1
         return fate
 
     def next_values(self, step: int) -> list[float]:
         if self.pattern == "script":
             return self.frames[step % len(self.frames)]
+        if self.pattern == "hands":
+            return self._hands(step)
         if self.pattern == "random":
             self._values = [min(1.0, max(0.0, v + self._rng.uniform(-0.05, 0.05))) for v in self._values]
             return list(self._values)
         period = max(2, int(self.rate * 4))  # a full sweep every four seconds
         return [abs(((step + i * period // max(1, self.channels)) % period) / (period / 2) - 1.0)
                 for i in range(self.channels)]
+
+    def _hands(self, step: int) -> list[float]:
+        """Two sliders move for a second (an eased glide to a new level), then the next two;
+        the others hold where they were left."""
+        t = step / self.rate
+        turn, phase = int(t), t - int(t)
+        if turn != self._turn:
+            self._turn = turn
+            pair = [(2 * turn + k) % self.channels for k in (0, 1)]
+            self._glides = {ch: (self._values[ch], self._rng.uniform(0.05, 0.95)) for ch in pair}
+        ease = 0.5 * (1.0 - math.cos(math.pi * phase))
+        for ch, (origin, target) in self._glides.items():
+            self._values[ch] = origin + (target - origin) * ease
+        return list(self._values)
 
     def _run(self) -> None:
         step = 0
@@ -188,10 +214,3 @@ class SliderBoxSimulator:
     def __exit__(self, *exc) -> None:
         self.stop()
 
-
-def _unread(fd: int) -> int:
-    """Bytes waiting to be read on the slave side of the pty (what a pulled cable loses)."""
-    try:
-        return int.from_bytes(fcntl.ioctl(fd, termios.FIONREAD, b"\0\0\0\0"), "little")
-    except OSError:
-        return 0

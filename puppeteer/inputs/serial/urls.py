@@ -92,5 +92,5 @@ def open_sim_sliders(spec: str, queue: EventQueue) -> SimulatedSliderSource:
 
 SCHEMES = {"serial": (open_serial, "serial:PORT|PROFILE[?profile=P&baud=N&protocol=deej|numbers|framed|firmata"
                                    "&channels=N&range=LOW,HIGH&serial=USB_SERIAL]")}
-SIMULATORS = {"sliders": (open_sim_sliders, "sim:sliders[?protocol=framed|deej|numbers&pattern=sweep|random|script"
+SIMULATORS = {"sliders": (open_sim_sliders, "sim:sliders[?protocol=framed|deej|numbers&pattern=sweep|random|hands|script"
                                             "&script=FILE&rate=100&channels=8]")}

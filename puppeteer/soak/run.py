@@ -1,0 +1,348 @@
+"""Run a soak: the offscreen live loop with the three fast devices, a take recording, faults.
+
+``run_soak(options)`` builds the show (``rig.py``) in a run folder, puts the take folder on a
+disk it can fill (``disk.py``), starts the live app on an offscreen EGL surface, records a take
+from the first frame to the last, runs the fault schedule (``faults.py``) on a thread of its own
+while the render thread does nothing but draw frames, and then closes everything and measures
+what is left. The numbers come back as a ``SoakResult`` (``report.py`` turns it into text,
+JSON and the table in docs/reliability.md, and judges it against the targets).
+"""
+
+from __future__ import annotations
+
+import gc
+import logging
+import os
+import platform
+import re
+import tempfile
+import threading
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from puppeteer.soak import faults as fault_kinds
+from puppeteer.soak import ledger as ledgers
+from puppeteer.soak.disk import take_disk
+from puppeteer.soak.rig import devices as soak_devices
+from puppeteer.soak.rig import write_show
+from puppeteer.soak.watch import FrameLog, MessageLog, open_fds, rss_bytes
+
+log = logging.getLogger(__name__)
+
+
+@dataclass
+class SoakOptions:
+    duration: float = 600.0
+    warmup: float = 5.0                 # seconds left out of the frame-time and memory targets
+    size: tuple[int, int] = (640, 360)
+    msaa: int = 0
+    fps: float = 30.0
+    disk: str = "auto"                  # auto, tmpfs, hook
+    faults: bool = True
+    seed: int = 7
+    folder: Path | None = None
+    namespaced: bool = False            # the process has a private mount namespace (tmpfs allowed)
+    nice: int | None = None             # set the process's niceness (a show machine favours the show)
+
+
+@dataclass
+class FaultRecord:
+    name: str
+    device: str
+    start: float                        # seconds from the run's start
+    restored: float
+    recovered: float | None             # None: control did not come back in time
+    frames: int = 0                     # frames drawn from the injection to the recovery
+    max_frame_ms: float = 0.0
+    expected: list[str] = field(default_factory=list)
+    missing: list[str] = field(default_factory=list)
+    messages: list[str] = field(default_factory=list)
+    on_disk: int = -1                   # a full disk: bytes of the take file while it was full
+    detail: str = ""
+
+    @property
+    def ok(self) -> bool:
+        return self.recovered is not None and not self.missing and self.frames > 0
+
+
+@dataclass
+class SoakResult:
+    options: SoakOptions
+    wall: float = 0.0
+    frames: int = 0
+    frame_ms: np.ndarray = field(default_factory=lambda: np.zeros(0))      # after warm-up
+    worst: list[tuple[float, float, str]] = field(default_factory=list)     # (ms, at s, during)
+    rss_start: int = 0
+    rss_end: int = 0
+    ledgers: list = field(default_factory=list)
+    faults: list[FaultRecord] = field(default_factory=list)
+    faults_planned: int = 0
+    take: dict = field(default_factory=dict)
+    close_s: float = 0.0
+    threads_left: list[str] = field(default_factory=list)
+    fds_before: int = 0
+    fds_after: int = 0
+    disk_kind: str = ""
+    load: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    cpu_s: float = 0.0
+    machine: str = ""
+    gc_ms: tuple[int, float, float] = (0, 0.0, 0.0)        # collections, total and longest pause
+    nice: int = 0
+
+
+class GcPauses:
+    """Times the garbage collector's pauses (they stop every Python thread, the render one too)."""
+
+    def __init__(self) -> None:
+        self.count, self.total, self.longest = 0, 0.0, 0.0
+        self._start = 0.0
+
+    def __call__(self, phase: str, info: dict) -> None:
+        if phase == "start":
+            self._start = time.perf_counter()
+        else:
+            pause = time.perf_counter() - self._start
+            self.count += 1
+            self.total += pause
+            self.longest = max(self.longest, pause)
+
+    def summary(self) -> tuple[int, float, float]:
+        return self.count, self.total * 1000.0, self.longest * 1000.0
+
+
+class SoakContext:
+    """What the faults act on and observe, shared between the fault thread and the checks."""
+
+    def __init__(self, app, disk, folder: Path, messages: MessageLog) -> None:
+        self.app, self.disk, self.folder, self.log = app, disk, folder, messages
+        self.stopping = threading.Event()
+        self._by_label = {d.spec.label: d for d in app.devices.devices}
+        self._kinds = {d.label: d.kind for d in soak_devices()}
+        self._baseline: dict[str, int] = {}
+        self._restored_at = 0.0
+
+    def source(self, label: str):
+        return self._by_label[label].source
+
+    def kind(self, label: str) -> str:
+        return self._kinds[label]
+
+    def mapping_file(self, label: str) -> Path:
+        return self._by_label[label].spec.mapping
+
+    def applied(self, label: str) -> int:
+        engine = self.app.engine
+        return sum(engine.by_device[d]["matched"] for d in list(self.source(label).emitted))
+
+    def mark_restore(self) -> None:
+        self._restored_at = time.monotonic()
+        self._baseline = {label: self.applied(label) for label in self._by_label}
+
+    def applied_since_restore(self, label: str) -> int:
+        return self.applied(label) - self._baseline.get(label, 0)
+
+    def reloads_since_restore(self) -> int:
+        return sum(1 for t, _, text in self.log.shown if t >= self._restored_at and text == "mapping reloaded")
+
+    def recorder(self):
+        control = self.app.record.recorder
+        return getattr(control, "recorder", None)
+
+    def writer(self):
+        recorder = self.recorder()
+        return recorder.writer if recorder is not None else None
+
+    def take_size_now(self) -> int:
+        """Bytes of the take file on disk this moment. The file is append-only, so its first
+        that many bytes are what a reader would have found now (parsed after the run, where
+        the parsing cannot slow the show down)."""
+        recorder = self.recorder()
+        if recorder is None or recorder.path is None or not recorder.path.exists():
+            return 0
+        return recorder.path.stat().st_size
+
+
+def _run_faults(ctx: SoakContext, plan, t0: float, t_end: float, out: list[FaultRecord]) -> None:
+    for at, fault in plan:
+        start = max(t0 + at, time.monotonic())
+        if ctx.stopping.wait(max(0.0, start - time.monotonic())):
+            return
+        if time.monotonic() + fault.hold + fault_kinds.RECOVERY / 2 > t_end:
+            return                        # not enough run left to see it through
+        injected = time.monotonic()
+        expected = fault.expect(ctx)
+        try:
+            fault.inject(ctx)
+            if ctx.stopping.wait(fault.hold):
+                fault.restore(ctx)
+                return
+            ctx.mark_restore()
+            fault.restore(ctx)
+        except Exception:                 # a fault that cannot be injected is a soak bug: report it
+            log.exception("fault %s failed", fault.name)
+            out.append(FaultRecord(fault.name, fault.device, injected - t0, time.monotonic() - t0, None,
+                                   expected=expected, missing=["(the fault could not be injected)"]))
+            continue
+        restored = time.monotonic()
+        recovered = None
+        while time.monotonic() - restored < fault_kinds.RECOVERY:
+            if fault.recovered(ctx):
+                recovered = time.monotonic()
+                break
+            if ctx.stopping.wait(0.02):
+                break
+        out.append(FaultRecord(fault.name, fault.device, injected - t0, restored - t0,
+                               None if recovered is None else recovered - t0, expected=expected,
+                               on_disk=getattr(fault, "on_disk", -1)))
+
+
+def _judge_faults(records: list[FaultRecord], messages: MessageLog, swaps: np.ndarray, t0: float) -> None:
+    for rec in records:
+        start = t0 + rec.start
+        end = t0 + (rec.recovered if rec.recovered is not None else rec.restored + fault_kinds.RECOVERY)
+        rec.messages = messages.between(start, end + 0.5)
+        rec.missing = rec.missing or [p for p in rec.expected if not any(re.search(p, m) for m in rec.messages)]
+        inside = np.flatnonzero((swaps >= start) & (swaps <= end))
+        rec.frames = int(len(inside))
+        if len(inside):
+            lo = max(1, inside[0])
+            gaps = np.diff(swaps[lo - 1:inside[-1] + 1])
+            rec.max_frame_ms = float(gaps.max() * 1000.0) if len(gaps) else 0.0
+
+
+def _check_take(ctx: SoakContext, frames_recorded: int, events_recorded: int, records: list[FaultRecord]) -> dict:
+    from puppeteer.takes.reader import load_take, parse_take
+    recorder = ctx.recorder()
+    if recorder is None or not recorder.takes:
+        return {"loaded": False, "problem": "no take was recorded"}
+    path = recorder.takes[-1]
+    try:
+        take = load_take(path)
+    except Exception as exc:        # the target is that it loads: say why it did not
+        return {"loaded": False, "path": str(path), "problem": str(exc)}
+    for rec in records:            # what the file held while its disk was full
+        if rec.on_disk >= 0:
+            try:
+                held = parse_take(path.read_bytes()[:rec.on_disk], path)
+                rec.detail = (f"the take loaded up to the fault: {len(held.times)} frames, "
+                              f"{held.times[-1] if len(held.times) else 0:.1f} s")
+            except Exception as exc:   # noqa: BLE001 - reported, and the fault then fails
+                rec.detail = f"the take did not load while the disk was full: {exc}"
+                rec.missing.append("(take not loadable during the fault)")
+    gap_frames = sum(int(g.get("frames", 0)) for g in take.gaps)
+    gap_events = sum(int(g.get("events", 0)) for g in take.gaps)
+    return {"loaded": True, "path": str(path), "complete": bool(take.complete), "frames": len(take.times),
+            "frames_drawn": frames_recorded, "events": len(take.events), "events_drained": events_recorded,
+            "gap_frames": gap_frames, "gap_events": gap_events, "problems": list(take.problems),
+            "bytes": path.stat().st_size if path.exists() else 0}
+
+
+def run_soak(options: SoakOptions) -> SoakResult:
+    from puppeteer.app.live import LiveApp, freeze_startup_objects
+    from puppeteer.app.messages import Messages
+    from puppeteer.app.recording import register_recorder, unregister_recorder
+    from puppeteer.app.show import load_show
+    from puppeteer.app.surface import OffscreenSurface
+    from puppeteer.takes.live import LiveRecorder
+
+    if options.nice is not None:
+        os.nice(options.nice - os.nice(0))
+    result = SoakResult(options, nice=os.nice(0), machine=f"{os.cpu_count()} cores, {platform.machine()}, Python "
+                                         f"{platform.python_version()}")
+    own_tmp = tempfile.TemporaryDirectory(prefix="puppeteer-soak-") if options.folder is None else None
+    folder = Path(own_tmp.name) if own_tmp else Path(options.folder)
+    disk = take_disk(folder / "takes", options.disk, options.namespaced)
+    result.disk_kind = disk.kind
+    factory = lambda app: LiveRecorder(app, **disk.recorder_options())  # noqa: E731
+    register_recorder(factory)
+    surface = None
+    try:
+        show = load_show(write_show(folder / "show", disk.folder, options.size, options.msaa, options.fps,
+                                    options.seed))
+        surface = OffscreenSurface(show.size)
+        threads_before = set(threading.enumerate())
+        result.fds_before = open_fds()
+        messages = Messages()
+        app = LiveApp(show, surface, messages=messages)
+        capacity = int((options.duration + 60) * options.fps * 1.5) + 1000
+        frames, shown = FrameLog(capacity), MessageLog(messages)
+        app.loop.hooks += [frames, shown]
+        app.watcher.interval = 0.1
+        gc_pauses = GcPauses()
+        gc.callbacks.append(gc_pauses)
+        missing = app.devices.wait_connected(10.0)
+        if missing:
+            raise RuntimeError(f"devices did not connect: {', '.join(missing)}")
+        ctx = SoakContext(app, disk, folder, shown)
+        freeze_startup_objects()        # what app.run does before the first frame
+        cpu0 = time.process_time()
+        t0 = time.monotonic()
+        t_end = t0 + options.duration
+        if not app.record.start():
+            raise RuntimeError("the take did not start: " + (messages.get("record").text if messages.get("record") else ""))
+        drained0, frames0 = app.queue.drained, frames.count
+        plan = fault_kinds.schedule(options.duration, options.warmup, tail=6.0) if options.faults else []
+        result.faults_planned = len(plan)
+        thread = threading.Thread(target=_run_faults, args=(ctx, plan, t0, t_end, result.faults),
+                                  name="soak-faults", daemon=True)
+        thread.start()
+        warm_end = t0 + options.warmup
+        while time.monotonic() < warm_end:
+            app.loop.step()
+        result.rss_start = rss_bytes()
+        while time.monotonic() < t_end:
+            app.loop.step()
+        result.rss_end = rss_bytes()
+        ctx.stopping.set()
+        thread.join(5.0)
+        frames_recorded = frames.count - frames0
+        events_recorded = app.queue.drained - drained0
+        app.record.stop()
+        result.wall = time.monotonic() - t0
+        result.cpu_s = time.process_time() - cpu0
+        result.load = os.getloadavg()
+        # close: devices first (their counters are final once their threads end), then the rest
+        closing = time.monotonic()
+        app.devices.close()
+        for dev, spec in zip(soak_devices(options.seed), show.devices):
+            make = {"midi": ledgers.midi_ledger, "serial": ledgers.serial_ledger, "hid": ledgers.hid_ledger}[dev.kind]
+            source = next(d.source for d in ctx._by_label.values() if d.spec.label == spec.label)
+            result.ledgers.append(make(spec.label, source, app.queue, app.engine))
+        app.close()
+        deadline = closing + 1.0
+        while time.monotonic() < deadline and set(threading.enumerate()) - threads_before:
+            time.sleep(0.01)
+        result.close_s = time.monotonic() - closing
+        result.threads_left = sorted(t.name for t in set(threading.enumerate()) - threads_before)
+        result.fds_after = open_fds()
+        swaps = frames.times()
+        result.frames = len(swaps)
+        keep = swaps[1:] >= warm_end
+        intervals = np.diff(swaps)[keep] * 1000.0
+        result.frame_ms = intervals
+        _judge_faults(result.faults, shown, swaps, t0)
+        order = np.argsort(intervals)[::-1][:5]
+        at = swaps[1:][keep]
+        result.worst = [(float(intervals[i]), float(at[i] - t0), _during(result.faults, at[i] - t0)) for i in order]
+        result.take = _check_take(ctx, frames_recorded, events_recorded, result.faults)
+        result.gc_ms = gc_pauses.summary()
+        return result
+    finally:
+        gc.callbacks[:] = [c for c in gc.callbacks if not isinstance(c, GcPauses)]
+        unregister_recorder(factory)
+        if surface is not None:
+            surface.close()
+        disk.close()
+        if own_tmp is not None:
+            own_tmp.cleanup()
+
+
+def _during(records: list[FaultRecord], t: float) -> str:
+    for rec in records:
+        end = rec.recovered if rec.recovered is not None else rec.restored + fault_kinds.RECOVERY
+        if rec.start <= t <= end:
+            return rec.name
+    return ""

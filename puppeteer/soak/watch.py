@@ -1,0 +1,72 @@
+"""What a soak watches while the show runs: the swap time of every frame and what the overlay said.
+
+Both are frame hooks of the live loop, so they see exactly the frames that were drawn and the
+messages the overlay drew in them. Storage is allocated up front (a frame log sized for the
+run, a capped message list), so watching does not grow the memory the soak measures.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+
+import numpy as np
+
+
+class FrameLog:
+    """Swap times of every frame (``time.monotonic``), in a preallocated array."""
+
+    def __init__(self, capacity: int) -> None:
+        self.swaps = np.zeros(capacity, dtype=np.float64)
+        self.count = 0
+        self.overflow = 0
+
+    def on_frame(self, frame) -> None:
+        swap = frame.swap_time if frame.swap_time is not None else time.monotonic()
+        if self.count < len(self.swaps):
+            self.swaps[self.count] = swap
+            self.count += 1
+        else:
+            self.overflow += 1
+
+    def times(self) -> np.ndarray:
+        return self.swaps[: self.count]
+
+    def close(self) -> None:
+        pass
+
+
+class MessageLog:
+    """Every message the overlay showed, once per (key, text), with the time it first showed."""
+
+    def __init__(self, messages, limit: int = 20000) -> None:
+        self.messages = messages
+        self.limit = limit
+        self.shown: list[tuple[float, str, str]] = []     # (monotonic time, level, text)
+        self._current: set[tuple[str, str]] = set()
+
+    def on_frame(self, frame) -> None:
+        now = frame.swap_time or time.monotonic()
+        current = set()
+        for m in self.messages.lines():
+            item = (m.key, m.text)
+            current.add(item)
+            if item not in self._current and len(self.shown) < self.limit:
+                self.shown.append((now, m.level, m.text))
+        self._current = current
+
+    def between(self, start: float, end: float) -> list[str]:
+        return [text for t, _, text in self.shown if start <= t <= end]
+
+    def close(self) -> None:
+        pass
+
+
+def rss_bytes() -> int:
+    """Resident set size of this process now."""
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+
+
+def open_fds() -> int:
+    return len(os.listdir("/proc/self/fd"))
