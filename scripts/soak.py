@@ -30,6 +30,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--disk", default="auto", choices=("auto", "tmpfs", "hook"),
                         help="where the take goes: a tmpfs it fills, or the writer's ENOSPC hook")
     parser.add_argument("--nice", type=int, default=None, help="run at this niceness (e.g. -10: the show first)")
+    parser.add_argument("--realtime", type=int, default=0, metavar="PRIO",
+                        help="run with SCHED_RR at this priority (1..99; needs root): the show before other jobs")
     parser.add_argument("--no-faults", action="store_true", help="no fault injection")
     parser.add_argument("--json", metavar="FILE", help="also write the result as JSON")
     parser.add_argument("--write-docs", action="store_true", help="regenerate the table in docs/reliability.md")
@@ -42,11 +44,13 @@ def main(argv: list[str] | None = None) -> int:
     from puppeteer.soak.run import SoakOptions, run_soak
     try:
         size = parse_size(args.size)
+        if not 0 <= args.realtime <= 99:
+            raise UserError(f"--realtime {args.realtime} is out of range 1..99")
         if args.duration < 20:
             raise UserError(f"--duration {args.duration:g} is too short for the fault schedule; at least 20 s")
         options = SoakOptions(duration=args.duration, warmup=args.warmup, size=size, msaa=args.msaa, fps=args.fps,
                               disk=args.disk, faults=not args.no_faults, namespaced=namespaced,
-                              nice=args.nice)
+                              nice=args.nice, realtime=args.realtime)
         result = run_soak(options)
     except UserError as exc:
         print(f"soak: {exc}", file=sys.stderr)

@@ -132,6 +132,7 @@ class FrameLoop:
         t = self.clock.tick()
         dt = t - self.time if self.index else 0.0
         self.time = t
+        tb = phase()
         self.surface.poll()
         self._resize()
         for fn in self.before:
@@ -159,11 +160,13 @@ class FrameLoop:
         for hook in self.hooks:
             self._guard(f"frame hook {type(hook).__name__}", hook.on_frame, frame)
         if stats is not None:
+            stats.add_phase("callbacks", t0 - tb)
             stats.add_phase("input", t1 - t0)
             stats.add_phase("solve", t2 - t1)
             stats.add_phase("draw", t3 - t2)
             stats.add_phase("gui", t4 - t3)
             stats.add_phase("present", t5 - t4)
+            stats.add_phase("hooks", phase() - t5)
         self.last_rect = rect
         self.index += 1
         return frame

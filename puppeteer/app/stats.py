@@ -21,7 +21,9 @@ class Ring:
     """The last ``size`` float samples, without allocating per sample."""
 
     def __init__(self, size: int) -> None:
-        self.data = np.zeros(size, dtype=np.float64)
+        # filled rather than np.zeros: zeros come from calloc, whose pages the kernel commits
+        # only when first written, so a show's memory would creep up as the ring fills
+        self.data = np.full(size, 0.0, dtype=np.float64)
         self.count = 0
 
     def add(self, value: float) -> None:

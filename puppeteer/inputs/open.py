@@ -8,8 +8,9 @@ register their own schemes (``register_scheme("hid", ...)``) and simulators
 
 - ``midi:`` all inputs; ``midi:<profile | port name | pattern>``; options ``feedback=0`` (no
   feedback output), ``backend=<mido backend module>`` (``sim`` for the simulated one).
-- ``sim:<profile>?pattern=sweep|random|script&script=FILE&rate=50&seed=N&period=4&speed=1``:
-  a simulated controller read by the real MIDI adapter.
+- ``sim:<profile>?pattern=sweep|random|script&script=FILE&rate=50&seed=N&period=4&speed=1&tick=0``:
+  a simulated controller read by the real MIDI adapter (``tick``: send what is due within that
+  many seconds together, as USB packets do).
 
 The source is returned unstarted; call ``start()`` (or use it as a context manager).
 """
@@ -82,7 +83,7 @@ def no_more(options: dict[str, str], form: str) -> None:
 
 # -- built-in schemes ----------------------------------------------------------------------
 MIDI_FORM = "midi:[profile|port|pattern][?feedback=0&backend=sim|<mido backend>]"
-SIM_FORM = "sim:<profile>[?pattern=sweep|random|script&script=FILE&rate=50&seed=N&period=4&speed=1]"
+SIM_FORM = "sim:<profile>[?pattern=sweep|random|script&script=FILE&rate=50&seed=N&period=4&speed=1&tick=0]"
 
 
 def _midi(rest: str, options: dict[str, str], queue: EventQueue) -> InputSource:
@@ -114,11 +115,14 @@ def _sim(rest: str, options: dict[str, str], queue: EventQueue) -> InputSource:
     period = option(options, "period", float, 4.0, SIM_FORM)
     speed = option(options, "speed", float, 1.0, SIM_FORM)
     feedback = option(options, "feedback", bool, True, SIM_FORM)
+    tick = option(options, "tick", float, 0.0, SIM_FORM)
     no_more(options, SIM_FORM)
     if rate <= 0 or period <= 0 or speed <= 0:
         raise UserError(f"rate, period and speed must be positive; form: {SIM_FORM}")
+    if not 0 <= tick <= 0.1:
+        raise UserError(f"tick {tick:g} is out of range 0..0.1 s; form: {SIM_FORM}")
     steps = pattern(name, profile, script, rate, seed, period)
-    return SimulatedMidiSource(queue, profile, steps, feedback=feedback, speed=speed)
+    return SimulatedMidiSource(queue, profile, steps, feedback=feedback, speed=speed, tick=tick)
 
 
 register_scheme("midi", _midi, MIDI_FORM)

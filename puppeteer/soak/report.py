@@ -72,16 +72,21 @@ def lines(result) -> list[str]:
     o = result.options
     ft = result.frame_ms
     out = [f"soak: {o.duration:g} s offscreen at {o.size[0]}x{o.size[1]}, MSAA {o.msaa}, paced to {o.fps:g} fps; "
-           f"take disk: {result.disk_kind}; nice {result.nice}; {result.machine}; load average at the end "
+           f"take disk: {result.disk_kind}; scheduling {result.scheduling}, nice {result.nice}; {result.machine}; load average at the end "
            f"{result.load[0]:.2f} {result.load[1]:.2f} {result.load[2]:.2f}; CPU {result.cpu_s / max(result.wall, 1e-9):.2f} cores",
            f"frames: {result.frames} in {result.wall:.1f} s; after the {o.warmup:g} s warm-up {len(ft)} frames: "
            f"median {_pct(ft, 50):.1f} ms, p99 {_pct(ft, 99):.1f} ms, max {ft.max() if len(ft) else 0:.1f} ms",
-           "worst frames: " + "; ".join(f"{ms:.1f} ms at {at:.1f} s" + (f" ({what})" if what else "")
-                                        for ms, at, what in result.worst),
+           "median per frame: " + ", ".join(f"{k} {v:.1f} ms" for k, v in result.phases_ms.items()),
+           "worst frames: " + "; ".join(f"{ms:.1f} ms at {at:.1f} s" + (f" during {what}" if what else "")
+                                        + " (" + ", ".join(f"{k} {v:.0f}" for k, v in ph.items()) + ")"
+                                        for ms, at, what, ph in result.worst),
+           "CPU by thread: " + ", ".join(f"{k} {v:.1f} s" for k, v in sorted(result.threads_cpu.items(),
+                                                                             key=lambda kv: -kv[1]) if v >= 0.05),
            f"garbage collector: {result.gc_ms[0]} collections, {result.gc_ms[1]:.0f} ms in all, longest "
            f"{result.gc_ms[2]:.1f} ms",
            f"memory (RSS): {result.rss_start / 1048576:.1f} MB after warm-up, {result.rss_end / 1048576:.1f} MB "
-           f"at the end ({(result.rss_end - result.rss_start) / 1048576:+.2f} MB)"]
+           f"at the end ({(result.rss_end - result.rss_start) / 1048576:+.2f} MB); every 10 s: "
+           + " ".join(f"{rss / 1048576:.1f}" for _, rss in result.rss_curve)]
     for l in result.ledgers:
         out.append(f"{l.label}: {l.sent} {l.unit} sent (lost on the wire: {_counts(l.wire_lost) or 'none'}), {l.received} "
                    f"read ({_counts(l.outcomes)}); junk: {_counts(l.junk) or 'none'}")

@@ -22,6 +22,7 @@ from pathlib import Path
 from puppeteer import resources
 
 MIDI_RATE, SERIAL_RATE, HID_RATE = 1000, 500, 250
+TICK = 0.004               # the simulated MIDI and serial devices send in 4 ms packets (USB-like)
 DEMO_HID_RATE = 50          # reports a second in devices/recordings/dualshock4-demo.txt
 
 
@@ -38,9 +39,9 @@ class SoakDevice:
 def devices(seed: int = 7) -> list[SoakDevice]:
     recording = resources.device_path("recordings", "dualshock4-demo.txt")
     return [
-        SoakDevice("midi", "midi", f"sim:nanokontrol2?pattern=random&rate={MIDI_RATE}&seed={seed}",
+        SoakDevice("midi", "midi", f"sim:nanokontrol2?pattern=random&rate={MIDI_RATE}&seed={seed}&tick={TICK}",
                    "midi.toml", resources.config_path("shows", "demo-nanokontrol2.toml"), MIDI_RATE),
-        SoakDevice("serial", "serial", f"sim:sliders?protocol=framed&pattern=hands&rate={SERIAL_RATE}",
+        SoakDevice("serial", "serial", f"sim:sliders?protocol=framed&pattern=hands&rate={SERIAL_RATE}&tick={TICK}",
                    "serial.toml", resources.config_path("mappings", "sliderbox8.toml"), SERIAL_RATE),
         SoakDevice("hid", "hid", f"hidreplay:{recording}?speed={HID_RATE / DEMO_HID_RATE:g}&loop=1",
                    "hid.toml", resources.config_path("mappings", "dualshock4.toml"), HID_RATE),

@@ -28,7 +28,7 @@ from puppeteer.soak import ledger as ledgers
 from puppeteer.soak.disk import take_disk
 from puppeteer.soak.rig import devices as soak_devices
 from puppeteer.soak.rig import write_show
-from puppeteer.soak.watch import FrameLog, MessageLog, open_fds, rss_bytes
+from puppeteer.soak.watch import FrameLog, MessageLog, open_fds, rss_bytes, thread_cpu
 
 log = logging.getLogger(__name__)
 
@@ -46,6 +46,7 @@ class SoakOptions:
     folder: Path | None = None
     namespaced: bool = False            # the process has a private mount namespace (tmpfs allowed)
     nice: int | None = None             # set the process's niceness (a show machine favours the show)
+    realtime: int = 0                   # SCHED_RR priority for the whole process (0: normal scheduling)
 
 
 @dataclass
@@ -91,6 +92,10 @@ class SoakResult:
     machine: str = ""
     gc_ms: tuple[int, float, float] = (0, 0.0, 0.0)        # collections, total and longest pause
     nice: int = 0
+    scheduling: str = "normal"
+    phases_ms: dict = field(default_factory=dict)          # median time of each phase of a frame
+    threads_cpu: dict = field(default_factory=dict)        # CPU seconds by thread name
+    rss_curve: list = field(default_factory=list)          # (seconds, RSS bytes) every 10 s
 
 
 class GcPauses:
@@ -250,7 +255,10 @@ def run_soak(options: SoakOptions) -> SoakResult:
 
     if options.nice is not None:
         os.nice(options.nice - os.nice(0))
-    result = SoakResult(options, nice=os.nice(0), machine=f"{os.cpu_count()} cores, {platform.machine()}, Python "
+    if options.realtime:            # before any thread starts: threads inherit the policy
+        os.sched_setscheduler(0, os.SCHED_RR, os.sched_param(options.realtime))
+    policy = "SCHED_RR " + str(os.sched_getparam(0).sched_priority) if os.sched_getscheduler(0) == os.SCHED_RR else "normal"
+    result = SoakResult(options, nice=os.nice(0), scheduling=policy, machine=f"{os.cpu_count()} cores, {platform.machine()}, Python "
                                          f"{platform.python_version()}")
     own_tmp = tempfile.TemporaryDirectory(prefix="puppeteer-soak-") if options.folder is None else None
     folder = Path(own_tmp.name) if own_tmp else Path(options.folder)
@@ -271,13 +279,13 @@ def run_soak(options: SoakOptions) -> SoakResult:
         frames, shown = FrameLog(capacity), MessageLog(messages)
         app.loop.hooks += [frames, shown]
         app.watcher.interval = 0.1
-        gc_pauses = GcPauses()
-        gc.callbacks.append(gc_pauses)
         missing = app.devices.wait_connected(10.0)
         if missing:
             raise RuntimeError(f"devices did not connect: {', '.join(missing)}")
         ctx = SoakContext(app, disk, folder, shown)
         freeze_startup_objects()        # what app.run does before the first frame
+        gc_pauses = GcPauses()
+        gc.callbacks.append(gc_pauses)
         cpu0 = time.process_time()
         t0 = time.monotonic()
         t_end = t0 + options.duration
@@ -293,9 +301,15 @@ def run_soak(options: SoakOptions) -> SoakResult:
         while time.monotonic() < warm_end:
             app.loop.step()
         result.rss_start = rss_bytes()
+        next_sample = time.monotonic()
         while time.monotonic() < t_end:
             app.loop.step()
+            if time.monotonic() >= next_sample:        # the memory curve, every 10 s
+                result.rss_curve.append((time.monotonic() - t0, rss_bytes()))
+                next_sample += 10.0
         result.rss_end = rss_bytes()
+        result.threads_cpu = thread_cpu()
+        gc.callbacks.remove(gc_pauses)
         ctx.stopping.set()
         thread.join(5.0)
         frames_recorded = frames.count - frames0
@@ -326,7 +340,12 @@ def run_soak(options: SoakOptions) -> SoakResult:
         _judge_faults(result.faults, shown, swaps, t0)
         order = np.argsort(intervals)[::-1][:5]
         at = swaps[1:][keep]
-        result.worst = [(float(intervals[i]), float(at[i] - t0), _during(result.faults, at[i] - t0)) for i in order]
+        index = np.flatnonzero(keep) + 1          # frame numbers of the intervals
+        phases = {k: r.values() for k, r in app.stats.phases.items()}
+        result.phases_ms = {k: float(np.median(v) * 1000.0) for k, v in phases.items() if len(v)}
+        result.worst = [(float(intervals[i]), float(at[i] - t0), _during(result.faults, at[i] - t0),
+                         {k: float(v[index[i]] * 1000.0) for k, v in phases.items() if index[i] < len(v)})
+                        for i in order]
         result.take = _check_take(ctx, frames_recorded, events_recorded, result.faults)
         result.gc_ms = gc_pauses.summary()
         return result

@@ -17,7 +17,7 @@ class FrameLog:
     """Swap times of every frame (``time.monotonic``), in a preallocated array."""
 
     def __init__(self, capacity: int) -> None:
-        self.swaps = np.zeros(capacity, dtype=np.float64)
+        self.swaps = np.full(capacity, 0.0, dtype=np.float64)     # committed now, not as it fills
         self.count = 0
         self.overflow = 0
 
@@ -70,3 +70,25 @@ def rss_bytes() -> int:
 
 def open_fds() -> int:
     return len(os.listdir("/proc/self/fd"))
+
+
+def thread_cpu() -> dict[str, float]:
+    """CPU seconds of every thread of this process by name (Python's names where it has one,
+    the OS's otherwise, e.g. llvmpipe's rasteriser threads), summed over threads of a name."""
+    import threading
+    names = {t.native_id: t.name for t in threading.enumerate()}
+    tick = os.sysconf("SC_CLK_TCK")
+    out: dict[str, float] = {}
+    for tid in os.listdir("/proc/self/task"):
+        try:
+            with open(f"/proc/self/task/{tid}/stat") as f:
+                stat = f.read()
+            with open(f"/proc/self/task/{tid}/comm") as f:
+                comm = f.read().strip()
+        except OSError:          # the thread ended meanwhile
+            continue
+        fields = stat.rsplit(")", 1)[1].split()
+        seconds = (int(fields[11]) + int(fields[12])) / tick
+        name = names.get(int(tid), comm)
+        out[name] = out.get(name, 0.0) + seconds
+    return out

@@ -29,13 +29,14 @@ def sim_port_name(profile: Profile) -> str:
 
 class SimulatedMidiSource(MidiSource):
     def __init__(self, queue: EventQueue, profile: Profile, steps: list[Step] | object,
-                 feedback: bool = True, speed: float = 1.0) -> None:
+                 feedback: bool = True, speed: float = 1.0, tick: float = 0.0) -> None:
         port = sim_port_name(profile)
         super().__init__(queue, selector=port.replace("[", "[[]"), backend_name=SIM,
                          feedback=feedback, name=f"sim:{profile.name}")
         self.profile = profile
         self.device = simbackend.plug(port)
-        self.player = Player(self.device, steps, ready=lambda: self.status == "connected", speed=speed)
+        self.player = Player(self.device, steps, ready=lambda: self.status == "connected", speed=speed,
+                             tick=tick)
 
     def start(self) -> "SimulatedMidiSource":
         super().start()

@@ -123,11 +123,17 @@ def pattern(name: str, profile: Profile, script_path: str | None = None, rate: f
 
 
 class Player:
-    """Sends the steps of a pattern to a SimDevice on their schedule, on its own thread."""
+    """Sends the steps of a pattern to a SimDevice on their schedule, on its own thread.
+
+    With ``tick`` set, a step due within ``tick`` seconds is sent at once instead of waited
+    for, so a fast pattern (1,000 messages a second) wakes the thread once a tick, not once a
+    message, as a USB-MIDI device sends what it has once per polling interval.
+    """
 
     def __init__(self, device, steps: Iterable[Step], ready: Callable[[], bool] = lambda: True,
-                 speed: float = 1.0) -> None:
+                 speed: float = 1.0, tick: float = 0.0) -> None:
         self.device, self.steps, self.ready, self.speed = device, steps, ready, speed
+        self.tick = tick      # steps due within this many seconds go out together (USB-MIDI packets)
         self.sent = 0
         self.done = threading.Event()
         self._stop = threading.Event()
@@ -148,7 +154,7 @@ class Player:
         start = time.monotonic()
         for at, data in self.steps:
             delay = start + at / self.speed - time.monotonic()
-            if delay > 0 and self._stop.wait(delay):
+            if delay > self.tick and self._stop.wait(delay):
                 break
             if self._stop.is_set():
                 break

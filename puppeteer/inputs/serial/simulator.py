@@ -14,7 +14,8 @@ caller sends frames with ``send`` / ``write``).
 
 The pattern thread keeps its rate on a fixed schedule (frame k is due at k / rate seconds), sending
 every frame that is due when it wakes, so 500 frames a second are 500, not fewer because each
-wait overshoots. What happens to each frame is counted in ``counts``: ``sent`` (on the line),
+wait overshoots; ``tick`` makes it wake at most once per tick (a USB serial chip sends in
+packets, too). What happens to each frame is counted in ``counts``: ``sent`` (on the line),
 ``line_full`` (the pty did not take it, as a UART drops bytes with a full buffer), ``unplugged``
 (no cable); bytes written are in ``bytes_sent`` (``bytes_raw`` of them by ``write``), and ``lost_in_cable`` holds the bytes still
 unread in the pty when it was unplugged (gone with the cable, as on real hardware).
@@ -73,12 +74,13 @@ class SliderBoxSimulator:
 
     def __init__(self, protocol: str = "framed", channels: int = 8, pattern: str | None = "sweep",
                  rate: float = 100.0, script: str | Path | None = None, link: str | Path | None = None,
-                 seed: int = 0) -> None:
+                 seed: int = 0, tick: float = 0.0) -> None:
         if pattern is not None and pattern not in PATTERNS:
             from puppeteer.errors import unknown_name  # noqa: PLC0415
             raise unknown_name("simulator pattern", pattern, PATTERNS)
         frame_bytes(protocol, [0.0] * channels)  # validates the protocol
         self.protocol, self.channels, self.pattern, self.rate = protocol, channels, pattern, rate
+        self.tick = tick          # wake at most once per tick, sending every frame then due
         self.frames = load_script(script, channels) if pattern == "script" else []
         self._dir = None if link else tempfile.TemporaryDirectory(prefix="puppeteer-sim-")
         self.path = str(link) if link else os.path.join(self._dir.name, "sliderbox")
@@ -190,7 +192,8 @@ class SliderBoxSimulator:
             while step < due and not self._stop.is_set():
                 self.send(self.next_values(step))
                 step += 1
-            if self._stop.wait(max(0.0, start + (step + 1) / self.rate - time.monotonic())):
+            wake = max(start + (step + 1) / self.rate, time.monotonic() + self.tick)
+            if self._stop.wait(max(0.0, wake - time.monotonic())):
                 break
 
     def start(self) -> "SliderBoxSimulator":

@@ -85,12 +85,16 @@ def open_sim_sliders(spec: str, queue: EventQueue) -> SimulatedSliderSource:
         rate = float(query.get("rate", 100))
     except ValueError:
         raise UserError(f"bad rate={query['rate']!r}; expected frames per second") from None
+    try:
+        tick = float(query.get("tick", 0))
+    except ValueError:
+        raise UserError(f"bad tick={query['tick']!r}; expected seconds") from None
     sim = SliderBoxSimulator(profile.protocol, profile.channels or 8, query.get("pattern", "sweep"),
-                             rate, query.get("script"))
+                             rate, query.get("script"), tick=tick)
     return SimulatedSliderSource(queue, sim, profile)
 
 
 SCHEMES = {"serial": (open_serial, "serial:PORT|PROFILE[?profile=P&baud=N&protocol=deej|numbers|framed|firmata"
                                    "&channels=N&range=LOW,HIGH&serial=USB_SERIAL]")}
 SIMULATORS = {"sliders": (open_sim_sliders, "sim:sliders[?protocol=framed|deej|numbers&pattern=sweep|random|hands|script"
-                                            "&script=FILE&rate=100&channels=8]")}
+                                            "&script=FILE&rate=100&channels=8&tick=0]")}
