@@ -26,7 +26,7 @@ class Ledger:
     label: str
     kind: str                              # midi, serial, hid
     unit: str                              # messages, frames, reports
-    sent: int = 0                          # units the device put on the wire
+    sent: int = 0                          # units the device made (on the wire or lost before it)
     wire_lost: Counter = field(default_factory=Counter)     # units that never reached the adapter
     received: int = 0                      # units the adapter read
     outcomes: Counter = field(default_factory=Counter)      # what the received units became
@@ -100,11 +100,12 @@ def serial_ledger(label: str, source, queue, engine) -> Ledger:
     sim = source.simulator
     intake = source.intake
     ledger = Ledger(label, "serial", "frames")
-    ledger.sent = sim.counts["sent"]
+    on_line = sim.counts["sent"]
+    ledger.sent = on_line + sim.counts["unplugged"] + sim.counts["line_full"]     # every frame made
     ledger.received = intake["frames"]
     frame_size = 3 + 2 * (source.profile.channels or 8)
     unplugs = source.losses + 1            # the last one is the end of the run
-    lost = ledger.sent - ledger.received
+    lost = on_line - ledger.received
     lost_bytes = sim.bytes_sent - intake["bytes"]
     ledger.wire_lost = Counter({"cable out": sim.counts["unplugged"], "line full": sim.counts["line_full"],
                                 "in the cable at an unplug or flushed at the reopen": lost})
@@ -112,10 +113,12 @@ def serial_ledger(label: str, source, queue, engine) -> Ledger:
     ledger.junk = Counter(source.bad)
     bound = unplugs * (PTY_BUFFER + frame_size)
     ledger.checks.append(("bytes written = whole frames + cut frames + raw bytes", sim.bytes_sent,
-                          ledger.sent * frame_size + sim.bytes_partial + sim.bytes_raw))
+                          on_line * frame_size + sim.bytes_partial + sim.bytes_raw))
     ledger.checks.append(("bytes not read fit in the unplugs' buffers", min(max(lost_bytes, 0), bound), lost_bytes))
     ledger.checks.append(("frames not read fit in the bytes not read", min(lost, -(-lost_bytes // frame_size) + unplugs),
                           lost))
+    ledger.checks.append(("frames made = read + lost on the wire", ledger.sent,
+                          ledger.received + sum(ledger.wire_lost.values())))
     ledger.checks.append(("frames read = changed + unchanged", ledger.received, intake["changed"] + intake["unchanged"]))
     _events(ledger, source, queue, engine)
     return ledger

@@ -256,7 +256,10 @@ def run_soak(options: SoakOptions) -> SoakResult:
     if options.nice is not None:
         os.nice(options.nice - os.nice(0))
     if options.realtime:            # before any thread starts: threads inherit the policy
-        os.sched_setscheduler(0, os.SCHED_RR, os.sched_param(options.realtime))
+        try:
+            os.sched_setscheduler(0, os.SCHED_RR, os.sched_param(options.realtime))
+        except OSError as exc:       # not root: the soak runs, and the report says how
+            log.warning("no real-time scheduling (%s); running with normal priority", exc)
     policy = "SCHED_RR " + str(os.sched_getparam(0).sched_priority) if os.sched_getscheduler(0) == os.SCHED_RR else "normal"
     result = SoakResult(options, nice=os.nice(0), scheduling=policy, machine=f"{os.cpu_count()} cores, {platform.machine()}, Python "
                                          f"{platform.python_version()}")
@@ -307,6 +310,9 @@ def run_soak(options: SoakOptions) -> SoakResult:
             if time.monotonic() >= next_sample:        # the memory curve, every 10 s
                 result.rss_curve.append((time.monotonic() - t0, rss_bytes()))
                 next_sample += 10.0
+        writer = ctx.writer()
+        if writer is not None:         # the take writer's queue is transient: let it drain first
+            writer.wait_until(lambda: writer.queued == 0, 2.0)
         result.rss_end = rss_bytes()
         result.threads_cpu = thread_cpu()
         gc.callbacks.remove(gc_pauses)

@@ -111,6 +111,12 @@ class TakeWriter:
         return not self._pending and not self._thread.is_alive()
 
     @property
+    def queued(self) -> int:
+        """Records put but not yet taken by the writer thread."""
+        with self._cv:
+            return len(self._queue)
+
+    @property
     def backlog(self) -> int:
         """Bytes waiting in memory for the disk."""
         return len(self._pending)

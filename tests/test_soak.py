@@ -1,0 +1,96 @@
+"""The soak in its CI length (about 60 s, the suite's one long test): the same script, the same
+targets, in a process of its own (its memory, threads and mounts are its own, and a window-less
+EGL context is all it draws into).
+
+It runs with real-time scheduling (``--realtime``; root in CI), because on a shared two-core
+machine the show must come before other jobs for a frame never to take over 50 ms: the script
+reports the scheduling it got and the load it ran under. The script's exit status says whether
+every target was met; the JSON it writes is checked here for what each target rests on.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from collections import Counter
+from pathlib import Path
+
+import pytest
+
+from puppeteer import resources
+
+ROOT = resources.folder("configs").parent
+DURATION = 60
+
+
+@pytest.fixture(scope="module")
+def soak(tmp_path_factory):
+    out = tmp_path_factory.mktemp("soak") / "soak.json"
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    done = subprocess.run([sys.executable, str(ROOT / "scripts" / "soak.py"), "--duration", str(DURATION),
+                           "--realtime", "10", "--json", str(out)],
+                          capture_output=True, text=True, env=env, cwd=str(ROOT), timeout=DURATION + 120)
+    result = json.loads(out.read_text()) if out.exists() else None
+    return done, result
+
+
+def test_the_soak_meets_every_target(soak):
+    done, result = soak
+    assert result is not None, done.stderr[-3000:]
+    missed = [t for t in result["targets"] if not t["ok"]]
+    assert done.returncode == 0 and result["passed"] and not missed, (missed, done.stdout[-4000:])
+
+
+def test_no_frame_took_over_50_ms_after_the_warm_up(soak):
+    _, result = soak
+    frames = result["frame_ms"]
+    assert frames["count"] > 0.8 * (DURATION - result["options"]["warmup"]) * result["options"]["fps"]
+    assert frames["median"] <= frames["p99"] <= frames["max"] <= 50.0
+
+
+def test_every_event_of_every_device_is_applied_or_dropped_with_a_reason(soak):
+    _, result = soak
+    assert {l["kind"] for l in result["ledgers"]} == {"midi", "serial", "hid"}
+    for ledger in result["ledgers"]:
+        assert ledger["balanced"], ledger["checks"]
+        assert ledger["emitted"] == ledger["applied"] + sum(ledger["dropped"].values())
+        assert ledger["applied"] > 0.5 * ledger["emitted"]
+
+
+def test_the_devices_ran_at_their_rates(soak):
+    _, result = soak
+    rates = {"midi": 1000, "serial": 500, "hid": 250}
+    for ledger in result["ledgers"]:
+        # every unit the device made, delivered or not (a replayed pad makes none while out)
+        assert ledger["sent"] >= 0.85 * rates[ledger["kind"]] * (DURATION - 5), ledger
+        assert ledger["sent"] == ledger["received"] + sum(ledger["wire_lost"].values())
+
+
+def test_the_take_holds_every_frame_and_event_and_loaded_while_the_disk_was_full(soak):
+    _, result = soak
+    take = result["take"]
+    assert take["loaded"] and take["complete"] and not take["problems"]
+    assert take["frames"] == take["frames_drawn"] == result["frames"]
+    assert take["events"] == take["events_drained"] and take["gap_frames"] == take["gap_events"] == 0
+    full = [f for f in result["faults"] if f["name"] == "take disk full"]
+    assert full and all(f["on_disk"] > 0 and "loaded up to the fault" in f["detail"] for f in full)
+
+
+def test_every_fault_was_survived_told_and_recovered_from(soak):
+    _, result = soak
+    assert len(result["faults"]) == result["faults_planned"] >= 14
+    unplugs = Counter(f["device"] for f in result["faults"] if f["name"].startswith("unplug"))
+    assert unplugs == {"midi": 3, "serial": 3, "hid": 3}
+    for fault in result["faults"]:
+        assert fault["ok"] and fault["frames"] > 0 and fault["recovered"] is not None, fault
+        assert not fault["missing"] and fault["messages"], fault
+
+
+def test_closing_left_nothing_running_or_open(soak):
+    _, result = soak
+    assert result["close_s"] < 1.0 and result["threads_left"] == []
+    assert result["fds_after"] <= result["fds_before"]
+    assert abs(result["rss_end"] - result["rss_start"]) < 5 * 1024 * 1024
+    assert Path(result["take"]["path"]).name.startswith("take-")
