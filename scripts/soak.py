@@ -26,7 +26,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--warmup", type=float, default=5.0, help="seconds left out of the targets (default 5)")
     parser.add_argument("--size", default="640x360", help="frame size WxH (default 640x360)")
     parser.add_argument("--msaa", type=int, default=0, help="MSAA samples (default 0)")
-    parser.add_argument("--fps", type=float, default=30.0, help="pace the loop to this rate (default 30)")
+    parser.add_argument("--fps", type=float, default=45.0, help="pace the loop to this rate (default 45)")
     parser.add_argument("--disk", default="auto", choices=("auto", "tmpfs", "hook"),
                         help="where the take goes: a tmpfs it fills, or the writer's ENOSPC hook")
     parser.add_argument("--nice", type=int, default=None, help="run at this niceness (e.g. -10: the show first)")

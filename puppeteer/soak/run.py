@@ -39,7 +39,7 @@ class SoakOptions:
     warmup: float = 5.0                 # seconds left out of the frame-time and memory targets
     size: tuple[int, int] = (640, 360)
     msaa: int = 0
-    fps: float = 30.0
+    fps: float = 45.0
     disk: str = "auto"                  # auto, tmpfs, hook
     faults: bool = True
     seed: int = 7
