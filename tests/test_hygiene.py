@@ -10,6 +10,7 @@ are the three a performer uses: the frame count running out, the window closing,
 
 from __future__ import annotations
 
+import gc
 import os
 import signal
 import threading
@@ -137,6 +138,7 @@ def test_the_live_app_releases_every_gl_object_it_made(gl_ctx, tmp_path, sim):
             surface = OffscreenSurface(show.size, ctx=gl_ctx)
             app = LiveApp(show, surface)
             app.run(3)
+            assert gc.get_freeze_count() > 0         # start-up objects kept out of the collector
             app.close()
             surface.close()
             assert objects.made and objects.live() == []

@@ -5,7 +5,8 @@ disk it can fill (``disk.py``), starts the live app on an offscreen EGL surface,
 from the first frame to the last, runs the fault schedule (``faults.py``) on a thread of its own
 while the render thread does nothing but draw frames, and then closes everything and measures
 what is left. The numbers come back as a ``SoakResult`` (``report.py`` turns it into text,
-JSON and the table in docs/reliability.md, and judges it against the targets).
+JSON and the table in docs/reliability.md, and judges it against the targets; ``injector.py``
+runs and judges the faults).
 """
 
 from __future__ import annotations
@@ -14,7 +15,6 @@ import gc
 import logging
 import os
 import platform
-import re
 import tempfile
 import threading
 import time
@@ -26,9 +26,10 @@ import numpy as np
 from puppeteer.soak import faults as fault_kinds
 from puppeteer.soak import ledger as ledgers
 from puppeteer.soak.disk import take_disk
+from puppeteer.soak.injector import FaultRecord, during, judge, run_faults
 from puppeteer.soak.rig import devices as soak_devices
 from puppeteer.soak.rig import write_show
-from puppeteer.soak.watch import FrameLog, MessageLog, open_fds, rss_bytes, thread_cpu
+from puppeteer.soak.watch import FrameLog, GcPauses, MessageLog, open_fds, rss_bytes, thread_cpu
 
 log = logging.getLogger(__name__)
 
@@ -47,26 +48,6 @@ class SoakOptions:
     namespaced: bool = False            # the process has a private mount namespace (tmpfs allowed)
     nice: int | None = None             # set the process's niceness (a show machine favours the show)
     realtime: int = 0                   # SCHED_RR priority for the whole process (0: normal scheduling)
-
-
-@dataclass
-class FaultRecord:
-    name: str
-    device: str
-    start: float                        # seconds from the run's start
-    restored: float
-    recovered: float | None             # None: control did not come back in time
-    frames: int = 0                     # frames drawn from the injection to the recovery
-    max_frame_ms: float = 0.0
-    expected: list[str] = field(default_factory=list)
-    missing: list[str] = field(default_factory=list)
-    messages: list[str] = field(default_factory=list)
-    on_disk: int = -1                   # a full disk: bytes of the take file while it was full
-    detail: str = ""
-
-    @property
-    def ok(self) -> bool:
-        return self.recovered is not None and not self.missing and self.frames > 0
 
 
 @dataclass
@@ -96,26 +77,6 @@ class SoakResult:
     phases_ms: dict = field(default_factory=dict)          # median time of each phase of a frame
     threads_cpu: dict = field(default_factory=dict)        # CPU seconds by thread name
     rss_curve: list = field(default_factory=list)          # (seconds, RSS bytes) every 10 s
-
-
-class GcPauses:
-    """Times the garbage collector's pauses (they stop every Python thread, the render one too)."""
-
-    def __init__(self) -> None:
-        self.count, self.total, self.longest = 0, 0.0, 0.0
-        self._start = 0.0
-
-    def __call__(self, phase: str, info: dict) -> None:
-        if phase == "start":
-            self._start = time.perf_counter()
-        else:
-            pause = time.perf_counter() - self._start
-            self.count += 1
-            self.total += pause
-            self.longest = max(self.longest, pause)
-
-    def summary(self) -> tuple[int, float, float]:
-        return self.count, self.total * 1000.0, self.longest * 1000.0
 
 
 class SoakContext:
@@ -168,54 +129,6 @@ class SoakContext:
         if recorder is None or recorder.path is None or not recorder.path.exists():
             return 0
         return recorder.path.stat().st_size
-
-
-def _run_faults(ctx: SoakContext, plan, t0: float, t_end: float, out: list[FaultRecord]) -> None:
-    for at, fault in plan:
-        start = max(t0 + at, time.monotonic())
-        if ctx.stopping.wait(max(0.0, start - time.monotonic())):
-            return
-        if time.monotonic() + fault.hold + fault_kinds.RECOVERY / 2 > t_end:
-            return                        # not enough run left to see it through
-        injected = time.monotonic()
-        expected = fault.expect(ctx)
-        try:
-            fault.inject(ctx)
-            if ctx.stopping.wait(fault.hold):
-                fault.restore(ctx)
-                return
-            ctx.mark_restore()
-            fault.restore(ctx)
-        except Exception:                 # a fault that cannot be injected is a soak bug: report it
-            log.exception("fault %s failed", fault.name)
-            out.append(FaultRecord(fault.name, fault.device, injected - t0, time.monotonic() - t0, None,
-                                   expected=expected, missing=["(the fault could not be injected)"]))
-            continue
-        restored = time.monotonic()
-        recovered = None
-        while time.monotonic() - restored < fault_kinds.RECOVERY:
-            if fault.recovered(ctx):
-                recovered = time.monotonic()
-                break
-            if ctx.stopping.wait(0.02):
-                break
-        out.append(FaultRecord(fault.name, fault.device, injected - t0, restored - t0,
-                               None if recovered is None else recovered - t0, expected=expected,
-                               on_disk=getattr(fault, "on_disk", -1)))
-
-
-def _judge_faults(records: list[FaultRecord], messages: MessageLog, swaps: np.ndarray, t0: float) -> None:
-    for rec in records:
-        start = t0 + rec.start
-        end = t0 + (rec.recovered if rec.recovered is not None else rec.restored + fault_kinds.RECOVERY)
-        rec.messages = messages.between(start, end + 0.5)
-        rec.missing = rec.missing or [p for p in rec.expected if not any(re.search(p, m) for m in rec.messages)]
-        inside = np.flatnonzero((swaps >= start) & (swaps <= end))
-        rec.frames = int(len(inside))
-        if len(inside):
-            lo = max(1, inside[0])
-            gaps = np.diff(swaps[lo - 1:inside[-1] + 1])
-            rec.max_frame_ms = float(gaps.max() * 1000.0) if len(gaps) else 0.0
 
 
 def _check_take(ctx: SoakContext, frames_recorded: int, events_recorded: int, records: list[FaultRecord]) -> dict:
@@ -297,7 +210,7 @@ def run_soak(options: SoakOptions) -> SoakResult:
         drained0, frames0 = app.queue.drained, frames.count
         plan = fault_kinds.schedule(options.duration, options.warmup, tail=6.0) if options.faults else []
         result.faults_planned = len(plan)
-        thread = threading.Thread(target=_run_faults, args=(ctx, plan, t0, t_end, result.faults),
+        thread = threading.Thread(target=run_faults, args=(ctx, plan, t0, t_end, result.faults),
                                   name="soak-faults", daemon=True)
         thread.start()
         warm_end = t0 + options.warmup
@@ -327,10 +240,9 @@ def run_soak(options: SoakOptions) -> SoakResult:
         # close: devices first (their counters are final once their threads end), then the rest
         closing = time.monotonic()
         app.devices.close()
-        for dev, spec in zip(soak_devices(options.seed), show.devices):
-            make = {"midi": ledgers.midi_ledger, "serial": ledgers.serial_ledger, "hid": ledgers.hid_ledger}[dev.kind]
-            source = next(d.source for d in ctx._by_label.values() if d.spec.label == spec.label)
-            result.ledgers.append(make(spec.label, source, app.queue, app.engine))
+        make = {"midi": ledgers.midi_ledger, "serial": ledgers.serial_ledger, "hid": ledgers.hid_ledger}
+        for dev in soak_devices(options.seed):
+            result.ledgers.append(make[dev.kind](dev.label, ctx.source(dev.label), app.queue, app.engine))
         app.close()
         deadline = closing + 1.0
         while time.monotonic() < deadline and set(threading.enumerate()) - threads_before:
@@ -343,13 +255,13 @@ def run_soak(options: SoakOptions) -> SoakResult:
         keep = swaps[1:] >= warm_end
         intervals = np.diff(swaps)[keep] * 1000.0
         result.frame_ms = intervals
-        _judge_faults(result.faults, shown, swaps, t0)
+        judge(result.faults, shown, swaps, t0)
         order = np.argsort(intervals)[::-1][:5]
         at = swaps[1:][keep]
         index = np.flatnonzero(keep) + 1          # frame numbers of the intervals
         phases = {k: r.values() for k, r in app.stats.phases.items()}
         result.phases_ms = {k: float(np.median(v) * 1000.0) for k, v in phases.items() if len(v)}
-        result.worst = [(float(intervals[i]), float(at[i] - t0), _during(result.faults, at[i] - t0),
+        result.worst = [(float(intervals[i]), float(at[i] - t0), during(result.faults, at[i] - t0),
                          {k: float(v[index[i]] * 1000.0) for k, v in phases.items() if index[i] < len(v)})
                         for i in order]
         result.take = _check_take(ctx, frames_recorded, events_recorded, result.faults)
@@ -364,10 +276,3 @@ def run_soak(options: SoakOptions) -> SoakResult:
         if own_tmp is not None:
             own_tmp.cleanup()
 
-
-def _during(records: list[FaultRecord], t: float) -> str:
-    for rec in records:
-        end = rec.recovered if rec.recovered is not None else rec.restored + fault_kinds.RECOVERY
-        if rec.start <= t <= end:
-            return rec.name
-    return ""

@@ -92,3 +92,23 @@ def thread_cpu() -> dict[str, float]:
         name = names.get(int(tid), comm)
         out[name] = out.get(name, 0.0) + seconds
     return out
+
+
+class GcPauses:
+    """Times the garbage collector's pauses (they stop every Python thread, the render one too)."""
+
+    def __init__(self) -> None:
+        self.count, self.total, self.longest = 0, 0.0, 0.0
+        self._start = 0.0
+
+    def __call__(self, phase: str, info: dict) -> None:
+        if phase == "start":
+            self._start = time.perf_counter()
+        else:
+            pause = time.perf_counter() - self._start
+            self.count += 1
+            self.total += pause
+            self.longest = max(self.longest, pause)
+
+    def summary(self) -> tuple[int, float, float]:
+        return self.count, self.total * 1000.0, self.longest * 1000.0
