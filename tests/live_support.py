@@ -71,6 +71,7 @@ def make_app(show_path: Path, ctx, **kwargs):
     surface = OffscreenSurface(show.size, ctx=ctx)
     app = LiveApp(show, surface, **kwargs)
     app.watcher.interval = 0.0
+    app.reload_in_background = False     # an edit applies in the very next frame (one step)
     return app
 
 

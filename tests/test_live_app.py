@@ -2,6 +2,7 @@
 through the real adapter and mapping, keys fire actions, the overlay and panel draw, hot reload
 keeps the old show on a broken file, MIDI learn writes the mapping."""
 
+import threading
 import time
 
 import numpy as np
@@ -145,6 +146,33 @@ def test_broken_mapping_keeps_playing_the_old_one(app_factory, tmp_path):
     app.loop.step()
     assert "zygomatic_majr_left" in app.messages.get("mapping").text
     assert len(app.engine.bindings) == 3
+
+
+def _step_until_loaded(app):
+    """A frame notices the edit and starts the load; the load ends; the next frame applies it."""
+    app.loop.step()
+    assert app.loader.wait(5.0)
+    app.loop.step()
+
+
+def test_a_live_app_loads_edited_files_off_the_frame_and_applies_them_between_frames(app_factory, tmp_path):
+    app = app_factory([])
+    app.reload_in_background = True
+    app.loop.step()
+    rig = tmp_path / "rig.toml"
+    good = rig.read_text()
+    rig.write_text('[[map]]\ncontrol = "fader1"\ntarget = "zygomatic_majr_left"\n')
+    _step_until_loaded(app)
+    assert "zygomatic_majr_left" in app.messages.get("mapping").text and len(app.engine.bindings) == 3
+    rig.write_text(good.replace('target = "jaw_open"', 'target = "mentalis"'))
+    _step_until_loaded(app)
+    assert app.messages.get("mapping") is None and app.messages.get("reload").text == "mapping reloaded"
+    assert any(t == "mentalis" for b in app.engine.bindings for t, *_ in b.targets)
+    show = tmp_path / "show.toml"
+    show.write_text(show.read_text() + "\n[presets.wide]\njaw_open = 1\n")
+    _step_until_loaded(app)
+    assert app.presets.names() == ["smile", "wide"]
+    assert not [t for t in threading.enumerate() if t.name.startswith("reload:")]
 
 
 def test_screenshot_key_writes_a_png(app_factory, tmp_path):

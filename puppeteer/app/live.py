@@ -4,8 +4,10 @@ loop, the overlay and panel, keys, hot reload and recording.
 What each part does lives in its own module; this one only wires them and owns the few
 decisions that span them:
 
-- the show file and every mapping file are watched; an edit is applied between two frames, a
-  broken file keeps the running configuration and says why on screen until it is fixed;
+- the show file and every mapping file are watched; an edited file is read and validated on a
+  thread of its own (``reload.BackgroundLoader``) and applied between two frames, so a reload
+  never costs a frame; a broken file keeps the running configuration and says why on screen
+  until it is fixed;
 - the MIDI learn file: the show's ``[learn] mapping``, else its only mapping file when that is
   the show's own (never a shipped default), else ``learned.toml`` beside the show (without a
   show: ``~/.config/puppeteer/learned.toml``);
@@ -37,7 +39,7 @@ from puppeteer.app.loop import FrameLoop
 from puppeteer.app.messages import Messages
 from puppeteer.app.presets import PresetPlayer
 from puppeteer.app.recording import RecordControl
-from puppeteer.app.reload import FileWatcher
+from puppeteer.app.reload import BackgroundLoader, FileWatcher
 from puppeteer.app.show import Show, load_show
 from puppeteer.app.stats import LatencyStats
 from puppeteer.errors import UserError
@@ -122,6 +124,8 @@ class LiveApp:
         self.learner = None
         self._quit = False
         self.watcher = FileWatcher(self.watched(show))
+        self.loader = BackgroundLoader()
+        self.reload_in_background = True    # False: load edited files on the frame thread (tests)
         from puppeteer.mapping.spec import ACTIONS
         for name in ACTIONS:
             self.engine.on_action(name, lambda arg, ev, n=name: self.act(f"{n}:{arg}" if arg else n, "device"))
@@ -145,28 +149,69 @@ class LiveApp:
     def _between_frames(self) -> None:
         changed = self.watcher.changed()
         if changed:
-            if self.show.path is not None and self.show.path in changed:
-                self.reload_show()
-            else:
-                self.reload_mappings()
+            show_changed = self.show.path is not None and self.show.path in changed
+            if not self.reload_in_background:
+                self.reload_show() if show_changed else self.reload_mappings()
+            elif show_changed:
+                self.loader.submit("show", self._load_show)
+            elif self.mapping_files(self.show):
+                self.loader.submit("mappings", lambda files=self.mapping_files(self.show): self._load_mappings(files))
+        done = self.loader.take()
+        if done is not None:
+            self._apply_loaded(*done)
         self.devices.check()
         self.gaze.camera = self.loop.camera
         self.gaze.size = self.surface.window_size
 
+    # -- hot reload: load (any thread), then apply (between two frames) ----------------------
+    def _load_show(self):
+        """Read and validate the show file and the mappings it names (no side effects)."""
+        new = load_show(self.show.path, self.state.space)
+        files = self.mapping_files(new)
+        return new, (self._load_mappings(files) if files else None)
+
+    def _load_mappings(self, files):
+        from puppeteer.mapping.loader import load_mapping, merge
+        return merge([load_mapping(p, self.state.space) for p in files])
+
+    def _apply_loaded(self, name: str, value, error: Exception | None) -> None:
+        if name == "show":
+            if error is None:
+                self._apply_show(*value)
+            else:
+                self._show_failed(error)
+        elif error is None:
+            self._apply_mappings(value)
+        else:
+            self._mappings_failed(error)
+
+    def _show_failed(self, error: Exception) -> None:
+        if not isinstance(error, UserError):
+            log.error("show reload failed", exc_info=error)
+        self.messages.say(f"{error}; keeping the previous show", "error", key="show", sticky=True)
+
+    def _mappings_failed(self, error: Exception) -> None:
+        if not isinstance(error, UserError):
+            log.error("mapping reload failed", exc_info=error)
+        self.messages.say(f"{error}; keeping the previous mapping", "error", key="mapping", sticky=True)
+
     def reload_show(self) -> bool:
-        """Apply the edited show file; on a mistake keep the running show and say why."""
+        """Apply the edited show file now; on a mistake keep the running show and say why."""
         try:
-            new = load_show(self.show.path, self.state.space)
-            files = self.mapping_files(new)
-            if files:
-                from puppeteer.mapping.loader import load_mapping, merge
-                mapping = merge([load_mapping(p, self.state.space) for p in files])
+            new, mapping = self._load_show()
+        except UserError as exc:
+            self._show_failed(exc)
+            return False
+        return self._apply_show(new, mapping)
+
+    def _apply_show(self, new: Show, mapping) -> bool:
+        try:
             self.devices.replace(new.devices)
         except UserError as exc:
-            self.messages.say(f"{exc}; keeping the previous show", "error", key="show", sticky=True)
+            self._show_failed(exc)
             return False
         old, self.show = self.show, new
-        if files:
+        if mapping is not None:
             self.engine.use(mapping)
         self.messages.clear("show")
         self.messages.clear("mapping")
@@ -185,13 +230,19 @@ class LiveApp:
         return True
 
     def reload_mappings(self) -> bool:
+        """Load and apply the mapping files now; on a mistake keep the running mapping."""
         files = self.mapping_files(self.show)
         if not files:
             return True
-        error = self.engine.try_load(*files)
-        if error:
-            self.messages.say(f"{error}; keeping the previous mapping", "error", key="mapping", sticky=True)
+        try:
+            mapping = self._load_mappings(files)
+        except UserError as exc:
+            self._mappings_failed(exc)
             return False
+        return self._apply_mappings(mapping)
+
+    def _apply_mappings(self, mapping) -> bool:
+        self.engine.use(mapping)
         self.messages.clear("mapping")
         self.messages.say("mapping reloaded", key="reload", ttl=2.0)
         return True
@@ -277,6 +328,7 @@ class LiveApp:
         return ran
 
     def close(self) -> None:
+        self.loader.wait(2.0)              # a reload still reading files: let it end first
         self.devices.close()
         self.loop.close()
         if self.gui is not None:
