@@ -4,7 +4,10 @@ The loop asks ``changed()`` a few times a second (``interval``); it compares eac
 (mtime, size, inode) with what it saw last, which is a handful of ``stat`` calls, cheap next to
 a frame. Editors that save by writing a new file and renaming it change the inode, which is
 caught too; a file that vanishes for a moment (mid-save) counts as changed and the reload then
-reports it missing, keeping the old configuration until it is back. ``BackgroundLoader`` then
+reports it missing, keeping the old configuration until it is back. A file that was there and is
+now empty is looked at again at the next check rather than loaded: saving with truncate-then-
+write passes through an empty file, which would load as a mapping without bindings (a soak
+caught the face losing its slider box that way for a moment). ``BackgroundLoader`` then
 reads and validates the edited files on a thread of its own.
 """
 
@@ -51,6 +54,8 @@ class FileWatcher:
         for path, old in self._seen.items():
             sig = _signature(path)
             if sig != old:
+                if sig is not None and sig[1] == 0 and old is not None:
+                    continue      # truncated and not yet written: an editor mid-save, look again
                 self._seen[path] = sig
                 out.append(path)
         return out

@@ -136,7 +136,7 @@ class BrokenMapping(Fault):
         return [rf"{name}:\d+.*; keeping the previous mapping", r"^mapping reloaded"]
 
     def recovered(self, ctx) -> bool:
-        return (ctx.reloads_since_restore() > 0 and not ctx.app.messages.has("mapping")
+        return (ctx.mapping_replaced_since_restore() and not ctx.app.messages.has("mapping")
                 and ctx.applied_since_restore(self.device) > 0)
 
 

@@ -110,7 +110,8 @@ def lines(result) -> list[str]:
                 out.append(f"           overlay: {m}")
             if f.detail:
                 out.append(f"           {f.detail}")
-    out.append(f"close: {result.close_s:.2f} s; threads left: {', '.join(result.threads_left) or 'none'}; "
+    out.append(f"close: {result.close_s:.2f} s (devices {result.close_parts[0]:.2f} s, the rest "
+               f"{result.close_parts[1]:.2f} s); threads left: {', '.join(result.threads_left) or 'none'}; "
                f"open files {result.fds_before} before, {result.fds_after} after")
     out.append("targets: " + "; ".join(f"{t.name} {t.value} ({t.goal}) {'met' if t.ok else 'MISSED'}"
                                        for t in targets(result)))

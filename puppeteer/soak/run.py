@@ -64,6 +64,7 @@ class SoakResult:
     faults_planned: int = 0
     take: dict = field(default_factory=dict)
     close_s: float = 0.0
+    close_parts: tuple[float, float] = (0.0, 0.0)     # closing the devices, then the rest of the app
     threads_left: list[str] = field(default_factory=list)
     fds_before: int = 0
     fds_after: int = 0
@@ -89,6 +90,7 @@ class SoakContext:
         self._kinds = {d.label: d.kind for d in soak_devices()}
         self._baseline: dict[str, int] = {}
         self._restored_at = 0.0
+        self._mapping_at_restore = None
 
     def source(self, label: str):
         return self._by_label[label].source
@@ -105,13 +107,16 @@ class SoakContext:
 
     def mark_restore(self) -> None:
         self._restored_at = time.monotonic()
+        self._mapping_at_restore = self.app.engine.mapping
         self._baseline = {label: self.applied(label) for label in self._by_label}
 
     def applied_since_restore(self, label: str) -> int:
         return self.applied(label) - self._baseline.get(label, 0)
 
-    def reloads_since_restore(self) -> int:
-        return sum(1 for t, _, text in self.log.shown if t >= self._restored_at and text == "mapping reloaded")
+    def mapping_replaced_since_restore(self) -> bool:
+        """The engine plays another mapping than at the restore (the fixed file was applied;
+        the overlay's "mapping reloaded" may still be showing from before, so not that)."""
+        return self.app.engine.mapping is not self._mapping_at_restore
 
     def recorder(self):
         control = self.app.record.recorder
@@ -229,6 +234,8 @@ def run_soak(options: SoakOptions) -> SoakResult:
         result.rss_end = rss_bytes()
         result.threads_cpu = thread_cpu()
         gc.callbacks.remove(gc_pauses)
+        if os.sched_getscheduler(0) == os.SCHED_RR:    # the show is over: the checks run as any job
+            os.sched_setscheduler(0, os.SCHED_OTHER, os.sched_param(0))
         ctx.stopping.set()
         thread.join(5.0)
         frames_recorded = frames.count - frames0
@@ -243,7 +250,9 @@ def run_soak(options: SoakOptions) -> SoakResult:
         make = {"midi": ledgers.midi_ledger, "serial": ledgers.serial_ledger, "hid": ledgers.hid_ledger}
         for dev in soak_devices(options.seed):
             result.ledgers.append(make[dev.kind](dev.label, ctx.source(dev.label), app.queue, app.engine))
+        devices_closed = time.monotonic()
         app.close()
+        result.close_parts = (devices_closed - closing, time.monotonic() - devices_closed)
         deadline = closing + 1.0
         while time.monotonic() < deadline and set(threading.enumerate()) - threads_before:
             time.sleep(0.01)
