@@ -46,6 +46,7 @@ from puppeteer.errors import UserError
 from puppeteer.face.controls import FaceState
 from puppeteer.inputs.events import EventQueue
 from puppeteer.mapping.engine import MappingEngine
+from puppeteer.mapping.loader import holds_anything
 from puppeteer.mapping.space import mapping_space
 
 log = logging.getLogger(__name__)
@@ -138,7 +139,7 @@ class LiveApp:
     # -- configuration ---------------------------------------------------------------------
     def mapping_files(self, show: Show) -> tuple[Path, ...]:
         files = list(show.mapping_files())
-        if self.learn_path.exists() and self.learn_path not in files:
+        if self.learn_path not in files and holds_anything(self.learn_path):
             files.append(self.learn_path)
         return tuple(files)
 
