@@ -1,0 +1,114 @@
+"""What a soak watches while the show runs: the swap time of every frame and what the overlay said.
+
+Both are frame hooks of the live loop, so they see exactly the frames that were drawn and the
+messages the overlay drew in them. Storage is allocated up front (a frame log sized for the
+run, a capped message list), so watching does not grow the memory the soak measures.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+
+import numpy as np
+
+
+class FrameLog:
+    """Swap times of every frame (``time.monotonic``), in a preallocated array."""
+
+    def __init__(self, capacity: int) -> None:
+        self.swaps = np.full(capacity, 0.0, dtype=np.float64)     # committed now, not as it fills
+        self.count = 0
+        self.overflow = 0
+
+    def on_frame(self, frame) -> None:
+        swap = frame.swap_time if frame.swap_time is not None else time.monotonic()
+        if self.count < len(self.swaps):
+            self.swaps[self.count] = swap
+            self.count += 1
+        else:
+            self.overflow += 1
+
+    def times(self) -> np.ndarray:
+        return self.swaps[: self.count]
+
+    def close(self) -> None:
+        pass
+
+
+class MessageLog:
+    """Every message the overlay showed, once per (key, text), with the time it first showed."""
+
+    def __init__(self, messages, limit: int = 20000) -> None:
+        self.messages = messages
+        self.limit = limit
+        self.shown: list[tuple[float, str, str]] = []     # (monotonic time, level, text)
+        self._current: set[tuple[str, str]] = set()
+
+    def on_frame(self, frame) -> None:
+        now = frame.swap_time or time.monotonic()
+        current = set()
+        for m in self.messages.lines():
+            item = (m.key, m.text)
+            current.add(item)
+            if item not in self._current and len(self.shown) < self.limit:
+                self.shown.append((now, m.level, m.text))
+        self._current = current
+
+    def between(self, start: float, end: float) -> list[str]:
+        return [text for t, _, text in self.shown if start <= t <= end]
+
+    def close(self) -> None:
+        pass
+
+
+def rss_bytes() -> int:
+    """Resident set size of this process now."""
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+
+
+def open_fds() -> int:
+    return len(os.listdir("/proc/self/fd"))
+
+
+def thread_cpu() -> dict[str, float]:
+    """CPU seconds of every thread of this process by name (Python's names where it has one,
+    the OS's otherwise, e.g. llvmpipe's rasteriser threads), summed over threads of a name."""
+    import threading
+    names = {t.native_id: t.name for t in threading.enumerate()}
+    tick = os.sysconf("SC_CLK_TCK")
+    out: dict[str, float] = {}
+    for tid in os.listdir("/proc/self/task"):
+        try:
+            with open(f"/proc/self/task/{tid}/stat") as f:
+                stat = f.read()
+            with open(f"/proc/self/task/{tid}/comm") as f:
+                comm = f.read().strip()
+        except OSError:          # the thread ended meanwhile
+            continue
+        fields = stat.rsplit(")", 1)[1].split()
+        seconds = (int(fields[11]) + int(fields[12])) / tick
+        name = names.get(int(tid), comm)
+        out[name] = out.get(name, 0.0) + seconds
+    return out
+
+
+class GcPauses:
+    """Times the garbage collector's pauses (they stop every Python thread, the render one too)."""
+
+    def __init__(self) -> None:
+        self.count, self.total, self.longest = 0, 0.0, 0.0
+        self._start = 0.0
+
+    def __call__(self, phase: str, info: dict) -> None:
+        if phase == "start":
+            self._start = time.perf_counter()
+        else:
+            pause = time.perf_counter() - self._start
+            self.count += 1
+            self.total += pause
+            self.longest = max(self.longest, pause)
+
+    def summary(self) -> tuple[int, float, float]:
+        return self.count, self.total * 1000.0, self.longest * 1000.0
