@@ -174,8 +174,9 @@ def test_every_triangle_is_wound_outwards(lod):
     volume is positive. Facing out: around the mouth the face is a height field over the front
     plane (closing the seam only shifts y monotonically), so every triangle there faces +z; and
     the head is star-shaped about its centre, so a triangle facing away from the centre is
-    folded over even if its winding agrees with its neighbours'. At level of detail 0 that holds
-    for every triangle; subdivision is checked here around the mouth, the part this guards.
+    folded over even if its winding agrees with its neighbours'. That holds for every triangle
+    at both levels (the upper lids above the inner canthi once folded there, see shape.py
+    _soft_cap and build.py _eye_grid).
     """
     from puppeteer.face.head import build_head
     mesh = build_head(lod)
@@ -194,7 +195,7 @@ def test_every_triangle_is_wound_outwards(lod):
     assert mouth.sum() > 300 * 4 ** lod / 2
     assert np.all(normals[mouth, 2] > 0)
     facing = np.einsum("ij,ij->i", normals, centroids - np.array(head_params()["volume"]["centre"])) > 0
-    assert np.all(facing if lod == 0 else facing[mouth])
+    assert np.all(facing)
 
 
 # Smallest corner angle allowed at the mouth corners. A triangle whose smallest angle is a is
@@ -214,3 +215,44 @@ def test_no_slivers_at_the_mouth_corners(lod):
         near = np.linalg.norm(centroids - mesh.landmarks[f"mouth_corner_{side}"], axis=1) < 1.0
         assert near.sum() >= 20
         assert angle[near].min() > MIN_CORNER_ANGLE, side
+
+
+def neighbour_angles(mesh):
+    """(E, 2) vertex pairs of the inner edges and (E,) angles (degrees) between the normals of
+    the two triangles on each."""
+    v, t = mesh.vertices, mesh.triangles
+    n = np.cross(v[t[:, 1]] - v[t[:, 0]], v[t[:, 2]] - v[t[:, 0]])
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    e = np.sort(np.vstack([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]]), axis=1)
+    owner = np.tile(np.arange(len(t)), 3)
+    order = np.lexsort((e[:, 1], e[:, 0]))
+    e, owner = e[order], owner[order]
+    same = np.all(e[1:] == e[:-1], axis=1)
+    a, b = owner[:-1][same], owner[1:][same]
+    return e[:-1][same], np.degrees(np.arccos(np.clip((n[a] * n[b]).sum(axis=1), -1, 1)))
+
+
+# Largest angle between the normals of neighbouring triangles on the front of the face, away
+# from the lips. Beyond a right angle a surface does not curve, it folds back on itself; the
+# tightest curves the face is authored with (nose tip and alae, the philtrum's foot) come to
+# under 65 degrees at either level, and the lid fold above the inner canthi reached 143 degrees
+# at level 0 and 179 at level 1. The lips are left out: the vermilion border and the closed
+# seam are creases by design (their own tests above); the lid margins are openings, no pair.
+MAX_NEIGHBOUR_ANGLE = 80.0
+
+
+@pytest.mark.parametrize("lod", [0, 1])
+def test_no_folds_on_the_face_front(lod):
+    from puppeteer.face.head import build_head
+    mesh = build_head(lod)
+    edges, angle = neighbour_angles(mesh)
+    mid = mesh.vertices[edges].mean(axis=1)
+    face = head_params()["face"]
+    lips = mesh.subregions["upper_lip"] | mesh.subregions["lower_lip"]
+    front = (mid[:, 2] > 0) & (mid[:, 1] > face["bottom"]) & (mid[:, 1] < face["top"]) & ~lips[edges].any(axis=1)
+    assert front.sum() > 5000 * 4 ** lod
+    worst = np.argmax(np.where(front, angle, 0))
+    assert angle[worst] < MAX_NEIGHBOUR_ANGLE, mid[worst]
+    # the inner upper lids, where the fold was, curve gently
+    eyes = front & (np.abs(np.abs(mid[:, 0]) - 2.45) < 0.6) & (np.abs(mid[:, 1] - 3.4) < 0.6)
+    assert eyes.sum() > 50 and angle[eyes].max() < 60.0

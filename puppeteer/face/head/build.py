@@ -69,27 +69,47 @@ def _wind_as_one(dirs: np.ndarray, tri: np.ndarray) -> np.ndarray:
     return tri if (np.cross(b - a, c - a) * (a + b + c)).sum() > 0 else tri[:, ::-1].copy()
 
 
-def _stitch_mouth(dirs, xy, tri, in_mouth, grid, outer_ring) -> np.ndarray:
-    """The hull's triangles away from the mouth, the mouth's ring grid, and a strip between.
+def _stitch(dirs, xy, tri, in_loops, grid, outer_ring) -> np.ndarray:
+    """The hull's triangles away from a family of loops, the loops' own grid, and a strip between.
 
-    Every hull triangle touching a mouth-loop vertex is dropped; the grid covers the rings,
-    and the strip between the grid's outermost ring and the hull's remaining edge is zipped.
+    Every hull triangle touching a vertex of the loops (``in_loops``) is dropped; the grid
+    covers the rings, and the strip between the grid's outermost ring and the hull's remaining
+    edge is zipped. Used for the mouth and for each eye.
     """
-    away = tri[~in_mouth[tri].any(axis=1)]
+    away = tri[~in_loops[tri].any(axis=1)]
     on_edge = np.zeros(len(dirs), bool)
-    on_edge[tri[in_mouth[tri].any(axis=1)].ravel()] = True
-    on_edge &= ~in_mouth
+    on_edge[tri[in_loops[tri].any(axis=1)].ravel()] = True
+    on_edge &= ~in_loops
     rim = L.ordered_boundary(away, on_edge)
     # run both loops the same way round the mouth: by the sign of their areas in the front plane
     def area(loop):
         p = xy[loop]
         return 0.5 * np.sum(p[:, 0] * np.roll(p[:, 1], -1) - np.roll(p[:, 0], -1) * p[:, 1])
-    ring = outer_ring[np.argsort(np.arctan2(xy[outer_ring, 1] - xy[outer_ring, 1].mean(),
-                                            xy[outer_ring, 0]), kind="stable")]
+    centre = xy[outer_ring].mean(axis=0)
+    ring = outer_ring[np.argsort(np.arctan2(xy[outer_ring, 1] - centre[1],
+                                            xy[outer_ring, 0] - centre[0]), kind="stable")]
     if np.sign(area(rim)) != np.sign(area(ring)):
         rim = rim[::-1]
     strip = L.zip_loops(ring, rim, xy)
     return np.vstack([away, _wind_as_one(dirs, grid), _wind_as_one(dirs, strip)])
+
+
+def _eye_grid(dirs, xy, members, ring) -> np.ndarray:
+    """Triangles between consecutive eye rings, each strip zipped in the front plane.
+
+    The rings run in order round the eye (``loops.eye_loops``), so zipping ring k to ring k + 1
+    joins only neighbouring rings. The convex hull of the rays did not: above the inner canthus
+    the lid climbs steeply to the brow, the rays there meet the surface at a grazing angle and
+    neighbouring rings land close together (even out of order) in ray space, and the hull joined
+    rings two apart with triangles that stood across the slope; their edges are loop edges,
+    which the Delaunay flips keep, so nothing repaired them. In the front plane the face is a
+    height field and the rings are nested, so the strips between them cannot fold.
+    """
+    strips = []
+    for k in range(int(ring.max())):
+        strip = L.zip_loops(members[ring == k], members[ring == k + 1], xy)
+        strips.append(_wind_as_one(dirs, strip))
+    return np.vstack(strips)
 
 
 def _triangulate(dirs: np.ndarray) -> np.ndarray:
@@ -178,7 +198,14 @@ def build_base(params: dict) -> dict:
     in_mouth[mouth] = True
     grid = L.ring_grid_triangles(xy, labels["ring"], labels["upper"], mouth)
     outer_ring = mouth[labels["ring"][mouth] == labels["ring"][mouth].max()]
-    tri = _stitch_mouth(dirs, xy, tri, in_mouth, grid, outer_ring)
+    tri = _stitch(dirs, xy, tri, in_mouth, grid, outer_ring)
+    # each eye's rings zipped ring to ring in the front plane (see _eye_grid)
+    for first in (n_free, n_half + n_free):
+        members = np.arange(first, first + n_eye)
+        in_eye = np.zeros(len(dirs), bool)
+        in_eye[members] = True
+        grid = _eye_grid(dirs, xy, members, labels["ring"][members])
+        tri = _stitch(dirs, xy, tri, in_eye, grid, members[labels["ring"][members] == labels["ring"][members].max()])
     # openings, judged in the front plane on the rest positions (mirror the polygons)
     is_eye0 = (labels["kind"] == 1) & (labels["ring"] == 0)
     is_lens = (labels["kind"] == 2) & (labels["ring"] == 0)

@@ -28,6 +28,20 @@ def _gauss(x, y, cx, cy, rx, ry):
     return np.exp(-(((x - cx) / rx) ** 2 + ((y - cy) / ry) ** 2))
 
 
+def _soft_cap(d: np.ndarray, cap: float, k: float) -> np.ndarray:
+    """d where it is under ``cap`` (or negative), easing to ``cap`` above it (a smooth minimum).
+
+    How far the lid ellipsoid lies under the surrounding face. Towards the nose above the inner
+    canthus the ellipsoid curves back while the face (nose side, brow) comes forward, and a lid
+    sunk a centimetre under the face climbed to it within the blend band at a slope steeper
+    than the rays from the head centre: the surface there faced down, away from the centre,
+    and the triangulation of ray directions (build.py) folded over. Capped, the climb stays
+    gentle; near the margin, where the lid is shallower than the cap, the lid is unchanged.
+    """
+    capped = -k * np.logaddexp(-d / k, -cap / k)
+    return np.where(d > 0, np.minimum(capped, d), d)
+
+
 def smooth_union(a: np.ndarray, b: np.ndarray, k: float) -> np.ndarray:
     """Polynomial smooth minimum of two signed fields (negative inside)."""
     h = np.clip(0.5 + 0.5 * (b - a) / k, 0.0, 1.0)
@@ -194,7 +208,7 @@ class HeadShape:
             wgt = np.clip((1 - r_out) / np.maximum((1 - r_out) + (r_in - 1), 1e-9), 0, 1)
             wgt = np.where(r_in <= 1, 1.0, np.where(r_out >= 1, 0.0, wgt))
             wgt = wgt * wgt * (3 - 2 * wgt) * np.clip(q / 0.5, 0, 1)
-            h = h * (1 - wgt) + lz * wgt
+            h = h - wgt * _soft_cap(h - lz, e["lid_depth"], 0.1)
             t = np.clip(0.5 * (1 - (ex - x) * eye.side / e["half_length"]), 0, 1)
             up = eye.margin(t, upper=True)[..., 1]
             h = h - e["crease_depth"] * np.exp(-((y - up - e["crease_offset"]) / 0.22) ** 2) \
