@@ -4,8 +4,8 @@ The head is triangulated in ray-direction space, where the nose sides and other 
 run along the rays are squeezed; the triangles there come out long and thin on the surface, and
 per-vertex shading shows them as streaks. Flipping every edge whose two opposite angles add up
 to more than pi (measured on the surface) until none is left gives the surface its Delaunay
-triangulation locally; a flip is only made when both new triangles keep facing outwards and no
-edge is duplicated, so the topology (openings included) stays as it was.
+triangulation locally; a flip is only made when both new triangles keep facing outwards, neither
+is a cap (see CAP) and no edge is duplicated, so the topology (openings included) stays as it was.
 """
 
 from __future__ import annotations
@@ -21,6 +21,16 @@ def _angle(p, a, b):
 
 def _normal(a, b, c):
     return np.cross(b - a, c - a)
+
+
+# A triangle with an angle over this is a "cap", its three corners nearly in a line. Where four
+# points lie nearly in a line the Delaunay rule can flip an edge into a cap; one beside the
+# mouth's outer ring turned over when the jaw opened. Flips never make a cap.
+CAP = np.radians(150.0)
+
+
+def _largest(v, p, q, r) -> float:
+    return max(_angle(v[p], v[q], v[r]), _angle(v[q], v[r], v[p]), _angle(v[r], v[p], v[q]))
 
 
 def delaunay_flips(vertices: np.ndarray, triangles: np.ndarray, passes: int = 8,
@@ -49,6 +59,8 @@ def delaunay_flips(vertices: np.ndarray, triangles: np.ndarray, passes: int = 8,
             if c == d or (min(c, d), max(c, d)) in edge_tri:
                 continue
             if _angle(v[c], v[a], v[b]) + _angle(v[d], v[a], v[b]) <= np.pi + 1e-9:
+                continue
+            if max(_largest(v, c, d, a), _largest(v, c, d, b)) > CAP:
                 continue
             # orientation: in t1 the edge runs a->b or b->a; keep the winding of both triangles
             r = list(tri[t1])
