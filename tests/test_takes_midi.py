@@ -17,7 +17,7 @@ from puppeteer.inputs.open import open_source
 from puppeteer.mapping.engine import MappingEngine
 from puppeteer.mapping.space import mapping_space
 from puppeteer.takes.capture import Capture
-from puppeteer.takes.midifile import TICKS_PER_BEAT, TEMPO, read_midi, write_midi
+from puppeteer.takes.midifile import TICKS_PER_BEAT, TEMPO, read_midi, seconds_to_ticks, write_midi
 from puppeteer.takes.reader import load_take
 from puppeteer.takes.recorder import TakeRecorder
 from puppeteer.takes.remap import remap, take_from_events
@@ -98,14 +98,13 @@ def test_every_kind_of_midi_event_and_other_devices_round_trip(tmp_path):
 def test_a_mid_through_the_mapping_engine_gives_the_face_of_the_original_events(tmp_path, recorded):
     write_midi(recorded, tmp_path / "t.mid")
     from_file = take_from_events(read_midi(tmp_path / "t.mid"), [MAPPING], fps=60)
-    direct = remap(recorded, [MAPPING], fps=60)
+    # the file keeps event times to a tick: the same events at those times, remapped directly,
+    # must give the very same face (smoothing and envelopes see the same times)
+    snapped = [TakeEvent(e.frame, seconds_to_ticks(e.time) * TICK, e.event) for e in recorded.events]
+    direct = remap(Take(recorded.header, recorded.targets, recorded.times, recorded.values, snapped), [MAPPING], fps=60)
     n = min(from_file.n_frames, direct.n_frames)
-    # event times come back within a tick (0.5 ms): an event that close to a frame boundary may
-    # land in the neighbouring frame, so each frame must match the direct one at most a frame away
-    a, b = from_file.values[1:n - 1], direct.values[:n]
-    near = np.min([np.abs(a - b[k:k + n - 2]) for k in range(3)], axis=0)
-    assert near.max() < 2e-3
-    assert np.mean(np.abs(a - b[1:n - 1]) < 2e-3) > 0.95                 # and almost always in it
+    assert n >= recorded.n_frames - 2
+    assert np.abs(from_file.values[:n] - direct.values[:n]).max() < 1e-9
     moved = np.ptp(direct.values, axis=0) > 0
     assert moved.sum() >= 3                                               # the performance moves the face
 
