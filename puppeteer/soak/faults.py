@@ -164,21 +164,30 @@ class DiskFull(Fault):
         return writer is not None and not writer.message and writer.backlog == 0 and self.on_disk > 0
 
 
+def midi_unplug_hold() -> float:
+    """How long a MIDI port stays unplugged: past two of the adapter's port scans. MIDI has no
+    unplug event, the adapter finds a vanished port by rescanning, so a port back within one
+    scan interval would never be seen gone (and the overlay rightly says nothing)."""
+    from puppeteer.inputs.midi.source import MidiSource
+    return max(1.0, 2.0 * MidiSource.rescan_interval + 0.25)
+
+
 def cycle() -> list[Fault]:
     """One round of every fault: each device unplugged three times, the others once."""
+    midi_hold = midi_unplug_hold()
     return [
-        Unplug("unplug midi", "midi", 1.0),
+        Unplug("unplug midi", "midi", midi_hold),
         SerialGarbage("serial garbage burst", "serial", 0.5),
         Unplug("unplug serial", "serial", 1.0),
         SysexFlood("midi sysex flood", "midi", 1.5),
         Unplug("unplug hid", "hid", 1.0),
         HidReadErrors("hid read errors", "hid", 1.2),
         BrokenMapping("broken mapping file", "serial", 1.5),
-        Unplug("unplug midi", "midi", 1.0),
+        Unplug("unplug midi", "midi", midi_hold),
         DiskFull("take disk full", "", 2.0),
         Unplug("unplug serial", "serial", 1.0),
         Unplug("unplug hid", "hid", 1.0),
-        Unplug("unplug midi", "midi", 1.0),
+        Unplug("unplug midi", "midi", midi_hold),
         Unplug("unplug serial", "serial", 1.0),
         Unplug("unplug hid", "hid", 1.0),
     ]
