@@ -134,3 +134,28 @@ def test_rows_cut_at_a_cap_sum_to_the_same_step(cap):
     cut.add_displacement(positions, 0.3, b)
     assert np.abs(a).max() > 1e-3
     np.testing.assert_allclose(b, a, atol=1e-6)
+
+
+def test_a_step_of_some_muscles_equals_a_block_of_their_pairs_alone():
+    # the stage steps its full block with the other muscles masked out at the zone test (no
+    # block per set of moving muscles, whose building cost more than the step under a live
+    # random walk); the result must be what the moving muscles' pairs alone give
+    from puppeteer.face.waters import MuscleStage, PairBlock
+    rng = np.random.default_rng(21)
+    many = reference.random_muscles(rng, MESH, 12, spread=0.3)
+    stage = MuscleStage(many, MESH.vertices, MESH.region)
+    positions = MESH.vertices + rng.normal(0, 0.1, MESH.vertices.shape)
+    for trial in range(4):
+        active = rng.random(len(many)) < 0.5
+        active[trial] = True
+        amounts = np.where(active, rng.uniform(0.05, 0.2, len(many)), 0.0)
+        keep = active[stage.pm]
+        alone = PairBlock(stage._table, stage.pv[keep], stage.pm[keep])
+        a, b = np.zeros_like(positions), np.zeros_like(positions)
+        alone.add_displacement(positions, amounts, a)
+        stage.add_displacement(positions, amounts, b)
+        assert np.abs(a).max() > 1e-3
+        np.testing.assert_allclose(b, a, atol=1e-6)
+        c = np.zeros_like(positions)
+        stage.full.add_displacement(positions, amounts, c)      # unmasked: masked-out pairs add 0
+        np.testing.assert_allclose(c, a, atol=1e-6)

@@ -21,7 +21,10 @@ the constants a step needs, layered so that forming p -> v1 is a few slice subtr
 pairs at once; only about a quarter of them are inside a zone at any time (the distance cut is
 safe, so it is generous), so the fall-off factors, with their roots and trigonometry, run over
 those pairs alone, gathered by one index array, and are summed per vertex by ``bincount``. No
-Python loop per muscle or per vertex. The fall-off factors are computed in float32 (float32
+Python loop per muscle or per vertex. When only some muscles move in a step, the others' pairs are masked out at the zone test of
+the one block of all pairs (a block per set of moving muscles, cached, was rebuilt a few times a
+frame under a live performance, whose set changes all the time, and the building cost twice the
+solve). The fall-off factors are computed in float32 (float32
 trigonometry is SIMD in numpy and about fifteen times faster than float64), and so is p -> v1,
 from positions rounded to float32 after the gather (under 1e-6 cm at a head's coordinates); the
 result agrees with the float64 reference to well under 1e-5 cm.
@@ -245,19 +248,22 @@ class PairBlock:
         self._m = [np.empty(self.size, bool) for _ in range(2)]
         self._scratch = np.empty(14 * self.size, F32)
 
-    def add_displacement(self, positions: np.ndarray, amounts: np.ndarray | float, delta: np.ndarray) -> None:
+    def add_displacement(self, positions: np.ndarray, amounts: np.ndarray | float, delta: np.ndarray,
+                         active: np.ndarray | None = None) -> None:
         """Add into ``delta`` (N, 3) the displacement for the increments ``amounts``.
 
-        ``amounts`` is (K,) per muscle, or one number when every muscle of the block advances by
-        the same increment (the common case, no gather). ``positions`` and ``delta`` are
-        C-contiguous float64 (N, 3).
+        ``amounts`` is (K,) per muscle, or one number when every muscle that moves advances by
+        the same increment (the common case, no gather). ``active`` (K,) bool, if given, leaves
+        the other muscles' pairs out at the zone test, so they cost nothing past it.
+        ``positions`` and ``delta`` are C-contiguous float64 (N, 3).
         """
         if not self.size:
             return
         with self._lock:
-            self._step(positions, amounts, delta)
+            self._step(positions, amounts, delta, active)
 
-    def _step(self, positions: np.ndarray, amounts: np.ndarray | float, delta: np.ndarray) -> None:
+    def _step(self, positions: np.ndarray, amounts: np.ndarray | float, delta: np.ndarray,
+              active: np.ndarray | None = None) -> None:
         d, (t1, t2), (mask, m2) = self._da[0], self._f, self._m
         p, v1, offsets = self._p, self.v1, self.offsets
         positions.reshape(-1).take(self._flat, out=self._p64)               # (3, U) sorted vertices
@@ -277,6 +283,8 @@ class PairBlock:
         np.multiply(self.cos2, d2, out=t2)
         np.greater_equal(t1, t2, out=m2)
         mask &= m2
+        if active is not None:
+            mask &= active.take(self.muscle_of, out=m2)
         inside = np.flatnonzero(mask)          # about a quarter of the candidates at a time:
         n = len(inside)                        # the rest of the step runs over those alone
         if not n:
@@ -336,8 +344,6 @@ class MuscleStage(Stage):
         rows = (3 * self.pv[used][None, :] + np.arange(3)[:, None]).ravel()
         self._at_rest = sp.csr_matrix((field[:, used].ravel(), (rows, np.tile(self.pm[used], 3))),
                                       shape=(3 * len(vertices), len(muscles)))
-        self._blocks: dict[bytes, PairBlock] = {}
-        self._blocks_lock = threading.Lock()
 
     @property
     def n_pairs(self) -> int:
@@ -345,21 +351,6 @@ class MuscleStage(Stage):
 
     def motion_bound(self) -> np.ndarray:
         return self._own_bound
-
-    def block(self, active: np.ndarray) -> PairBlock:
-        """The pairs of the ``active`` (K,) muscles; cached by the set (derived data, not results)."""
-        if active.all():
-            return self.full
-        key = active.tobytes()
-        with self._blocks_lock:
-            found = self._blocks.get(key)
-            if found is None:
-                keep = active[self.pm]
-                found = PairBlock(self._table, self.pv[keep], self.pm[keep])
-                if sum(b.size for b in self._blocks.values()) + found.size > 4 * max(self.full.size, 1):
-                    self._blocks.clear()
-                self._blocks[key] = found
-        return found
 
     def add_rest_step(self, rest: np.ndarray, done: np.ndarray, amounts: np.ndarray, delta: np.ndarray,
                       only: int | None = None, target: np.ndarray | None = None) -> None:
@@ -384,4 +375,4 @@ class MuscleStage(Stage):
             return
         moving = amounts[active]
         step = float(moving[0]) if np.all(moving == moving[0]) else amounts
-        self.block(active).add_displacement(positions, step, delta)
+        self.full.add_displacement(positions, step, delta, None if len(moving) == len(amounts) else active)
