@@ -21,13 +21,13 @@ the constants a step needs, layered so that forming p -> v1 is a few slice subtr
 pairs at once; only about a quarter of them are inside a zone at any time (the distance cut is
 safe, so it is generous), so the fall-off factors, with their roots and trigonometry, run over
 those pairs alone, gathered by one index array, and are summed per vertex by ``bincount``. No
-Python loop per muscle or per vertex. When only some muscles move in a step, the others' pairs are masked out at the zone test of
-the one block of all pairs (a block per set of moving muscles, cached, was rebuilt a few times a
-frame under a live performance, whose set changes all the time, and the building cost twice the
-solve). The fall-off factors are computed in float32 (float32
-trigonometry is SIMD in numpy and about fifteen times faster than float64), and so is p -> v1,
-from positions rounded to float32 after the gather (under 1e-6 cm at a head's coordinates); the
-result agrees with the float64 reference to well under 1e-5 cm.
+Python loop per muscle or per vertex. When only some muscles move in a step, the others' pairs
+are masked out at the zone test of the one block of all pairs (a block per set of moving muscles,
+cached, was rebuilt a few times a frame under a live performance, whose set changes all the
+time, and the building cost more than the solve). The fall-off factors are computed in float32
+(float32 trigonometry is SIMD in numpy and about fifteen times faster than float64), and so is
+p -> v1, from positions rounded to float32 after the gather (under 1e-6 cm at a head's
+coordinates); the result agrees with the float64 reference to well under 1e-5 cm.
 
 The solve's first step starts from the rest positions, whatever the levels, so its zone tests
 and fall-offs are rig data: the displacement per unit of each muscle's contraction at rest is
