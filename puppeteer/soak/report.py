@@ -68,6 +68,10 @@ def passed(result) -> bool:
     return all(t.ok for t in targets(result))
 
 
+def _padded(items: list, n: int) -> list:
+    return list(items)[:n] + [None] * (n - len(items))
+
+
 def lines(result) -> list[str]:
     o = result.options
     ft = result.frame_ms
@@ -78,8 +82,13 @@ def lines(result) -> list[str]:
            f"median {_pct(ft, 50):.1f} ms, p99 {_pct(ft, 99):.1f} ms, max {ft.max() if len(ft) else 0:.1f} ms",
            "median per frame: " + ", ".join(f"{k} {v:.1f} ms" for k, v in result.phases_ms.items()),
            "worst frames: " + "; ".join(f"{ms:.1f} ms at {at:.1f} s" + (f" during {what}" if what else "")
-                                        + " (" + ", ".join(f"{k} {v:.0f}" for k, v in ph.items()) + ")"
-                                        for ms, at, what, ph in result.worst),
+                                        + " (" + ", ".join(f"{k} {v:.0f}" for k, v in ph.items())
+                                        + (f"; host steal {st[0] * 1000:.0f} ms in it, {st[1] * 1000:.0f} ms in its second"
+                                           if st else "") + ")"
+                                        for (ms, at, what, ph), st in zip(result.worst, _padded(result.worst_steal,
+                                                                                                 len(result.worst)))),
+           f"host steal (CPU time the hypervisor gave to other guests, all CPUs, after the warm-up): "
+           f"{result.steal_s:.2f} s in {result.wall - o.warmup:.0f} s",
            "CPU by thread: " + ", ".join(f"{k} {v:.1f} s" for k, v in sorted(result.threads_cpu.items(),
                                                                              key=lambda kv: -kv[1]) if v >= 0.05),
            f"garbage collector: {result.gc_ms[0]} collections, {result.gc_ms[1]:.0f} ms in all, longest "
@@ -139,7 +148,7 @@ def as_json(result) -> dict:
             "frames": result.frames, "wall_s": result.wall,
             "frame_ms": {"count": len(ft), "median": _pct(ft, 50), "p99": _pct(ft, 99),
                          "max": float(ft.max()) if len(ft) else 0.0},
-            "worst": result.worst, "rss_start": result.rss_start, "rss_end": result.rss_end,
+            "worst": result.worst, "worst_steal_s": result.worst_steal, "steal_s": result.steal_s, "rss_start": result.rss_start, "rss_end": result.rss_end,
             "ledgers": [l.as_dict() for l in result.ledgers],
             "faults": [{**vars(f), "ok": f.ok} for f in result.faults], "faults_planned": result.faults_planned,
             "take": result.take, "close_s": result.close_s, "threads_left": result.threads_left,

@@ -78,6 +78,8 @@ class SoakResult:
     phases_ms: dict = field(default_factory=dict)          # median time of each phase of a frame
     threads_cpu: dict = field(default_factory=dict)        # CPU seconds by thread name
     rss_curve: list = field(default_factory=list)          # (seconds, RSS bytes) every 10 s
+    steal_s: float = 0.0                                    # CPU the host stole after the warm-up (all CPUs)
+    worst_steal: list = field(default_factory=list)        # per worst frame: (s stolen in it, in the second around it)
 
 
 class SoakContext:
@@ -273,6 +275,9 @@ def run_soak(options: SoakOptions) -> SoakResult:
         result.worst = [(float(intervals[i]), float(at[i] - t0), during(result.faults, at[i] - t0),
                          {k: float(v[index[i]] * 1000.0) for k, v in phases.items() if index[i] < len(v)})
                         for i in order]
+        result.steal_s = frames.steal_between(warm_end, swaps[-1] if len(swaps) else warm_end)
+        result.worst_steal = [(frames.steal_between(at[i] - intervals[i] / 1000.0, at[i]),
+                               frames.steal_between(at[i] - 0.5, at[i] + 0.5)) for i in order]
         result.take = _check_take(ctx, frames_recorded, events_recorded, result.faults)
         result.gc_ms = gc_pauses.summary()
         return result

@@ -14,17 +14,22 @@ import numpy as np
 
 
 class FrameLog:
-    """Swap times of every frame (``time.monotonic``), in a preallocated array."""
+    """Swap times of every frame (``time.monotonic``) and the host's steal so far at each
+    (``StealClock``), in preallocated arrays, so that a slow frame can be told from a frame
+    the hypervisor took the machine away from."""
 
     def __init__(self, capacity: int) -> None:
         self.swaps = np.full(capacity, 0.0, dtype=np.float64)     # committed now, not as it fills
+        self.steal = np.full(capacity, 0.0, dtype=np.float64)
         self.count = 0
         self.overflow = 0
+        self._steal = StealClock()
 
     def on_frame(self, frame) -> None:
         swap = frame.swap_time if frame.swap_time is not None else time.monotonic()
         if self.count < len(self.swaps):
             self.swaps[self.count] = swap
+            self.steal[self.count] = self._steal.seconds()
             self.count += 1
         else:
             self.overflow += 1
@@ -32,8 +37,43 @@ class FrameLog:
     def times(self) -> np.ndarray:
         return self.swaps[: self.count]
 
+    def steal_between(self, start: float, end: float) -> float:
+        """Seconds of CPU the host stole (all CPUs) between the swaps nearest ``start`` and ``end``."""
+        swaps = self.times()
+        if not len(swaps):
+            return 0.0
+        a, b = np.searchsorted(swaps, [start, end]).clip(0, len(swaps) - 1)
+        return float(self.steal[b] - self.steal[a])
+
     def close(self) -> None:
-        pass
+        self._steal.close()
+
+
+class StealClock:
+    """The ``steal`` column of /proc/stat (all CPUs): time a virtual machine's CPUs had work but
+    the host ran something else. Read in about 10 us (one ``pread`` of an open file); a
+    clock tick (10 ms) is its resolution; 0 where there is no /proc/stat."""
+
+    def __init__(self) -> None:
+        try:
+            self._fd: int | None = os.open("/proc/stat", os.O_RDONLY)
+        except OSError:
+            self._fd = None
+        self._tick = os.sysconf("SC_CLK_TCK")
+
+    def seconds(self) -> float:
+        if self._fd is None:
+            return 0.0
+        try:
+            fields = os.pread(self._fd, 256, 0).split(b"\n", 1)[0].split()
+            return int(fields[8]) / self._tick if len(fields) > 8 else 0.0
+        except (OSError, ValueError):
+            return 0.0
+
+    def close(self) -> None:
+        if self._fd is not None:
+            os.close(self._fd)
+            self._fd = None
 
 
 class MessageLog:

@@ -76,7 +76,8 @@ class SerialSource(WaitableStatus, InputSource):
     def _read(self, timeout: float) -> list[ControlEvent]:
         port = self._serial
         try:
-            port.timeout = timeout
+            if port.timeout != timeout:     # pyserial reconfigures the port (tcsetattr) on every set
+                port.timeout = timeout
             data = port.read(max(1, min(READ_CHUNK, port.in_waiting)))
         except (serial.SerialException, OSError, TypeError) as exc:
             # TypeError: pyserial's posix read on a descriptor closed under it
