@@ -1,4 +1,4 @@
-"""--face RIGDIR on the commands that pose the face: live, play and bench (render and export in
+"""--face RIGDIR on the commands that pose or describe the face: live, play, bench, info and record (render and export in
 test_anymesh_files.py), through the real command-line entry point."""
 
 from __future__ import annotations
@@ -58,3 +58,25 @@ def test_play_an_openface_take_on_the_imported_face(rigdir, tmp_path, capsys):
 def test_render_face_that_is_missing_names_the_way_to_make_one(tmp_path, capsys):
     assert main(["render", "--face", str(tmp_path / "nope"), "--out", str(tmp_path / "x.png")]) == 2
     assert "puppeteer rig MESH.obj" in capsys.readouterr().err
+
+
+def test_info_describes_the_imported_face(rigdir, capsys):
+    assert main(["info", "--face", str(rigdir), "--json"]) == 0
+    imported = json.loads(capsys.readouterr().out)
+    assert main(["info", "--json"]) == 0
+    default = json.loads(capsys.readouterr().out)
+    vertices = sum(1 for line in (rigdir / "mesh.obj").read_text().splitlines() if line.startswith("v "))
+    assert imported["vertices"] == vertices != default["vertices"]
+    assert imported["regions"][-1]["last"] == vertices - 1
+
+
+def test_record_names_the_imported_face_in_the_take_header(rigdir, tmp_path, capsys):
+    from puppeteer.face.anymesh.rigdir import face_rig
+    from puppeteer.face.rig import default_rig
+    from puppeteer.takes import format as fmt
+    from puppeteer.takes.reader import load_take
+    out = tmp_path / "take.jsonl"
+    assert main(["record", "--face", str(rigdir), "--input", "sim:nanokontrol2?pattern=sweep", "--out", str(out),
+                 "--duration", "0.3", "--quiet"]) == 0
+    rig_id = load_take(out).header["rig"]
+    assert rig_id == fmt.rig_identity(face_rig(rigdir)) != fmt.rig_identity(default_rig(0))

@@ -1,4 +1,4 @@
-"""``puppeteer info [--json] [--lod N]``: what the face rig is made of.
+"""``puppeteer info [--json] [--lod N | --face RIGDIR]``: what the face rig is made of.
 
 Vertex and triangle counts, the regions with their first and last vertex (the paper's description
 file), sub-region sizes, the muscles with their action units and regions, and every control a
@@ -12,6 +12,7 @@ import json
 
 import numpy as np
 
+from puppeteer.cli.options import add_face_argument, face_rig_from_args
 from puppeteer.face import controls as face_controls
 from puppeteer.face import rig as face_rig
 from puppeteer.face.mesh import REGION_NUMBER
@@ -22,6 +23,7 @@ LODS = (0, 1, 2)
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--lod", type=int, default=0, choices=LODS, help="level of detail (default 0)")
+    add_face_argument(parser)
 
 
 def info_data(rig: face_rig.FaceRig, space: face_controls.ControlSpace) -> dict:
@@ -93,7 +95,7 @@ def print_text(data: dict) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    data = info_data(face_rig.default_rig(args.lod), face_controls.default_space())
+    data = info_data(face_rig_from_args(args), face_controls.default_space())
     if args.json:
         print(json.dumps(data, indent=2))
     else:

@@ -1,4 +1,4 @@
-"""``puppeteer record --out TAKE [--config SHOW.toml] [--input URL] [--mapping FILE] [--duration S]``.
+"""``puppeteer record --out TAKE [--config SHOW.toml] [--input URL] [--mapping FILE] [--duration S] [--face RIGDIR]``.
 
 Headless capture from devices: the inputs of the show (or ``--input`` URLs, e.g.
 ``sim:nanokontrol2?pattern=sweep``) are opened, mapped and recorded into a take file (raw events
@@ -15,6 +15,7 @@ import signal
 import sys
 from pathlib import Path
 
+from puppeteer.cli.options import add_face_argument, face_rig_from_args
 from puppeteer.errors import UserError
 
 
@@ -30,6 +31,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--fps", type=float, default=None, help="frames per second (default: the show's, or 60)")
     parser.add_argument("--overwrite", action="store_true", help="replace an existing take file")
     parser.add_argument("--quiet", action="store_true", help="no progress line every second")
+    add_face_argument(parser)
 
 
 def default_mappings(urls: list[str]) -> list[Path]:
@@ -54,7 +56,6 @@ def default_mappings(urls: list[str]) -> list[Path]:
 
 def run(args: argparse.Namespace) -> int:
     from puppeteer.face.controls import FaceState
-    from puppeteer.face.rig import default_rig
     from puppeteer.inputs.events import EventQueue
     from puppeteer.inputs.open import open_source
     from puppeteer.mapping.engine import MappingEngine
@@ -78,12 +79,13 @@ def run(args: argparse.Namespace) -> int:
     if args.out.exists() and not args.out.is_dir() and not args.overwrite:
         raise UserError(f"take {args.out} exists; choose another name or add --overwrite")
 
+    rig = face_rig_from_args(args, lod=0)  # the take's header names the face it was made for
     state = FaceState(mapping_space())
     engine = MappingEngine(state)
     mapping = engine.load(*mappings)
     queue = EventQueue()
     sources = [open_source(url, queue) for url in urls]
-    recorder = TakeRecorder(state.space, args.out, fps, fmt.rig_identity(default_rig(0)), mapping,
+    recorder = TakeRecorder(state.space, args.out, fps, fmt.rig_identity(rig), mapping,
                             {"kind": "record", "inputs": urls}, overwrite=args.overwrite)
     if not recorder.start():
         raise UserError(recorder.message)
