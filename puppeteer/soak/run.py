@@ -27,6 +27,7 @@ from puppeteer.soak import faults as fault_kinds
 from puppeteer.soak import ledger as ledgers
 from puppeteer.soak.disk import take_disk
 from puppeteer.soak.injector import FaultRecord, during, judge, run_faults
+from puppeteer.soak.priority import rank_render_threads
 from puppeteer.soak.rig import devices as soak_devices
 from puppeteer.soak.rig import write_show
 from puppeteer.soak.watch import FrameLog, GcPauses, MessageLog, open_fds, rss_bytes, thread_cpu
@@ -199,7 +200,7 @@ def run_soak(options: SoakOptions) -> SoakResult:
         messages = Messages()
         app = LiveApp(show, surface, messages=messages)
         capacity = int((options.duration + 60) * options.fps * 1.5) + 1000
-        frames, shown = FrameLog(capacity), MessageLog(messages)
+        frames, shown = FrameLog(capacity, steal_capacity=int((options.duration + 60) * 20)), MessageLog(messages)
         app.loop.hooks += [frames, shown]
         app.watcher.interval = 0.1
         missing = app.devices.wait_connected(10.0)
@@ -220,6 +221,11 @@ def run_soak(options: SoakOptions) -> SoakResult:
         thread = threading.Thread(target=run_faults, args=(ctx, plan, t0, t_end, result.faults),
                                   name="soak-faults", daemon=True)
         thread.start()
+        if options.realtime:            # after every thread it starts itself: they keep the base
+            raised = rank_render_threads(min(options.realtime, 98))
+            if raised:
+                result.scheduling += (f" (the render thread and {len(raised) - 1} rasteriser threads at "
+                                      f"{os.sched_getparam(0).sched_priority})")
         warm_end = t0 + options.warmup
         while time.monotonic() < warm_end:
             app.loop.step()

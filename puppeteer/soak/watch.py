@@ -8,28 +8,27 @@ run, a capped message list), so watching does not grow the memory the soak measu
 from __future__ import annotations
 
 import os
+import threading
 import time
 
 import numpy as np
 
 
 class FrameLog:
-    """Swap times of every frame (``time.monotonic``) and the host's steal so far at each
-    (``StealClock``), in preallocated arrays, so that a slow frame can be told from a frame
+    """Swap times of every frame (``time.monotonic``), in a preallocated array; with the host's
+    steal sampled beside it (``StealSampler``), so that a slow frame can be told from a frame
     the hypervisor took the machine away from."""
 
-    def __init__(self, capacity: int) -> None:
+    def __init__(self, capacity: int, steal_capacity: int = 0) -> None:
         self.swaps = np.full(capacity, 0.0, dtype=np.float64)     # committed now, not as it fills
-        self.steal = np.full(capacity, 0.0, dtype=np.float64)
         self.count = 0
         self.overflow = 0
-        self._steal = StealClock()
+        self.steal = StealSampler(steal_capacity) if steal_capacity else None
 
     def on_frame(self, frame) -> None:
         swap = frame.swap_time if frame.swap_time is not None else time.monotonic()
         if self.count < len(self.swaps):
             self.swaps[self.count] = swap
-            self.steal[self.count] = self._steal.seconds()
             self.count += 1
         else:
             self.overflow += 1
@@ -38,30 +37,37 @@ class FrameLog:
         return self.swaps[: self.count]
 
     def steal_between(self, start: float, end: float) -> float:
-        """Seconds of CPU the host stole (all CPUs) between the swaps nearest ``start`` and ``end``."""
-        swaps = self.times()
-        if not len(swaps):
-            return 0.0
-        a, b = np.searchsorted(swaps, [start, end]).clip(0, len(swaps) - 1)
-        return float(self.steal[b] - self.steal[a])
+        return self.steal.between(start, end) if self.steal is not None else 0.0
 
     def close(self) -> None:
-        self._steal.close()
+        if self.steal is not None:
+            self.steal.close()
 
 
-class StealClock:
-    """The ``steal`` column of /proc/stat (all CPUs): time a virtual machine's CPUs had work but
-    the host ran something else. Read in about 10 us (one ``pread`` of an open file); a
-    clock tick (10 ms) is its resolution; 0 where there is no /proc/stat."""
+class StealSampler:
+    """The ``steal`` column of /proc/stat (all CPUs: time a virtual machine's CPUs had work but
+    the host ran something else), sampled every ``interval`` s on a thread of its own into a
+    preallocated array. Not read by the render thread: a read is a system call, and every
+    system call of the render thread lets an input thread take the interpreter lock, which
+    cost the frame about half a millisecond each time (measured in the soak). A clock tick
+    (10 ms) is the counter's resolution; all zeros where there is no /proc/stat."""
 
-    def __init__(self) -> None:
+    def __init__(self, capacity: int, interval: float = 0.05) -> None:
+        self.times = np.full(capacity, np.inf, dtype=np.float64)
+        self.values = np.full(capacity, 0.0, dtype=np.float64)
+        self.count = 0
+        self.interval = interval
+        self._tick = os.sysconf("SC_CLK_TCK")
         try:
             self._fd: int | None = os.open("/proc/stat", os.O_RDONLY)
         except OSError:
             self._fd = None
-        self._tick = os.sysconf("SC_CLK_TCK")
+        self._stop = threading.Event()
+        self._sample()
+        self._thread = threading.Thread(target=self._run, name="soak-steal", daemon=True)
+        self._thread.start()
 
-    def seconds(self) -> float:
+    def _read(self) -> float:
         if self._fd is None:
             return 0.0
         try:
@@ -70,7 +76,30 @@ class StealClock:
         except (OSError, ValueError):
             return 0.0
 
+    def _sample(self) -> None:
+        if self.count < len(self.times):
+            self.values[self.count] = self._read()
+            self.times[self.count] = time.monotonic()
+            self.count += 1
+
+    def _run(self) -> None:
+        while not self._stop.wait(self.interval):
+            self._sample()
+
+    def between(self, start: float, end: float) -> float:
+        """Seconds stolen (all CPUs) from the last sample at or before ``start`` to the first at
+        or after ``end``."""
+        n = self.count
+        if n < 2:
+            return 0.0
+        times = self.times[:n]
+        a = max(0, int(np.searchsorted(times, start, side="right")) - 1)
+        b = min(n - 1, int(np.searchsorted(times, end, side="left")))
+        return float(self.values[b] - self.values[a])
+
     def close(self) -> None:
+        self._stop.set()
+        self._thread.join(1.0)
         if self._fd is not None:
             os.close(self._fd)
             self._fd = None
@@ -115,7 +144,6 @@ def open_fds() -> int:
 def thread_cpu() -> dict[str, float]:
     """CPU seconds of every thread of this process by name (Python's names where it has one,
     the OS's otherwise, e.g. llvmpipe's rasteriser threads), summed over threads of a name."""
-    import threading
     names = {t.native_id: t.name for t in threading.enumerate()}
     tick = os.sysconf("SC_CLK_TCK")
     out: dict[str, float] = {}
