@@ -68,6 +68,9 @@ def passed(result) -> bool:
     return all(t.ok for t in targets(result))
 
 
+TAIL_MS = (33, 40, 50)      # the tail counted: over one and a half frames at 45 fps, 40 ms, the target
+
+
 def _padded(items: list, n: int) -> list:
     return list(items)[:n] + [None] * (n - len(items))
 
@@ -79,7 +82,8 @@ def lines(result) -> list[str]:
            f"take disk: {result.disk_kind}; scheduling {result.scheduling}, nice {result.nice}; {result.machine}; load average at the end "
            f"{result.load[0]:.2f} {result.load[1]:.2f} {result.load[2]:.2f}; CPU {result.cpu_s / max(result.wall, 1e-9):.2f} cores",
            f"frames: {result.frames} in {result.wall:.1f} s; after the {o.warmup:g} s warm-up {len(ft)} frames: "
-           f"median {_pct(ft, 50):.1f} ms, p99 {_pct(ft, 99):.1f} ms, max {ft.max() if len(ft) else 0:.1f} ms",
+           f"median {_pct(ft, 50):.1f} ms, p99 {_pct(ft, 99):.1f} ms, max {ft.max() if len(ft) else 0:.1f} ms; "
+           + ", ".join(f"{int((ft > ms).sum())} over {ms} ms" for ms in TAIL_MS),
            "median per frame: " + ", ".join(f"{k} {v:.1f} ms" for k, v in result.phases_ms.items()),
            "worst frames: " + "; ".join(f"{ms:.1f} ms at {at:.1f} s" + (f" during {what}" if what else "")
                                         + " (" + ", ".join(f"{k} {v:.0f}" for k, v in ph.items())
@@ -147,8 +151,10 @@ def as_json(result) -> dict:
                         for k, v in vars(result.options).items()},
             "frames": result.frames, "wall_s": result.wall,
             "frame_ms": {"count": len(ft), "median": _pct(ft, 50), "p99": _pct(ft, 99),
-                         "max": float(ft.max()) if len(ft) else 0.0},
-            "worst": result.worst, "worst_steal_s": result.worst_steal, "steal_s": result.steal_s, "rss_start": result.rss_start, "rss_end": result.rss_end,
+                         "max": float(ft.max()) if len(ft) else 0.0,
+                         "over": {str(ms): int((ft > ms).sum()) for ms in TAIL_MS}},
+            "worst": result.worst, "worst_steal_s": result.worst_steal, "steal_s": result.steal_s,
+            "rss_start": result.rss_start, "rss_end": result.rss_end,
             "ledgers": [l.as_dict() for l in result.ledgers],
             "faults": [{**vars(f), "ok": f.ok} for f in result.faults], "faults_planned": result.faults_planned,
             "take": result.take, "close_s": result.close_s, "threads_left": result.threads_left,

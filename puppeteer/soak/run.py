@@ -222,10 +222,10 @@ def run_soak(options: SoakOptions) -> SoakResult:
                                   name="soak-faults", daemon=True)
         thread.start()
         if options.realtime:            # after every thread it starts itself: they keep the base
-            raised = rank_render_threads(min(options.realtime, 98))
+            raised = rank_render_threads(min(options.realtime, 97))
             if raised:
-                result.scheduling += (f" (the render thread and {len(raised) - 1} rasteriser threads at "
-                                      f"{os.sched_getparam(0).sched_priority})")
+                result.scheduling += (f" (the render thread at {os.sched_getparam(0).sched_priority}, "
+                                      f"{len(raised) - 1} rasteriser threads at {min(options.realtime, 97) + 1})")
         warm_end = t0 + options.warmup
         while time.monotonic() < warm_end:
             app.loop.step()
