@@ -1,0 +1,74 @@
+"""The soak's watchers and scheduling on their own: the host-steal sampler, and the real-time
+ranking of the render thread and the rasteriser threads above the input threads."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import textwrap
+import threading
+
+from puppeteer import resources
+from puppeteer.soak.watch import FrameLog, StealSampler
+
+ROOT = resources.folder("configs").parent
+
+
+def test_steal_between_two_times_is_the_counter_difference_of_the_samples_around_them():
+    sampler = StealSampler(16, interval=3600.0)      # one sample now; the rest set by hand
+    sampler.close()
+    sampler.times[:4] = [10.0, 11.0, 12.0, 13.0]
+    sampler.values[:4] = [1.0, 1.5, 1.5, 4.0]
+    sampler.count = 4
+    assert sampler.between(11.0, 12.0) == 0.0
+    assert sampler.between(11.2, 12.9) == 2.5             # from the sample before to the one after
+    assert sampler.between(0.0, 99.0) == 3.0              # clipped to the samples there are
+    assert sampler.between(12.5, 12.5) == 2.5
+
+
+def test_the_sampler_samples_on_its_own_thread_and_is_gone_after_close():
+    before = set(threading.enumerate())
+    log = FrameLog(8, steal_capacity=64)
+    sampler = log.steal
+    assert sampler._thread in set(threading.enumerate()) - before
+    assert sampler.count >= 1 and sampler.values[0] >= 0.0
+    log.close()
+    assert set(threading.enumerate()) - before == set()
+    assert sampler._fd is None
+    counted = sampler.count
+    assert sampler.times[:counted].tolist() == sorted(sampler.times[:counted].tolist())
+
+
+def test_the_render_thread_and_the_rasterisers_are_ranked_above_every_other_thread():
+    # in a process of its own: it changes its scheduling (SCHED_RR needs root, as the soak)
+    script = textwrap.dedent("""
+        import os, threading
+        from puppeteer.soak.priority import rank_render_threads
+        assert rank_render_threads(5) == []            # not real-time: nothing changes
+        os.sched_setscheduler(0, os.SCHED_RR, os.sched_param(5))
+        ready, done = threading.Barrier(3), threading.Event()
+        tids = {}
+        def worker(name):
+            tids[name] = threading.get_native_id()
+            if name.startswith("llvmpipe"):
+                with open(f"/proc/self/task/{tids[name]}/comm", "w") as f:
+                    f.write(name)
+            ready.wait()
+            done.wait()
+        threads = [threading.Thread(target=worker, args=(n,)) for n in ("llvmpipe-0", "input:box")]
+        for t in threads:
+            t.start()
+        ready.wait()
+        raised = rank_render_threads(5)
+        prio = {n: os.sched_getparam(t).sched_priority for n, t in tids.items()}
+        prio["render"] = os.sched_getparam(0).sched_priority
+        done.set()
+        for t in threads:
+            t.join()
+        print(sorted(raised), prio["render"], prio["llvmpipe-0"], prio["input:box"])
+    """)
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60,
+                          env=dict(os.environ, PYTHONPATH=str(ROOT)))
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["['llvmpipe-0',", "'render']", "7", "6", "5"]
