@@ -133,6 +133,27 @@ def test_the_slider_box_counts_every_frame_by_what_became_of_it():
         box.stop()
 
 
+def test_frames_sent_in_one_write_are_each_counted_when_the_line_fills_mid_packet():
+    from puppeteer.inputs.serial.framed import encode
+    from puppeteer.inputs.serial.simulator import SliderBoxSimulator
+    box = SliderBoxSimulator(pattern=None)
+    box.plug()
+    size = len(encode([0] * 8))
+    try:
+        packets = 0
+        while box.counts["line_full"] == 0:          # nobody reads: the pty fills up
+            box.send_many([[0.25] * 8, [0.75] * 8, [0.5] * 8])
+            packets += 1
+        assert box.counts["sent"] + box.counts["line_full"] == 3 * packets
+        assert box.bytes_sent == box.counts["sent"] * size + box.bytes_partial
+        assert 0 <= box.bytes_partial < size
+        box.unplug()
+        box.send_many([[0.5] * 8] * 4)
+        assert box.counts["unplugged"] == 4
+    finally:
+        box.stop()
+
+
 def test_junk_and_sysex_floods_are_said_on_screen_at_most_once_a_second():
     from puppeteer.app.devices import Device, DeviceSet
     from puppeteer.app.messages import Messages

@@ -28,6 +28,7 @@ from puppeteer.inputs.profiles import Profile
 
 PATTERNS = ("sweep", "random", "script")
 Step = tuple[float, bytes]
+PACKET_LIMIT = 64       # steps sent together at most
 
 
 def _bytes(profile: Profile, control: str, value: float) -> bytes:
@@ -127,7 +128,8 @@ class Player:
 
     With ``tick`` set, a step due within ``tick`` seconds is sent at once instead of waited
     for, so a fast pattern (1,000 messages a second) wakes the thread once a tick, not once a
-    message, as a USB-MIDI device sends what it has once per polling interval.
+    message, and the steps sent together go in one packet, as a USB-MIDI device sends what it
+    has once per polling interval.
     """
 
     def __init__(self, device, steps: Iterable[Step], ready: Callable[[], bool] = lambda: True,
@@ -152,12 +154,26 @@ class Player:
         while not self.ready() and not self._stop.is_set():
             self._stop.wait(0.01)
         start = time.monotonic()
+        packet: list[bytes] = []
         for at, data in self.steps:
             delay = start + at / self.speed - time.monotonic()
-            if delay > self.tick and self._stop.wait(delay):
-                break
+            if delay > self.tick:
+                self._send(packet)
+                if self._stop.wait(delay):
+                    break
             if self._stop.is_set():
                 break
-            self.device.send_bytes(data)
-            self.sent += 1
+            packet.append(data)
+            if len(packet) >= PACKET_LIMIT:      # catching up after a stall: no packet grows unbounded
+                self._send(packet)
+        else:
+            self._send(packet)
         self.done.set()
+
+    def _send(self, packet: list[bytes]) -> None:
+        """The steps due within a tick as one packet (one call into the device), as a USB-MIDI
+        device sends what it has once per polling interval."""
+        if packet:
+            self.device.send_bytes(b"".join(packet))
+            self.sent += len(packet)
+            packet.clear()

@@ -15,7 +15,8 @@ caller sends frames with ``send`` / ``write``).
 The pattern thread keeps its rate on a fixed schedule (frame k is due at k / rate seconds), sending
 every frame that is due when it wakes, so 500 frames a second are 500, not fewer because each
 wait overshoots; ``tick`` makes it wake at most once per tick (a USB serial chip sends in
-packets, too). What happens to each frame is counted in ``counts``: ``sent`` (on the line),
+packets, too), and the frames due at a wake go out in one write (one system call, not one a
+frame: the simulator's thread shares the interpreter lock with the app it feeds). What happens to each frame is counted in ``counts``: ``sent`` (on the line),
 ``line_full`` (the pty did not take it, as a UART drops bytes with a full buffer), ``unplugged``
 (no cable); bytes written are in ``bytes_sent`` (``bytes_raw`` of them by ``write``), and ``lost_in_cable`` holds the bytes still
 unread in the pty when it was unplugged (gone with the cable, as on real hardware).
@@ -158,6 +159,35 @@ class SliderBoxSimulator:
         self.counts[fate] += 1
         return fate
 
+    def send_many(self, frames: list[list[float]]) -> None:
+        """Send several frames in one write (one USB packet); each counted in ``counts`` by
+        what became of it: the frames the pty took whole are ``sent``, the one it cut (its
+        first part in ``bytes_partial``) and those after it ``line_full``."""
+        if len(frames) == 1:
+            self.send(frames[0])
+            return
+        encoded = [frame_bytes(self.protocol, values) for values in frames]
+        data = b"".join(encoded)
+        with self._lock:
+            if self._master is None:
+                self.counts["unplugged"] += len(frames)
+                return
+            try:
+                n = os.write(self._master, data)
+            except OSError:      # BlockingIOError: the line is full
+                self.counts["line_full"] += len(frames)
+                return
+            self.bytes_sent += n
+        whole = 0
+        for frame in encoded:
+            if n < len(frame):
+                self.bytes_partial += n
+                break
+            n -= len(frame)
+            whole += 1
+        self.counts["sent"] += whole
+        self.counts["line_full"] += len(frames) - whole
+
     def next_values(self, step: int) -> list[float]:
         if self.pattern == "script":
             return self.frames[step % len(self.frames)]
@@ -189,9 +219,9 @@ class SliderBoxSimulator:
         start = time.monotonic()
         while not self._stop.is_set():
             due = int((time.monotonic() - start) * self.rate)
-            while step < due and not self._stop.is_set():
-                self.send(self.next_values(step))
-                step += 1
+            if step < due:              # every frame due now, in one write
+                self.send_many([self.next_values(k) for k in range(step, due)])
+                step = due
             wake = max(start + (step + 1) / self.rate, time.monotonic() + self.tick)
             if self._stop.wait(max(0.0, wake - time.monotonic())):
                 break
