@@ -221,11 +221,11 @@ def run_soak(options: SoakOptions) -> SoakResult:
         thread = threading.Thread(target=run_faults, args=(ctx, plan, t0, t_end, result.faults),
                                   name="soak-faults", daemon=True)
         thread.start()
-        if options.realtime:            # after every thread it starts itself: they keep the base
-            raised = rank_render_threads(min(options.realtime, 97))
+        if 0 < options.realtime <= 97:   # after every thread it starts itself: they keep the base
+            raised = rank_render_threads(options.realtime)
             if raised:
-                result.scheduling += (f" (the render thread at {os.sched_getparam(0).sched_priority}, "
-                                      f"{len(raised) - 1} rasteriser threads at {min(options.realtime, 97) + 1})")
+                result.scheduling += (f" (the render thread at {options.realtime + 2}, "
+                                      f"{len(raised) - 1} rasteriser threads at {options.realtime + 1})")
         warm_end = t0 + options.warmup
         while time.monotonic() < warm_end:
             app.loop.step()
