@@ -71,8 +71,17 @@ def passed(result) -> bool:
 TAIL_MS = (33, 40, 50)      # the tail counted: over one and a half frames at 45 fps, 40 ms, the target
 
 
-def _padded(items: list, n: int) -> list:
-    return list(items)[:n] + [None] * (n - len(items))
+def _worst(result) -> list[str]:
+    """Each worst frame: its time, the fault it fell in, its phases and the host's steal."""
+    steal = list(result.worst_steal) + [None] * (len(result.worst) - len(result.worst_steal))
+    out = []
+    for (ms, at, what, phases), st in zip(result.worst, steal):
+        text = f"{ms:.1f} ms at {at:.1f} s" + (f" during {what}" if what else "")
+        text += " (" + ", ".join(f"{k} {v:.0f}" for k, v in phases.items())
+        if st is not None:
+            text += f"; host steal {st[0] * 1000:.0f} ms in it, {st[1] * 1000:.0f} ms in its second"
+        out.append(text + ")")
+    return out
 
 
 def lines(result) -> list[str]:
@@ -85,12 +94,7 @@ def lines(result) -> list[str]:
            f"median {_pct(ft, 50):.1f} ms, p99 {_pct(ft, 99):.1f} ms, max {ft.max() if len(ft) else 0:.1f} ms; "
            + ", ".join(f"{int((ft > ms).sum())} over {ms} ms" for ms in TAIL_MS),
            "median per frame: " + ", ".join(f"{k} {v:.1f} ms" for k, v in result.phases_ms.items()),
-           "worst frames: " + "; ".join(f"{ms:.1f} ms at {at:.1f} s" + (f" during {what}" if what else "")
-                                        + " (" + ", ".join(f"{k} {v:.0f}" for k, v in ph.items())
-                                        + (f"; host steal {st[0] * 1000:.0f} ms in it, {st[1] * 1000:.0f} ms in its second"
-                                           if st else "") + ")"
-                                        for (ms, at, what, ph), st in zip(result.worst, _padded(result.worst_steal,
-                                                                                                 len(result.worst)))),
+           "worst frames: " + "; ".join(_worst(result)),
            f"host steal (CPU time the hypervisor gave to other guests, all CPUs, after the warm-up): "
            f"{result.steal_s:.2f} s in {result.wall - o.warmup:.0f} s",
            "CPU by thread: " + ", ".join(f"{k} {v:.1f} s" for k, v in sorted(result.threads_cpu.items(),
