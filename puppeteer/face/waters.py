@@ -25,6 +25,9 @@ Python loop per muscle or per vertex. The fall-off factors are computed in float
 trigonometry is SIMD in numpy and about fifteen times faster than float64), and so is p -> v1,
 from positions rounded to float32 after the gather (under 1e-6 cm at a head's coordinates); the
 result agrees with the float64 reference to well under 1e-5 cm.
+Every ``take`` into a scratch buffer passes ``mode="wrap"``: in numpy's default mode ("raise")
+a ``take(..., out=)`` first copies ``out`` so that a bad index cannot leave it half written; the
+indices here are valid by construction, so "wrap" gives the same values without that copy.
 
 The solve's first step starts from the rest positions, whatever the levels, so its zone tests
 and fall-offs are rig data: the displacement per unit of each muscle's contraction at rest is
@@ -260,7 +263,7 @@ class PairBlock:
     def _step(self, positions: np.ndarray, amounts: np.ndarray | float, delta: np.ndarray) -> None:
         d, (t1, t2), (mask, m2) = self._da[0], self._f, self._m
         p, v1, offsets = self._p, self.v1, self.offsets
-        positions.reshape(-1).take(self._flat, out=self._p64)               # (3, U) sorted vertices
+        positions.reshape(-1).take(self._flat, out=self._p64, mode="wrap")  # (3, U) sorted vertices
         np.copyto(p, self._p64, casting="same_kind")
         for j, n in enumerate(self.widths):                                 # p -> v1, layer by layer
             np.subtract(v1[:, offsets[j]:offsets[j + 1]], p[:, :n], out=d[:, offsets[j]:offsets[j + 1]])
@@ -282,9 +285,9 @@ class PairBlock:
         if not n:
             return
         buf = self._scratch
-        rs, nfin, fout, ang, k = self._inner.take(inside, axis=0, out=buf[:5 * n].reshape(n, 5)).T
-        dist = d2.take(inside, out=buf[5 * n:6 * n])
-        cos_a = dot.take(inside, out=buf[6 * n:7 * n])
+        rs, nfin, fout, ang, k = self._inner.take(inside, axis=0, out=buf[:5 * n].reshape(n, 5), mode="wrap").T
+        dist = d2.take(inside, out=buf[5 * n:6 * n], mode="wrap")
+        cos_a = dot.take(inside, out=buf[6 * n:7 * n], mode="wrap")
         np.sqrt(dist, out=dist)
         inv = np.add(dist, _TINY, out=buf[7 * n:8 * n])
         np.divide(_ONE, inv, out=inv)
@@ -307,7 +310,7 @@ class PairBlock:
         w *= angular
         w *= radial
         w *= inv
-        moved = d.take(inside, axis=1, out=buf[11 * n:14 * n].reshape(3, n))
+        moved = d.take(inside, axis=1, out=buf[11 * n:14 * n].reshape(3, n), mode="wrap")
         moved *= w
         vertex = self.vertex_of[inside]
         for c in range(3):                                                  # summed per vertex

@@ -11,6 +11,8 @@ Three kernels, each over its own set of vertices in (3, n) layout (coordinates g
 Each is a fixed short sequence of numpy operations writing into buffers allocated here (no
 Python loop over vertices); the stage holds a lock around them, so concurrent solves of one rig
 stay correct.
+Gathers into those buffers use ``take(..., mode="wrap")``: the default mode copies ``out``
+first (the indices are valid by construction, so the values are the same).
 """
 
 from __future__ import annotations
@@ -69,10 +71,10 @@ class LidPose:
             np.copyto(out, self.rest)
         else:
             phi, rho = self._b
-            turns.take(self.slot, out=phi)
+            turns.take(self.slot, out=phi, mode="wrap")
             phi *= self.turn
             phi += self.phi0
-            closes.take(self.eye, out=rho)
+            closes.take(self.eye, out=rho, mode="wrap")
             rho *= self.lift
             rho += self.rho0
             out[0] = self.rest[0]
@@ -81,7 +83,7 @@ class LidPose:
             out[1:] *= rho
             out[1:] += self.centre_yz
         if any(squeezes.tolist()):
-            squeezes.take(self.eye, out=self._b[0])
+            squeezes.take(self.eye, out=self._b[0], mode="wrap")
             np.multiply(self.field, self._b[0], out=self._f)
             out += self._f
         return out
@@ -151,7 +153,7 @@ class SqueezeZone:
             return
         m = self._m
         d = m[:2]
-        points.take(self.flat[:2], out=d)
+        points.take(self.flat[:2], out=d, mode="wrap")
         d -= self.centre
         dx, dy = d
         r, f, c = self._b
@@ -171,7 +173,7 @@ class SqueezeZone:
         np.multiply(f, f, out=c)
         f -= c
         f *= f
-        f *= amounts.take(self.eye, out=c)                          # c f / 16
+        f *= amounts.take(self.eye, out=c, mode="wrap")             # c f / 16
         r += 1e-12
         f /= r
         m[2] *= f                                                   # c f dy / (vertical r) / 16
@@ -199,8 +201,8 @@ class EyeballGuard:
         """Add to ``flat`` the radial push that keeps points + flat at least ``radius`` out."""
         if not len(self.vertices):
             return
-        ahead = points.take(self.flat, out=self._p)
-        ahead += flat.take(self.flat, out=self._d)
+        ahead = points.take(self.flat, out=self._p, mode="wrap")
+        ahead += flat.take(self.flat, out=self._d, mode="wrap")
         ahead -= self.centres
         r2 = np.multiply(ahead[0], ahead[0], out=self._r2)       # three products beat einsum here
         r2 += ahead[1] * ahead[1]
