@@ -232,6 +232,8 @@ class PairBlock:
         self.k = table["k"][muscle]
         self.muscle_of = muscle
         self.vertex_of = np.concatenate([self.vertices[:n] for n in self.widths]).astype(np.intp)
+        self._flat_of = (3 * self.vertex_of[None, :] + np.arange(3)[:, None]).astype(np.intp)   # (3, P)
+        self._keys = np.empty(3 * self.size, np.intp)
         # the constants the in-zone pairs need, one row per pair: one gather compacts them all
         self._inner = np.ascontiguousarray(np.stack([self.rs, self.nfin, self.fout, self.ang, self.k], axis=1))
         self.v1 = np.ascontiguousarray(table["v1"][muscle].T.astype(F32))
@@ -312,9 +314,9 @@ class PairBlock:
         w *= inv
         moved = d.take(inside, axis=1, out=buf[11 * n:14 * n].reshape(3, n), mode="wrap")
         moved *= w
-        vertex = self.vertex_of[inside]
-        for c in range(3):                                                  # summed per vertex
-            delta[:, c] += np.bincount(vertex, weights=moved[c], minlength=len(delta))
+        # summed per vertex and coordinate in one bincount over the flat (x, y, z) indices
+        flat = self._flat_of.take(inside, axis=1, out=self._keys[:3 * n].reshape(3, n), mode="wrap")
+        delta.reshape(-1)[...] += np.bincount(flat.reshape(-1), weights=moved.reshape(-1), minlength=delta.size)
 
 
 class MuscleStage(Stage):
