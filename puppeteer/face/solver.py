@@ -173,7 +173,8 @@ class Stage(ABC):
 
     #: (C,) bool, the controls that advance in steps of dc; None (the default) means all. The
     #: others must have a closed-form motion that ``add_step`` places exactly from ``done`` and
-    #: ``target``: they take their whole level in the first step of a run.
+    #: ``target``: they take their whole level in the first step of a run. Set it once (when the
+    #: stage is built): the parallel scheme keeps what it derives from it per set of stages.
     stepped: np.ndarray | None = None
 
     @abstractmethod
@@ -287,15 +288,50 @@ def combine(rest: np.ndarray, stages: Sequence[Stage], levels: Sequence[np.ndarr
     return out
 
 
+class _Columns:
+    """The parts of the parallel scheme's bookkeeping that depend on the stages alone (derived
+    data, kept per set of stages): where each stage's controls lie among all of them, and the
+    stepped ones together (None: all stepped)."""
+
+    def __init__(self, stages: Sequence[Stage], sizes: tuple[int, ...]) -> None:
+        self.stages = tuple(stages)
+        self.marks = tuple(stage.stepped for stage in stages)
+        bounds = list(itertools.accumulate(sizes, initial=0))
+        self.slices = [slice(a, b) for a, b in zip(bounds[:-1], bounds[1:])]
+        self.stepped = None if all(m is None for m in self.marks) else np.concatenate(
+            [np.ones(n, bool) if m is None else np.asarray(m, dtype=bool) for m, n in zip(self.marks, sizes)])
+        # which stages have controls, and where their columns start (for one reduceat per solve)
+        self.owners = [i for i, n in enumerate(sizes) if n]
+        self.starts = np.array([bounds[i] for i in self.owners], dtype=np.intp)
+
+    def fits(self, stages: Sequence[Stage]) -> bool:
+        return all(a is b and a.stepped is m for a, b, m in zip(stages, self.stages, self.marks))
+
+
+_COLUMNS: dict[tuple, _Columns] = {}
+
+
+def _columns(stages: Sequence[Stage], levels: Sequence[np.ndarray]) -> _Columns:
+    """The ``_Columns`` of ``stages`` (cached by the stages' identity and their ``stepped``)."""
+    sizes = tuple(len(lv) for lv in levels)
+    key = (*map(id, stages), *sizes)
+    found = _COLUMNS.get(key)
+    if found is None or not found.fits(stages):
+        if len(_COLUMNS) >= 32:
+            _COLUMNS.clear()
+        found = _COLUMNS[key] = _Columns(stages, sizes)
+    return found
+
+
 def _parallel(stages: Sequence[Stage], levels: Sequence[np.ndarray], dc: float, rest: np.ndarray,
               out: np.ndarray, delta: np.ndarray, seen, carriers: Sequence[Stage]) -> None:
     """The paper's scheme, in place on ``out``: one schedule for every stage's controls at once
     (columns are independent, so this is each stage's ``stage_schedule`` side by side), each
     stage called for the steps its own controls take."""
+    columns = _columns(stages, levels)
     values = np.concatenate(levels) if len(levels) > 1 else np.asarray(levels[0], dtype=np.float64)
-    marks = [stage.stepped for stage in stages]
-    if any(m is not None for m in marks):
-        stepped = np.concatenate([np.ones(len(lv), bool) if m is None else m for m, lv in zip(marks, levels)])
+    stepped = columns.stepped
+    if stepped is not None:
         plan = schedule(np.where(stepped, values, 0.0), dc)
         once = np.where(stepped, 0.0, values)
         if once.any():
@@ -306,21 +342,20 @@ def _parallel(stages: Sequence[Stage], levels: Sequence[np.ndarray], dc: float, 
         plan = schedule(values, dc)
     if not len(plan):
         return
-    # reached before each step: the increments summed in order, as the steps add them
-    reached = np.zeros_like(plan)
-    np.cumsum(plan[:-1], axis=0, out=reached[1:])
-    bounds = list(itertools.accumulate((len(lv) for lv in levels), initial=0))
-    # steps each stage takes: its controls' nonzero increments come first, then zeros
-    steps = np.count_nonzero(plan, axis=0)
-    runs = [int(steps[a:b].max()) if b > a else 0 for a, b in zip(bounds[:-1], bounds[1:])]
-    for s in range(len(plan)):
+    # reached before step s: the increments of the steps before it, summed in order
+    reached = np.cumsum(plan, axis=0)
+    none = np.zeros(len(values))
+    # whether each stage advances in each step: its controls' nonzero increments come first
+    moves = np.logical_or.reduceat(plan != 0.0, columns.starts, axis=1).tolist()
+    calls = [(stages[i], levels[i], columns.slices[i]) for i in columns.owners]
+    for s, row in enumerate(moves):
         delta.fill(0.0)
-        for stage, lv, a, b, run in zip(stages, levels, bounds[:-1], bounds[1:], runs):
-            if s < run:
+        done = reached[s - 1] if s else none
+        amounts = plan[s]
+        for (stage, lv, cols), moving in zip(calls, row):
+            if moving:
                 step = stage.add_rest_step if s == 0 else stage.add_step
-                step(seen(stage, rest if s == 0 else out), reached[s, a:b], plan[s, a:b], seen(stage, delta),
-                     target=lv)
+                step(seen(stage, rest if s == 0 else out), done[cols], amounts[cols], seen(stage, delta), target=lv)
         for stage in carriers:
             stage.carry(delta)
         out += delta
-
