@@ -140,12 +140,12 @@ class MouthStage(Stage):
         its share of the increment's angle, from its current y and z, and slid forwards by its
         share of the glide (sines in float32, as the muscles' fall-off: the angles are small
         and the error stays below 1e-6 cm)."""
-        oo, jaw = float(amounts[0]), float(amounts[1])
+        oo, jaw = amounts.tolist()
         flat = delta.reshape(-1)
         if oo:
             flat[self._oris_flat] += oo * self._oris_field
         if jaw:
-            yz = positions.reshape(-1).take(self._jaw_yz).reshape(2, -1)
+            yz = positions.reshape(-1).take(self._jaw_yz, mode="wrap").reshape(2, -1)
             yz -= self._pivot_yz
             s, c1, glide = self._turn(jaw)
             d = yz * c1                                          # (cos - 1) (y, z)
@@ -157,12 +157,14 @@ class MouthStage(Stage):
     def _turn(self, jaw: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """sin, cos - 1 (without cancellation) of every jaw point's angle for an increment, and
         its glide; the same few increments recur (dc, and each level's last step), so they are
-        kept (derived from the increment alone, never from a solve's state)."""
+        kept (derived from the increment alone, never from a solve's state). Computed in float32,
+        kept widened to float64 (exactly), so that the step's products do not mix types."""
         found = self._turns.get(jaw)
         if found is None:
             angle = self._jaw_share * np.float32(jaw * self.jaw.max_angle)
             h = np.sin(angle * np.float32(0.5))
-            found = (np.sin(angle), np.float32(-2.0) * h * h, self._jaw_share * np.float32(jaw * self.jaw.params.glide))
+            found = tuple(np.asarray(x, dtype=np.float64) for x in (
+                np.sin(angle), np.float32(-2.0) * h * h, self._jaw_share * np.float32(jaw * self.jaw.params.glide)))
             if len(self._turns) > 16:
                 self._turns.clear()
             self._turns[jaw] = found

@@ -48,6 +48,7 @@ from puppeteer.face.solver import Stage
 
 F32 = np.float32
 _CONSTANTS = ("rf2", "cos2", "rs", "nfin", "fout", "ang")
+_ROWS = 13           # PairBlock._table: axis (3), p -> v1 (3), projection, D^2, rs, nfin, fout, ang, k
 _TINY = F32(1e-30)
 _ONE = F32(1.0)
 
@@ -193,8 +194,9 @@ class PairBlock:
     first n_j sorted vertices (n_0 >= n_1 >= ...). The layers are stored one after another in
     flat (P,) arrays of per-pair constants, so the zone test runs over exactly the P pairs with
     no padding; a step gathers the U positions once and forms p -> v1 with one slice operation
-    per layer. The pairs inside a zone are then compacted (one ``take`` of a (P, 5) table of the
-    constants the fall-off needs) and their displacements summed per vertex with ``bincount``.
+    per layer. The pairs inside a zone are then compacted (one ``take`` of the rows of a (13, P)
+    table that hold p -> v1, the projection, D^2 and the constants the fall-off needs) and their
+    displacements summed per vertex and coordinate with one ``bincount``.
     Buffers are allocated once; a lock makes concurrent solves of one rig safe. ``pv``, ``pm``
     must be sorted by vertex, then muscle.
 
@@ -234,15 +236,17 @@ class PairBlock:
         self.vertex_of = np.concatenate([self.vertices[:n] for n in self.widths]).astype(np.intp)
         self._flat_of = (3 * self.vertex_of[None, :] + np.arange(3)[:, None]).astype(np.intp)   # (3, P)
         self._keys = np.empty(3 * self.size, np.intp)
-        # the constants the in-zone pairs need, one row per pair: one gather compacts them all
-        self._inner = np.ascontiguousarray(np.stack([self.rs, self.nfin, self.fout, self.ang, self.k], axis=1))
         self.v1 = np.ascontiguousarray(table["v1"][muscle].T.astype(F32))
-        # _da[0] is p -> v1, rewritten every step; _da[1] the muscle axis, constant. One product
-        # _da[0] * _da and two additions give D^2 and the axial projection together.
-        self._da = np.empty((2, 3, self.size), F32)
-        self._da[1] = table["axis"][muscle].T
+        # One (13, P) table per block, a row per quantity: the muscle axis (3 rows, constant),
+        # p -> v1 (3, rewritten every step), (v1 -> p).axis and D^2 (written from those), then
+        # the constants the in-zone pairs need. Rows 0-5 as (2, 3, P) times p -> v1 give the
+        # products for the projection and D^2 in one operation; rows 3-12 are what the pairs
+        # inside a zone need, compacted by one gather.
+        self._table = np.empty((_ROWS, self.size), F32)
+        self._table[:3] = table["axis"][muscle].T
+        for row, values in enumerate((self.rs, self.nfin, self.fout, self.ang, self.k), start=8):
+            self._table[row] = values
         self._products = np.empty((2, 3, self.size), F32)
-        self._sums = np.empty((2, self.size), F32)
         self._flat = (3 * self.vertices[None, :] + np.arange(3)[:, None]).astype(np.intp)  # (3, U)
         self._p64 = np.empty((3, len(self.vertices)))
         self._p = np.empty((3, len(self.vertices)), F32)
@@ -263,17 +267,18 @@ class PairBlock:
             self._step(positions, amounts, delta)
 
     def _step(self, positions: np.ndarray, amounts: np.ndarray | float, delta: np.ndarray) -> None:
-        d, (t1, t2), (mask, m2) = self._da[0], self._f, self._m
+        table, (t1, t2), (mask, m2) = self._table, self._f, self._m
+        d, sums = table[3:6], table[6:8]
         p, v1, offsets = self._p, self.v1, self.offsets
         positions.reshape(-1).take(self._flat, out=self._p64, mode="wrap")  # (3, U) sorted vertices
         np.copyto(p, self._p64, casting="same_kind")
         for j, n in enumerate(self.widths):                                 # p -> v1, layer by layer
             np.subtract(v1[:, offsets[j]:offsets[j + 1]], p[:, :n], out=d[:, offsets[j]:offsets[j + 1]])
-        products, sums = self._products, self._sums
-        np.multiply(d, self._da, out=products)
+        products = self._products
+        np.multiply(d, table[:6].reshape(2, 3, -1), out=products)
         np.add(products[:, 0], products[:, 1], out=sums)
         sums += products[:, 2]
-        d2, dot = sums                                  # D^2 and (v1 -> p).axis (axis stored negated)
+        dot, d2 = sums                                  # (v1 -> p).axis (axis stored negated) and D^2
         # In the zone: D^2 <= Rf^2 and alpha <= Omega, i.e. dot >= 0 and dot^2 >= cos^2(Omega) D^2,
         # tested together as dot |dot| >= cos^2(Omega) D^2 (the right side is never negative).
         np.less_equal(d2, self.rf2, out=mask)
@@ -287,20 +292,19 @@ class PairBlock:
         if not n:
             return
         buf = self._scratch
-        rs, nfin, fout, ang, k = self._inner.take(inside, axis=0, out=buf[:5 * n].reshape(n, 5), mode="wrap").T
-        dist = d2.take(inside, out=buf[5 * n:6 * n], mode="wrap")
-        cos_a = dot.take(inside, out=buf[6 * n:7 * n], mode="wrap")
+        got = table[3:].take(inside, axis=1, out=buf[:10 * n].reshape(10, n), mode="wrap")
+        moved, (cos_a, dist, rs, nfin, fout, ang, k) = got[:3], got[3:]
         np.sqrt(dist, out=dist)
-        inv = np.add(dist, _TINY, out=buf[7 * n:8 * n])
+        inv = np.add(dist, _TINY, out=buf[10 * n:11 * n])
         np.divide(_ONE, inv, out=inv)
         cos_a *= inv                                   # >= 0 in the zone; <= 1 up to rounding
         np.minimum(cos_a, _ONE, out=cos_a)
-        angular = np.arccos(cos_a, out=buf[8 * n:9 * n])                    # alpha
+        angular = np.arccos(cos_a, out=buf[11 * n:12 * n])                  # alpha
         angular *= ang
         np.cos(angular, out=angular)
         angular *= cos_a                                                    # A
-        x = np.subtract(dist, rs, out=buf[9 * n:10 * n])                    # R = cos(|t|) with t
-        t = np.multiply(x, fout, out=buf[10 * n:11 * n])                    # the fall-off argument
+        x = np.subtract(dist, rs, out=buf[12 * n:13 * n])                   # R = cos(|t|) with t
+        t = np.multiply(x, fout, out=buf[13 * n:14 * n])                    # the fall-off argument
         np.multiply(x, nfin, out=x)                                         # of whichever side D
         radial = np.maximum(x, t, out=x)                                    # is on
         np.cos(radial, out=radial)
@@ -312,7 +316,6 @@ class PairBlock:
         w *= angular
         w *= radial
         w *= inv
-        moved = d.take(inside, axis=1, out=buf[11 * n:14 * n].reshape(3, n), mode="wrap")
         moved *= w
         # summed per vertex and coordinate in one bincount over the flat (x, y, z) indices
         flat = self._flat_of.take(inside, axis=1, out=self._keys[:3 * n].reshape(3, n), mode="wrap")
@@ -379,14 +382,26 @@ class MuscleStage(Stage):
             amounts = one
         delta.reshape(-1)[...] += self._at_rest @ amounts
 
+    def add_step(self, positions: np.ndarray, done: np.ndarray, amounts: np.ndarray, delta: np.ndarray,
+                 only: int | None = None, target: np.ndarray | None = None) -> None:
+        self.add_displacement(positions, amounts, delta, only)
+
     def add_displacement(self, positions: np.ndarray, amounts: np.ndarray, delta: np.ndarray,
                          only: int | None = None) -> None:
-        active = amounts != 0.0
+        # the increments as Python floats: for a few dozen muscles that is cheaper than the
+        # handful of small array operations it replaces, once per step
         if only is not None:
+            step = float(amounts[only])
+            if not step:
+                return
             active = np.zeros(len(amounts), dtype=bool)
-            active[only] = amounts[only] != 0.0
-        if not active.any():
+            active[only] = True
+            self.block(active).add_displacement(positions, step, delta)
             return
-        moving = amounts[active]
-        step = float(moving[0]) if np.all(moving == moving[0]) else amounts
-        self.block(active).add_displacement(positions, step, delta)
+        values = amounts.tolist()
+        moving = [a for a in values if a]
+        if not moving:
+            return
+        same = moving.count(moving[0]) == len(moving)
+        block = self.full if len(moving) == len(values) else self.block(amounts != 0.0)
+        block.add_displacement(positions, moving[0] if same else amounts, delta)
