@@ -39,6 +39,8 @@ The renderer blends each triangle's own normal into a corner by that weight (ski
 
 from __future__ import annotations
 
+import threading
+
 import numpy as np
 import scipy.sparse as sp
 from scipy.spatial import cKDTree
@@ -189,16 +191,27 @@ class WrinkleField:
         # and of (coordinate, wrinkled vertex), for the one scatter
         self._gather = (3 * self.triangles.T[None, :, :] + np.arange(3)[:, None, None]).astype(np.intp)
         self._flat = (3 * self.vertices[None, :] + np.arange(3)[:, None]).astype(np.intp)
+        # scratch for a frame (gathered corners, edges, products, triangle normals), under a lock
+        t = len(self.triangles)
+        self._g = np.empty((3, 3, t))
+        self._edges = np.empty((3, 2, t))
+        self._t = np.empty((2, t))
+        self._n = np.empty((t, 3))
+        self._length = np.empty(len(self.vertices))
+        self._lock = threading.Lock()
 
     def _normals(self, positions: np.ndarray) -> np.ndarray:
-        """(S, 3) area-weighted normal sums (not unit) of the wrinkled vertices on ``positions``."""
-        g = positions.reshape(-1).take(self._gather)                     # (3, 3, T)
-        e1 = g[:, 1] - g[:, 0]
-        e2 = g[:, 2] - g[:, 0]
-        n = np.empty((len(self.triangles), 3))
-        np.subtract(e1[1] * e2[2], e1[2] * e2[1], out=n[:, 0])
-        np.subtract(e1[2] * e2[0], e1[0] * e2[2], out=n[:, 1])
-        np.subtract(e1[0] * e2[1], e1[1] * e2[0], out=n[:, 2])
+        """(S, 3) area-weighted normal sums (not unit) of the wrinkled vertices on ``positions``.
+        Call under ``_lock`` (the scratch arrays are shared)."""
+        g = positions.reshape(-1).take(self._gather, out=self._g, mode="wrap")   # (3, 3, T)
+        np.subtract(g[:, 1:], g[:, :1], out=self._edges)
+        e1, e2 = self._edges[:, 0], self._edges[:, 1]
+        a, b = self._t
+        n = self._n
+        for c, (i, j) in enumerate(((1, 2), (2, 0), (0, 1))):        # the cross product e1 x e2
+            np.multiply(e1[i], e2[j], out=a)
+            np.multiply(e1[j], e2[i], out=b)
+            np.subtract(a, b, out=n[:, c])
         return self.incidence @ n
 
     @property
@@ -220,15 +233,22 @@ class WrinkleField:
         for (K,) contractions."""
         if not positions.flags.c_contiguous:
             raise ValueError("positions must be C-contiguous (they are changed in place)")
-        if not self.active(contractions):
+        # np.clip's bounds, as two ufuncs (cheaper on a few dozen values); no pair contracted
+        # means nothing to raise (``active``: the heights would all be zero)
+        scale = np.minimum(np.maximum(contractions, 0.0), 1.0).take(self.pm, mode="wrap")
+        if not (scale > 0.0).any():
             return
-        scale = np.clip(contractions, 0.0, 1.0).take(self.pm)
-        height = np.maximum.reduceat(self._height * scale, self.starts)
-        n = self._normals(positions)                                      # (S, 3)
-        length = np.sqrt(np.einsum("ij,ij->i", n, n))
-        n *= (height / np.maximum(length, 1e-300))[:, None]              # unit normal times height
-        flat = positions.reshape(-1)
-        flat[self._flat] += n.T
+        scale *= self._height
+        height = np.maximum.reduceat(scale, self.starts)
+        with self._lock:
+            n = self._normals(positions)                                  # (S, 3)
+            length = np.einsum("ij,ij->i", n, n, out=self._length)
+            np.sqrt(length, out=length)
+            np.maximum(length, 1e-300, out=length)
+            np.divide(height, length, out=length)
+            n *= length[:, None]                                          # unit normal times height
+            flat = positions.reshape(-1)
+            flat[self._flat] += n.T
 
     def facets(self, contractions: np.ndarray) -> np.ndarray:
         """(N,) float32 facet weights in 0..1 for (K,) contractions (zero where there is no crease)."""
