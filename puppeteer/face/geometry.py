@@ -6,8 +6,6 @@ matrix product (as trimesh does) so the cost is a handful of array operations pe
 
 from __future__ import annotations
 
-import threading
-
 import numpy as np
 import scipy.sparse as sp
 
@@ -59,48 +57,6 @@ def vertex_normals(vertices: np.ndarray, triangles: np.ndarray,
     if incidence_matrix is None:
         incidence_matrix = incidence(len(vertices), triangles)
     return _normalise(incidence_matrix @ face_normals(vertices, triangles, unit=False))
-
-
-class VertexNormals:
-    """``vertex_normals`` of one triangulation, for a render loop: the same arithmetic, with the
-    gather indices and every intermediate array kept from call to call (a frame's normals are
-    otherwise a dozen allocations). A lock makes concurrent calls safe; each call returns a new
-    array."""
-
-    def __init__(self, n_vertices: int, triangles: np.ndarray,
-                 incidence_matrix: sp.csr_matrix | None = None) -> None:
-        triangles = np.asarray(triangles)
-        m = len(triangles)
-        self.incidence = incidence(n_vertices, triangles) if incidence_matrix is None else incidence_matrix
-        self._corners = np.ascontiguousarray(triangles.T, dtype=np.intp)       # (corner, M)
-        self._coords = np.empty((3, n_vertices))
-        self._g = np.empty((3, 3, m))                                        # (coordinate, corner, M)
-        self._edges = np.empty((3, 2, m))                                    # (coordinate, edge, M)
-        self._t = np.empty((2, m))
-        self._faces = np.empty((m, 3))
-        self._length = np.empty(n_vertices)
-        self._lock = threading.Lock()
-
-    def __call__(self, vertices: np.ndarray) -> np.ndarray:
-        """(N, 3) unit area-weighted vertex normals of (N, 3) ``vertices``."""
-        with self._lock:
-            np.copyto(self._coords, vertices.T)
-            g = self._coords.take(self._corners, axis=1, out=self._g, mode="wrap")
-            np.subtract(g[:, 1:], g[:, :1], out=self._edges)
-            e1, e2 = self._edges[:, 0], self._edges[:, 1]
-            a, b = self._t
-            n = self._faces
-            for c, (i, j) in enumerate(((1, 2), (2, 0), (0, 1))):    # the cross product e1 x e2
-                np.multiply(e1[i], e2[j], out=a)
-                np.multiply(e1[j], e2[i], out=b)
-                np.subtract(a, b, out=n[:, c])
-            out = self.incidence @ n
-            length = np.einsum("ij,ij->i", out, out, out=self._length)
-            np.maximum(length, 1e-40, out=length)
-            np.sqrt(length, out=length)
-            np.divide(1.0, length, out=length)
-            out *= length[:, None]
-        return out
 
 
 def corner_normals(vertices: np.ndarray, triangles: np.ndarray, normals: np.ndarray,

@@ -100,7 +100,6 @@ class FaceRig:
         bounds = np.cumsum([0] + [len(s.names) for s in self.stages])
         self._blocks = [slice(a, b) for a, b in zip(bounds[:-1], bounds[1:])]
         self.incidence = geometry.incidence(mesh.n_vertices, mesh.triangles)
-        self._vertex_normals = geometry.VertexNormals(mesh.n_vertices, mesh.triangles, self.incidence)
         self._space_map: tuple[object, np.ndarray] | None = None
 
     def _padded(self, bound: np.ndarray) -> np.ndarray:
@@ -227,7 +226,7 @@ class FaceRig:
 
     def normals(self, vertices: np.ndarray) -> np.ndarray:
         """(N, 3) unit area-weighted vertex normals of posed ``vertices``."""
-        return self._vertex_normals(np.asarray(vertices, dtype=np.float64))
+        return geometry.vertex_normals(vertices, self.mesh.triangles, self.incidence)
 
 
 @cache
