@@ -10,13 +10,22 @@ import numpy as np
 import scipy.sparse as sp
 
 
-def face_normals(vertices: np.ndarray, triangles: np.ndarray, unit: bool = True) -> np.ndarray:
+def corner_index(triangles: np.ndarray) -> np.ndarray:
+    """(3, M) C-contiguous intp ``triangles.T``: the gather index ``face_normals`` needs, kept by
+    callers in hot loops (``take`` would otherwise convert the index on every call)."""
+    return np.ascontiguousarray(np.asarray(triangles).T, dtype=np.intp)
+
+
+def face_normals(vertices: np.ndarray, triangles: np.ndarray, unit: bool = True,
+                 corners: np.ndarray | None = None) -> np.ndarray:
     """(M, 3) normals of the triangles; unnormalised ones have length twice the area.
 
     Coordinates are gathered as (3, 3, M) planes in one ``take`` and the cross product is written
     out per component: about three times faster than fancy indexing plus ``np.cross`` per frame.
+    ``corners`` is ``corner_index(triangles)`` when the caller keeps it.
     """
-    g = np.ascontiguousarray(vertices.T).take(triangles.T, axis=1)   # (coordinate, corner, M)
+    index = triangles.T if corners is None else corners
+    g = np.ascontiguousarray(vertices.T).take(index, axis=1)          # (coordinate, corner, M)
     e1 = g[:, 1] - g[:, 0]
     e2 = g[:, 2] - g[:, 0]
     n = np.empty((len(triangles), 3), dtype=np.result_type(vertices.dtype, np.float32))
@@ -34,8 +43,13 @@ def normalise(n: np.ndarray) -> np.ndarray:
 
 
 def _normalise(n: np.ndarray) -> np.ndarray:
-    """Scale the rows of ``n`` to unit length in place (zero rows stay zero)."""
-    length = np.einsum("ij,ij->i", n, n)
+    """Scale the rows of ``n`` to unit length in place (zero rows stay zero).
+
+    The squared lengths as the squares summed column by column: einsum over rows of three is
+    slower than three strided additions."""
+    squares = n * n
+    length = squares[:, 0] + squares[:, 1]
+    length += squares[:, 2]
     np.maximum(length, 1e-40, out=length)
     np.sqrt(length, out=length)
     np.divide(1.0, length, out=length)
@@ -52,11 +66,12 @@ def incidence(n_vertices: int, triangles: np.ndarray) -> sp.csr_matrix:
 
 
 def vertex_normals(vertices: np.ndarray, triangles: np.ndarray,
-                   incidence_matrix: sp.csr_matrix | None = None) -> np.ndarray:
-    """(N, 3) unit vertex normals, area-weighted; pass a cached incidence matrix in hot loops."""
+                   incidence_matrix: sp.csr_matrix | None = None, corners: np.ndarray | None = None) -> np.ndarray:
+    """(N, 3) unit vertex normals, area-weighted; pass a cached incidence matrix (and
+    ``corner_index(triangles)``) in hot loops."""
     if incidence_matrix is None:
         incidence_matrix = incidence(len(vertices), triangles)
-    return _normalise(incidence_matrix @ face_normals(vertices, triangles, unit=False))
+    return _normalise(incidence_matrix @ face_normals(vertices, triangles, unit=False, corners=corners))
 
 
 def corner_normals(vertices: np.ndarray, triangles: np.ndarray, normals: np.ndarray,

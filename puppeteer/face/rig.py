@@ -100,6 +100,7 @@ class FaceRig:
         bounds = np.cumsum([0] + [len(s.names) for s in self.stages])
         self._blocks = [slice(a, b) for a, b in zip(bounds[:-1], bounds[1:])]
         self.incidence = geometry.incidence(mesh.n_vertices, mesh.triangles)
+        self._corners = geometry.corner_index(mesh.triangles)
         self._space_map: tuple[object, np.ndarray] | None = None
 
     def _padded(self, bound: np.ndarray) -> np.ndarray:
@@ -226,7 +227,7 @@ class FaceRig:
 
     def normals(self, vertices: np.ndarray) -> np.ndarray:
         """(N, 3) unit area-weighted vertex normals of posed ``vertices``."""
-        return geometry.vertex_normals(vertices, self.mesh.triangles, self.incidence)
+        return geometry.vertex_normals(vertices, self.mesh.triangles, self.incidence, self._corners)
 
 
 @cache
