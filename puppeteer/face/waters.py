@@ -246,13 +246,19 @@ class PairBlock:
         self._table[:3] = table["axis"][muscle].T
         for row, values in enumerate((self.rs, self.nfin, self.fout, self.ang, self.k), start=8):
             self._table[row] = values
-        self._products = np.empty((2, 3, self.size), F32)
+        # One scratch arena for a step, its parts reused as they fall out of use (fewer distinct
+        # bytes per step, so more of the step stays in cache): the (2, 3, P) products, then the
+        # zone test's two float rows and two masks over the products' first rows, then the
+        # in-zone pairs' 14 rows of at most P values each.
+        self._arena = np.empty(14 * self.size, F32)
+        self._products = self._arena[:6 * self.size].reshape(2, 3, self.size)
+        self._f = [self._arena[:self.size], self._arena[self.size:2 * self.size]]
+        masks = self._arena[2 * self.size:3 * self.size].view(bool)
+        self._m = [masks[:self.size], masks[self.size:2 * self.size]]
+        self._scratch = self._arena
         self._flat = (3 * self.vertices[None, :] + np.arange(3)[:, None]).astype(np.intp)  # (3, U)
         self._p64 = np.empty((3, len(self.vertices)))
         self._p = np.empty((3, len(self.vertices)), F32)
-        self._f = [np.empty(self.size, F32) for _ in range(2)]
-        self._m = [np.empty(self.size, bool) for _ in range(2)]
-        self._scratch = np.empty(14 * self.size, F32)
 
     def add_displacement(self, positions: np.ndarray, amounts: np.ndarray | float, delta: np.ndarray) -> None:
         """Add into ``delta`` (N, 3) the displacement for the increments ``amounts``.
