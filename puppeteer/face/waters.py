@@ -234,8 +234,9 @@ class PairBlock:
         self.k = table["k"][muscle]
         self.muscle_of = muscle
         self.vertex_of = np.concatenate([self.vertices[:n] for n in self.widths]).astype(np.intp)
-        self._flat_of = (3 * self.vertex_of[None, :] + np.arange(3)[:, None]).astype(np.intp)   # (3, P)
-        self._keys = np.empty(3 * self.size, np.intp)
+        # (3, P) flat (x, y, z) index of each pair's vertex, as int32 (half the bytes of intp)
+        self._flat_of = (3 * self.vertex_of[None, :] + np.arange(3)[:, None]).astype(np.int32)
+        self._keys = np.empty(3 * self.size, np.int32)
         self.v1 = np.ascontiguousarray(table["v1"][muscle].T.astype(F32))
         # One (13, P) table per block, a row per quantity: the muscle axis (3 rows, constant),
         # p -> v1 (3, rewritten every step), (v1 -> p).axis and D^2 (written from those), then
