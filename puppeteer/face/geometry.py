@@ -26,8 +26,8 @@ def face_normals(vertices: np.ndarray, triangles: np.ndarray, unit: bool = True,
     """
     index = triangles.T if corners is None else corners
     g = np.ascontiguousarray(vertices.T).take(index, axis=1)          # (coordinate, corner, M)
-    e1 = g[:, 1] - g[:, 0]
-    e2 = g[:, 2] - g[:, 0]
+    g[:, 1:] -= g[:, :1]                 # the two edges from corner 0, in place (fewer bytes)
+    e1, e2 = g[:, 1], g[:, 2]
     n = np.empty((len(triangles), 3), dtype=np.result_type(vertices.dtype, np.float32))
     np.subtract(e1[1] * e2[2], e1[2] * e2[1], out=n[:, 0])
     np.subtract(e1[2] * e2[0], e1[0] * e2[2], out=n[:, 1])

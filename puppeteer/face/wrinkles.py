@@ -191,10 +191,9 @@ class WrinkleField:
         # and of (coordinate, wrinkled vertex), for the one scatter
         self._gather = (3 * self.triangles.T[None, :, :] + np.arange(3)[:, None, None]).astype(np.intp)
         self._flat = (3 * self.vertices[None, :] + np.arange(3)[:, None]).astype(np.intp)
-        # scratch for a frame (gathered corners, edges, products, triangle normals), under a lock
+        # scratch for a frame (gathered corners, then edges; products; triangle normals), under a lock
         t = len(self.triangles)
         self._g = np.empty((3, 3, t))
-        self._edges = np.empty((3, 2, t))
         self._t = np.empty((2, t))
         self._n = np.empty((t, 3))
         self._length = np.empty(len(self.vertices))
@@ -204,8 +203,8 @@ class WrinkleField:
         """(S, 3) area-weighted normal sums (not unit) of the wrinkled vertices on ``positions``.
         Call under ``_lock`` (the scratch arrays are shared)."""
         g = positions.reshape(-1).take(self._gather, out=self._g, mode="wrap")   # (3, 3, T)
-        np.subtract(g[:, 1:], g[:, :1], out=self._edges)
-        e1, e2 = self._edges[:, 0], self._edges[:, 1]
+        g[:, 1:] -= g[:, :1]                                          # the edges, in place
+        e1, e2 = g[:, 1], g[:, 2]
         a, b = self._t
         n = self._n
         for c, (i, j) in enumerate(((1, 2), (2, 0), (0, 1))):        # the cross product e1 x e2
