@@ -126,6 +126,22 @@ class SqueezeZone:
         n = len(self.vertices)
         self._m = np.empty((3, n))
         self._b = [np.empty(n) for _ in range(3)]
+        # the vertices come eye by eye (right, then left): per-eye increments are then two scalar
+        # products (one when both eyes move alike) instead of a gather and a product
+        self._split = int(np.searchsorted(self.eye, 1)) if np.all(np.diff(self.eye) >= 0) \
+            and set(self.eye.tolist()) <= {0, 1} else None
+
+    def _per_eye(self, values: np.ndarray, amounts: np.ndarray, out: np.ndarray) -> np.ndarray:
+        """``out`` = ``values`` (..., n) times each vertex's eye's increment of ``amounts`` (2,)."""
+        split = self._split
+        if split is None:
+            return np.multiply(values, amounts.take(self.eye), out=out)
+        right, left = amounts.tolist()
+        if right == left:
+            return np.multiply(values, right, out=out)
+        np.multiply(values[..., :split], right, out=out[..., :split])
+        np.multiply(values[..., split:], left, out=out[..., split:])
+        return out
 
     def rest(self, points: np.ndarray) -> None:
         """Keep the motion per unit of squeeze at ``points`` (3N,), the rest positions: a step
@@ -141,11 +157,10 @@ class SqueezeZone:
         vertices, the only ones the motion depends on; otherwise the full evaluation)."""
         if not len(self.vertices):
             return
-        if not np.array_equal(points.take(self.flat), self._rest_xyz):
+        if not (points.take(self.flat, mode="wrap") == self._rest_xyz).all():
             self(points, amounts, flat)
             return
-        np.multiply(self._rest_field, amounts.take(self.eye), out=self._scaled)
-        flat[self.flat] += self._scaled
+        flat[self.flat] += self._per_eye(self._rest_field, amounts, self._scaled)
 
     def __call__(self, points: np.ndarray, amounts: np.ndarray, flat: np.ndarray) -> None:
         """Add to ``flat`` the sphincter motion at ``points`` for increments ``amounts`` (2,) per eye."""
@@ -173,7 +188,7 @@ class SqueezeZone:
         np.multiply(f, f, out=c)
         f -= c
         f *= f
-        f *= amounts.take(self.eye, out=c, mode="wrap")             # c f / 16
+        self._per_eye(f, amounts, f)                                # c f / 16
         r += 1e-12
         f /= r
         m[2] *= f                                                   # c f dy / (vertical r) / 16
