@@ -187,9 +187,10 @@ class WrinkleField:
         ok = corner >= 0
         self.incidence = sp.csr_matrix((np.repeat(weight[around], 3)[ok], (corner[ok], cols[ok])),
                                        shape=(len(self.vertices), len(around)))
-        # flat indices into positions.reshape(-1) of (coordinate, corner, triangle): one take;
-        # and of (coordinate, wrinkled vertex), for the one scatter
-        self._gather = (3 * self.triangles.T[None, :, :] + np.arange(3)[:, None, None]).astype(np.intp)
+        # the corners of the triangles, to gather (coordinate, corner, triangle) planes with one
+        # take from the transposed positions; flat indices of (coordinate, wrinkled vertex) into
+        # positions.reshape(-1), for the one scatter
+        self._corners = np.ascontiguousarray(self.triangles.T, dtype=np.intp)     # (corner, T)
         self._flat = (3 * self.vertices[None, :] + np.arange(3)[:, None]).astype(np.intp)
         # scratch for a frame (gathered corners, then edges; products; triangle normals), under a lock
         t = len(self.triangles)
@@ -202,7 +203,7 @@ class WrinkleField:
     def _normals(self, positions: np.ndarray) -> np.ndarray:
         """(S, 3) area-weighted normal sums (not unit) of the wrinkled vertices on ``positions``.
         Call under ``_lock`` (the scratch arrays are shared)."""
-        g = positions.reshape(-1).take(self._gather, out=self._g, mode="wrap")   # (3, 3, T)
+        g = np.ascontiguousarray(positions.T).take(self._corners, axis=1, out=self._g, mode="wrap")
         g[:, 1:] -= g[:, :1]                                          # the edges, in place
         e1, e2 = g[:, 1], g[:, 2]
         a, b = self._t
