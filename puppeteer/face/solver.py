@@ -71,6 +71,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import weakref
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -294,7 +295,7 @@ class _Columns:
     stepped ones together (None: all stepped)."""
 
     def __init__(self, stages: Sequence[Stage], sizes: tuple[int, ...]) -> None:
-        self.stages = tuple(stages)
+        self.refs: tuple = ()         # weak references to the stages, once cached (keep no rig alive)
         self.marks = tuple(stage.stepped for stage in stages)
         bounds = list(itertools.accumulate(sizes, initial=0))
         self.slices = [slice(a, b) for a, b in zip(bounds[:-1], bounds[1:])]
@@ -305,7 +306,8 @@ class _Columns:
         self.starts = np.array([bounds[i] for i in self.owners], dtype=np.intp)
 
     def fits(self, stages: Sequence[Stage]) -> bool:
-        return all(a is b and a.stepped is m for a, b, m in zip(stages, self.stages, self.marks))
+        return len(stages) == len(self.refs) and all(
+            a is b() and a.stepped is m for a, b, m in zip(stages, self.refs, self.marks))
 
 
 _COLUMNS: dict[tuple, _Columns] = {}
@@ -317,9 +319,14 @@ def _columns(stages: Sequence[Stage], levels: Sequence[np.ndarray]) -> _Columns:
     key = (*map(id, stages), *sizes)
     found = _COLUMNS.get(key)
     if found is None or not found.fits(stages):
+        found = _Columns(stages, sizes)
+        try:
+            found.refs = tuple(weakref.ref(stage) for stage in stages)
+        except TypeError:                   # a stage that takes no weak reference: not kept
+            return found
         if len(_COLUMNS) >= 32:
             _COLUMNS.clear()
-        found = _COLUMNS[key] = _Columns(stages, sizes)
+        _COLUMNS[key] = found
     return found
 
 
