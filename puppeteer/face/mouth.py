@@ -140,25 +140,49 @@ class MouthStage(Stage):
         its share of the increment's angle, from its current y and z, and slid forwards by its
         share of the glide (sines in float32, as the muscles' fall-off: the angles are small
         and the error stays below 1e-6 cm)."""
+        self._move(positions, amounts, delta, None)
+
+    def add_step(self, positions: np.ndarray, done: np.ndarray, amounts: np.ndarray, delta: np.ndarray,
+                 only: int | None = None, target: np.ndarray | None = None) -> None:
+        self._move(positions, amounts, delta, None)
+
+    def add_rest_step(self, rest: np.ndarray, done: np.ndarray, amounts: np.ndarray, delta: np.ndarray,
+                      only: int | None = None, target: np.ndarray | None = None) -> None:
+        """As ``add_step``; from the rest positions the stage was bound to (the rig's read-only
+        array), the jaw's motion for an increment is rig data, kept with its sines."""
+        self._move(rest, amounts, delta, rest if self._layout is not None and rest is self._layout.rest else None)
+
+    def _move(self, positions: np.ndarray, amounts: np.ndarray, delta: np.ndarray, rest: np.ndarray | None) -> None:
         oo, jaw = amounts.tolist()
         flat = delta.reshape(-1)
         if oo:
             flat[self._oris_flat] += oo * self._oris_field
         if jaw:
-            yz = positions.reshape(-1).take(self._jaw_yz, mode="wrap").reshape(2, -1)
-            yz -= self._pivot_yz
-            s, c1, glide = self._turn(jaw)
-            d = yz * c1                                          # (cos - 1) (y, z)
-            d[0] -= s * yz[1]
-            d[1] += s * yz[0]
-            d[1] += glide
-            flat[self._jaw_yz] += d.reshape(-1)
+            if rest is None:
+                flat[self._jaw_yz] += self._jaw_motion(positions, jaw)
+            else:
+                turn = self._turn(jaw)
+                if len(turn) == 3:
+                    turn = self._turns[jaw] = (*turn, self._jaw_motion(rest, jaw))
+                flat[self._jaw_yz] += turn[3]
 
-    def _turn(self, jaw: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def _jaw_motion(self, positions: np.ndarray, jaw: float) -> np.ndarray:
+        """(2 J,) the jaw points' y and z motion for increment ``jaw`` from ``positions``."""
+        yz = positions.reshape(-1).take(self._jaw_yz, mode="wrap").reshape(2, -1)
+        yz -= self._pivot_yz
+        s, c1, glide = self._turn(jaw)[:3]
+        d = yz * c1                                              # (cos - 1) (y, z)
+        d[0] -= s * yz[1]
+        d[1] += s * yz[0]
+        d[1] += glide
+        return d.reshape(-1)
+
+    def _turn(self, jaw: float) -> tuple[np.ndarray, ...]:
         """sin, cos - 1 (without cancellation) of every jaw point's angle for an increment, and
         its glide; the same few increments recur (dc, and each level's last step), so they are
         kept (derived from the increment alone, never from a solve's state). Computed in float32,
-        kept widened to float64 (exactly), so that the step's products do not mix types."""
+        kept widened to float64 (exactly), so that the step's products do not mix types; a
+        fourth entry, once a step from rest has needed it, is the motion from rest."""
         found = self._turns.get(jaw)
         if found is None:
             angle = self._jaw_share * np.float32(jaw * self.jaw.max_angle)
