@@ -43,7 +43,7 @@ def _cache_dir() -> Path:
 def _key(lod: int) -> str:
     src = resources.config_path("face", "head.toml").read_bytes()
     code = b"".join((Path(__file__).parent / f).read_bytes()
-                    for f in ("shape.py", "loops.py", "rows.py", "sampling.py", "regions.py", "flips.py", "build.py"))
+                    for f in ("shape.py", "ears.py", "loops.py", "rows.py", "sampling.py", "regions.py", "flips.py", "build.py"))
     return hashlib.sha256(src + code + _BUILD_VERSION.encode() + bytes([lod])).hexdigest()[:16]
 
 

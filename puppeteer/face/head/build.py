@@ -15,9 +15,10 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import ConvexHull, cKDTree
 
+from puppeteer.face.head import ears as E
 from puppeteer.face.head import loops as L
 from puppeteer.face.head import rows as R
-from puppeteer.face.head.flips import delaunay_flips
+from puppeteer.face.head.flips import delaunay_flips, unfold
 from puppeteer.face.head.regions import assign_regions, brow_tint, lash_tint, lip_tint
 from puppeteer.face.head.sampling import fibonacci_sphere, poisson_half, spacing
 from puppeteer.face.head.shape import HeadShape
@@ -69,12 +70,14 @@ def _wind_as_one(dirs: np.ndarray, tri: np.ndarray) -> np.ndarray:
     return tri if (np.cross(b - a, c - a) * (a + b + c)).sum() > 0 else tri[:, ::-1].copy()
 
 
-def _stitch(dirs, xy, tri, in_loops, grid, outer_ring) -> np.ndarray:
+def _stitch(dirs, xy, tri, in_loops, grid, outer_ring, by_angle=False) -> np.ndarray:
     """The hull's triangles away from a family of loops, the loops' own grid, and a strip between.
 
     Every hull triangle touching a vertex of the loops (``in_loops``) is dropped; the grid
     covers the rings, and the strip between the grid's outermost ring and the hull's remaining
-    edge is zipped. Used for the mouth and for each eye.
+    edge is zipped. Used for the mouth and for each eye; round an eye the strip is zipped by
+    angle about the eye (``loops.zip_by_angle``), which the greedy rule of ``loops.zip_loops``
+    did not keep in step with the eye's rings once the samples fell differently.
     """
     away = tri[~in_loops[tri].any(axis=1)]
     on_edge = np.zeros(len(dirs), bool)
@@ -90,7 +93,7 @@ def _stitch(dirs, xy, tri, in_loops, grid, outer_ring) -> np.ndarray:
                                             xy[outer_ring, 0] - centre[0]), kind="stable")]
     if np.sign(area(rim)) != np.sign(area(ring)):
         rim = rim[::-1]
-    strip = L.zip_loops(ring, rim, xy)
+    strip = L.zip_by_angle(ring, rim, xy) if by_angle else L.zip_loops(ring, rim, xy)
     return np.vstack([away, _wind_as_one(dirs, grid), _wind_as_one(dirs, strip)])
 
 
@@ -112,6 +115,58 @@ def _eye_grid(dirs, xy, members, ring) -> np.ndarray:
     return np.vstack(strips)
 
 
+def _stitch_eyes(dirs, xy, tri, labels, n_free, n_eye, n_half) -> np.ndarray:
+    """Both eyes' grids and strips: the right eye's built, the left eye's its mirror image.
+
+    The vertices are mirror images (index k on the right, k + n_half on the left) and so is the
+    hull round the eyes, but stitching each eye on its own is not mirror-symmetric (a strip is
+    walked the same way round both eyes, which mirrored is the other way), and the left eye came
+    out with folds the right one did not have. Mirrored, the two eyes are triangulated alike.
+    """
+    right = np.arange(n_free, n_free + n_eye)
+    in_right = np.zeros(len(dirs), bool)
+    in_right[right] = True
+    grid = _eye_grid(dirs, xy, right, labels["ring"][right])
+    outer = right[labels["ring"][right] == labels["ring"][right].max()]
+    tri = _stitch(dirs, xy, tri, in_right, grid, outer, by_angle=True)
+    added = tri[in_right[tri].any(axis=1)]
+    mirror = np.r_[np.arange(n_half) + n_half, np.arange(n_half)]
+    in_left = np.zeros(len(dirs), bool)
+    in_left[right + n_half] = True
+    return np.vstack([tri[~in_left[tri].any(axis=1)], mirror[added][:, ::-1]])
+
+
+def _facing(verts: np.ndarray, tri: np.ndarray, centre: np.ndarray) -> np.ndarray:
+    a, b, c = verts[tri[:, 0]], verts[tri[:, 1]], verts[tri[:, 2]]
+    return np.einsum("ij,ij->i", np.cross(b - a, c - a), (a + b + c) / 3 - centre)
+
+
+def _relax_folds(shape: HeadShape, verts: np.ndarray, dirs: np.ndarray, tri: np.ndarray,
+                 movable: np.ndarray, passes: int = 3) -> None:
+    """Move a sample of a folded triangle to the middle of its neighbours (in place).
+
+    What ``flips.unfold`` leaves: a sample with three triangles round it that lies outside the
+    triangle of its neighbours (seen from the centre), so one of the three faces inwards and no
+    flip can mend it. Its ray is turned to the mean of its neighbours' rays and cast again; the
+    move is kept when every triangle round it then faces outwards. Mirror images of a fold are
+    mended alike, so the mesh stays symmetric.
+    """
+    for _ in range(passes):
+        bad = np.flatnonzero(_facing(verts, tri, shape.centre) <= 0)
+        if len(bad) == 0:
+            return
+        for v in np.unique(tri[bad].ravel()):
+            if not movable[v]:
+                continue
+            around = np.flatnonzero((tri == v).any(axis=1))
+            ring = np.setdiff1d(np.unique(tri[around].ravel()), [v])
+            d = _unit(dirs[ring].mean(axis=0))
+            old_p, old_d = verts[v].copy(), dirs[v].copy()
+            verts[v], dirs[v] = shape.cast(d[None])[0], d
+            if np.any(_facing(verts, tri[around], shape.centre) <= 0):
+                verts[v], dirs[v] = old_p, old_d
+
+
 def _triangulate(dirs: np.ndarray) -> np.ndarray:
     return _wind_outwards(dirs, ConvexHull(dirs).simplices)
 
@@ -124,6 +179,14 @@ def _remove_holes(tri, xy, hole_masks_polys):
         cen = xy[tri].mean(axis=1)
         keep &= ~(on & L.inside(cen, poly))
     return tri[keep]
+
+
+def _ear_band(points: np.ndarray, e: dict, margin: np.ndarray) -> np.ndarray:
+    """Candidates on the band of the ear rings (ears.ear_rings), which the rings' points own."""
+    _, u, v = E.ear_coordinates(points, e)
+    sd = E.outline(u, v, e)
+    depths = e["rings"]["depths"]
+    return (np.abs(points[:, 0]) > e["centre"][0] - 1.5) & (sd > -max(depths) - margin) & (sd < -min(depths) + margin)
 
 
 def _candidates(shape: HeadShape, params: dict, oversample: float = 5.0):
@@ -165,10 +228,12 @@ def build_base(params: dict) -> dict:
     keep_out |= front & (L.inside(cxy, ml.outer) | (L.polygon_distance(cxy, ml.outer) < margin_e))
     row_margin = margin_e + 0.5 * params["forehead_rows"]["spacing"]
     keep_out |= front & R.row_band(cxy, params, shape.brow_y, row_margin)
+    keep_out |= _ear_band(cand_pts, params["ears"], 0.5 * spc)
     chosen = poisson_half(cand_pts, cand, spc, keep_out)
 
     # right half: free samples and forehead rows + right eye loops + right half of the mouth loops
-    free_dirs = np.vstack([cand[chosen], _lift(shape, R.row_points(params, shape.brow_y))])
+    free_dirs = np.vstack([cand[chosen], _lift(shape, R.row_points(params, shape.brow_y)),
+                           _unit(E.ear_rings(params["ears"]) - shape.centre)])
     eye_dirs = _lift(shape, el.xy)
     mouth_dirs = _lift(shape, ml.xy[half_mouth])
     right = np.vstack([free_dirs, eye_dirs, mouth_dirs])
@@ -199,13 +264,9 @@ def build_base(params: dict) -> dict:
     grid = L.ring_grid_triangles(xy, labels["ring"], labels["upper"], mouth)
     outer_ring = mouth[labels["ring"][mouth] == labels["ring"][mouth].max()]
     tri = _stitch(dirs, xy, tri, in_mouth, grid, outer_ring)
-    # each eye's rings zipped ring to ring in the front plane (see _eye_grid)
-    for first in (n_free, n_half + n_free):
-        members = np.arange(first, first + n_eye)
-        in_eye = np.zeros(len(dirs), bool)
-        in_eye[members] = True
-        grid = _eye_grid(dirs, xy, members, labels["ring"][members])
-        tri = _stitch(dirs, xy, tri, in_eye, grid, members[labels["ring"][members] == labels["ring"][members].max()])
+    # the right eye's rings zipped ring to ring in the front plane (see _eye_grid) and stitched
+    # to the samples round them; the left eye gets the mirror image of those triangles
+    tri = _stitch_eyes(dirs, xy, tri, labels, n_free, n_eye, n_half)
     # openings, judged in the front plane on the rest positions (mirror the polygons)
     is_eye0 = (labels["kind"] == 1) & (labels["ring"] == 0)
     is_lens = (labels["kind"] == 2) & (labels["ring"] == 0)
@@ -216,6 +277,8 @@ def build_base(params: dict) -> dict:
     tri = _remove_holes(tri, xy, [(is_eye0 & (side < 0), hole_r), (is_eye0 & (side > 0), hole_l),
                                   (is_lens, ml.hole)])
     tri = delaunay_flips(verts, tri, keep=labels["kind"] > 0)
+    tri = unfold(verts, tri, shape.centre, keep=labels["kind"] > 0)
+    _relax_folds(shape, verts, dirs, tri, labels["kind"] == 0)
     return {"shape": shape, "vertices": verts, "dirs": dirs, "triangles": tri, "labels": labels,
             "eye_holes": (hole_r, hole_l), "lens": ml.hole}
 

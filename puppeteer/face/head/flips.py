@@ -77,3 +77,81 @@ def delaunay_flips(vertices: np.ndarray, triangles: np.ndarray, passes: int = 8,
         if not flipped:
             break
     return tri
+
+
+def _faces_out(v, tri, centre) -> bool:
+    a, b, c = v[list(tri)]
+    return float(np.dot(np.cross(b - a, c - a), (a + b + c) / 3 - centre)) > 0
+
+
+def _try_flip(v, tri, edge_tri, t1, x, y, centre, keep, touched) -> bool:
+    """Flip the edge x-y of triangle t1 if both new triangles face outwards and neither is a cap."""
+    if keep is not None and keep[x] and keep[y]:
+        return False
+    ts = edge_tri.get((min(x, y), max(x, y)), [])
+    if len(ts) != 2 or ts[0] in touched or ts[1] in touched:
+        return False
+    t2 = ts[0] if ts[1] == t1 else ts[1]
+    r = list(tri[t1])
+    c = int(next(z for z in r if z != x and z != y))
+    d = int(next(z for z in tri[t2] if z != x and z != y))
+    if c == d or (min(c, d), max(c, d)) in edge_tri:
+        return False
+    i = r.index(c)
+    x, y = r[(i + 1) % 3], r[(i + 2) % 3]                  # t1 = (c, x, y) in its winding
+    new1, new2 = (c, x, d), (c, d, y)
+    if not (_faces_out(v, new1, centre) and _faces_out(v, new2, centre)):
+        return False
+    if max(_largest(v, c, d, x), _largest(v, c, d, y)) > CAP:
+        return False
+    tri[t1], tri[t2] = new1, new2
+    touched.update((t1, t2))
+    return True
+
+
+def unfold(vertices: np.ndarray, triangles: np.ndarray, centre: np.ndarray, passes: int = 8,
+           keep: np.ndarray | None = None) -> np.ndarray:
+    """Flip edges of triangles that face away from the head centre until they face outwards.
+
+    The head is star-shaped about ``centre``, so every triangle of its surface faces away from
+    it; one that does not is folded over. The strips zipped between a loop and the rest of the
+    mesh (build.py _stitch) can leave such a triangle where the samples happen to fall badly
+    beside a loop (a thin triangle on a steep slope: the temple beside the outer canthus, the
+    nose side above the inner one). An edge of the folded triangle is flipped when both new
+    triangles face outwards and neither is a cap, as in ``delaunay_flips``; when no edge of it
+    can be, an edge of a neighbour is, so that the next pass finds a flip (a vertex with only
+    three triangles round it, one of them folded, has no flip of its own). The topology stays.
+    """
+    tri = np.array(triangles, dtype=np.int64)
+    v = vertices
+    for _ in range(passes):
+        edge_tri: dict[tuple[int, int], list[int]] = {}
+        for t, (a, b, c) in enumerate(tri):
+            for x, y in ((a, b), (b, c), (c, a)):
+                edge_tri.setdefault((min(x, y), max(x, y)), []).append(t)
+        bad = [t for t in range(len(tri)) if not _faces_out(v, tri[t], centre)]
+        if not bad:
+            break
+        touched: set[int] = set()
+        for t1 in bad:
+            if t1 in touched:
+                continue
+            r = [int(z) for z in tri[t1]]
+            edges = [(r[i], r[(i + 1) % 3]) for i in range(3)]
+            if any(_try_flip(v, tri, edge_tri, t1, x, y, centre, keep, touched) for x, y in edges):
+                continue
+            done = False
+            for x, y in edges:
+                for t2 in edge_tri.get((min(x, y), max(x, y)), []):
+                    if t2 == t1 or done:
+                        continue
+                    q = [int(z) for z in tri[t2]]
+                    for i in range(3):
+                        a, b = q[i], q[(i + 1) % 3]
+                        if {a, b} != {x, y} and _try_flip(v, tri, edge_tri, t2, a, b, centre, keep, touched):
+                            done = True
+                            break
+            if done:
+                # the flipped neighbour's edges are stale in edge_tri: leave the rest to the next pass
+                break
+    return tri

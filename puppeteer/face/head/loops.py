@@ -257,3 +257,40 @@ def zip_loops(inner: np.ndarray, outer: np.ndarray, xy: np.ndarray) -> np.ndarra
             tris.append((a, b, outer[(j + 1) % n_o]))
             j += 1
     return np.array(tris)
+
+
+def zip_by_angle(inner: np.ndarray, outer: np.ndarray, xy: np.ndarray) -> np.ndarray:
+    """(T, 3) triangles filling the strip between two loops round one centre, walked by angle.
+
+    Both loops must run counter-clockwise round the inner loop's centroid in the (x, y) plane.
+    The walk advances on whichever loop's next vertex comes first by angle about that centre,
+    so the two loops stay in step all the way round. The greedy shortest-edge rule of
+    ``zip_loops`` does not: between an eye's outermost ring and the Poisson samples round it (a
+    rim with a fifth more points, some pulled in towards the nose) it could run ahead on one
+    loop and fan back, and a run of two dozen triangles came out wound backwards. The strip
+    comes consistently oriented; which sense is outwards is left to the caller.
+    """
+    c = xy[inner].mean(axis=0)
+
+    def unwrapped(loop):
+        a = np.arctan2(xy[loop, 1] - c[1], xy[loop, 0] - c[0])
+        start = int(np.argmin(np.mod(a, 2 * np.pi)))        # the first at or after angle 0
+        loop = np.roll(loop, -start)
+        a = np.unwrap(np.roll(a, -start))
+        return loop, a - 2 * np.pi * np.floor(a[0] / (2 * np.pi))
+
+    inner, ai = unwrapped(inner)
+    outer, ao = unwrapped(outer)
+    n_i, n_o = len(inner), len(outer)
+    ai = np.r_[ai, ai[0] + 2 * np.pi]
+    ao = np.r_[ao, ao[0] + 2 * np.pi]
+    tris, i, j = [], 0, 0
+    while i < n_i or j < n_o:
+        a, b = inner[i % n_i], outer[j % n_o]
+        if j == n_o or (i < n_i and ai[i + 1] <= ao[j + 1]):
+            tris.append((a, b, inner[(i + 1) % n_i]))
+            i += 1
+        else:
+            tris.append((a, b, outer[(j + 1) % n_o]))
+            j += 1
+    return np.array(tris)

@@ -15,6 +15,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import cKDTree
 
+from puppeteer.face.head.ears import ear_coordinates, outline
+
 
 def fibonacci_sphere(n: int) -> np.ndarray:
     """(n, 3) nearly uniform unit directions (a Fibonacci lattice): deterministic, no RNG."""
@@ -55,11 +57,11 @@ def spacing(points: np.ndarray, params: dict) -> np.ndarray:
     w_mouth = _smooth((2.4 - np.sqrt((ax / (m["half_width"] + 0.6)) ** 2 + ((y - m["centre_y"]) / 1.0) ** 2) * 1.6) / 0.8)
     w = np.maximum.reduce([w_eye, w_nose, w_mouth]) * front
     s = s * (1 - w) + d["features"] * w
-    # ears
+    # ears: fine enough for the rim and the bowl to show (ears.py)
     er = params["ears"]
-    w_ear = _smooth((2.5 - np.sqrt(((y - er["centre"][1]) / 1.3) ** 2 + ((z - er["centre"][2]) / 0.9) ** 2)) / 1.0) \
-        * _smooth((ax - 5.8) / 0.6)
-    s = s * (1 - w_ear) + 0.55 * w_ear
+    _, u, v = ear_coordinates(points, er)
+    w_ear = _smooth((1.0 - outline(u, v, er)) / 0.7) * _smooth((ax - 5.8) / 0.6)
+    s = s * (1 - w_ear) + d["ears"] * w_ear
     return s
 
 

@@ -3,7 +3,7 @@
 The cranium, jaw and neck are ellipsoids and an elliptic cylinder joined by a smooth union; the
 face is a height field z = h(x, y) over the front (a midline profile, a lateral recess, and the
 features: nose, brows, eye sockets and lids, cheeks, lips, chin), joined to the skull by a smooth
-union as well; the ears are small bumps on the sides. Why a height field for the face: every
+union as well; the ears are plates standing out from the sides (ears.py). Why a height field for the face: every
 feature is authored where a person looks at it, in the front view, and the lid and lip shapes
 can be written down exactly where later stages need them (the lids wrap an ellipsoid about the
 eyeball centre, which Parke's spherical lid mapping relies on).
@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 from scipy.interpolate import PchipInterpolator
+
+from puppeteer.face.head.ears import canal_dent, ear_field
 
 
 def _pchip(points) -> PchipInterpolator:
@@ -267,16 +269,9 @@ class HeadShape:
         neck = -smooth_union(-neck, -(v["neck_bottom"] - y), 1.2)       # rounded bottom edge
         neck = np.maximum(neck, y - v["neck_top"] - 2.0)
         body = smooth_union(smooth_union(skull, jaw, v["blend"]), neck, v["blend"])
-        # ears
+        # the ears (ears.py), both at once through |x|, so the union stays mirror-symmetric
         e = self.params["ears"]
-        ex, ey, ez = e["centre"]
-        th = np.radians(e["tilt"])
-        # both ears at once through |x|, so the union stays mirror-symmetric
-        q = np.stack([np.abs(x) - ex, y - ey, z - ez], axis=-1)
-        qy = q[..., 1] * np.cos(th) + q[..., 2] * np.sin(th)
-        qz = -q[..., 1] * np.sin(th) + q[..., 2] * np.cos(th)
-        ear = _ellipsoid(np.stack([q[..., 0], qy, qz], axis=-1), [0, 0, 0], e["size"])
-        body = smooth_union(body, ear, 0.6)
+        body = smooth_union(body, ear_field(p, e), e["blend"]) + canal_dent(p, e)
         # the face slab in front of the skull; behind the middle of the face the skull is carved
         # back so that it never shows through the eye sockets or around the mouth
         eps = 0.02
