@@ -163,7 +163,10 @@ class HeadShape:
         yn = np.clip(y, y_lo, y_hi)
         inside = (y > y_lo) & (y < y_hi)
         nw = self.nose_width(yn)
-        h = h + np.where(inside, np.maximum(self.nose_height(yn), 0) * np.exp(-(x / nw) ** 2 * 1.4), 0.0)
+        # the dorsum flat-topped (a power over 2), so that its sides turn at the dorsal lines
+        # a viewer reads from the front, rather than rounding off from a ridge
+        h = h + np.where(inside, np.maximum(self.nose_height(yn), 0)
+                         * np.exp(-1.4 * (ax / nw) ** n["dorsum_power"]), 0.0)
         tx, ty, th, trx, try_ = n["tip"]
         h = h + th * _gauss(x, y, tx, ty, trx, try_)
         alx, aly, alh, alrx, alry = n["ala"]
@@ -171,6 +174,10 @@ class HeadShape:
         h = h + alh * ala
         ring = _gauss(ax, y, alx + 0.15, aly + 0.05, alrx * 1.5, alry * 1.45) - ala
         h = h - n["ala_groove"] * np.maximum(ring, 0) * (y > aly - 0.6)
+        # the nostrils: dents in the underside of the nose, either side of the columella; the
+        # rays from the head centre meet the underside going down and forwards, once
+        nx_, ny_, nd_, nrx_, nry_ = n["nostril"]
+        h = h - nd_ * _gauss(ax, y, nx_, ny_, nrx_, nry_)
 
         # brows and forehead
         b = P["brow"]
