@@ -9,6 +9,9 @@ puppeteer/face/wrinkles.py).
 
 The inside of the head, seen through the mouth and eye openings, must show as a dark mouth
 interior and never as the background; back faces are painted that way (``gl_FrontFacing``).
+Seen through an eye opening the inside is painted pink instead (``eye_centres``): the eye opening is
+longer than the eyeball is wide, and at the inner canthus, where a real eye has the caruncle,
+the inside showed as a dark wedge past the eyeball, most of all from three-quarter views.
 Drawing every back face costs as much as drawing the skin again, and a closed head shows them
 only through its openings, so ``draw`` makes two passes: the front faces everywhere, then the
 back faces, with the cheap interior program, inside the screen rectangles of the openings
@@ -36,10 +39,23 @@ FLUSH = (0.78, 0.50, 0.46)      # the redder tone of cheeks, nose and ears (comp
 LIP = (0.72, 0.42, 0.42)
 BROW = (0.30, 0.22, 0.17)
 INTERIOR = (0.20, 0.07, 0.06)
+CARUNCLE = (0.74, 0.44, 0.43)   # the pink of the inner canthus and the conjunctiva
 WRAP = (0.32, 0.14, 0.09)       # red light wraps furthest into the shadow
 ROUGHNESS = 0.5                 # GGX roughness: a broad, soft sheen
 SPECULAR = 1.0                  # specular strength (skin's F0 0.028 is in the shader)
 RIM = 0.35
+
+
+def eye_centres(landmarks: dict) -> tuple[tuple[float, float, float], ...]:
+    """The two eye centres for interior.frag, or points far away for a mesh without eyes.
+
+    Where the inside of the head is seen along a ray passing near an eye centre, it is seen
+    through that eye's opening, and interior.frag paints it the pink of the caruncle and the
+    conjunctiva rather than the mouth's dark interior.
+    """
+    far = (0.0, 0.0, 1.0e6)
+    return tuple(tuple(float(c) for c in landmarks[f"eye_{side}_center"]) if f"eye_{side}_center" in landmarks
+                 else far for side in ("right", "left"))
 
 
 class FaceRenderer:
@@ -67,7 +83,9 @@ class FaceRenderer:
         self.interior_vao = ctx.vertex_array(
             self.interior, [(self.vbo, "3f 3f 4x", "in_position", "in_normal")],
             index_buffer=self.ibo, index_element_size=4)
-        set_uniforms(self.interior, u_interior=srgb_to_linear(INTERIOR))
+        right, left = eye_centres(mesh.landmarks)
+        set_uniforms(self.interior, u_interior=srgb_to_linear(INTERIOR), u_caruncle=srgb_to_linear(CARUNCLE),
+                     u_eye_right=right, u_eye_left=left)
         set_uniforms(self.program,
                      u_skin=srgb_to_linear(SKIN), u_flush=srgb_to_linear(FLUSH),
                      u_lip=srgb_to_linear(LIP),

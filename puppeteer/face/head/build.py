@@ -208,8 +208,29 @@ def _candidates(shape: HeadShape, params: dict, oversample: float = 5.0):
     return dirs, shape.cast(dirs)
 
 
+# Seeds of the Poisson-disc order tried in turn (see build_base).
+SEEDS = tuple(20030101 + 7919 * k for k in range(8))
+
+
 def build_base(params: dict) -> dict:
-    """Vertices (rest positions), triangles and per-vertex labels at level of detail 0."""
+    """Vertices (rest positions), triangles and per-vertex labels at level of detail 0.
+
+    The head is star-shaped, so every triangle faces away from its centre; where the samples
+    fall badly beside a loop (the stitched strips, see _stitch) a fold can remain that neither
+    the flips nor the relaxation mend, and which samples do so changes with every change to
+    the proportions or the densities. The samples are then drawn again in another order (the
+    next of ``SEEDS``): the first clean triangulation is the head, the same one every time.
+    """
+    for seed in SEEDS:
+        base = _build_base(params, seed)
+        if np.all(_facing(base["vertices"], base["triangles"], base["shape"].centre) > 0):
+            return base
+    raise RuntimeError(f"every sample order ({len(SEEDS)} tried) leaves a folded triangle; "
+                       "change the densities in configs/face/head.toml")
+
+
+def _build_base(params: dict, seed: int) -> dict:
+    """One attempt of build_base with the Poisson-disc order ``seed``."""
     shape = HeadShape(params)
     eye = shape.eyes[0]
     el = L.eye_loops(eye, params["eye_loops"]["offsets"], params["eye_loops"]["counts"])
@@ -229,7 +250,7 @@ def build_base(params: dict) -> dict:
     row_margin = margin_e + 0.5 * params["forehead_rows"]["spacing"]
     keep_out |= front & R.row_band(cxy, params, shape.brow_y, row_margin)
     keep_out |= _ear_band(cand_pts, params["ears"], 0.5 * spc)
-    chosen = poisson_half(cand_pts, cand, spc, keep_out)
+    chosen = poisson_half(cand_pts, cand, spc, keep_out, seed)
 
     # right half: free samples and forehead rows + right eye loops + right half of the mouth loops
     free_dirs = np.vstack([cand[chosen], _lift(shape, R.row_points(params, shape.brow_y)),

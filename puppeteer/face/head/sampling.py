@@ -66,15 +66,15 @@ def spacing(points: np.ndarray, params: dict) -> np.ndarray:
 
 
 def poisson_half(points: np.ndarray, dirs: np.ndarray, radius: np.ndarray,
-                 keep_out: np.ndarray) -> np.ndarray:
+                 keep_out: np.ndarray, seed: int = 20030101) -> np.ndarray:
     """Greedy Poisson-disc selection among candidate surface points on the right half (x < 0).
 
     A candidate is taken unless an earlier taken point, or the mirror image of one, lies closer
     than the candidate's spacing. Candidates in ``keep_out`` (feature loops own that area) and
     within half a spacing of the midline are never taken. Order is fixed (by candidate index
-    through a seeded permutation), so the result is deterministic.
+    through a permutation seeded by ``seed``), so the result is deterministic.
     """
-    rng = np.random.default_rng(20030101)
+    rng = np.random.default_rng(seed)
     order = rng.permutation(len(points))
     tree = cKDTree(points)
     alive = ~keep_out & (points[:, 0] < -0.5 * radius)
