@@ -84,3 +84,37 @@ def test_irises_follow_the_gaze_on_the_default_head(gl_ctx, head):
             return np.array([cols[dark].mean(), rows[dark].mean()])
         left, right = dark_centroid((1.0, 0.0)), dark_centroid((-1.0, 0.0))
     assert left[0] - right[0] > 2.0                              # towards +x, image right
+
+
+
+def test_the_inner_canthi_show_the_caruncle_not_a_dark_gap(gl_ctx, head):
+    """Past the eyeball's nasal edge the opening shows the inside of the head: pink there (the
+    caruncle), while the inside seen through the mouth keeps its dark shade.
+
+    Rendered twice, the second time with the caruncle's colour set to the mouth interior's:
+    the pixels that differ are where the inside shows through an eye opening.
+    """
+    from puppeteer.render.face_renderer import INTERIOR
+    from puppeteer.render.lights import srgb_to_linear
+    from puppeteer.render.programs import set_uniforms
+
+    size = (600, 600)
+    with OffscreenRenderer(head, size, ctx=gl_ctx) as r:
+        camera = r.camera("three-quarter")
+        pink = np.asarray(r.render(view=camera), dtype=int)
+        set_uniforms(r.scene.face.interior, u_caruncle=srgb_to_linear(INTERIOR))
+        dark = np.asarray(r.render(view=camera), dtype=int)
+    changed = np.abs(pink - dark).max(axis=2) > 30
+    rows, cols = np.nonzero(changed)
+    points = np.column_stack([cols, rows])
+    lm = head.landmarks
+    for side in ("right", "left"):
+        inner = to_image_xy(camera, [lm[f"eye_{side}_inner"]], size)[0]
+        near = np.linalg.norm(points - inner, axis=1) < 40
+        assert near.sum() > 10, side                       # the inside shows at each inner canthus
+        px = pink[rows[near], cols[near]]
+        pinkish = (px.max(axis=1) > 110) & (px[:, 0] > px[:, 2] + 30)
+        assert pinkish.mean() > 0.9, side                               # pink (edges blend)
+        assert np.median(dark[rows[near], cols[near]].max(axis=1)) < 90     # where it was dark
+    mouth = to_image_xy(camera, [lm["upper_lip_inner"]], size)[0]
+    assert not np.any(np.linalg.norm(points - mouth, axis=1) < 60)   # the mouth stays dark

@@ -148,9 +148,11 @@ def _relax_folds(shape: HeadShape, verts: np.ndarray, dirs: np.ndarray, tri: np.
     What ``flips.unfold`` leaves: a sample with three triangles round it that lies outside the
     triangle of its neighbours (seen from the centre), so one of the three faces inwards and no
     flip can mend it. Its ray is turned to the mean of its neighbours' rays and cast again; the
-    move is kept when every triangle round it then faces outwards. Mirror images of a fold are
-    mended alike, so the mesh stays symmetric.
+    move is kept when every triangle round it then faces outwards. The sample's mirror image
+    (the vertices are mirrored halves, k and k + n/2) moves with it, to the mirrored place, so
+    the mesh stays symmetric even where only one side had folded.
     """
+    half = len(verts) // 2
     for _ in range(passes):
         bad = np.flatnonzero(_facing(verts, tri, shape.centre) <= 0)
         if len(bad) == 0:
@@ -158,13 +160,16 @@ def _relax_folds(shape: HeadShape, verts: np.ndarray, dirs: np.ndarray, tri: np.
         for v in np.unique(tri[bad].ravel()):
             if not movable[v]:
                 continue
-            around = np.flatnonzero((tri == v).any(axis=1))
-            ring = np.setdiff1d(np.unique(tri[around].ravel()), [v])
+            m = v + half if v < half else v - half
+            around = np.flatnonzero((tri == v).any(axis=1) | (tri == m).any(axis=1))
+            ring = np.setdiff1d(np.unique(tri[(tri == v).any(axis=1)].ravel()), [v])
             d = _unit(dirs[ring].mean(axis=0))
-            old_p, old_d = verts[v].copy(), dirs[v].copy()
-            verts[v], dirs[v] = shape.cast(d[None])[0], d
+            old = verts[[v, m]].copy(), dirs[[v, m]].copy()
+            p = shape.cast(d[None])[0]
+            verts[v], dirs[v] = p, d
+            verts[m], dirs[m] = p * MIRROR, d * MIRROR
             if np.any(_facing(verts, tri[around], shape.centre) <= 0):
-                verts[v], dirs[v] = old_p, old_d
+                verts[[v, m]], dirs[[v, m]] = old
 
 
 def _triangulate(dirs: np.ndarray) -> np.ndarray:
