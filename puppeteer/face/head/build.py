@@ -225,17 +225,20 @@ def build_base(params: dict) -> dict:
     the flips nor the relaxation mend, and which samples do so changes with every change to
     the proportions or the densities. The samples are then drawn again in another order (the
     next of ``SEEDS``): the first clean triangulation is the head, the same one every time.
+    Only when no order gives one are folds relaxed by moving a sample (_relax_folds): a moved
+    sample once sat where the imported-mesh path (anymesh) deformed it 0.2 mm differently.
     """
-    for seed in SEEDS:
-        base = _build_base(params, seed)
-        if np.all(_facing(base["vertices"], base["triangles"], base["shape"].centre) > 0):
-            return base
+    for relax in (False, True):         # a moved sample is the last resort (see _relax_folds)
+        for seed in SEEDS:
+            base = _build_base(params, seed, relax)
+            if np.all(_facing(base["vertices"], base["triangles"], base["shape"].centre) > 0):
+                return base
     raise RuntimeError(f"every sample order ({len(SEEDS)} tried) leaves a folded triangle; "
                        "change the densities in configs/face/head.toml")
 
 
-def _build_base(params: dict, seed: int) -> dict:
-    """One attempt of build_base with the Poisson-disc order ``seed``."""
+def _build_base(params: dict, seed: int, relax: bool) -> dict:
+    """One attempt of build_base with the Poisson-disc order ``seed``, folds relaxed or not."""
     shape = HeadShape(params)
     eye = shape.eyes[0]
     el = L.eye_loops(eye, params["eye_loops"]["offsets"], params["eye_loops"]["counts"])
@@ -304,7 +307,8 @@ def _build_base(params: dict, seed: int) -> dict:
                                   (is_lens, ml.hole)])
     tri = delaunay_flips(verts, tri, keep=labels["kind"] > 0)
     tri = unfold(verts, tri, shape.centre, keep=labels["kind"] > 0)
-    _relax_folds(shape, verts, dirs, tri, labels["kind"] == 0)
+    if relax:
+        _relax_folds(shape, verts, dirs, tri, labels["kind"] == 0)
     return {"shape": shape, "vertices": verts, "dirs": dirs, "triangles": tri, "labels": labels,
             "eye_holes": (hole_r, hole_l), "lens": ml.hole}
 
