@@ -1,6 +1,6 @@
 #version 330 core
 // Skin, per pixel: the per-vertex linear radiance, tone-mapped and encoded to sRGB at the end.
-// Back faces (the inside of the head) take the mouth-interior shade, so the program is also
+// Back faces (the inside of the head) take the inside's shade (inside.glsl), so the program is also
 // correct drawn with culling off; FaceRenderer draws them with interior.frag instead, only
 // where an opening shows them.
 // Wrinkles' inner feet (v_facet > 0, paper 4's shading fix): the crease between two bumps would
@@ -10,6 +10,7 @@
 
 #include "common.glsl"
 #include "skin_light.glsl"
+#include "inside.glsl"
 
 in vec4 v_shade;
 in vec3 v_brow_shade;
@@ -17,8 +18,6 @@ in vec2 v_brow;
 in float v_facet;
 in vec3 v_position;
 in vec4 v_tint;
-
-uniform vec3 u_interior;    // linear colour of the mouth interior
 
 out vec4 f_colour;
 
@@ -42,6 +41,6 @@ void main() {
     float hairs = 0.85 + 0.15 * sin(gl_FragCoord.x * 2.3 + 7.0 * v_brow.x + 3.0 * sin(gl_FragCoord.y * 0.9));
     float brow = (1.0 - smoothstep(0.4, 1.0, length(v_brow))) * hairs;
     vec3 c = gl_FrontFacing ? tone_map(mix(skin, brow_shade, brow))
-                            : u_interior * (0.5 + 0.5 * v_shade.a);
+                            : inside_colour(v_position, v_shade.a);
     f_colour = vec4(encode_srgb(c), 1.0);
 }

@@ -90,6 +90,7 @@ class FaceRenderer:
                      u_skin=srgb_to_linear(SKIN), u_flush=srgb_to_linear(FLUSH),
                      u_lip=srgb_to_linear(LIP),
                      u_brow=srgb_to_linear(BROW), u_interior=srgb_to_linear(INTERIOR),
+                     u_caruncle=srgb_to_linear(CARUNCLE), u_eye_right=right, u_eye_left=left,
                      u_wrap=WRAP, u_roughness=ROUGHNESS, u_specular=SPECULAR, u_rim=RIM)
         self.vertices = np.asarray(mesh.vertices, dtype=np.float64)
         self.lo = self.hi = None
