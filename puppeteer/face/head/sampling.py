@@ -15,6 +15,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import cKDTree
 
+from puppeteer.face.head.ears import ear_coordinates, outline
+
 
 def fibonacci_sphere(n: int) -> np.ndarray:
     """(n, 3) nearly uniform unit directions (a Fibonacci lattice): deterministic, no RNG."""
@@ -55,24 +57,24 @@ def spacing(points: np.ndarray, params: dict) -> np.ndarray:
     w_mouth = _smooth((2.4 - np.sqrt((ax / (m["half_width"] + 0.6)) ** 2 + ((y - m["centre_y"]) / 1.0) ** 2) * 1.6) / 0.8)
     w = np.maximum.reduce([w_eye, w_nose, w_mouth]) * front
     s = s * (1 - w) + d["features"] * w
-    # ears
+    # ears: fine enough for the rim and the bowl to show (ears.py)
     er = params["ears"]
-    w_ear = _smooth((2.5 - np.sqrt(((y - er["centre"][1]) / 1.3) ** 2 + ((z - er["centre"][2]) / 0.9) ** 2)) / 1.0) \
-        * _smooth((ax - 5.8) / 0.6)
-    s = s * (1 - w_ear) + 0.55 * w_ear
+    _, u, v = ear_coordinates(points, er)
+    w_ear = _smooth((1.0 - outline(u, v, er)) / 0.7) * _smooth((ax - 5.8) / 0.6)
+    s = s * (1 - w_ear) + d["ears"] * w_ear
     return s
 
 
 def poisson_half(points: np.ndarray, dirs: np.ndarray, radius: np.ndarray,
-                 keep_out: np.ndarray) -> np.ndarray:
+                 keep_out: np.ndarray, seed: int = 20030101) -> np.ndarray:
     """Greedy Poisson-disc selection among candidate surface points on the right half (x < 0).
 
     A candidate is taken unless an earlier taken point, or the mirror image of one, lies closer
     than the candidate's spacing. Candidates in ``keep_out`` (feature loops own that area) and
     within half a spacing of the midline are never taken. Order is fixed (by candidate index
-    through a seeded permutation), so the result is deterministic.
+    through a permutation seeded by ``seed``), so the result is deterministic.
     """
-    rng = np.random.default_rng(20030101)
+    rng = np.random.default_rng(seed)
     order = rng.permutation(len(points))
     tree = cKDTree(points)
     alive = ~keep_out & (points[:, 0] < -0.5 * radius)
