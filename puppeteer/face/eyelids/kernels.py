@@ -11,6 +11,8 @@ Three kernels, each over its own set of vertices in (3, n) layout (coordinates g
 Each is a fixed short sequence of numpy operations writing into buffers allocated here (no
 Python loop over vertices); the stage holds a lock around them, so concurrent solves of one rig
 stay correct.
+Gathers into those buffers use ``take(..., mode="wrap")``: the default mode copies ``out``
+first (the indices are valid by construction, so the values are the same).
 """
 
 from __future__ import annotations
@@ -69,10 +71,10 @@ class LidPose:
             np.copyto(out, self.rest)
         else:
             phi, rho = self._b
-            turns.take(self.slot, out=phi)
+            turns.take(self.slot, out=phi, mode="wrap")
             phi *= self.turn
             phi += self.phi0
-            closes.take(self.eye, out=rho)
+            closes.take(self.eye, out=rho, mode="wrap")
             rho *= self.lift
             rho += self.rho0
             out[0] = self.rest[0]
@@ -81,7 +83,7 @@ class LidPose:
             out[1:] *= rho
             out[1:] += self.centre_yz
         if any(squeezes.tolist()):
-            squeezes.take(self.eye, out=self._b[0])
+            squeezes.take(self.eye, out=self._b[0], mode="wrap")
             np.multiply(self.field, self._b[0], out=self._f)
             out += self._f
         return out
@@ -124,6 +126,22 @@ class SqueezeZone:
         n = len(self.vertices)
         self._m = np.empty((3, n))
         self._b = [np.empty(n) for _ in range(3)]
+        # the vertices come eye by eye (right, then left): per-eye increments are then two scalar
+        # products (one when both eyes move alike) instead of a gather and a product
+        self._split = int(np.searchsorted(self.eye, 1)) if np.all(np.diff(self.eye) >= 0) \
+            and set(self.eye.tolist()) <= {0, 1} else None
+
+    def _per_eye(self, values: np.ndarray, amounts: np.ndarray, out: np.ndarray) -> np.ndarray:
+        """``out`` = ``values`` (..., n) times each vertex's eye's increment of ``amounts`` (2,)."""
+        split = self._split
+        if split is None:
+            return np.multiply(values, amounts.take(self.eye), out=out)
+        right, left = amounts.tolist()
+        if right == left:
+            return np.multiply(values, right, out=out)
+        np.multiply(values[..., :split], right, out=out[..., :split])
+        np.multiply(values[..., split:], left, out=out[..., split:])
+        return out
 
     def rest(self, points: np.ndarray) -> None:
         """Keep the motion per unit of squeeze at ``points`` (3N,), the rest positions: a step
@@ -139,11 +157,10 @@ class SqueezeZone:
         vertices, the only ones the motion depends on; otherwise the full evaluation)."""
         if not len(self.vertices):
             return
-        if not np.array_equal(points.take(self.flat), self._rest_xyz):
+        if not (points.take(self.flat, mode="wrap") == self._rest_xyz).all():
             self(points, amounts, flat)
             return
-        np.multiply(self._rest_field, amounts.take(self.eye), out=self._scaled)
-        flat[self.flat] += self._scaled
+        flat[self.flat] += self._per_eye(self._rest_field, amounts, self._scaled)
 
     def __call__(self, points: np.ndarray, amounts: np.ndarray, flat: np.ndarray) -> None:
         """Add to ``flat`` the sphincter motion at ``points`` for increments ``amounts`` (2,) per eye."""
@@ -151,7 +168,7 @@ class SqueezeZone:
             return
         m = self._m
         d = m[:2]
-        points.take(self.flat[:2], out=d)
+        points.take(self.flat[:2], out=d, mode="wrap")
         d -= self.centre
         dx, dy = d
         r, f, c = self._b
@@ -171,7 +188,7 @@ class SqueezeZone:
         np.multiply(f, f, out=c)
         f -= c
         f *= f
-        f *= amounts.take(self.eye, out=c)                          # c f / 16
+        self._per_eye(f, amounts, f)                                # c f / 16
         r += 1e-12
         f /= r
         m[2] *= f                                                   # c f dy / (vertical r) / 16
@@ -199,8 +216,8 @@ class EyeballGuard:
         """Add to ``flat`` the radial push that keeps points + flat at least ``radius`` out."""
         if not len(self.vertices):
             return
-        ahead = points.take(self.flat, out=self._p)
-        ahead += flat.take(self.flat, out=self._d)
+        ahead = points.take(self.flat, out=self._p, mode="wrap")
+        ahead += flat.take(self.flat, out=self._d, mode="wrap")
         ahead -= self.centres
         r2 = np.multiply(ahead[0], ahead[0], out=self._r2)       # three products beat einsum here
         r2 += ahead[1] * ahead[1]
