@@ -3,6 +3,7 @@ fillable take disk, and the accounting and fault hooks it added to the adapters.
 
 from __future__ import annotations
 
+import os
 import time
 from collections import Counter
 from types import SimpleNamespace
@@ -172,3 +173,46 @@ def test_junk_and_sysex_floods_are_said_on_screen_at_most_once_a_second():
     assert "SysEx" not in messages.get("junk:sim:x").text
     devices.check(now=11.1)
     assert messages.get("junk:sim:x").text == "box: 40 SysEx messages ignored"
+
+
+TMPFS_PROBE = """
+import errno, os, sys
+from pathlib import Path
+from puppeteer.soak.disk import TmpfsDisk, private_mounts
+assert private_mounts()
+disk = TmpfsDisk(Path(sys.argv[1]), size=1 << 20)
+take = open(disk.folder / "take.jsonl", "wb", buffering=0)
+take.write(b"x" * 50000)
+disk.fill()
+try:
+    for _ in range(30):      # a short write may first fill the last free page
+        take.write(b"y" * 100000)
+    print("wrote while full")
+except OSError as e:
+    print("full:", errno.errorcode[e.errno])
+disk.free()
+take.write(b"z" * 100000)
+take.close()
+print("size", os.path.getsize(disk.folder / "take.jsonl"))
+disk.close()
+print("mounted after close", os.path.ismount(disk.folder))
+"""
+
+
+@pytest.mark.skipif(os.geteuid() != 0, reason="mounting a tmpfs needs root (the CI container is root)")
+def test_the_tmpfs_take_disk_fills_with_the_kernels_enospc_and_frees_again(tmp_path):
+    # mount(2) through ctypes, in a process of its own: the mount namespace is unshared before any
+    # thread starts, and the mounts vanish with the process
+    import subprocess
+    import sys
+    from pathlib import Path
+    root = Path(__file__).resolve().parents[1]
+    env = dict(os.environ, PYTHONPATH=str(root))
+    done = subprocess.run([sys.executable, "-c", TMPFS_PROBE, str(tmp_path / "disk")], env=env,
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    assert lines[0] == "full: ENOSPC"
+    assert int(lines[1].split()[1]) >= 150000    # what was written before the fault and after it
+    assert lines[2] == "mounted after close False"
+    assert not (tmp_path / "disk" / "take.jsonl").exists()   # it lived on the tmpfs only

@@ -11,6 +11,11 @@ Two kinds, chosen by ``take_disk(folder, kind)``:
   raises ``OSError(ENOSPC)`` while the disk is "full" (the fault hook the writer was built with:
   ``TakeWriter(opener=...)``). Used where mounting is not allowed.
 
+Mounting calls ``mount(2)`` through ctypes rather than running the ``mount`` program: forking
+and running a program from the soak's 250 MB process at real-time priority stalled the render
+thread for 70-120 ms at the disk-full fault; the system call takes microseconds and releases the
+interpreter lock while it runs.
+
 ``RLIMIT_FSIZE`` is not used: it is process-wide, so it would cut every file the soak writes,
 not just the take, and it raises SIGXFSZ.
 """
@@ -20,11 +25,14 @@ from __future__ import annotations
 import ctypes
 import errno
 import os
-import subprocess
 import threading
 from pathlib import Path
 
 CLONE_NEWNS = 0x00020000
+MS_REMOUNT = 32                 # <sys/mount.h>
+MS_REC = 16384
+MS_PRIVATE = 1 << 18
+MNT_DETACH = 2
 TMPFS_SIZE = 1 << 30            # bytes; a 10-minute take is about 150 MB
 
 
@@ -37,8 +45,15 @@ def private_mounts() -> bool:
     libc = ctypes.CDLL(None, use_errno=True)
     if libc.unshare(CLONE_NEWNS) != 0:
         return False
-    result = subprocess.run(["mount", "--make-rprivate", "/"], capture_output=True)
-    return result.returncode == 0
+    return libc.mount(None, b"/", None, MS_REC | MS_PRIVATE, None) == 0
+
+
+def _mount(target: Path, options: str, flags: int = 0) -> None:
+    """``mount -t tmpfs -o OPTIONS tmpfs TARGET`` as one system call (see the module's docstring)."""
+    libc = ctypes.CDLL(None, use_errno=True)
+    if libc.mount(b"tmpfs", os.fsencode(target), b"tmpfs", flags, options.encode()) != 0:
+        code = ctypes.get_errno()
+        raise OSError(code, f"mount failed: {os.strerror(code)}")
 
 
 class TmpfsDisk:
@@ -55,10 +70,7 @@ class TmpfsDisk:
         self.mounted = True
 
     def _mount(self, options: str, remount: bool = False) -> None:
-        args = ["mount", "-t", "tmpfs", "-o", ("remount," if remount else "") + options, "tmpfs", str(self.folder)]
-        result = subprocess.run(args, capture_output=True, text=True)
-        if result.returncode != 0:
-            raise OSError(f"mount failed: {result.stderr.strip() or result.returncode}")
+        _mount(self.folder, options, MS_REMOUNT if remount else 0)
 
     def used(self) -> int:
         st = os.statvfs(self.folder)
@@ -84,7 +96,7 @@ class TmpfsDisk:
 
     def close(self) -> None:
         if self.mounted:
-            subprocess.run(["umount", "-l", str(self.folder)], capture_output=True)
+            ctypes.CDLL(None, use_errno=True).umount2(os.fsencode(self.folder), MNT_DETACH)
             self.mounted = False
 
 
