@@ -21,13 +21,13 @@ from puppeteer.inputs.events import EventQueue
 from puppeteer.inputs.midi import simbackend
 from puppeteer.inputs.midi.backend import SIM
 from puppeteer.inputs.midi.simulate import Player
-from puppeteer.inputs.midi.source import MidiSource
+from puppeteer.inputs.midi.simsource import PlayedMidiSource
 from puppeteer.takes.midifile import midi_steps, tracks
 
 FORM = "midifile:PATH[?port=NAME&speed=1&loop=0]"
 
 
-class MidiFileSource(MidiSource):
+class MidiFileSource(PlayedMidiSource):
     """Plays ``path`` through a simulated port into the real MIDI adapter."""
 
     def __init__(self, queue: EventQueue, path: Path | str, port: str | None = None, speed: float = 1.0,
@@ -56,16 +56,6 @@ class MidiFileSource(MidiSource):
         """An Event set when the whole file has been sent (never, when looping)."""
         return self.player.done
 
-    def start(self) -> "MidiFileSource":
-        super().start()
-        if not self.player._thread.is_alive() and not self.player.done.is_set():
-            self.player.start()
-        return self
-
-    def stop(self, timeout: float = 1.0) -> None:
-        self.player.stop()
-        super().stop(timeout)
-        self.device.unplug()
 
 
 def open_midifile(spec: str, queue: EventQueue) -> MidiFileSource:

@@ -27,7 +27,27 @@ def sim_port_name(profile: Profile) -> str:
         n += 1
 
 
-class SimulatedMidiSource(MidiSource):
+class PlayedMidiSource(MidiSource):
+    """A MidiSource reading a simulated device that a Player thread drives (``self.device``,
+    ``self.player``, set by the subclass): the player starts after the adapter, so nothing is sent
+    before a port can be open, and stops before it; the device is unplugged last."""
+
+    device: simbackend.SimDevice
+    player: Player
+
+    def start(self) -> "PlayedMidiSource":
+        super().start()
+        if not self.player._thread.is_alive() and not self.player.done.is_set():
+            self.player.start()
+        return self
+
+    def stop(self, timeout: float = 1.0) -> None:
+        self.player.stop()
+        super().stop(timeout)
+        self.device.unplug()
+
+
+class SimulatedMidiSource(PlayedMidiSource):
     def __init__(self, queue: EventQueue, profile: Profile, steps: list[Step] | object,
                  feedback: bool = True, speed: float = 1.0, tick: float = 0.0) -> None:
         port = sim_port_name(profile)
@@ -38,13 +58,3 @@ class SimulatedMidiSource(MidiSource):
         self.player = Player(self.device, steps, ready=lambda: self.status == "connected", speed=speed,
                              tick=tick)
 
-    def start(self) -> "SimulatedMidiSource":
-        super().start()
-        if not self.player._thread.is_alive() and not self.player.done.is_set():
-            self.player.start()
-        return self
-
-    def stop(self, timeout: float = 1.0) -> None:
-        self.player.stop()
-        super().stop(timeout)
-        self.device.unplug()
