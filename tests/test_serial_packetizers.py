@@ -149,3 +149,23 @@ def test_fuzz_good_frames_between_garbage_are_recovered(frames, junk, split):
 def test_table_crc_equals_the_bitwise_crc_the_sketch_computes(data):
     from puppeteer.inputs.serial.framed import _crc8_bitwise
     assert crc8(data) == _crc8_bitwise(data)
+
+
+
+def test_every_protocol_says_how_many_bytes_wait_for_the_rest_of_their_frame():
+    # what an unplug loses: the soak's serial ledger checks it against what a pty can hold
+    from puppeteer.inputs.serial.firmata import ANALOG
+    framed, deej, firmata = FramedPacketizer(2), DeejLines(2), FirmataPacketizer(2)
+    frame = encode([512, 256])
+    assert framed.feed(frame[:-3]) == [] and framed.buffered == len(frame) - 3
+    assert len(framed.feed(frame[-3:])) == 1 and framed.buffered == 0
+    deej.feed(b"\n512|256\n1023|")
+    assert deej.buffered == len(b"1023|")
+    firmata.feed(bytes([ANALOG | 1, 0x10]))
+    assert firmata.buffered == 1
+    assert firmata.feed(bytes([0x03])) == [{1: (0x10 | 0x03 << 7) / 1023}] and firmata.buffered == 0
+    firmata.feed(bytes([ANALOG | 1, 0x10]))
+    for packetizer in (framed, deej, firmata):
+        packetizer.feed(b"\xa5")          # a sync byte or a stray byte, left pending or counted
+        packetizer.reset()
+        assert packetizer.buffered == 0

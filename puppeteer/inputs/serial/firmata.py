@@ -13,7 +13,7 @@ frames: dicts of {channel: value}.
 
 from __future__ import annotations
 
-from collections import Counter
+from puppeteer.inputs.serial.packetizer import Packetizer
 
 ANALOG = 0xE0
 REPORT_ANALOG = 0xC0
@@ -23,23 +23,26 @@ MAX_SYSEX = 1024
 _DATA_LENGTH = {0x90: 2, 0xC0: 1, 0xD0: 1, 0xF4: 2, 0xF5: 2, 0xF9: 2, 0xFF: 0}
 
 
-class FirmataPacketizer:
+class FirmataPacketizer(Packetizer):
     """Analog pin values from a Firmata byte stream; see the module docstring."""
 
     name = "firmata"
 
     def __init__(self, pins: int = 8, maximum: int = 1023) -> None:
         self.pins = pins
-        self.channels = pins
         self.maximum = maximum
-        self.bad: Counter[str] = Counter()
-        self.frames = 0
-        self.reset()
+        super().__init__(pins)
 
     def reset(self) -> None:
+        super().reset()
         self._status: int | None = None
         self._data: list[int] = []
         self._sysex = 0
+
+    @property
+    def buffered(self) -> int:
+        """Data bytes of the message being read (Firmata keeps them in ``_data``)."""
+        return len(self._data)
 
     def greeting(self) -> bytes:
         """Ask the board to start reporting our analog pins."""

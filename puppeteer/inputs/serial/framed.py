@@ -14,7 +14,7 @@ value 0, no reflection: "CRC-8/SMBUS") of every byte from ``N`` to the last valu
 
 from __future__ import annotations
 
-from collections import Counter
+from puppeteer.inputs.serial.packetizer import Packetizer
 
 SYNC = 0xA5
 MAX_CHANNELS = 32
@@ -53,7 +53,7 @@ def encode(values: list[int]) -> bytes:
     return bytes([SYNC]) + bytes(body) + bytes([crc8(body)])
 
 
-class FramedPacketizer:
+class FramedPacketizer(Packetizer):
     """Find frames in a byte stream; count and skip everything else.
 
     ``feed`` returns a list of frames, each a list of values normalised by ``maximum``. A frame
@@ -65,22 +65,8 @@ class FramedPacketizer:
     name = "framed"
 
     def __init__(self, channels: int | None = None, maximum: int = 1023) -> None:
-        self.channels = channels
         self.maximum = maximum
-        self.bad: Counter[str] = Counter()
-        self.frames = 0
-        self.reset()
-
-    def reset(self) -> None:
-        self._buffer = bytearray()
-
-    @property
-    def buffered(self) -> int:
-        """Bytes held waiting for the rest of their frame (lost if the port closes now)."""
-        return len(self._buffer)
-
-    def greeting(self) -> bytes:
-        return b""
+        super().__init__(channels)
 
     def feed(self, data: bytes) -> list[list[float]]:
         out: list[list[float]] = []

@@ -15,35 +15,23 @@ dropped as ``partial_line`` because the port may have been opened in its middle.
 from __future__ import annotations
 
 import math
-from collections import Counter
+
+from puppeteer.inputs.serial.packetizer import Packetizer
 
 MAX_LINE = 256  # bytes; a longer "line" is garbage (or the wrong baud rate)
 
 
-class LinePacketizer:
+class LinePacketizer(Packetizer):
     """Split bytes into lines and lines into frames; subclasses implement ``parse``."""
 
     def __init__(self, channels: int | None = None, max_line: int = MAX_LINE) -> None:
-        self.channels = channels
         self.max_line = max_line
-        self.bad: Counter[str] = Counter()
-        self.frames = 0
-        self.reset()
+        super().__init__(channels)
 
     def reset(self) -> None:
-        """Forget buffered bytes (after opening or reopening a port)."""
-        self._buffer = bytearray()
-        self._skip_first = True
+        super().reset()
+        self._skip_first = True      # the port may have been opened mid-line
         self._discarding = False
-
-    @property
-    def buffered(self) -> int:
-        """Bytes held waiting for the rest of their frame (lost if the port closes now)."""
-        return len(self._buffer)
-
-    def greeting(self) -> bytes:
-        """Bytes to send to the device after opening (none for line protocols)."""
-        return b""
 
     def feed(self, data: bytes) -> list[list[float]]:
         out: list[list[float]] = []
