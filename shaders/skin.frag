@@ -6,7 +6,11 @@
 // Wrinkles' inner feet (v_facet > 0, paper 4's shading fix): the crease between two bumps would
 // be averaged away by the vertex normals, so there the skin is lit again with the triangle's own
 // normal (from the screen derivatives of the position) and blended in by the interpolated facet
-// weight. Elsewhere, almost every pixel, this costs one comparison.
+// weight. That part is compiled only with WRINKLES defined: llvmpipe runs both sides of a
+// per-pixel branch on every pixel (the lanes of a SIMD batch are masked, not skipped), so the
+// relighting would cost every pixel of the face as much as the rest of the shader. FaceRenderer
+// draws the triangles with a wrinkle weight at a corner with the WRINKLES program and all the
+// others with the plain one; the pixels are the ones a single program gives.
 
 #include "common.glsl"
 #include "skin_light.glsl"
@@ -23,10 +27,11 @@ uniform vec3 u_interior;    // linear colour of the mouth interior
 out vec4 f_colour;
 
 void main() {
-    vec3 dx = dFdx(v_position);     // outside any branch: derivatives need uniform control flow
-    vec3 dy = dFdy(v_position);
     vec3 skin = v_shade.rgb;
     vec3 brow_shade = v_brow_shade;
+#ifdef WRINKLES
+    vec3 dx = dFdx(v_position);     // outside any branch: derivatives need uniform control flow
+    vec3 dy = dFdy(v_position);
     if (v_facet > 0.002 && gl_FrontFacing) {
         vec3 to_camera = u_camera_pos - v_position;
         vec3 own = normalize(cross(dx, dy));
@@ -37,6 +42,7 @@ void main() {
         skin = mix(skin, s, w);
         brow_shade = mix(brow_shade, b, w);
     }
+#endif
     // The brow band, per pixel from the interpolated brow coordinate: a soft edge, thinning
     // hairs towards it (a cheap stripe pattern across the band breaks up the flat colour).
     float hairs = 0.85 + 0.15 * sin(gl_FragCoord.x * 2.3 + 7.0 * v_brow.x + 3.0 * sin(gl_FragCoord.y * 0.9));

@@ -141,3 +141,25 @@ def test_update_checks_the_vertex_count(renderer, egg):
         renderer.scene.update(egg.vertices[:-1])
     renderer.scene.update(egg.vertices)
     assert isinstance(renderer.camera("side"), Camera)
+
+
+
+def test_wrinkle_triangles_get_their_own_program_and_the_same_pixels(gl_ctx, egg):
+    """Only triangles with a facet weight at a corner are drawn with the WRINKLES program, and the
+    picture is the one that program gives drawn over every triangle."""
+    facets = np.zeros(egg.n_vertices)
+    patch = (egg.vertices[:, 0] > 2.0) & (egg.vertices[:, 2] > 0) & (np.abs(egg.vertices[:, 1]) < 2.0)
+    facets[patch] = 1.0
+    with OffscreenRenderer(egg, SIZE, samples=0, ctx=gl_ctx) as r:
+        camera = r.camera("front")
+        plain = np.asarray(r.render(view=camera), dtype=int)
+        face = r.scene.face
+        assert face.n_plain == egg.n_triangles
+        split = np.asarray(r.render(facets=facets, view=camera), dtype=int)
+        wrinkled = egg.n_triangles - face.n_plain
+        assert wrinkled == int((facets[np.asarray(egg.triangles)] > 0).any(axis=1).sum())
+        assert 0 < wrinkled < egg.n_triangles
+        face.n_plain = 0                       # the same facets again: every triangle WRINKLES
+        reference = np.asarray(r.render(facets=facets, view=camera), dtype=int)
+    assert (np.abs(split - plain).max(axis=2) > 1).sum() > 50   # the patch is relit
+    assert np.array_equal(split, reference)

@@ -5,7 +5,12 @@ plus the flush of ``complexion.py``) are uploaded once; each frame ``update`` wr
 solver's vertices, normals and wrinkle facet weights into one dynamic float32 buffer,
 interleaved so the upload is a single write. The facet weight (0 almost everywhere) tells
 skin.frag to shade a wrinkle's inner foot with its triangle's own normal (paper 4,
-puppeteer/face/wrinkles.py).
+puppeteer/face/wrinkles.py). That relighting is a separate program (skin.frag with WRINKLES):
+llvmpipe pays for a per-pixel branch on every pixel whether taken or not, which made it a third
+of the cost of a frame. ``update`` orders the index buffer plain triangles first, then those with
+a facet weight at a corner (a few hundred of 5,288 while a wrinkle shows, rewritten only when that
+set changes), and ``draw`` gives each range its program: the same pixels, the branch paid only
+where it can be taken.
 
 The inside of the head, seen through the mouth and eye openings, must show as a dark mouth
 interior and never as the background; back faces are painted that way (``gl_FrontFacing``).
@@ -40,6 +45,9 @@ WRAP = (0.32, 0.14, 0.09)       # red light wraps furthest into the shadow
 ROUGHNESS = 0.5                 # GGX roughness: a broad, soft sheen
 SPECULAR = 1.0                  # specular strength (skin's F0 0.028 is in the shader)
 RIM = 0.35
+# skin.frag relights a pixel whose interpolated facet weight exceeds 0.002; a triangle whose
+# corners all stay below half that cannot have such a pixel (the interpolation is a convex mix).
+WRINKLE_CORNER = 0.001
 
 
 class FaceRenderer:
@@ -52,27 +60,38 @@ class FaceRenderer:
         self.triangles = np.asarray(mesh.triangles)
         self.loops = boundary_loops(self.triangles, self.n_vertices)
         self._incidence = None
-        self.program = load_program(ctx, "skin.vert", "skin.frag")
+        self.program = load_program(ctx, "skin.vert", "skin.frag", defines=("WRINKLES",))
+        self.plain = load_program(ctx, "skin.vert", "skin.frag")
         self._dynamic = np.zeros((self.n_vertices, 7), dtype=np.float32)
         self.vbo = ctx.buffer(reserve=self._dynamic.nbytes, dynamic=True)
         tint = np.asarray(mesh.tint, dtype=np.float32).reshape(self.n_vertices, 3)
         flush = flush_weights(mesh.vertices, mesh.landmarks)
         self.tint = ctx.buffer(np.ascontiguousarray(np.c_[tint, flush], dtype=np.float32).tobytes())
-        self.ibo = ctx.buffer(np.ascontiguousarray(self.triangles, dtype=np.int32).tobytes())
+        self.ibo = ctx.buffer(np.ascontiguousarray(self.triangles, dtype=np.int32).tobytes(), dynamic=True)
+        self._wrinkled = np.zeros(len(self.triangles), dtype=bool)   # triangles at the ibo's end
+        self.n_plain = len(self.triangles)
         self.vao = ctx.vertex_array(
             self.program,
             [(self.vbo, "3f 3f 1f", "in_position", "in_normal", "in_facet"), (self.tint, "4f", "in_tint")],
+            index_buffer=self.ibo, index_element_size=4)
+        # the plain program never reads the facet weight, so the compiler drops that attribute
+        facet = "1f" if "in_facet" in self.plain else "4x"
+        self.plain_vao = ctx.vertex_array(
+            self.plain,
+            [(self.vbo, f"3f 3f {facet}", "in_position", "in_normal", *(["in_facet"] if facet == "1f" else [])),
+             (self.tint, "4f", "in_tint")],
             index_buffer=self.ibo, index_element_size=4)
         self.interior = load_program(ctx, "interior.vert", "interior.frag")
         self.interior_vao = ctx.vertex_array(
             self.interior, [(self.vbo, "3f 3f 4x", "in_position", "in_normal")],
             index_buffer=self.ibo, index_element_size=4)
         set_uniforms(self.interior, u_interior=srgb_to_linear(INTERIOR))
-        set_uniforms(self.program,
-                     u_skin=srgb_to_linear(SKIN), u_flush=srgb_to_linear(FLUSH),
-                     u_lip=srgb_to_linear(LIP),
-                     u_brow=srgb_to_linear(BROW), u_interior=srgb_to_linear(INTERIOR),
-                     u_wrap=WRAP, u_roughness=ROUGHNESS, u_specular=SPECULAR, u_rim=RIM)
+        for program in (self.program, self.plain):
+            set_uniforms(program,
+                         u_skin=srgb_to_linear(SKIN), u_flush=srgb_to_linear(FLUSH),
+                         u_lip=srgb_to_linear(LIP),
+                         u_brow=srgb_to_linear(BROW), u_interior=srgb_to_linear(INTERIOR),
+                         u_wrap=WRAP, u_roughness=ROUGHNESS, u_specular=SPECULAR, u_rim=RIM)
         self.vertices = np.asarray(mesh.vertices, dtype=np.float64)
         self.lo = self.hi = None
         self.update(mesh.vertices, None)
@@ -90,8 +109,22 @@ class FaceRenderer:
         self._dynamic[:, 3:6] = normals
         self._dynamic[:, 6] = 0.0 if facets is None else facets
         self.vbo.write(self._dynamic)
+        self._order(facets)
         self.vertices = vertices
         self.lo, self.hi = vertices.min(axis=0), vertices.max(axis=0)
+
+    def _order(self, facets: np.ndarray | None) -> None:
+        """Index buffer: plain triangles first (their order kept), those with a wrinkle corner last."""
+        if facets is None:
+            wrinkled = np.zeros(len(self.triangles), dtype=bool)
+        else:
+            wrinkled = (np.asarray(facets)[self.triangles] > WRINKLE_CORNER).any(axis=1)
+        if np.array_equal(wrinkled, self._wrinkled):
+            return
+        self._wrinkled = wrinkled
+        self.n_plain = int(len(wrinkled) - wrinkled.sum())
+        ordered = np.concatenate([self.triangles[~wrinkled], self.triangles[wrinkled]])
+        self.ibo.write(np.ascontiguousarray(ordered, dtype=np.int32))
 
     def draw(self, camera: Camera, fbo: moderngl.Framebuffer) -> None:
         """Draw the skin into ``fbo``: front faces, then back faces where openings show them.
@@ -99,12 +132,17 @@ class FaceRenderer:
         Depth testing is on; the framebuffer's scissor box (if any) is kept and restored.
         """
         fbo.use()
-        set_uniforms(self.program, u_view_proj=gl(camera.view_projection()),
-                     **self.studio.uniforms(camera))
+        lights = dict(u_view_proj=gl(camera.view_projection()), **self.studio.uniforms(camera))
+        set_uniforms(self.plain, **lights)
         self.ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         self.ctx.front_face = "ccw"
         self.ctx.cull_face = "back"
-        self.vao.render(moderngl.TRIANGLES)
+        if self.n_plain:
+            self.plain_vao.render(moderngl.TRIANGLES, vertices=3 * self.n_plain)
+        wrinkled = len(self.triangles) - self.n_plain
+        if wrinkled:
+            set_uniforms(self.program, **lights)
+            self.vao.render(moderngl.TRIANGLES, vertices=3 * wrinkled, first=3 * self.n_plain)
         self.ctx.cull_face = "front"
         set_uniforms(self.interior, u_view_proj=gl(camera.view_projection()),
                      u_camera_pos=tuple(camera.position))
@@ -127,6 +165,6 @@ class FaceRenderer:
         return vertex_normals(np.asarray(vertices, np.float64), self.triangles, self._incidence)
 
     def release(self) -> None:
-        for obj in (self.vao, self.interior_vao, self.vbo, self.tint, self.ibo, self.program,
-                    self.interior):
+        for obj in (self.vao, self.plain_vao, self.interior_vao, self.vbo, self.tint, self.ibo,
+                    self.program, self.plain, self.interior):
             obj.release()

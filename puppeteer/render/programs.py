@@ -3,7 +3,9 @@
 Shaders live in files (``shaders/``) so they can be read and edited as GLSL; this module is the
 only place that turns them into programs. A line ``#include "name.glsl"`` is replaced by that
 file's text (once per program), which keeps shared code such as the sRGB encoding and the light
-rig in one place instead of copied into every shader.
+rig in one place instead of copied into every shader. ``defines`` adds ``#define NAME`` lines
+after the ``#version`` line, so one file can hold variants of a shader (``#ifdef NAME``), e.g. the
+skin with and without its per-pixel wrinkle shading.
 """
 
 from __future__ import annotations
@@ -31,9 +33,26 @@ def expand(filename: str, _seen: set[str] | None = None) -> str:
     return _INCLUDE.sub(include, resources.shader(filename))
 
 
-def load_program(ctx: moderngl.Context, vertex: str, fragment: str) -> moderngl.Program:
-    """Compile and link shaders/<vertex> and shaders/<fragment> into a program."""
-    return ctx.program(vertex_shader=expand(vertex), fragment_shader=expand(fragment))
+_VERSION = re.compile(r"^\s*#version[^\n]*\n", re.MULTILINE)
+
+
+def with_defines(source: str, defines: tuple[str, ...] = ()) -> str:
+    """``source`` with a ``#define NAME`` line per name right after its ``#version`` line."""
+    if not defines:
+        return source
+    lines = "".join(f"#define {name}\n" for name in defines)
+    match = _VERSION.search(source)
+    if match is None:
+        return lines + source
+    return source[:match.end()] + lines + source[match.end():]
+
+
+def load_program(ctx: moderngl.Context, vertex: str, fragment: str,
+                 defines: tuple[str, ...] = ()) -> moderngl.Program:
+    """Compile and link shaders/<vertex> and shaders/<fragment> into a program (with ``defines``
+    given to both stages)."""
+    return ctx.program(vertex_shader=with_defines(expand(vertex), defines),
+                       fragment_shader=with_defines(expand(fragment), defines))
 
 
 def set_uniforms(program: moderngl.Program, **values) -> None:
