@@ -23,23 +23,25 @@ def clip():
     return load_openface(OPENFACE)
 
 
-def hashes(take, start, end, fps=30, **options):
-    with TakeRenderer(SIZE, samples=4) as renderer:
+def hashes(take, start, end, fps=30, aa=None, **options):
+    with TakeRenderer(SIZE, aa=aa) as renderer:
         return [hashlib.sha256(raw).hexdigest()
                 for _, _, raw in renderer.frames(take, fps, start, end, raw=True, **options)]
 
 
-def test_rendering_a_take_twice_gives_identical_frames(clip):
-    first = hashes(clip, 7.0, 7.6)
-    second = hashes(clip, 7.0, 7.6)
+@pytest.mark.parametrize("aa", [None, "msaa4"])     # the export's default (fxaa), the window's
+def test_rendering_a_take_twice_gives_identical_frames(clip, aa):
+    first = hashes(clip, 7.0, 7.6, aa=aa)
+    second = hashes(clip, 7.0, 7.6, aa=aa)
     assert first == second
     assert len(set(first)) > len(first) // 2     # and the face does move from frame to frame
 
 
-def test_the_pipelined_render_and_reused_buffers_give_the_same_frames_as_one_at_a_time(clip):
-    one_at_a_time = hashes(clip, 7.0, 7.6, pipelined=False)
-    assert hashes(clip, 7.0, 7.6, pipelined=True, buffers=3) == one_at_a_time
-    with TakeRenderer(SIZE, samples=4) as renderer:
+@pytest.mark.parametrize("aa", [None, "msaa4"])
+def test_the_pipelined_render_and_reused_buffers_give_the_same_frames_as_one_at_a_time(clip, aa):
+    one_at_a_time = hashes(clip, 7.0, 7.6, aa=aa, pipelined=False)
+    assert hashes(clip, 7.0, 7.6, aa=aa, pipelined=True, buffers=3) == one_at_a_time
+    with TakeRenderer(SIZE, aa=aa) as renderer:
         singles = [hashlib.sha256(renderer.render_raw(state)).hexdigest()
                    for state in (renderer_state(clip, 7.0 + i / 30) for i in range(3))]
     assert singles == one_at_a_time[:3]

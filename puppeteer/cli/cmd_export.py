@@ -40,7 +40,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--midi", type=Path, metavar="OUT.mid", help="the take's control events as a MIDI file")
     parser.add_argument("--fps", type=float, default=30.0, help="frames per second of the video (default 30)")
     parser.add_argument("--size", default="1280x720", metavar="WxH", help="video size (default 1280x720)")
-    parser.add_argument("--samples", type=int, default=4, help="MSAA samples per pixel (default 4, 0 for none)")
+    parser.add_argument("--aa", default=None, metavar="MODE",
+                        help="antialiasing: fxaa (default: no MSAA, then FXAA; fastest with smooth edges), "
+                             "msaa4 (as the live window), msaa2, msaa2-fxaa, msaa8, none")
+    parser.add_argument("--samples", type=int, default=None,
+                        help="MSAA samples per pixel, the same as --aa msaaN (0 for none)")
     parser.add_argument("--preset", default="ultrafast", help="x264 speed preset: ultrafast (default, fastest), superfast, veryfast (smaller files), ...")
     parser.add_argument("--view", default="front", help="camera preset the head pose turns from (default front)")
     parser.add_argument("--start", type=float, default=0.0, metavar="S", help="export from S seconds")
@@ -128,6 +132,7 @@ def run(args: argparse.Namespace) -> int:
 def export_take(args: argparse.Namespace) -> None:
     from puppeteer.cli.cmd_play import load
     from puppeteer.render.offscreen import parse_size
+    from puppeteer.takes.render import choose_antialias
 
     if args.take is None:
         raise UserError("--video, --frames, --csv and --midi export a take: give TAKE (a take file or OpenFace CSV)")
@@ -139,6 +144,7 @@ def export_take(args: argparse.Namespace) -> None:
     if args.video is not None and args.video.suffix.lower() not in (".mp4", ".mkv", ".mov"):
         raise UserError(f"--video {str(args.video)!r} must name a .mp4, .mkv or .mov file")
     size = parse_size(args.size)
+    aa = choose_antialias(args.aa, args.samples).name
     take = load(args)
     print(f"{args.take}: {take.summary()}")
     for problem in take.problems:
@@ -153,9 +159,9 @@ def export_take(args: argparse.Namespace) -> None:
         print(f"wrote {args.midi} ({len(take.events)} events on {tracks} tracks)")
     if args.video is not None or args.frames is not None:
         from puppeteer.takes.export import export_take as render
-        result = render(take, args.video, args.frames, args.fps, size, args.samples, args.preset, args.view,
-                        args.start, args.end, progress=not args.quiet,
-                        rig=options.face_rig_from_args(args) if args.face else None)
+        result = render(take, args.video, args.frames, args.fps, size, preset=args.preset, view=args.view,
+                        start=args.start, end=args.end, progress=not args.quiet,
+                        rig=options.face_rig_from_args(args) if args.face else None, aa=aa)
         where = " and ".join(str(p) for p in (args.video, args.frames) if p is not None)
-        print(f"wrote {where} ({result.frames} frames at {args.fps:g} fps, {size[0]}x{size[1]}, "
+        print(f"wrote {where} ({result.frames} frames at {args.fps:g} fps, {size[0]}x{size[1]}, {aa}, "
               f"{result.seconds:.1f} s, {result.speed:.2f}x real time)")

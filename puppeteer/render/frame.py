@@ -16,6 +16,10 @@ frame, so a frame is composed instead:
 Blending the averaged samples over the backdrop gives the same pixel as resolving samples of
 face and backdrop together (both are the coverage-weighted mean), so silhouettes are
 antialiased against the real backdrop without drawing it into the multisampled buffer at all.
+
+Without multisampling the face is drawn straight over the copied backdrop inside the same
+rectangle. With ``fxaa`` the frame is composed that way into a texture and FXAA (``fxaa.py``)
+antialiases it into the destination: the export's default, half the CPU time of 4x MSAA.
 """
 
 from __future__ import annotations
@@ -28,6 +32,7 @@ import numpy as np
 from puppeteer.face.eyes import GazePose
 from puppeteer.render.camera import Camera, box_corners
 from puppeteer.render.context import OffscreenTarget, Rect
+from puppeteer.render.fxaa import Fxaa
 from puppeteer.render.programs import load_program, set_uniforms
 from puppeteer.render.scene import FaceScene
 
@@ -53,13 +58,25 @@ def screen_rect(camera: Camera, lo: np.ndarray, hi: np.ndarray, size: tuple[int,
     return (x0, y0, x1 - x0, y1 - y0)
 
 
+def clear_depth(fbo: moderngl.Framebuffer) -> None:
+    """Clear the depth of ``fbo`` inside its scissor box, keeping its colour (the backdrop)."""
+    mask = fbo.color_mask
+    fbo.color_mask = (False, False, False, False)
+    try:
+        fbo.clear(depth=1.0)
+    finally:
+        fbo.color_mask = mask
+
+
 class FrameRenderer:
     """Composes frames of a scene into a destination framebuffer of a fixed size."""
 
-    def __init__(self, ctx: moderngl.Context, size: tuple[int, int], samples: int = 4) -> None:
+    def __init__(self, ctx: moderngl.Context, size: tuple[int, int], samples: int = 4,
+                 fxaa: bool = False) -> None:
         self.ctx = ctx
         self.target = OffscreenTarget(ctx, size, samples, sampleable=True)
         self.size = self.target.size
+        self.fxaa = Fxaa(ctx, self.size) if fxaa else None
         self._backdrop: OffscreenTarget | None = None
         self._backdrop_of = None
         self._composite = load_program(ctx, "background.vert", "composite.frag")
@@ -81,15 +98,29 @@ class FrameRenderer:
         Returns the multisampled rectangle (None when the face is off screen).
         """
         dst = self.target.resolved if dst is None else dst
-        if not self.target.samples:
-            dst.use()
-            dst.clear(depth=1.0)
-            scene.draw(camera, dst, pose)
-            return (0, 0, *self.size)
+        if self.fxaa is None:
+            return self._compose(scene, camera, pose, dst)
+        rect = self._compose(scene, camera, pose, self.fxaa.source)
+        self.fxaa.apply(dst, rect)
+        return rect
+
+    def _compose(self, scene: FaceScene, camera: Camera, pose: GazePose | None,
+                 dst: moderngl.Framebuffer) -> Rect | None:
+        """The backdrop, and the face inside its rectangle (multisampled if the target is)."""
         rect = screen_rect(camera, *scene.bounds(), self.size)
         self.ctx.copy_framebuffer(dst, self._backdrop_for(scene))
         if rect is None:
             return None
+        if not self.target.samples:
+            dst.use()
+            old = dst.scissor
+            dst.scissor = rect
+            try:
+                clear_depth(dst)
+                scene.draw(camera, dst, pose, background=False)
+            finally:
+                dst.scissor = old
+            return rect
         fbo = self.target.fbo
         fbo.use()
         fbo.scissor = rect
@@ -123,6 +154,8 @@ class FrameRenderer:
 
     def release(self) -> None:
         self.target.release()
+        if self.fxaa is not None:
+            self.fxaa.release()
         if self._backdrop is not None:
             self._backdrop.release()
         for obj in (self._composite_vao, self._composite):

@@ -56,16 +56,18 @@ class OffscreenRenderer:
         samples: MSAA samples per pixel (4; 0 turns multisampling off).
         iris: iris colour name from configs/face/eyes.toml.
         ctx: an existing moderngl context to draw with; a headless EGL one is created if None.
+        fxaa: antialias each frame with FXAA after drawing it (``fxaa.py``; with samples 0 the
+            export's default).
     """
 
     def __init__(self, mesh: FaceMesh, size: tuple[int, int] = (800, 800), samples: int = 4,
-                 iris: str | None = None, ctx=None) -> None:
+                 iris: str | None = None, ctx=None, fxaa: bool = False) -> None:
         self._own_ctx = ctx is None
         self.ctx = headless_context() if ctx is None else ctx
         self.mesh = mesh
         self.size = (int(size[0]), int(size[1]))
         self.scene = FaceScene(self.ctx, mesh, iris=iris)
-        self.frames = FrameRenderer(self.ctx, self.size, samples)
+        self.frames = FrameRenderer(self.ctx, self.size, samples, fxaa=fxaa)
 
     def camera(self, view: str = "front") -> Camera:
         """The preset camera ``view`` (one of VIEWS) framing the rest head at this size."""

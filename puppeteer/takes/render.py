@@ -17,8 +17,10 @@ from typing import Iterator
 
 import numpy as np
 
+from puppeteer.errors import UserError
 from puppeteer.face.controls import FaceState
 from puppeteer.face.rig import default_rig
+from puppeteer.render.antialias import EXPORT_DEFAULT, Antialias, antialias, from_samples
 from puppeteer.render.camera import VIEWS
 from puppeteer.render.head_pose import head_camera, head_levels
 from puppeteer.takes.player import TakePlayer
@@ -42,6 +44,15 @@ def _gl_flush():
 _flush = _gl_flush()
 
 
+def choose_antialias(aa: str | None = None, samples: int | None = None) -> Antialias:
+    """The mode named ``aa``, or the MSAA mode of ``samples``, or the export's default (not both)."""
+    if aa is not None and samples is not None:
+        raise UserError(f"give --aa {aa} or --samples {samples}, not both (--samples N is --aa msaaN)")
+    if samples is not None:
+        return from_samples(samples)
+    return antialias(EXPORT_DEFAULT if aa is None else aa)
+
+
 def frame_count(duration: float, fps: float) -> int:
     """Frames of an export at ``fps`` covering 0..duration (both ends)."""
     return int(math.floor(duration * fps + 1e-9)) + 1
@@ -53,20 +64,23 @@ class TakeRenderer:
     Args:
         size: (width, height) in pixels.
         view: camera preset (VIEWS) the head pose turns from.
-        samples: MSAA samples (4 as the live window; 0 for speed).
+        samples: MSAA samples, for an MSAA mode by count (4: ``msaa4``, as the live window; 0: none).
         lod: level of detail of the default head.
         rig: a FaceRig to draw instead (an imported face, ``--face RIGDIR``).
+        aa: antialiasing mode by name (``render/antialias.py``); with neither this nor
+            ``samples``, the export's default, ``fxaa``.
     """
 
-    def __init__(self, size: tuple[int, int] = (1280, 720), view: str = "front", samples: int = 4,
-                 lod: int = 0, iris: str | None = None, rig=None) -> None:
+    def __init__(self, size: tuple[int, int] = (1280, 720), view: str = "front", samples: int | None = None,
+                 lod: int = 0, iris: str | None = None, rig=None, aa: str | None = None) -> None:
         from puppeteer.app.camera import LiveCamera
         from puppeteer.render.camera import Camera
         from puppeteer.render.offscreen import OffscreenRenderer, portrait_points
         if view not in VIEWS:
             Camera.preset(view, np.zeros((1, 3)))  # raises the UserError naming the views
+        self.aa = choose_antialias(aa, samples)
         self.rig = rig if rig is not None else default_rig(lod)
-        self.renderer = OffscreenRenderer(self.rig.mesh, size, samples, iris)
+        self.renderer = OffscreenRenderer(self.rig.mesh, size, self.aa.samples, iris, fxaa=self.aa.fxaa)
         self.size = self.renderer.size
         # the live loop's camera: its matrices are computed once per pose, not per draw call
         self.base = LiveCamera.preset(view, portrait_points(self.rig.mesh), aspect=self.size[0] / self.size[1])
