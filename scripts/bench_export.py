@@ -1,11 +1,12 @@
 """Export speed as a multiple of real time: the shared OpenFace clip rendered to H.264 at 1280x720.
 
-For each configuration (frame rate, MSAA samples, x264 preset, and the render loop: ``serial``
-solves, draws and reads one frame after the other, as export did before; ``pipelined`` solves the
-next frame while llvmpipe draws this one and reads into reused buffers, the default now) it
-renders ``--seconds`` of the clip with ``export_take`` exactly as ``puppeteer export --video``
-does, ``--repeat`` times with the configurations interleaved (so a change in the machine's load
-hits all of them alike), and reports medians of
+For each configuration (frame rate, antialiasing mode: ``fxaa`` the default, no MSAA then FXAA
+3.11, against ``msaa4`` as the live window draws and export did before, x264 preset, and the
+render loop: ``serial`` solves, draws and reads one frame after the other; ``pipelined`` solves the
+next frame while llvmpipe draws this one and reads into reused buffers, the default) it renders
+``--seconds`` of the clip with ``export_take`` exactly as ``puppeteer export --video`` does,
+``--repeat`` times with the configurations interleaved (so a change in the machine's load hits
+all of them alike), and reports medians of
 
 - the wall-clock speed: seconds of video per second of export (above 1 is faster than real time),
 - the CPU seconds per video second, of this process (llvmpipe's threads included) plus FFmpeg's:
@@ -13,6 +14,7 @@ hits all of them alike), and reports medians of
   cores free, ``C / cpu_per_video_second`` is the speed the export reaches on an idle machine.
 
     PYTHONPATH=. python3 scripts/bench_export.py [--seconds 10] [--size 1280x720] [--repeat 3] [--json]
+        [--only fxaa,msaa4]
 """
 
 from __future__ import annotations
@@ -35,8 +37,9 @@ from puppeteer.takes.openface import load_openface  # noqa: E402
 
 CLIP = next((p for p in (ROOT.parent / "shared", ROOT.parent.parent / "shared")
              if (p / "data" / "openface").is_dir()), ROOT.parent / "shared") / "data" / "openface" / "2people_60fps_p0.csv"
-CONFIGS = [(30, 4, "ultrafast", False), (30, 4, "ultrafast", True), (60, 4, "ultrafast", False),
-           (60, 4, "ultrafast", True), (30, 4, "veryfast", True), (30, 0, "ultrafast", True), (60, 0, "ultrafast", True)]
+CONFIGS = [(30, "fxaa", "ultrafast", True), (30, "msaa4", "ultrafast", True), (30, "msaa2-fxaa", "ultrafast", True),
+           (30, "msaa2", "ultrafast", True), (30, "none", "ultrafast", True), (30, "msaa4", "ultrafast", False),
+           (60, "fxaa", "ultrafast", True), (60, "msaa4", "ultrafast", True), (30, "fxaa", "veryfast", True)]
 
 
 def cpu_seconds() -> float:
@@ -51,28 +54,30 @@ def main() -> int:
     parser.add_argument("--size", default="1280x720")
     parser.add_argument("--repeat", type=int, default=3, help="runs of every configuration (medians reported)")
     parser.add_argument("--json", action="store_true")
+    parser.add_argument("--only", default=None, metavar="AA,...", help="only these antialiasing modes")
     args = parser.parse_args()
     size = parse_size(args.size)
     take = load_openface(CLIP)
     cores = len(os.sched_getaffinity(0))
-    runs: dict[tuple, list[dict]] = {c: [] for c in CONFIGS}
+    configs = CONFIGS if args.only is None else [c for c in CONFIGS if c[1] in args.only.split(",")]
+    runs: dict[tuple, list[dict]] = {c: [] for c in configs}
     with tempfile.TemporaryDirectory() as tmp:
         export_take(take, video=Path(tmp) / "warm.mp4", fps=30, size=size, end=0.5, progress=False)
         for _ in range(args.repeat):
-            for config in CONFIGS:
-                fps, samples, preset, pipelined = config
+            for config in configs:
+                fps, aa, preset, pipelined = config
                 load = os.getloadavg()[0]
                 cpu0 = cpu_seconds()
-                result = export_take(take, video=Path(tmp) / "out.mp4", fps=fps, size=size, samples=samples,
+                result = export_take(take, video=Path(tmp) / "out.mp4", fps=fps, size=size, aa=aa,
                                      preset=preset, start=5.0, end=5.0 + args.seconds, progress=False,
                                      pipelined=pipelined)
                 cpu = (cpu_seconds() - cpu0) / result.video_seconds
                 runs[config].append({"frames": result.frames, "wall_s": result.seconds, "speed": result.speed,
                                      "cpu": cpu, "load": load, "mb": (Path(tmp) / "out.mp4").stat().st_size / 1e6})
     rows = []
-    for (fps, samples, preset, pipelined), got in runs.items():
+    for (fps, aa, preset, pipelined), got in runs.items():
         med = lambda key: statistics.median(r[key] for r in got)  # noqa: E731
-        rows.append({"fps": fps, "samples": samples, "preset": preset, "loop": "pipelined" if pipelined else "serial",
+        rows.append({"fps": fps, "aa": aa, "preset": preset, "loop": "pipelined" if pipelined else "serial",
                      "frames": got[0]["frames"], "runs": len(got), "wall_s": round(med("wall_s"), 2),
                      "speed_x_real_time": round(med("speed"), 2), "speeds": [round(r["speed"], 2) for r in got],
                      "cpu_s_per_video_s": round(med("cpu"), 2), "idle_speed_x": round(cores / med("cpu"), 2),
@@ -82,10 +87,10 @@ def main() -> int:
         return 0
     print(f"export of {args.seconds:g} s of the OpenFace clip at {size[0]}x{size[1]} on {cores} cores, "
           f"medians of {args.repeat} interleaved runs")
-    print(f"{'fps':>4} {'MSAA':>4} {'preset':>10} {'loop':>9} {'frames':>6} {'wall s':>7} {'x real time':>11} "
+    print(f"{'fps':>4} {'aa':>10} {'preset':>10} {'loop':>9} {'frames':>6} {'wall s':>7} {'x real time':>11} "
           f"{'CPU s/video s':>13} {'x on idle':>9} {'load':>5} {'MB':>5}")
     for r in rows:
-        print(f"{r['fps']:>4} {r['samples']:>4} {r['preset']:>10} {r['loop']:>9} {r['frames']:>6} {r['wall_s']:>7} "
+        print(f"{r['fps']:>4} {r['aa']:>10} {r['preset']:>10} {r['loop']:>9} {r['frames']:>6} {r['wall_s']:>7} "
               f"{r['speed_x_real_time']:>11} {r['cpu_s_per_video_s']:>13} {r['idle_speed_x']:>9} "
               f"{r['load']:>5} {r['mb']:>5}")
     return 0

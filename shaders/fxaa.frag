@@ -1,38 +1,28 @@
 #version 330 core
 // Post-process antialiasing: FXAA 3.11 "quality" (Timothy Lottes, NVIDIA, 2011; the PC quality
-// path, preset 29's search steps), for frames drawn without multisampling (frame.py).
+// path with preset 29's search steps), for frames drawn without multisampling (frame.py).
 //
-// A pixel whose 3x3 neighbourhood is an edge in luma gets its colour read back from across the
-// edge, at the fraction of a pixel the edge's end points say the true edge covers it: long
-// silhouette edges come out as smooth as a multisampled render's. The luma is that of the sRGB
-// values as written (FXAA expects perceptual luma).
-//
-// Written for llvmpipe: the pass runs over a copy of the frame and *discards* every pixel that is
-// not on an edge. llvmpipe executes both sides of a branch for every pixel of a SIMD batch, but
-// after a discard it skips the rest of the shader for a batch with no live pixel left, so the
-// search below costs only near edges (about one batch in ten of the face).
+// A pixel whose neighbourhood is an edge in luma gets its colour read from across the edge, at
+// the fraction of a pixel that the edge's two ends, found by walking along it, say the true edge
+// covers it: long silhouette edges come out as smooth as a multisampled render's. Drawn only
+// where fxaa_edges.frag marked an edge (depth test; see there why).
 
-uniform sampler2D u_image;     // the frame, bilinear filtering, clamped at the borders
+#include "fxaa.glsl"
+
 uniform vec2 u_texel;          // 1 / size
 uniform float u_subpix;        // 0..1: how much sub-pixel aliasing is removed (0.75 FXAA's default)
-uniform float u_edge;          // minimum local contrast, relative to the brightest luma (0.166)
-uniform float u_edge_min;      // and absolute, for dark areas (0.0833)
 
 out vec4 f_colour;
 
 const int STEPS = 12;
 const float STEP[12] = float[12](1.0, 1.5, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 4.0, 8.0);
 
-float luma(vec3 c) {
-    return dot(c, vec3(0.299, 0.587, 0.114));
-}
-
 float luma_at(vec2 uv) {
     return luma(textureLod(u_image, uv, 0.0).rgb);
 }
 
-float luma_off(ivec2 p, ivec2 o) {
-    return luma(texelFetch(u_image, p + o, 0).rgb);
+float luma_off(ivec2 p, ivec2 o, ivec2 last) {
+    return luma(texelFetch(u_image, clamp(p + o, ivec2(0), last), 0).rgb);
 }
 
 void main() {
@@ -40,24 +30,20 @@ void main() {
     ivec2 last = textureSize(u_image, 0) - 1;
     vec2 pos = gl_FragCoord.xy * u_texel;
     vec4 rgb_m = texelFetch(u_image, p, 0);
-    float luma_m = luma(rgb_m.rgb);
-    float luma_s = luma(texelFetch(u_image, ivec2(p.x, max(p.y - 1, 0)), 0).rgb);
-    float luma_n = luma(texelFetch(u_image, ivec2(p.x, min(p.y + 1, last.y)), 0).rgb);
-    float luma_w = luma(texelFetch(u_image, ivec2(max(p.x - 1, 0), p.y), 0).rgb);
-    float luma_e = luma(texelFetch(u_image, ivec2(min(p.x + 1, last.x), p.y), 0).rgb);
-
+    float luma_m, luma_s, luma_n, luma_w, luma_e;
+    luma_cross(p, luma_m, luma_s, luma_n, luma_w, luma_e);
     float range_max = max(max(luma_n, luma_w), max(luma_e, max(luma_s, luma_m)));
     float range_min = min(min(luma_n, luma_w), min(luma_e, min(luma_s, luma_m)));
     float range = range_max - range_min;
-    if (range < max(u_edge_min, range_max * u_edge)) {
-        discard;    // not an edge: the copy beneath keeps the pixel as drawn
+    if (!is_edge(range_min, range_max)) {
+        f_colour = rgb_m;   // not an edge (the depth test lets no such pixel through)
+        return;
     }
 
-    ivec2 q = clamp(p, ivec2(1), last - 1);   // the diagonals, kept inside the image
-    float luma_sw = luma_off(q, ivec2(-1, -1));
-    float luma_ne = luma_off(q, ivec2(1, 1));
-    float luma_nw = luma_off(q, ivec2(-1, 1));
-    float luma_se = luma_off(q, ivec2(1, -1));
+    float luma_sw = luma_off(p, ivec2(-1, -1), last);
+    float luma_ne = luma_off(p, ivec2(1, 1), last);
+    float luma_nw = luma_off(p, ivec2(-1, 1), last);
+    float luma_se = luma_off(p, ivec2(1, -1), last);
 
     // Is the edge horizontal or vertical? (second differences along both axes)
     float luma_ns = luma_n + luma_s;

@@ -52,6 +52,17 @@ def check_samples(ctx: moderngl.Context, samples: int) -> int:
     return samples
 
 
+def clear_depth(fbo: moderngl.Framebuffer, depth: float = 1.0) -> None:
+    """Clear the depth of ``fbo`` inside its scissor box, keeping its colour."""
+    mask = fbo.color_mask
+    fbo.color_mask = (False, False, False, False)   # takes effect as clear binds the framebuffer
+    try:
+        fbo.clear(depth=depth)
+    finally:
+        fbo.color_mask = mask
+        fbo.use()
+
+
 class OffscreenTarget:
     """A multisampled colour+depth framebuffer and the plain one it resolves into.
 

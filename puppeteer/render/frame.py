@@ -31,7 +31,7 @@ import numpy as np
 
 from puppeteer.face.eyes import GazePose
 from puppeteer.render.camera import Camera, box_corners
-from puppeteer.render.context import OffscreenTarget, Rect
+from puppeteer.render.context import OffscreenTarget, Rect, clear_depth
 from puppeteer.render.fxaa import Fxaa
 from puppeteer.render.programs import load_program, set_uniforms
 from puppeteer.render.scene import FaceScene
@@ -56,16 +56,6 @@ def screen_rect(camera: Camera, lo: np.ndarray, hi: np.ndarray, size: tuple[int,
     if x1 <= x0 or y1 <= y0:
         return None
     return (x0, y0, x1 - x0, y1 - y0)
-
-
-def clear_depth(fbo: moderngl.Framebuffer) -> None:
-    """Clear the depth of ``fbo`` inside its scissor box, keeping its colour (the backdrop)."""
-    mask = fbo.color_mask
-    fbo.color_mask = (False, False, False, False)
-    try:
-        fbo.clear(depth=1.0)
-    finally:
-        fbo.color_mask = mask
 
 
 class FrameRenderer:

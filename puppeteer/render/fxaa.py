@@ -2,19 +2,24 @@
 
 On llvmpipe, 4x multisampling costs per sample: clearing, writing and resolving four samples of
 every pixel of the face. FXAA 3.11 (shaders/fxaa.frag) instead finds the edges of the finished
-frame by their luma contrast and blends across them. Drawn over a plain copy of the frame and
-discarding every pixel that is not on an edge, the pass costs little beyond the edges: a
-0-sample frame plus FXAA takes about half the CPU time of a 4x MSAA one (docs/takes.md).
+frame by their luma contrast and blends across them, at a cost per pixel, so it is made to cost
+only near edges. llvmpipe runs every instruction of a shader for all the pixels of a SIMD batch
+whatever the branches (and a discard) say, but it skips the shader for a batch that fails an
+early depth test. So ``apply`` draws two passes over the face's rectangle:
 
-The frame is drawn into ``source`` (a texture); ``apply`` copies it into the destination and runs
-the pass inside a rectangle (where the face is; the backdrop is a smooth gradient, never an edge).
+1. fxaa_edges.frag, FXAA's own early-exit test (five lumas), writes depth 0 where a pixel is on an
+   edge (2-3 % of the face's pixels, 5 % of its batches) into the destination's depth, cleared to 1;
+2. fxaa.frag, the whole of FXAA, depth-tested against those marks: only edge batches run it.
+
+The frame is drawn into ``source`` (a texture); ``apply`` copies it into the destination first
+(the backdrop, a smooth gradient, is never an edge: it needs no pass).
 """
 
 from __future__ import annotations
 
 import moderngl
 
-from puppeteer.render.context import Rect
+from puppeteer.render.context import Rect, clear_depth
 from puppeteer.render.programs import load_program, set_uniforms
 
 SUBPIX = 0.75       # FXAA 3.11's default: sub-pixel aliasing removed (1 is softer, 0 sharper)
@@ -23,7 +28,7 @@ EDGE_MIN = 0.0833   # and absolute (dark areas)
 
 
 class Fxaa:
-    """A colour texture + depth framebuffer to draw a frame into, and the pass that antialiases it."""
+    """A colour texture + depth framebuffer to draw a frame into, and the passes that antialias it."""
 
     def __init__(self, ctx: moderngl.Context, size: tuple[int, int], subpix: float = SUBPIX,
                  edge: float = EDGE, edge_min: float = EDGE_MIN) -> None:
@@ -34,26 +39,49 @@ class Fxaa:
         self.texture.repeat_x = self.texture.repeat_y = False
         self.depth = ctx.depth_renderbuffer(self.size)
         self.source = ctx.framebuffer(self.texture, self.depth)
+        self.edges = load_program(ctx, "background.vert", "fxaa_edges.frag")
         self.program = load_program(ctx, "background.vert", "fxaa.frag")
-        set_uniforms(self.program, u_image=0, u_texel=(1.0 / self.size[0], 1.0 / self.size[1]),
-                     u_subpix=subpix, u_edge=edge, u_edge_min=edge_min)
+        for program in (self.edges, self.program):
+            set_uniforms(program, u_image=0, u_texel=(1.0 / self.size[0], 1.0 / self.size[1]),
+                         u_subpix=subpix, u_edge=edge, u_edge_min=edge_min)
+        self.edges_vao = ctx.vertex_array(self.edges, [])
         self.vao = ctx.vertex_array(self.program, [])
 
     def apply(self, dst: moderngl.Framebuffer, rect: Rect | None) -> None:
-        """``dst`` = the frame in ``source``, antialiased inside ``rect`` (None: nothing to do)."""
+        """``dst`` = the frame in ``source``, antialiased inside ``rect`` (None: nothing to do).
+
+        ``dst`` needs a depth buffer (the passes mark edges in it; its depth is left changed).
+        """
         self.ctx.copy_framebuffer(dst, self.source)
         if rect is None:
             return
         dst.use()
-        old = dst.scissor
+        old, mask = dst.scissor, dst.color_mask
         dst.scissor = rect
         self.texture.use(0)
-        self.ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)
+        ctx = self.ctx
+        ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
+        ctx.enable(moderngl.DEPTH_TEST)
         try:
+            clear_depth(dst, 1.0)
+            ctx.depth_func = "1"                       # always: every pixel of the rectangle is tested
+            dst.color_mask = (False, False, False, False)
+            dst.use()                                  # masks take effect when the framebuffer is bound
+            self.edges_vao.render(moderngl.TRIANGLES, vertices=3)
+            dst.color_mask = mask
+            dst.depth_mask = False
+            dst.use()
+            ctx.depth_func = ">"                       # the triangle is at depth 1: marked pixels only
             self.vao.render(moderngl.TRIANGLES, vertices=3)
         finally:
+            dst.depth_mask = True
+            dst.color_mask = mask
             dst.scissor = old
+            dst.use()
+            ctx.depth_func = "<"
+            ctx.disable(moderngl.DEPTH_TEST)
 
     def release(self) -> None:
-        for obj in (self.vao, self.program, self.source, self.depth, self.texture):
+        for obj in (self.vao, self.edges_vao, self.program, self.edges, self.source, self.depth,
+                    self.texture):
             obj.release()
