@@ -101,6 +101,9 @@ def test_export_command_writes_video_frames_and_csv_from_an_openface_file(tmp_pa
     (["--video", "x.avi"], "must name a .mp4"),
     (["--video", "/sys/x.mp4", "--size", "160x120"], "cannot write /sys/x.mp4"),
     (["--fps", "0", "--csv", "x.csv"], "bad --fps"),
+    (["--video", "x.mp4", "--aa", "smaa"], "unknown --aa mode 'smaa'"),
+    (["--video", "x.mp4", "--samples", "3"], "valid: 0, 2, 4, 8"),
+    (["--video", "x.mp4", "--samples", "4", "--aa", "fxaa"], "not both"),
     ([], "nothing to export"),
 ])
 def test_export_mistakes_are_one_line(tmp_path, extra, words):
