@@ -85,7 +85,8 @@ class FrameRenderer:
                dst: moderngl.Framebuffer | None = None) -> Rect | None:
         """Draw one frame into ``dst`` (default: the target's resolved framebuffer).
 
-        Returns the multisampled rectangle (None when the face is off screen).
+        Returns the face's rectangle, the one multisampled and antialiased (None when the face
+        is off screen). With FXAA, ``dst`` needs a depth buffer (the pass marks edges in it).
         """
         dst = self.target.resolved if dst is None else dst
         if self.fxaa is None:
