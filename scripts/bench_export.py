@@ -14,7 +14,7 @@ all of them alike), and reports medians of
   cores free, ``C / cpu_per_video_second`` is the speed the export reaches on an idle machine.
 
     PYTHONPATH=. python3 scripts/bench_export.py [--seconds 10] [--size 1280x720] [--repeat 3] [--json]
-        [--only fxaa,msaa4]
+        [--only fxaa,msaa4] [--fps 30] [--default-loop]
 """
 
 from __future__ import annotations
@@ -55,11 +55,14 @@ def main() -> int:
     parser.add_argument("--repeat", type=int, default=3, help="runs of every configuration (medians reported)")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--only", default=None, metavar="AA,...", help="only these antialiasing modes")
+    parser.add_argument("--fps", type=int, default=None, help="only configurations at this frame rate")
+    parser.add_argument("--default-loop", action="store_true", help="only the pipelined loop and ultrafast")
     args = parser.parse_args()
     size = parse_size(args.size)
     take = load_openface(CLIP)
     cores = len(os.sched_getaffinity(0))
-    configs = CONFIGS if args.only is None else [c for c in CONFIGS if c[1] in args.only.split(",")]
+    configs = [c for c in CONFIGS if (args.only is None or c[1] in args.only.split(","))
+               and (args.fps is None or c[0] == args.fps) and (not args.default_loop or (c[3] and c[2] == "ultrafast"))]
     runs: dict[tuple, list[dict]] = {c: [] for c in configs}
     with tempfile.TemporaryDirectory() as tmp:
         export_take(take, video=Path(tmp) / "warm.mp4", fps=30, size=size, end=0.5, progress=False)
