@@ -45,9 +45,14 @@ void main() {
 #endif
     // The brow band, per pixel from the interpolated brow coordinate: a soft edge, thinning
     // hairs towards it (a cheap stripe pattern across the band breaks up the flat colour).
+    // NO_BROW: for triangles the band cannot reach (FaceRenderer), where brow would be 0.
+#ifdef NO_BROW
+    vec3 c = gl_FrontFacing ? tone_map(skin) : u_interior * (0.5 + 0.5 * v_shade.a);
+#else
     float hairs = 0.85 + 0.15 * sin(gl_FragCoord.x * 2.3 + 7.0 * v_brow.x + 3.0 * sin(gl_FragCoord.y * 0.9));
     float brow = (1.0 - smoothstep(0.4, 1.0, length(v_brow))) * hairs;
     vec3 c = gl_FrontFacing ? tone_map(mix(skin, brow_shade, brow))
                             : u_interior * (0.5 + 0.5 * v_shade.a);
+#endif
     f_colour = vec4(encode_srgb(c), 1.0);
 }

@@ -163,3 +163,20 @@ def test_wrinkle_triangles_get_their_own_program_and_the_same_pixels(gl_ctx, egg
         reference = np.asarray(r.render(facets=facets, view=camera), dtype=int)
     assert (np.abs(split - plain).max(axis=2) > 1).sum() > 50   # the patch is relit
     assert np.array_equal(split, reference)
+
+
+def test_triangles_the_brow_band_cannot_reach_skip_it_with_the_same_pixels(gl_ctx, egg):
+    from puppeteer.render.face_renderer import browless_triangles
+    tint = np.array([[0, 4, 0], [0, 4, 0], [0, 1.2, 0], [0, -4, 0], [0, 0.5, 0], [0, -4, 3]], float)
+    assert browless_triangles(tint, np.array([[0, 1, 2]])).all()          # all across >= 1
+    assert not browless_triangles(tint, np.array([[0, 1, 3]])).any()      # +4 .. -4 crosses the band
+    assert not browless_triangles(tint, np.array([[0, 1, 4]])).any()      # a corner in the band
+    assert browless_triangles(tint, np.array([[3, 5, 3]])).all()          # all across <= -1
+    with OffscreenRenderer(egg, SIZE, samples=4, ctx=gl_ctx) as r:
+        camera = r.camera("front")
+        split = np.asarray(r.render(view=camera), dtype=int)
+        face = r.scene.face
+        assert 0 < face.n_browless < face.n_plain == egg.n_triangles
+        face.n_browless = 0                     # every triangle through the brow-drawing program
+        reference = np.asarray(r.render(view=camera), dtype=int)
+    assert np.array_equal(split, reference)

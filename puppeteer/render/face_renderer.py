@@ -10,7 +10,9 @@ llvmpipe pays for a per-pixel branch on every pixel whether taken or not, which 
 of the cost of a frame. ``update`` orders the index buffer plain triangles first, then those with
 a facet weight at a corner (a few hundred of 5,288 while a wrinkle shows, rewritten only when that
 set changes), and ``draw`` gives each range its program: the same pixels, the branch paid only
-where it can be taken.
+where it can be taken. Likewise the brow band (a sine pattern and a smoothstep per pixel): the
+triangles it cannot reach (4,940 of 5,288, ``browless_triangles``) come first in the buffer and
+are drawn with skin.frag's NO_BROW variant.
 
 The inside of the head, seen through the mouth and eye openings, must show as a dark mouth
 interior and never as the background; back faces are painted that way (``gl_FrontFacing``).
@@ -50,6 +52,15 @@ RIM = 0.35
 WRINKLE_CORNER = 0.001
 
 
+def browless_triangles(tint: np.ndarray, triangles: np.ndarray, margin: float = 1.05) -> np.ndarray:
+    """(M,) True for triangles no pixel of the brow band can fall in: skin.frag draws brow where
+    the interpolated brow coordinates (tint columns 1, 2) have length < 1, and a convex mix of
+    corners whose "across" is >= 1 (or <= -1) or whose "beyond" is >= 1 keeps that, so length >= 1."""
+    across, beyond = tint[triangles, 1], tint[triangles, 2]
+    return ((across >= margin).all(axis=1) | (across <= -margin).all(axis=1)
+            | (beyond >= margin).all(axis=1))
+
+
 class FaceRenderer:
     """The face mesh on the GPU: static triangles and tint, dynamic positions and normals."""
 
@@ -62,31 +73,25 @@ class FaceRenderer:
         self._incidence = None
         self.program = load_program(ctx, "skin.vert", "skin.frag", defines=("WRINKLES",))
         self.plain = load_program(ctx, "skin.vert", "skin.frag")
+        self.browless = load_program(ctx, "skin.vert", "skin.frag", defines=("NO_BROW",))
         self._dynamic = np.zeros((self.n_vertices, 7), dtype=np.float32)
         self.vbo = ctx.buffer(reserve=self._dynamic.nbytes, dynamic=True)
         tint = np.asarray(mesh.tint, dtype=np.float32).reshape(self.n_vertices, 3)
         flush = flush_weights(mesh.vertices, mesh.landmarks)
         self.tint = ctx.buffer(np.ascontiguousarray(np.c_[tint, flush], dtype=np.float32).tobytes())
         self.ibo = ctx.buffer(np.ascontiguousarray(self.triangles, dtype=np.int32).tobytes(), dynamic=True)
-        self._wrinkled = np.zeros(len(self.triangles), dtype=bool)   # triangles at the ibo's end
-        self.n_plain = len(self.triangles)
-        self.vao = ctx.vertex_array(
-            self.program,
-            [(self.vbo, "3f 3f 1f", "in_position", "in_normal", "in_facet"), (self.tint, "4f", "in_tint")],
-            index_buffer=self.ibo, index_element_size=4)
-        # the plain program never reads the facet weight, so the compiler drops that attribute
-        facet = "1f" if "in_facet" in self.plain else "4x"
-        self.plain_vao = ctx.vertex_array(
-            self.plain,
-            [(self.vbo, f"3f 3f {facet}", "in_position", "in_normal", *(["in_facet"] if facet == "1f" else [])),
-             (self.tint, "4f", "in_tint")],
-            index_buffer=self.ibo, index_element_size=4)
+        self._no_brow = browless_triangles(tint, self.triangles)
+        self._wrinkled = None
+        self.n_browless = self.n_plain = 0      # the ibo's ranges: browless, plain, wrinkled
+        self.vao = self._vertex_array(self.program)
+        self.plain_vao = self._vertex_array(self.plain)
+        self.browless_vao = self._vertex_array(self.browless)
         self.interior = load_program(ctx, "interior.vert", "interior.frag")
         self.interior_vao = ctx.vertex_array(
             self.interior, [(self.vbo, "3f 3f 4x", "in_position", "in_normal")],
             index_buffer=self.ibo, index_element_size=4)
         set_uniforms(self.interior, u_interior=srgb_to_linear(INTERIOR))
-        for program in (self.program, self.plain):
+        for program in (self.program, self.plain, self.browless):
             set_uniforms(program,
                          u_skin=srgb_to_linear(SKIN), u_flush=srgb_to_linear(FLUSH),
                          u_lip=srgb_to_linear(LIP),
@@ -113,17 +118,29 @@ class FaceRenderer:
         self.vertices = vertices
         self.lo, self.hi = vertices.min(axis=0), vertices.max(axis=0)
 
+    def _vertex_array(self, program: moderngl.Program) -> moderngl.VertexArray:
+        """The mesh's buffers bound to ``program``'s attributes (a variant that never reads the
+        facet weight has that attribute dropped by the compiler: skip its bytes)."""
+        facet = ("1f", ["in_facet"]) if "in_facet" in program else ("4x", [])
+        return self.ctx.vertex_array(
+            program, [(self.vbo, f"3f 3f {facet[0]}", "in_position", "in_normal", *facet[1]),
+                      (self.tint, "4f", "in_tint")],
+            index_buffer=self.ibo, index_element_size=4)
+
     def _order(self, facets: np.ndarray | None) -> None:
-        """Index buffer: plain triangles first (their order kept), those with a wrinkle corner last."""
+        """Index buffer: browless triangles, then the other plain ones, then those with a wrinkle
+        corner (each group in mesh order); rewritten only when the wrinkled set changes."""
         if facets is None:
             wrinkled = np.zeros(len(self.triangles), dtype=bool)
         else:
             wrinkled = (np.asarray(facets)[self.triangles] > WRINKLE_CORNER).any(axis=1)
-        if np.array_equal(wrinkled, self._wrinkled):
+        if self._wrinkled is not None and np.array_equal(wrinkled, self._wrinkled):
             return
         self._wrinkled = wrinkled
-        self.n_plain = int(len(wrinkled) - wrinkled.sum())
-        ordered = np.concatenate([self.triangles[~wrinkled], self.triangles[wrinkled]])
+        group = np.where(wrinkled, 2, np.where(self._no_brow, 0, 1))
+        self.n_browless = int((group == 0).sum())
+        self.n_plain = int((group < 2).sum())
+        ordered = self.triangles[np.argsort(group, kind="stable")]
         self.ibo.write(np.ascontiguousarray(ordered, dtype=np.int32))
 
     def draw(self, camera: Camera, fbo: moderngl.Framebuffer) -> None:
@@ -133,16 +150,17 @@ class FaceRenderer:
         """
         fbo.use()
         lights = dict(u_view_proj=gl(camera.view_projection()), **self.studio.uniforms(camera))
-        set_uniforms(self.plain, **lights)
         self.ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         self.ctx.front_face = "ccw"
         self.ctx.cull_face = "back"
-        if self.n_plain:
-            self.plain_vao.render(moderngl.TRIANGLES, vertices=3 * self.n_plain)
-        wrinkled = len(self.triangles) - self.n_plain
-        if wrinkled:
-            set_uniforms(self.program, **lights)
-            self.vao.render(moderngl.TRIANGLES, vertices=3 * wrinkled, first=3 * self.n_plain)
+        browless = min(self.n_browless, self.n_plain)
+        ranges = ((self.browless, self.browless_vao, 0, browless),
+                  (self.plain, self.plain_vao, browless, self.n_plain),
+                  (self.program, self.vao, self.n_plain, len(self.triangles)))
+        for program, vao, first, end in ranges:
+            if end > first:
+                set_uniforms(program, **lights)
+                vao.render(moderngl.TRIANGLES, vertices=3 * (end - first), first=3 * first)
         self.ctx.cull_face = "front"
         set_uniforms(self.interior, u_view_proj=gl(camera.view_projection()),
                      u_camera_pos=tuple(camera.position))
@@ -165,6 +183,6 @@ class FaceRenderer:
         return vertex_normals(np.asarray(vertices, np.float64), self.triangles, self._incidence)
 
     def release(self) -> None:
-        for obj in (self.vao, self.plain_vao, self.interior_vao, self.vbo, self.tint, self.ibo,
-                    self.program, self.plain, self.interior):
+        for obj in (self.vao, self.plain_vao, self.browless_vao, self.interior_vao, self.vbo, self.tint,
+                    self.ibo, self.program, self.plain, self.browless, self.interior):
             obj.release()
