@@ -1,8 +1,9 @@
 #version 330 core
 // Skin, per pixel: the per-vertex linear radiance, tone-mapped and encoded to sRGB at the end.
-// Back faces (the inside of the head) take the mouth-interior shade, so the program is also
-// correct drawn with culling off; FaceRenderer draws them with interior.frag instead, only
-// where an opening shows them.
+// Back faces (the inside of the head) take the inside's shade (inside.glsl), so the WRINKLES
+// program is also correct drawn with culling off; FaceRenderer draws them with interior.frag
+// instead, only where an opening shows them, and draws the other variants with back faces culled
+// (so those leave the inside out: llvmpipe would compute it for every pixel).
 // Wrinkles' inner feet (v_facet > 0, paper 4's shading fix): the crease between two bumps would
 // be averaged away by the vertex normals, so there the skin is lit again with the triangle's own
 // normal (from the screen derivatives of the position) and blended in by the interpolated facet
@@ -14,6 +15,7 @@
 
 #include "common.glsl"
 #include "skin_light.glsl"
+#include "inside.glsl"
 
 in vec4 v_shade;
 in vec3 v_brow_shade;
@@ -21,8 +23,6 @@ in vec2 v_brow;
 in float v_facet;
 in vec3 v_position;
 in vec4 v_tint;
-
-uniform vec3 u_interior;    // linear colour of the mouth interior
 
 out vec4 f_colour;
 
@@ -47,12 +47,16 @@ void main() {
     // hairs towards it (a cheap stripe pattern across the band breaks up the flat colour).
     // NO_BROW: for triangles the band cannot reach (FaceRenderer), where brow would be 0.
 #ifdef NO_BROW
-    vec3 c = gl_FrontFacing ? tone_map(skin) : u_interior * (0.5 + 0.5 * v_shade.a);
+    vec3 front = tone_map(skin);
 #else
     float hairs = 0.85 + 0.15 * sin(gl_FragCoord.x * 2.3 + 7.0 * v_brow.x + 3.0 * sin(gl_FragCoord.y * 0.9));
     float brow = (1.0 - smoothstep(0.4, 1.0, length(v_brow))) * hairs;
-    vec3 c = gl_FrontFacing ? tone_map(mix(skin, brow_shade, brow))
-                            : u_interior * (0.5 + 0.5 * v_shade.a);
+    vec3 front = tone_map(mix(skin, brow_shade, brow));
+#endif
+#ifdef WRINKLES
+    vec3 c = gl_FrontFacing ? front : inside_colour(v_position, v_shade.a);
+#else
+    vec3 c = front;
 #endif
     f_colour = vec4(encode_srgb(c), 1.0);
 }

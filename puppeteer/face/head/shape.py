@@ -3,7 +3,7 @@
 The cranium, jaw and neck are ellipsoids and an elliptic cylinder joined by a smooth union; the
 face is a height field z = h(x, y) over the front (a midline profile, a lateral recess, and the
 features: nose, brows, eye sockets and lids, cheeks, lips, chin), joined to the skull by a smooth
-union as well; the ears are small bumps on the sides. Why a height field for the face: every
+union as well; the ears are plates standing out from the sides (ears.py). Why a height field for the face: every
 feature is authored where a person looks at it, in the front view, and the lid and lip shapes
 can be written down exactly where later stages need them (the lids wrap an ellipsoid about the
 eyeball centre, which Parke's spherical lid mapping relies on).
@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 from scipy.interpolate import PchipInterpolator
+
+from puppeteer.face.head.ears import canal_dent, ear_field
 
 
 def _pchip(points) -> PchipInterpolator:
@@ -161,7 +163,10 @@ class HeadShape:
         yn = np.clip(y, y_lo, y_hi)
         inside = (y > y_lo) & (y < y_hi)
         nw = self.nose_width(yn)
-        h = h + np.where(inside, np.maximum(self.nose_height(yn), 0) * np.exp(-(x / nw) ** 2 * 1.4), 0.0)
+        # the dorsum flat-topped (a power over 2), so that its sides turn at the dorsal lines
+        # a viewer reads from the front, rather than rounding off from a ridge
+        h = h + np.where(inside, np.maximum(self.nose_height(yn), 0)
+                         * np.exp(-1.4 * (ax / nw) ** n["dorsum_power"]), 0.0)
         tx, ty, th, trx, try_ = n["tip"]
         h = h + th * _gauss(x, y, tx, ty, trx, try_)
         alx, aly, alh, alrx, alry = n["ala"]
@@ -169,6 +174,10 @@ class HeadShape:
         h = h + alh * ala
         ring = _gauss(ax, y, alx + 0.15, aly + 0.05, alrx * 1.5, alry * 1.45) - ala
         h = h - n["ala_groove"] * np.maximum(ring, 0) * (y > aly - 0.6)
+        # the nostrils: dents in the underside of the nose, either side of the columella; the
+        # rays from the head centre meet the underside going down and forwards, once
+        nx_, ny_, nd_, nrx_, nry_ = n["nostril"]
+        h = h - nd_ * _gauss(ax, y, nx_, ny_, nrx_, nry_)
 
         # brows and forehead
         b = P["brow"]
@@ -267,16 +276,9 @@ class HeadShape:
         neck = -smooth_union(-neck, -(v["neck_bottom"] - y), 1.2)       # rounded bottom edge
         neck = np.maximum(neck, y - v["neck_top"] - 2.0)
         body = smooth_union(smooth_union(skull, jaw, v["blend"]), neck, v["blend"])
-        # ears
+        # the ears (ears.py), both at once through |x|, so the union stays mirror-symmetric
         e = self.params["ears"]
-        ex, ey, ez = e["centre"]
-        th = np.radians(e["tilt"])
-        # both ears at once through |x|, so the union stays mirror-symmetric
-        q = np.stack([np.abs(x) - ex, y - ey, z - ez], axis=-1)
-        qy = q[..., 1] * np.cos(th) + q[..., 2] * np.sin(th)
-        qz = -q[..., 1] * np.sin(th) + q[..., 2] * np.cos(th)
-        ear = _ellipsoid(np.stack([q[..., 0], qy, qz], axis=-1), [0, 0, 0], e["size"])
-        body = smooth_union(body, ear, 0.6)
+        body = smooth_union(body, ear_field(p, e), e["blend"]) + canal_dent(p, e)
         # the face slab in front of the skull; behind the middle of the face the skull is carved
         # back so that it never shows through the eye sockets or around the mouth
         eps = 0.02
