@@ -8,10 +8,10 @@ skin.frag to shade a wrinkle's inner foot with its triangle's own normal (paper 
 puppeteer/face/wrinkles.py). That relighting is a separate program (skin.frag with WRINKLES):
 llvmpipe pays for a per-pixel branch on every pixel whether taken or not, which made it a third
 of the cost of a frame. ``update`` orders the index buffer plain triangles first, then those with
-a facet weight at a corner (a few hundred of 5,288 while a wrinkle shows, rewritten only when that
+a facet weight at a corner (a few hundred of 5,372 while a wrinkle shows, rewritten only when that
 set changes), and ``draw`` gives each range its program: the same pixels, the branch paid only
 where it can be taken. Likewise the brow band (a sine pattern and a smoothstep per pixel): the
-triangles it cannot reach (4,940 of 5,288, ``browless_triangles``) come first in the buffer and
+triangles it cannot reach (5,036 of 5,372, ``browless_triangles``) come first in the buffer and
 are drawn with skin.frag's NO_BROW variant.
 
 The inside of the head, seen through the mouth and eye openings, must show as a dark mouth
