@@ -27,6 +27,7 @@ from puppeteer.soak import faults as fault_kinds
 from puppeteer.soak import ledger as ledgers
 from puppeteer.soak.disk import take_disk
 from puppeteer.soak.injector import FaultRecord, during, judge, run_faults
+from puppeteer.soak.priority import rank_render_threads
 from puppeteer.soak.rig import devices as soak_devices
 from puppeteer.soak.rig import write_show
 from puppeteer.soak.watch import FrameLog, GcPauses, MessageLog, open_fds, rss_bytes, thread_cpu
@@ -78,6 +79,8 @@ class SoakResult:
     phases_ms: dict = field(default_factory=dict)          # median time of each phase of a frame
     threads_cpu: dict = field(default_factory=dict)        # CPU seconds by thread name
     rss_curve: list = field(default_factory=list)          # (seconds, RSS bytes) every 10 s
+    steal_s: float = 0.0                                    # CPU the host stole after the warm-up (all CPUs)
+    worst_steal: list = field(default_factory=list)        # per worst frame: (s stolen in it, in the second around it)
 
 
 class SoakContext:
@@ -197,7 +200,7 @@ def run_soak(options: SoakOptions) -> SoakResult:
         messages = Messages()
         app = LiveApp(show, surface, messages=messages)
         capacity = int((options.duration + 60) * options.fps * 1.5) + 1000
-        frames, shown = FrameLog(capacity), MessageLog(messages)
+        frames, shown = FrameLog(capacity, steal_capacity=int((options.duration + 60) * 20)), MessageLog(messages)
         app.loop.hooks += [frames, shown]
         app.watcher.interval = 0.1
         missing = app.devices.wait_connected(10.0)
@@ -218,6 +221,11 @@ def run_soak(options: SoakOptions) -> SoakResult:
         thread = threading.Thread(target=run_faults, args=(ctx, plan, t0, t_end, result.faults),
                                   name="soak-faults", daemon=True)
         thread.start()
+        if 0 < options.realtime <= 97:   # after every thread it starts itself: they keep the base
+            raised = rank_render_threads(options.realtime)
+            if raised:
+                result.scheduling += (f" (the render thread at {options.realtime + 2}, "
+                                      f"{len(raised) - 1} rasteriser threads at {options.realtime + 1})")
         warm_end = t0 + options.warmup
         while time.monotonic() < warm_end:
             app.loop.step()
@@ -273,6 +281,9 @@ def run_soak(options: SoakOptions) -> SoakResult:
         result.worst = [(float(intervals[i]), float(at[i] - t0), during(result.faults, at[i] - t0),
                          {k: float(v[index[i]] * 1000.0) for k, v in phases.items() if index[i] < len(v)})
                         for i in order]
+        result.steal_s = frames.steal_between(warm_end, swaps[-1] if len(swaps) else warm_end)
+        result.worst_steal = [(frames.steal_between(at[i] - intervals[i] / 1000.0, at[i]),
+                               frames.steal_between(at[i] - 0.5, at[i] + 0.5)) for i in order]
         result.take = _check_take(ctx, frames_recorded, events_recorded, result.faults)
         result.gc_ms = gc_pauses.summary()
         return result

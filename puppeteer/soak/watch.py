@@ -8,18 +8,22 @@ run, a capped message list), so watching does not grow the memory the soak measu
 from __future__ import annotations
 
 import os
+import threading
 import time
 
 import numpy as np
 
 
 class FrameLog:
-    """Swap times of every frame (``time.monotonic``), in a preallocated array."""
+    """Swap times of every frame (``time.monotonic``), in a preallocated array; with the host's
+    steal sampled beside it (``StealSampler``), so that a slow frame can be told from a frame
+    the hypervisor took the machine away from."""
 
-    def __init__(self, capacity: int) -> None:
+    def __init__(self, capacity: int, steal_capacity: int = 0) -> None:
         self.swaps = np.full(capacity, 0.0, dtype=np.float64)     # committed now, not as it fills
         self.count = 0
         self.overflow = 0
+        self.steal = StealSampler(steal_capacity) if steal_capacity else None
 
     def on_frame(self, frame) -> None:
         swap = frame.swap_time if frame.swap_time is not None else time.monotonic()
@@ -32,8 +36,73 @@ class FrameLog:
     def times(self) -> np.ndarray:
         return self.swaps[: self.count]
 
+    def steal_between(self, start: float, end: float) -> float:
+        return self.steal.between(start, end) if self.steal is not None else 0.0
+
     def close(self) -> None:
-        pass
+        if self.steal is not None:
+            self.steal.close()
+
+
+class StealSampler:
+    """The ``steal`` column of /proc/stat (all CPUs: time a virtual machine's CPUs had work but
+    the host ran something else), sampled every ``interval`` s on a thread of its own into a
+    preallocated array. Not read by the render thread: a read is a system call, and every
+    system call of the render thread lets an input thread take the interpreter lock, which
+    cost the frame about half a millisecond each time (measured in the soak). A clock tick
+    (10 ms) is the counter's resolution; all zeros where there is no /proc/stat."""
+
+    def __init__(self, capacity: int, interval: float = 0.05) -> None:
+        self.times = np.full(capacity, np.inf, dtype=np.float64)
+        self.values = np.full(capacity, 0.0, dtype=np.float64)
+        self.count = 0
+        self.interval = interval
+        self._tick = os.sysconf("SC_CLK_TCK")
+        try:
+            self._fd: int | None = os.open("/proc/stat", os.O_RDONLY)
+        except OSError:
+            self._fd = None
+        self._stop = threading.Event()
+        self._sample()
+        self._thread = threading.Thread(target=self._run, name="soak-steal", daemon=True)
+        self._thread.start()
+
+    def _read(self) -> float:
+        if self._fd is None:
+            return 0.0
+        try:
+            fields = os.pread(self._fd, 256, 0).split(b"\n", 1)[0].split()
+            return int(fields[8]) / self._tick if len(fields) > 8 else 0.0
+        except (OSError, ValueError):
+            return 0.0
+
+    def _sample(self) -> None:
+        if self.count < len(self.times):
+            self.values[self.count] = self._read()
+            self.times[self.count] = time.monotonic()
+            self.count += 1
+
+    def _run(self) -> None:
+        while not self._stop.wait(self.interval):
+            self._sample()
+
+    def between(self, start: float, end: float) -> float:
+        """Seconds stolen (all CPUs) from the last sample at or before ``start`` to the first at
+        or after ``end``."""
+        n = self.count
+        if n < 2:
+            return 0.0
+        times = self.times[:n]
+        a = max(0, int(np.searchsorted(times, start, side="right")) - 1)
+        b = min(n - 1, int(np.searchsorted(times, end, side="left")))
+        return float(self.values[b] - self.values[a])
+
+    def close(self) -> None:
+        self._stop.set()
+        self._thread.join(1.0)
+        if self._fd is not None:
+            os.close(self._fd)
+            self._fd = None
 
 
 class MessageLog:
@@ -75,7 +144,6 @@ def open_fds() -> int:
 def thread_cpu() -> dict[str, float]:
     """CPU seconds of every thread of this process by name (Python's names where it has one,
     the OS's otherwise, e.g. llvmpipe's rasteriser threads), summed over threads of a name."""
-    import threading
     names = {t.native_id: t.name for t in threading.enumerate()}
     tick = os.sysconf("SC_CLK_TCK")
     out: dict[str, float] = {}
