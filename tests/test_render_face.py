@@ -141,3 +141,42 @@ def test_update_checks_the_vertex_count(renderer, egg):
         renderer.scene.update(egg.vertices[:-1])
     renderer.scene.update(egg.vertices)
     assert isinstance(renderer.camera("side"), Camera)
+
+
+
+def test_wrinkle_triangles_get_their_own_program_and_the_same_pixels(gl_ctx, egg):
+    """Only triangles with a facet weight at a corner are drawn with the WRINKLES program, and the
+    picture is the one that program gives drawn over every triangle."""
+    facets = np.zeros(egg.n_vertices)
+    patch = (egg.vertices[:, 0] > 2.0) & (egg.vertices[:, 2] > 0) & (np.abs(egg.vertices[:, 1]) < 2.0)
+    facets[patch] = 1.0
+    with OffscreenRenderer(egg, SIZE, samples=0, ctx=gl_ctx) as r:
+        camera = r.camera("front")
+        plain = np.asarray(r.render(view=camera), dtype=int)
+        face = r.scene.face
+        assert face.n_plain == egg.n_triangles
+        split = np.asarray(r.render(facets=facets, view=camera), dtype=int)
+        wrinkled = egg.n_triangles - face.n_plain
+        assert wrinkled == int((facets[np.asarray(egg.triangles)] > 0).any(axis=1).sum())
+        assert 0 < wrinkled < egg.n_triangles
+        face.n_plain = 0                       # the same facets again: every triangle WRINKLES
+        reference = np.asarray(r.render(facets=facets, view=camera), dtype=int)
+    assert (np.abs(split - plain).max(axis=2) > 1).sum() > 50   # the patch is relit
+    assert np.array_equal(split, reference)
+
+
+def test_triangles_the_brow_band_cannot_reach_skip_it_with_the_same_pixels(gl_ctx, egg):
+    from puppeteer.render.face_renderer import browless_triangles
+    tint = np.array([[0, 4, 0], [0, 4, 0], [0, 1.2, 0], [0, -4, 0], [0, 0.5, 0], [0, -4, 3]], float)
+    assert browless_triangles(tint, np.array([[0, 1, 2]])).all()          # all across >= 1
+    assert not browless_triangles(tint, np.array([[0, 1, 3]])).any()      # +4 .. -4 crosses the band
+    assert not browless_triangles(tint, np.array([[0, 1, 4]])).any()      # a corner in the band
+    assert browless_triangles(tint, np.array([[3, 5, 3]])).all()          # all across <= -1
+    with OffscreenRenderer(egg, SIZE, samples=4, ctx=gl_ctx) as r:
+        camera = r.camera("front")
+        split = np.asarray(r.render(view=camera), dtype=int)
+        face = r.scene.face
+        assert 0 < face.n_browless < face.n_plain == egg.n_triangles
+        face.n_browless = 0                     # every triangle through the brow-drawing program
+        reference = np.asarray(r.render(view=camera), dtype=int)
+    assert np.array_equal(split, reference)

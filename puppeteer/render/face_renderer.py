@@ -5,7 +5,14 @@ plus the flush of ``complexion.py``) are uploaded once; each frame ``update`` wr
 solver's vertices, normals and wrinkle facet weights into one dynamic float32 buffer,
 interleaved so the upload is a single write. The facet weight (0 almost everywhere) tells
 skin.frag to shade a wrinkle's inner foot with its triangle's own normal (paper 4,
-puppeteer/face/wrinkles.py).
+puppeteer/face/wrinkles.py). That relighting is a separate program (skin.frag with WRINKLES):
+llvmpipe pays for a per-pixel branch on every pixel whether taken or not, which made it a third
+of the cost of a frame. ``update`` orders the index buffer plain triangles first, then those with
+a facet weight at a corner (a few hundred of 5,372 while a wrinkle shows, rewritten only when that
+set changes), and ``draw`` gives each range its program: the same pixels, the branch paid only
+where it can be taken. Likewise the brow band (a sine pattern and a smoothstep per pixel): the
+triangles it cannot reach (5,036 of 5,372, ``browless_triangles``) come first in the buffer and
+are drawn with skin.frag's NO_BROW variant.
 
 The inside of the head, seen through the mouth and eye openings, must show as a dark mouth
 interior and never as the background; back faces are painted that way (``gl_FrontFacing``).
@@ -44,6 +51,18 @@ WRAP = (0.32, 0.14, 0.09)       # red light wraps furthest into the shadow
 ROUGHNESS = 0.5                 # GGX roughness: a broad, soft sheen
 SPECULAR = 1.0                  # specular strength (skin's F0 0.028 is in the shader)
 RIM = 0.35
+# skin.frag relights a pixel whose interpolated facet weight exceeds 0.002; a triangle whose
+# corners all stay below half that cannot have such a pixel (the interpolation is a convex mix).
+WRINKLE_CORNER = 0.001
+
+
+def browless_triangles(tint: np.ndarray, triangles: np.ndarray, margin: float = 1.05) -> np.ndarray:
+    """(M,) True for triangles no pixel of the brow band can fall in: skin.frag draws brow where
+    the interpolated brow coordinates (tint columns 1, 2) have length < 1, and a convex mix of
+    corners whose "across" is >= 1 (or <= -1) or whose "beyond" is >= 1 keeps that, so length >= 1."""
+    across, beyond = tint[triangles, 1], tint[triangles, 2]
+    return ((across >= margin).all(axis=1) | (across <= -margin).all(axis=1)
+            | (beyond >= margin).all(axis=1))
 
 
 def eye_centres(landmarks: dict) -> tuple[tuple[float, float, float], ...]:
@@ -68,17 +87,21 @@ class FaceRenderer:
         self.triangles = np.asarray(mesh.triangles)
         self.loops = boundary_loops(self.triangles, self.n_vertices)
         self._incidence = None
-        self.program = load_program(ctx, "skin.vert", "skin.frag")
+        self.program = load_program(ctx, "skin.vert", "skin.frag", defines=("WRINKLES",))
+        self.plain = load_program(ctx, "skin.vert", "skin.frag")
+        self.browless = load_program(ctx, "skin.vert", "skin.frag", defines=("NO_BROW",))
         self._dynamic = np.zeros((self.n_vertices, 7), dtype=np.float32)
         self.vbo = ctx.buffer(reserve=self._dynamic.nbytes, dynamic=True)
         tint = np.asarray(mesh.tint, dtype=np.float32).reshape(self.n_vertices, 3)
         flush = flush_weights(mesh.vertices, mesh.landmarks)
         self.tint = ctx.buffer(np.ascontiguousarray(np.c_[tint, flush], dtype=np.float32).tobytes())
-        self.ibo = ctx.buffer(np.ascontiguousarray(self.triangles, dtype=np.int32).tobytes())
-        self.vao = ctx.vertex_array(
-            self.program,
-            [(self.vbo, "3f 3f 1f", "in_position", "in_normal", "in_facet"), (self.tint, "4f", "in_tint")],
-            index_buffer=self.ibo, index_element_size=4)
+        self.ibo = ctx.buffer(np.ascontiguousarray(self.triangles, dtype=np.int32).tobytes(), dynamic=True)
+        self._no_brow = browless_triangles(tint, self.triangles)
+        self._wrinkled = None
+        self.n_browless = self.n_plain = 0      # the ibo's ranges: browless, plain, wrinkled
+        self.vao = self._vertex_array(self.program)
+        self.plain_vao = self._vertex_array(self.plain)
+        self.browless_vao = self._vertex_array(self.browless)
         self.interior = load_program(ctx, "interior.vert", "interior.frag")
         self.interior_vao = ctx.vertex_array(
             self.interior, [(self.vbo, "3f 3f 4x", "in_position", "in_normal")],
@@ -86,12 +109,13 @@ class FaceRenderer:
         right, left = eye_centres(mesh.landmarks)
         set_uniforms(self.interior, u_interior=srgb_to_linear(INTERIOR), u_caruncle=srgb_to_linear(CARUNCLE),
                      u_eye_right=right, u_eye_left=left)
-        set_uniforms(self.program,
-                     u_skin=srgb_to_linear(SKIN), u_flush=srgb_to_linear(FLUSH),
-                     u_lip=srgb_to_linear(LIP),
-                     u_brow=srgb_to_linear(BROW), u_interior=srgb_to_linear(INTERIOR),
-                     u_caruncle=srgb_to_linear(CARUNCLE), u_eye_right=right, u_eye_left=left,
-                     u_wrap=WRAP, u_roughness=ROUGHNESS, u_specular=SPECULAR, u_rim=RIM)
+        for program in (self.program, self.plain, self.browless):
+            set_uniforms(program,
+                         u_skin=srgb_to_linear(SKIN), u_flush=srgb_to_linear(FLUSH),
+                         u_lip=srgb_to_linear(LIP),
+                         u_brow=srgb_to_linear(BROW), u_interior=srgb_to_linear(INTERIOR),
+                         u_caruncle=srgb_to_linear(CARUNCLE), u_eye_right=right, u_eye_left=left,
+                         u_wrap=WRAP, u_roughness=ROUGHNESS, u_specular=SPECULAR, u_rim=RIM)
         self.vertices = np.asarray(mesh.vertices, dtype=np.float64)
         self.lo = self.hi = None
         self.update(mesh.vertices, None)
@@ -109,8 +133,34 @@ class FaceRenderer:
         self._dynamic[:, 3:6] = normals
         self._dynamic[:, 6] = 0.0 if facets is None else facets
         self.vbo.write(self._dynamic)
+        self._order(facets)
         self.vertices = vertices
         self.lo, self.hi = vertices.min(axis=0), vertices.max(axis=0)
+
+    def _vertex_array(self, program: moderngl.Program) -> moderngl.VertexArray:
+        """The mesh's buffers bound to ``program``'s attributes (a variant that never reads the
+        facet weight has that attribute dropped by the compiler: skip its bytes)."""
+        facet = ("1f", ["in_facet"]) if "in_facet" in program else ("4x", [])
+        return self.ctx.vertex_array(
+            program, [(self.vbo, f"3f 3f {facet[0]}", "in_position", "in_normal", *facet[1]),
+                      (self.tint, "4f", "in_tint")],
+            index_buffer=self.ibo, index_element_size=4)
+
+    def _order(self, facets: np.ndarray | None) -> None:
+        """Index buffer: browless triangles, then the other plain ones, then those with a wrinkle
+        corner (each group in mesh order); rewritten only when the wrinkled set changes."""
+        if facets is None:
+            wrinkled = np.zeros(len(self.triangles), dtype=bool)
+        else:
+            wrinkled = (np.asarray(facets)[self.triangles] > WRINKLE_CORNER).any(axis=1)
+        if self._wrinkled is not None and np.array_equal(wrinkled, self._wrinkled):
+            return
+        self._wrinkled = wrinkled
+        group = np.where(wrinkled, 2, np.where(self._no_brow, 0, 1))
+        self.n_browless = int((group == 0).sum())
+        self.n_plain = int((group < 2).sum())
+        ordered = self.triangles[np.argsort(group, kind="stable")]
+        self.ibo.write(np.ascontiguousarray(ordered, dtype=np.int32))
 
     def draw(self, camera: Camera, fbo: moderngl.Framebuffer) -> None:
         """Draw the skin into ``fbo``: front faces, then back faces where openings show them.
@@ -118,12 +168,18 @@ class FaceRenderer:
         Depth testing is on; the framebuffer's scissor box (if any) is kept and restored.
         """
         fbo.use()
-        set_uniforms(self.program, u_view_proj=gl(camera.view_projection()),
-                     **self.studio.uniforms(camera))
+        lights = dict(u_view_proj=gl(camera.view_projection()), **self.studio.uniforms(camera))
         self.ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         self.ctx.front_face = "ccw"
         self.ctx.cull_face = "back"
-        self.vao.render(moderngl.TRIANGLES)
+        browless = min(self.n_browless, self.n_plain)
+        ranges = ((self.browless, self.browless_vao, 0, browless),
+                  (self.plain, self.plain_vao, browless, self.n_plain),
+                  (self.program, self.vao, self.n_plain, len(self.triangles)))
+        for program, vao, first, end in ranges:
+            if end > first:
+                set_uniforms(program, **lights)
+                vao.render(moderngl.TRIANGLES, vertices=3 * (end - first), first=3 * first)
         self.ctx.cull_face = "front"
         set_uniforms(self.interior, u_view_proj=gl(camera.view_projection()),
                      u_camera_pos=tuple(camera.position))
@@ -146,6 +202,6 @@ class FaceRenderer:
         return vertex_normals(np.asarray(vertices, np.float64), self.triangles, self._incidence)
 
     def release(self) -> None:
-        for obj in (self.vao, self.interior_vao, self.vbo, self.tint, self.ibo, self.program,
-                    self.interior):
+        for obj in (self.vao, self.plain_vao, self.browless_vao, self.interior_vao, self.vbo, self.tint,
+                    self.ibo, self.program, self.plain, self.browless, self.interior):
             obj.release()
