@@ -72,3 +72,33 @@ def test_the_render_thread_and_the_rasterisers_are_ranked_above_every_other_thre
                           env=dict(os.environ, PYTHONPATH=str(ROOT)))
     assert done.returncode == 0, done.stderr
     assert done.stdout.split() == ["['llvmpipe-0',", "'render']", "7", "6", "5"]
+
+
+def test_the_sampler_tells_which_thread_ran_while_a_frame_was_slow():
+    # a slow frame with no steal in it: the report names the thread that had the CPU then
+    import os
+    import time
+    fds = len(os.listdir("/proc/self/fd"))
+    sampler = StealSampler(400, interval=0.01)
+    idle = threading.Event()
+    sleeper = threading.Thread(target=idle.wait, name="sleeper")
+    sleeper.start()
+    time.sleep(0.05)
+
+    def spin(until):
+        while time.monotonic() < until:
+            sum(range(500))
+
+    start = time.monotonic()
+    spinner = threading.Thread(target=spin, args=(start + 0.3,), name="spinner")
+    spinner.start()
+    spinner.join()
+    end = time.monotonic()
+    time.sleep(0.05)           # a sample after the end, and the spinner gone: its ticks still count
+    idle.set()
+    sleeper.join()
+    sampler.close()
+    busy = dict(sampler.threads_between(start, end, top=5))
+    assert max(busy, key=busy.get) == "spinner" and busy["spinner"] >= 0.15
+    assert "sleeper" not in busy
+    assert len(os.listdir("/proc/self/fd")) == fds        # every thread's stat file closed

@@ -74,12 +74,15 @@ TAIL_MS = (33, 40, 50)      # the tail counted: over one and a half frames at 45
 def _worst(result) -> list[str]:
     """Each worst frame: its time, the fault it fell in, its phases and the host's steal."""
     steal = list(result.worst_steal) + [None] * (len(result.worst) - len(result.worst_steal))
+    threads = list(result.worst_threads) + [None] * (len(result.worst) - len(result.worst_threads))
     out = []
-    for (ms, at, what, phases), st in zip(result.worst, steal):
+    for (ms, at, what, phases), st, busy in zip(result.worst, steal, threads):
         text = f"{ms:.1f} ms at {at:.1f} s" + (f" during {what}" if what else "")
         text += " (" + ", ".join(f"{k} {v:.0f}" for k, v in phases.items())
         if st is not None:
             text += f"; host steal {st[0] * 1000:.0f} ms in it, {st[1] * 1000:.0f} ms in its second"
+        if busy:
+            text += "; CPU in it " + ", ".join(f"{name} {s * 1000:.0f} ms" for name, s in busy)
         out.append(text + ")")
     return out
 
@@ -157,7 +160,8 @@ def as_json(result) -> dict:
             "frame_ms": {"count": len(ft), "median": _pct(ft, 50), "p99": _pct(ft, 99),
                          "max": float(ft.max()) if len(ft) else 0.0,
                          "over": {str(ms): int((ft > ms).sum()) for ms in TAIL_MS}},
-            "worst": result.worst, "worst_steal_s": result.worst_steal, "steal_s": result.steal_s,
+            "worst": result.worst, "worst_steal_s": result.worst_steal,
+            "worst_threads_s": result.worst_threads, "steal_s": result.steal_s,
             "rss_start": result.rss_start, "rss_end": result.rss_end,
             "ledgers": [l.as_dict() for l in result.ledgers],
             "faults": [{**vars(f), "ok": f.ok} for f in result.faults], "faults_planned": result.faults_planned,

@@ -81,6 +81,7 @@ class SoakResult:
     rss_curve: list = field(default_factory=list)          # (seconds, RSS bytes) every 10 s
     steal_s: float = 0.0                                    # CPU the host stole after the warm-up (all CPUs)
     worst_steal: list = field(default_factory=list)        # per worst frame: (s stolen in it, in the second around it)
+    worst_threads: list = field(default_factory=list)      # per worst frame: [(thread, CPU s)] busiest in it
 
 
 class SoakContext:
@@ -284,6 +285,7 @@ def run_soak(options: SoakOptions) -> SoakResult:
         result.steal_s = frames.steal_between(warm_end, swaps[-1] if len(swaps) else warm_end)
         result.worst_steal = [(frames.steal_between(at[i] - intervals[i] / 1000.0, at[i]),
                                frames.steal_between(at[i] - 0.5, at[i] + 0.5)) for i in order]
+        result.worst_threads = [frames.threads_between(at[i] - intervals[i] / 1000.0, at[i]) for i in order]
         result.take = _check_take(ctx, frames_recorded, events_recorded, result.faults)
         result.gc_ms = gc_pauses.summary()
         return result

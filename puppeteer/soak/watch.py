@@ -39,6 +39,10 @@ class FrameLog:
     def steal_between(self, start: float, end: float) -> float:
         return self.steal.between(start, end) if self.steal is not None else 0.0
 
+    def threads_between(self, start: float, end: float) -> list[tuple[str, float]]:
+        """The busiest threads of this process from ``start`` to ``end`` (StealSampler's)."""
+        return self.steal.threads_between(start, end) if self.steal is not None else []
+
     def close(self) -> None:
         if self.steal is not None:
             self.steal.close()
@@ -62,6 +66,7 @@ class StealSampler:
             self._fd: int | None = os.open("/proc/stat", os.O_RDONLY)
         except OSError:
             self._fd = None
+        self.threads = ThreadTicks(capacity)
         self._stop = threading.Event()
         self._sample()
         self._thread = threading.Thread(target=self._run, name="soak-steal", daemon=True)
@@ -79,6 +84,7 @@ class StealSampler:
     def _sample(self) -> None:
         if self.count < len(self.times):
             self.values[self.count] = self._read()
+            self.threads.sample(self.count)
             self.times[self.count] = time.monotonic()
             self.count += 1
 
@@ -97,12 +103,102 @@ class StealSampler:
         b = min(n - 1, int(np.searchsorted(times, end, side="left")))
         return float(self.values[b] - self.values[a])
 
+    def threads_between(self, start: float, end: float, top: int = 3) -> list[tuple[str, float]]:
+        """The ``top`` threads by CPU seconds from the sample at or before ``start`` to the first
+        at or after ``end`` (what ran while a frame was slow), busiest first."""
+        n = self.count
+        if n < 2:
+            return []
+        times = self.times[:n]
+        a = max(0, int(np.searchsorted(times, start, side="right")) - 1)
+        b = min(n - 1, int(np.searchsorted(times, end, side="left")))
+        return self.threads.between(a, b, top)
+
     def close(self) -> None:
         self._stop.set()
         self._thread.join(1.0)
         if self._fd is not None:
             os.close(self._fd)
             self._fd = None
+        self.threads.close()
+
+
+class ThreadTicks:
+    """CPU clock ticks (user + system) of each of this process's threads at every steal sample,
+    so a slow frame can be matched with the thread that ran instead of the render thread (a
+    stall with no steal in it is another thread holding the interpreter lock or the core).
+
+    Preallocated (``capacity`` samples x ``MAX_THREADS`` columns, committed at the start, so the
+    soak's memory target is not moved) and read with ``pread`` on each thread's ``stat`` file kept
+    open, about 5 us a thread; threads beyond ``MAX_THREADS`` are not followed. A column is a
+    thread name (Python's, or the OS's for llvmpipe's), threads of one name summed."""
+
+    MAX_THREADS = 32
+
+    def __init__(self, capacity: int) -> None:
+        self.ticks = np.zeros((capacity, self.MAX_THREADS), dtype=np.float32)
+        self.names: list[str] = []
+        self._column: dict[str, int] = {}
+        self._files: dict[int, tuple[int, int]] = {}       # tid -> (fd, column)
+        self._seen: set[int] = set()
+        self._last: dict[int, int] = {}                    # tid -> ticks at its last sample
+        self._task = "/proc/self/task"
+
+    def _follow(self) -> None:
+        try:
+            tids = [int(t) for t in os.listdir(self._task)]
+        except OSError:
+            return
+        names = None
+        for tid in tids:
+            if tid in self._seen:
+                continue
+            self._seen.add(tid)
+            if names is None:
+                names = {t.native_id: t.name for t in threading.enumerate()}
+            try:
+                with open(f"{self._task}/{tid}/comm") as f:
+                    name = names.get(tid) or f.read().strip()
+                fd = os.open(f"{self._task}/{tid}/stat", os.O_RDONLY)
+            except OSError:
+                continue
+            column = self._column.get(name)
+            if column is None:
+                if len(self.names) >= self.MAX_THREADS:
+                    os.close(fd)
+                    continue
+                column = self._column[name] = len(self.names)
+                self.names.append(name)
+            self._files[tid] = (fd, column)
+
+    def sample(self, row: int) -> None:
+        """Row ``row``: every column's ticks so far (the previous row plus what each followed
+        thread used since its last sample; an ended thread's ticks stay counted)."""
+        self._follow()
+        out = self.ticks[row]
+        if row:
+            out[:] = self.ticks[row - 1]
+        for tid, (fd, column) in list(self._files.items()):
+            try:
+                fields = os.pread(fd, 512, 0).rsplit(b")", 1)[1].split()
+                ticks = int(fields[11]) + int(fields[12])
+            except (OSError, ValueError, IndexError):      # the thread ended
+                os.close(fd)
+                del self._files[tid]
+                continue
+            out[column] += ticks - self._last.get(tid, 0)
+            self._last[tid] = ticks
+
+    def between(self, a: int, b: int, top: int) -> list[tuple[str, float]]:
+        tick = os.sysconf("SC_CLK_TCK")
+        used = (self.ticks[b, :len(self.names)] - self.ticks[a, :len(self.names)]) / tick
+        order = np.argsort(used)[::-1][:top]
+        return [(self.names[i], float(used[i])) for i in order if used[i] > 0]
+
+    def close(self) -> None:
+        for fd, _ in self._files.values():
+            os.close(fd)
+        self._files.clear()
 
 
 class MessageLog:
