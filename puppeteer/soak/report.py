@@ -161,7 +161,7 @@ def as_json(result) -> dict:
                          "max": float(ft.max()) if len(ft) else 0.0,
                          "over": {str(ms): int((ft > ms).sum()) for ms in TAIL_MS}},
             "worst": result.worst, "worst_steal_s": result.worst_steal,
-            "worst_threads_s": result.worst_threads, "steal_s": result.steal_s,
+            "worst_threads_s": result.worst_threads, "over_50": result.over_50, "steal_s": result.steal_s,
             "rss_start": result.rss_start, "rss_end": result.rss_end,
             "ledgers": [l.as_dict() for l in result.ledgers],
             "faults": [{**vars(f), "ok": f.ok} for f in result.faults], "faults_planned": result.faults_planned,

@@ -82,6 +82,7 @@ class SoakResult:
     steal_s: float = 0.0                                    # CPU the host stole after the warm-up (all CPUs)
     worst_steal: list = field(default_factory=list)        # per worst frame: (s stolen in it, in the second around it)
     worst_threads: list = field(default_factory=list)      # per worst frame: [(thread, CPU s)] busiest in it
+    over_50: list = field(default_factory=list)            # every frame over 50 ms: (ms, s stolen in it)
 
 
 class SoakContext:
@@ -286,6 +287,8 @@ def run_soak(options: SoakOptions) -> SoakResult:
         result.worst_steal = [(frames.steal_between(at[i] - intervals[i] / 1000.0, at[i]),
                                frames.steal_between(at[i] - 0.5, at[i] + 0.5)) for i in order]
         result.worst_threads = [frames.threads_between(at[i] - intervals[i] / 1000.0, at[i]) for i in order]
+        result.over_50 = [(float(intervals[i]), frames.steal_between(at[i] - intervals[i] / 1000.0, at[i]))
+                          for i in np.flatnonzero(intervals > 50.0)]
         result.take = _check_take(ctx, frames_recorded, events_recorded, result.faults)
         result.gc_ms = gc_pauses.summary()
         return result
