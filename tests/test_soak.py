@@ -47,12 +47,12 @@ HOST_STEAL_S = 0.02      # two clock ticks of steal inside a frame: the host too
 
 
 def _own_over_50(result) -> list:
-    """The frames over 50 ms (the script reports each as (ms, s the host stole inside it)) that
+    """The frames over 50 ms (the script reports each as (ms, s the host stole inside it, s into the run)) that
     the host did not cause: on this shared virtual machine the hypervisor now and then runs
     other guests for a large part of a second (21 s of steal in one 55 s run, every frame over
     50 ms inside it), which no scheduling in the show can prevent; the soak measures it per frame
     (/proc/stat's steal) and those frames are reported, not counted, here."""
-    return [(ms, stolen) for ms, stolen in result["over_50"] if stolen < HOST_STEAL_S]
+    return [(ms, stolen) for ms, stolen, _ in result["over_50"] if stolen < HOST_STEAL_S]
 
 
 def test_the_soak_meets_every_target_but_isolated_stalls(soak):

@@ -105,7 +105,9 @@ def lines(result) -> list[str]:
            f"garbage collector: {result.gc_ms[0]} collections, {result.gc_ms[1]:.0f} ms in all, longest "
            f"{result.gc_ms[2]:.1f} ms",
            f"memory (RSS): {result.rss_start / 1048576:.1f} MB after warm-up, {result.rss_end / 1048576:.1f} MB "
-           f"at the end ({(result.rss_end - result.rss_start) / 1048576:+.2f} MB); every 10 s: "
+           f"at the end ({(result.rss_end - result.rss_start) / 1048576:+.2f} MB: "
+           f"{((result.rss_end - result.shared_end) - (result.rss_start - result.shared_start)) / 1048576:+.2f} MB "
+           f"anonymous, {(result.shared_end - result.shared_start) / 1048576:+.2f} MB file-backed); every 10 s: "
            + " ".join(f"{rss / 1048576:.1f}" for _, rss in result.rss_curve)]
     for l in result.ledgers:
         out.append(f"{l.label}: {l.sent} {l.unit} sent (lost on the wire: {_counts(l.wire_lost) or 'none'}), {l.received} "
@@ -162,7 +164,9 @@ def as_json(result) -> dict:
                          "over": {str(ms): int((ft > ms).sum()) for ms in TAIL_MS}},
             "worst": result.worst, "worst_steal_s": result.worst_steal,
             "worst_threads_s": result.worst_threads, "over_50": result.over_50, "steal_s": result.steal_s,
+            "t0_monotonic": result.t0_monotonic,
             "rss_start": result.rss_start, "rss_end": result.rss_end,
+            "shared_start": result.shared_start, "shared_end": result.shared_end,
             "ledgers": [l.as_dict() for l in result.ledgers],
             "faults": [{**vars(f), "ok": f.ok} for f in result.faults], "faults_planned": result.faults_planned,
             "take": result.take, "close_s": result.close_s, "threads_left": result.threads_left,

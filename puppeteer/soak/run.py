@@ -30,7 +30,7 @@ from puppeteer.soak.injector import FaultRecord, during, judge, run_faults
 from puppeteer.soak.priority import rank_render_threads
 from puppeteer.soak.rig import devices as soak_devices
 from puppeteer.soak.rig import write_show
-from puppeteer.soak.watch import FrameLog, GcPauses, MessageLog, open_fds, rss_bytes, thread_cpu
+from puppeteer.soak.watch import FrameLog, GcPauses, MessageLog, open_fds, rss_bytes, shared_bytes, thread_cpu
 
 log = logging.getLogger(__name__)
 
@@ -60,6 +60,8 @@ class SoakResult:
     worst: list[tuple[float, float, str]] = field(default_factory=list)     # (ms, at s, during)
     rss_start: int = 0
     rss_end: int = 0
+    shared_start: int = 0                                   # of which file-backed or shared (statm)
+    shared_end: int = 0
     ledgers: list = field(default_factory=list)
     faults: list[FaultRecord] = field(default_factory=list)
     faults_planned: int = 0
@@ -82,7 +84,8 @@ class SoakResult:
     steal_s: float = 0.0                                    # CPU the host stole after the warm-up (all CPUs)
     worst_steal: list = field(default_factory=list)        # per worst frame: (s stolen in it, in the second around it)
     worst_threads: list = field(default_factory=list)      # per worst frame: [(thread, CPU s)] busiest in it
-    over_50: list = field(default_factory=list)            # every frame over 50 ms: (ms, s stolen in it)
+    over_50: list = field(default_factory=list)            # every frame over 50 ms: (ms, s stolen in it, at s)
+    t0_monotonic: float = 0.0                               # time.monotonic() at the start (to match a profiler's clock)
 
 
 class SoakContext:
@@ -231,7 +234,7 @@ def run_soak(options: SoakOptions) -> SoakResult:
         warm_end = t0 + options.warmup
         while time.monotonic() < warm_end:
             app.loop.step()
-        result.rss_start = rss_bytes()
+        result.rss_start, result.shared_start = rss_bytes(), shared_bytes()
         next_sample = time.monotonic()
         while time.monotonic() < t_end:
             app.loop.step()
@@ -241,7 +244,7 @@ def run_soak(options: SoakOptions) -> SoakResult:
         writer = ctx.writer()
         if writer is not None:         # the take writer's queue is transient: let it drain first
             writer.wait_until(lambda: writer.queued == 0, 2.0)
-        result.rss_end = rss_bytes()
+        result.rss_end, result.shared_end = rss_bytes(), shared_bytes()
         result.threads_cpu = thread_cpu()
         gc.callbacks.remove(gc_pauses)
         if os.sched_getscheduler(0) == os.SCHED_RR:    # the show is over: the checks run as any job
@@ -287,8 +290,9 @@ def run_soak(options: SoakOptions) -> SoakResult:
         result.worst_steal = [(frames.steal_between(at[i] - intervals[i] / 1000.0, at[i]),
                                frames.steal_between(at[i] - 0.5, at[i] + 0.5)) for i in order]
         result.worst_threads = [frames.threads_between(at[i] - intervals[i] / 1000.0, at[i]) for i in order]
-        result.over_50 = [(float(intervals[i]), frames.steal_between(at[i] - intervals[i] / 1000.0, at[i]))
-                          for i in np.flatnonzero(intervals > 50.0)]
+        result.over_50 = [(float(intervals[i]), frames.steal_between(at[i] - intervals[i] / 1000.0, at[i]),
+                           float(at[i] - t0)) for i in np.flatnonzero(intervals > 50.0)]
+        result.t0_monotonic = t0
         result.take = _check_take(ctx, frames_recorded, events_recorded, result.faults)
         result.gc_ms = gc_pauses.summary()
         return result

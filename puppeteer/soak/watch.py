@@ -136,7 +136,9 @@ class ThreadTicks:
     MAX_THREADS = 32
 
     def __init__(self, capacity: int) -> None:
-        self.ticks = np.zeros((capacity, self.MAX_THREADS), dtype=np.float32)
+        # filled, not np.zeros: calloc's pages are committed only as the rows are written, and
+        # 1.7 MB of a ten-minute run's table would show up as memory growth
+        self.ticks = np.full((capacity, self.MAX_THREADS), 0.0, dtype=np.float32)
         self.names: list[str] = []
         self._column: dict[str, int] = {}
         self._files: dict[int, tuple[int, int]] = {}       # tid -> (fd, column)
@@ -231,6 +233,13 @@ def rss_bytes() -> int:
     """Resident set size of this process now."""
     with open("/proc/self/statm") as f:
         return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+
+
+def shared_bytes() -> int:
+    """The part of the resident set that is file-backed or shared (libraries' code and data
+    pages, mapped files): the rest is the process's own (anonymous) memory."""
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[2]) * os.sysconf("SC_PAGE_SIZE")
 
 
 def open_fds() -> int:
