@@ -21,6 +21,7 @@ from pathlib import Path
 import pytest
 
 from puppeteer import resources
+from puppeteer.soak.report import host_caused
 
 ROOT = resources.folder("configs").parent
 DURATION = 60
@@ -43,16 +44,15 @@ def soak(tmp_path_factory):
     return _run(tmp_path_factory.mktemp("soak"))
 
 
-HOST_STEAL_S = 0.02      # two clock ticks of steal inside a frame: the host took the CPUs
-
-
 def _own_over_50(result) -> list:
-    """The frames over 50 ms (the script reports each as (ms, s the host stole inside it, s into the run)) that
-    the host did not cause: on this shared virtual machine the hypervisor now and then runs
-    other guests for a large part of a second (21 s of steal in one 55 s run, every frame over
-    50 ms inside it), which no scheduling in the show can prevent; the soak measures it per frame
-    (/proc/stat's steal) and those frames are reported, not counted, here."""
-    return [(ms, stolen) for ms, stolen, _ in result["over_50"] if stolen < HOST_STEAL_S]
+    """The frames over 50 ms (the script reports each as (ms, s the host stole inside it, s into
+    the run, s the machine was paused inside it)) that the host did not cause: on this shared
+    virtual machine the hypervisor now and then runs other guests for a large part of a second
+    (21 s of steal in one 55 s run, every frame over 50 ms inside it) and pauses the whole machine
+    for 10-40 ms about every 120 s, which no scheduling in the show can prevent; the soak measures
+    both per frame (/proc/stat's steal, and a watcher process of the top real-time priority
+    that wakes late only when no CPU could run it) and those frames are reported, not counted."""
+    return [frame for frame in result["over_50"] if not host_caused(frame)]
 
 
 def test_the_soak_meets_every_target_but_isolated_stalls(soak):

@@ -75,16 +75,46 @@ def _worst(result) -> list[str]:
     """Each worst frame: its time, the fault it fell in, its phases and the host's steal."""
     steal = list(result.worst_steal) + [None] * (len(result.worst) - len(result.worst_steal))
     threads = list(result.worst_threads) + [None] * (len(result.worst) - len(result.worst_threads))
+    paused = list(result.worst_paused) + [0.0] * (len(result.worst) - len(result.worst_paused))
     out = []
-    for (ms, at, what, phases), st, busy in zip(result.worst, steal, threads):
+    for (ms, at, what, phases), st, busy, pause in zip(result.worst, steal, threads, paused):
         text = f"{ms:.1f} ms at {at:.1f} s" + (f" during {what}" if what else "")
         text += " (" + ", ".join(f"{k} {v:.0f}" for k, v in phases.items())
         if st is not None:
             text += f"; host steal {st[0] * 1000:.0f} ms in it, {st[1] * 1000:.0f} ms in its second"
+        if pause:
+            text += f"; the machine paused {pause * 1000:.0f} ms in it"
         if busy:
             text += "; CPU in it " + ", ".join(f"{name} {s * 1000:.0f} ms" for name, s in busy)
         out.append(text + ")")
     return out
+
+
+HOST_STEAL_S = 0.02     # two clock ticks of steal inside a frame: the host had the CPUs
+HOST_PAUSE_S = 0.010    # the machine stopped for 10 ms inside a frame
+
+
+def host_caused(frame) -> bool:
+    """A frame over 50 ms (ms, s stolen, at s, s paused) that fell where the host took the
+    machine away: two clock ticks of steal in it, or the whole machine paused 10 ms in it."""
+    stolen, paused = frame[1], (frame[3] if len(frame) > 3 else 0.0)
+    return stolen >= HOST_STEAL_S or paused >= HOST_PAUSE_S
+
+
+def machine_pauses(result) -> str:
+    p = [ms for _, ms in result.pauses]
+    head = f"machine pauses (a watcher process, {result.pause_watcher}, woke over 5 ms late), after the warm-up: "
+    if not p:
+        return head + "none"
+    long = [f"{at:.1f} s ({ms:.0f} ms)" for at, ms in result.pauses if ms > 20.0]
+    return (head + f"{len(p)}, {sum(p):.0f} ms in all, longest {max(p):.0f} ms"
+            + ("; over 20 ms at " + ", ".join(long) if long else ""))
+
+
+def frames_over_50(result) -> str:
+    host = [f for f in result.over_50 if host_caused(f)]
+    return (f"frames over 50 ms: {len(result.over_50)}, of which {len(host)} with the host's steal (>= 20 ms) "
+            f"or a machine pause (>= 10 ms) inside them and {len(result.over_50) - len(host)} without")
 
 
 def lines(result) -> list[str]:
@@ -100,6 +130,8 @@ def lines(result) -> list[str]:
            "worst frames: " + "; ".join(_worst(result)),
            f"host steal (CPU time the hypervisor gave to other guests, all CPUs, after the warm-up): "
            f"{result.steal_s:.2f} s in {result.wall - o.warmup:.0f} s",
+           machine_pauses(result),
+           frames_over_50(result),
            "CPU by thread: " + ", ".join(f"{k} {v:.1f} s" for k, v in sorted(result.threads_cpu.items(),
                                                                              key=lambda kv: -kv[1]) if v >= 0.05),
            f"garbage collector: {result.gc_ms[0]} collections, {result.gc_ms[1]:.0f} ms in all, longest "
@@ -164,7 +196,8 @@ def as_json(result) -> dict:
                          "over": {str(ms): int((ft > ms).sum()) for ms in TAIL_MS}},
             "worst": result.worst, "worst_steal_s": result.worst_steal,
             "worst_threads_s": result.worst_threads, "over_50": result.over_50, "steal_s": result.steal_s,
-            "t0_monotonic": result.t0_monotonic,
+            "t0_monotonic": result.t0_monotonic, "pauses": result.pauses, "pause_watcher": result.pause_watcher,
+            "worst_paused_s": result.worst_paused,
             "rss_start": result.rss_start, "rss_end": result.rss_end,
             "shared_start": result.shared_start, "shared_end": result.shared_end,
             "ledgers": [l.as_dict() for l in result.ledgers],

@@ -27,6 +27,7 @@ from puppeteer.soak import faults as fault_kinds
 from puppeteer.soak import ledger as ledgers
 from puppeteer.soak.disk import take_disk
 from puppeteer.soak.injector import FaultRecord, during, judge, run_faults
+from puppeteer.soak.pauses import PauseWatcher
 from puppeteer.soak.priority import rank_render_threads
 from puppeteer.soak.rig import devices as soak_devices
 from puppeteer.soak.rig import write_show
@@ -84,7 +85,10 @@ class SoakResult:
     steal_s: float = 0.0                                    # CPU the host stole after the warm-up (all CPUs)
     worst_steal: list = field(default_factory=list)        # per worst frame: (s stolen in it, in the second around it)
     worst_threads: list = field(default_factory=list)      # per worst frame: [(thread, CPU s)] busiest in it
-    over_50: list = field(default_factory=list)            # every frame over 50 ms: (ms, s stolen in it, at s)
+    over_50: list = field(default_factory=list)            # every frame over 50 ms: (ms, s stolen in it, at s, s paused in it)
+    pauses: list = field(default_factory=list)             # the machine's pauses after the warm-up: (at s, ms)
+    pause_watcher: str = ""                                 # how the pause watcher ran
+    worst_paused: list = field(default_factory=list)       # per worst frame: s the machine was paused in it
     t0_monotonic: float = 0.0                               # time.monotonic() at the start (to match a profiler's clock)
 
 
@@ -212,6 +216,9 @@ def run_soak(options: SoakOptions) -> SoakResult:
         if missing:
             raise RuntimeError(f"devices did not connect: {', '.join(missing)}")
         ctx = SoakContext(app, disk, folder, shown)
+        pauses = PauseWatcher(options.realtime + 3 if 0 < options.realtime <= 96 else 0)
+        result.pause_watcher = ("not running" if not pauses.running else
+                                f"SCHED_RR {options.realtime + 3}" if pauses.ranked else "normal priority")
         freeze_startup_objects()        # what app.run does before the first frame
         gc_pauses = GcPauses()
         gc.callbacks.append(gc_pauses)
@@ -245,6 +252,7 @@ def run_soak(options: SoakOptions) -> SoakResult:
         if writer is not None:         # the take writer's queue is transient: let it drain first
             writer.wait_until(lambda: writer.queued == 0, 2.0)
         result.rss_end, result.shared_end = rss_bytes(), shared_bytes()
+        pauses.stop()
         result.threads_cpu = thread_cpu()
         gc.callbacks.remove(gc_pauses)
         if os.sched_getscheduler(0) == os.SCHED_RR:    # the show is over: the checks run as any job
@@ -290,8 +298,11 @@ def run_soak(options: SoakOptions) -> SoakResult:
         result.worst_steal = [(frames.steal_between(at[i] - intervals[i] / 1000.0, at[i]),
                                frames.steal_between(at[i] - 0.5, at[i] + 0.5)) for i in order]
         result.worst_threads = [frames.threads_between(at[i] - intervals[i] / 1000.0, at[i]) for i in order]
+        result.worst_paused = [pauses.between(at[i] - intervals[i] / 1000.0, at[i]) for i in order]
         result.over_50 = [(float(intervals[i]), frames.steal_between(at[i] - intervals[i] / 1000.0, at[i]),
-                           float(at[i] - t0)) for i in np.flatnonzero(intervals > 50.0)]
+                           float(at[i] - t0), pauses.between(at[i] - intervals[i] / 1000.0, at[i]))
+                          for i in np.flatnonzero(intervals > 50.0)]
+        result.pauses = [(a - t0, (b - a) * 1000.0) for a, b in pauses.pauses if a >= warm_end]
         result.t0_monotonic = t0
         result.take = _check_take(ctx, frames_recorded, events_recorded, result.faults)
         result.gc_ms = gc_pauses.summary()
