@@ -5,9 +5,12 @@ The soak itself can say how much CPU each thread used around a slow frame (50 ms
 under ``perf record`` on the monotonic clock, then this script lines the samples up with the
 frames over 50 ms in the soak's JSON (``t0_monotonic`` and each frame's time into the run):
 
-    perf record -e cpu-clock -F 997 -k mono -o soak.perf -- \\
+    perf record -a -e cpu-clock -F 997 -k mono -o soak.perf -- \\
         env PYTHONPATH=. python3 scripts/soak.py --duration 600 --realtime 10 --json soak.json
     python3 scripts/soak_perf.py soak.json soak.perf [--over 50] [--threads 6]
+
+With ``-a`` every process is sampled, the idle task too (``swapper``), so a frame in which both
+CPUs took almost no samples at all is one where the host had paused the whole machine.
 
 For each slow frame it prints the samples in it per thread id (llvmpipe's rasterisers by name;
 Python's threads are all ``python3`` to perf) and where they fell: ``JIT`` (llvmpipe's compiled
