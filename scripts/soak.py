@@ -33,6 +33,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--realtime", type=int, default=0, metavar="PRIO",
                         help="run with SCHED_RR at this priority (1..99; needs root): the show before other jobs")
     parser.add_argument("--no-faults", action="store_true", help="no fault injection")
+    parser.add_argument("--only", metavar="FAULT[,FAULT]", default="",
+                        help="inject only these faults, as often as they fit (e.g. broken-mapping-file)")
     parser.add_argument("--json", metavar="FILE", help="also write the result as JSON")
     parser.add_argument("--write-docs", action="store_true", help="regenerate the table in docs/reliability.md")
     args = parser.parse_args(argv)
@@ -48,9 +50,10 @@ def main(argv: list[str] | None = None) -> int:
             raise UserError(f"--realtime {args.realtime} is out of range 1..99")
         if args.duration < 20:
             raise UserError(f"--duration {args.duration:g} is too short for the fault schedule; at least 20 s")
+        only = tuple(_fault(name) for name in args.only.split(",") if name.strip())
         options = SoakOptions(duration=args.duration, warmup=args.warmup, size=size, msaa=args.msaa, fps=args.fps,
                               disk=args.disk, faults=not args.no_faults, namespaced=namespaced,
-                              nice=args.nice, realtime=args.realtime)
+                              nice=args.nice, realtime=args.realtime, only=only)
         result = run_soak(options)
     except UserError as exc:
         print(f"soak: {exc}", file=sys.stderr)
@@ -63,6 +66,16 @@ def main(argv: list[str] | None = None) -> int:
         command = "PYTHONPATH=. python3 scripts/soak.py " + " ".join(argv if argv is not None else sys.argv[1:])
         report.write_docs(result, ROOT / "docs" / "reliability.md", command.strip())
     return 0 if report.passed(result) else 1
+
+
+def _fault(text: str) -> str:
+    from puppeteer.errors import UserError
+    from puppeteer.soak.faults import fault_name, fault_names
+    name = fault_name(text)
+    if name is None:
+        raise UserError(f"--only: no fault named {text.strip()!r}; the faults are: "
+                        + ", ".join(n.replace(" ", "-") for n in fault_names()))
+    return name
 
 
 if __name__ == "__main__":

@@ -4,6 +4,8 @@ fillable take disk, and the accounting and fault hooks it added to the adapters.
 from __future__ import annotations
 
 import os
+import subprocess
+import sys
 import time
 from collections import Counter
 from types import SimpleNamespace
@@ -16,6 +18,8 @@ from puppeteer.soak import faults
 from puppeteer.soak.disk import HookDisk
 from puppeteer.soak.ledger import hid_ledger
 from puppeteer.soak.rig import without_record_action
+
+ROOT = resources.folder("configs").parent
 
 
 def test_every_schedule_unplugs_each_device_three_times_and_runs_every_other_fault():
@@ -216,3 +220,22 @@ def test_the_tmpfs_take_disk_fills_with_the_kernels_enospc_and_frees_again(tmp_p
     assert int(lines[1].split()[1]) >= 150000    # what was written before the fault and after it
     assert lines[2] == "mounted after close False"
     assert not (tmp_path / "disk" / "take.jsonl").exists()   # it lived on the tmpfs only
+
+
+def test_a_schedule_of_only_one_fault_repeats_it_and_names_are_read_either_way():
+    plan = faults.schedule(150, 5, 6, only=("broken mapping file",))
+    assert len(plan) >= 15 and {f.name for _, f in plan} == {"broken mapping file"}
+    starts = [t for t, _ in plan]
+    assert starts == sorted(starts) and starts[0] >= 5 and starts[-1] <= 150 - 6
+    assert faults.fault_name("broken-mapping-file") == "broken mapping file"
+    assert faults.fault_name(" Unplug  MIDI ") == "unplug midi"
+    assert faults.fault_name("broken-mapping") is None
+    assert "take disk full" in faults.fault_names() and len(set(faults.fault_names())) == len(faults.fault_names())
+
+
+def test_an_unknown_fault_for_only_is_one_line_naming_the_faults():
+    done = subprocess.run([sys.executable, str(ROOT / "scripts" / "soak.py"), "--disk", "hook", "--only", "unplug-usb"],
+                          capture_output=True, text=True, env=dict(os.environ, PYTHONPATH=str(ROOT)), timeout=60)
+    assert done.returncode == 2
+    err = done.stderr.strip().splitlines()
+    assert len(err) == 1 and "'unplug-usb'" in err[0] and "broken-mapping-file" in err[0] and "unplug-midi" in err[0]

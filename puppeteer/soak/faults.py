@@ -193,12 +193,29 @@ def cycle() -> list[Fault]:
     ]
 
 
-def schedule(duration: float, warmup: float, tail: float, spacing: float = 8.0) -> list[tuple[float, Fault]]:
-    """(start time in seconds from the run's start, fault): as many whole cycles as fit."""
+def fault_names() -> list[str]:
+    """The names of the faults of a cycle, each once, in cycle order (``--only`` takes them)."""
+    return list(dict.fromkeys(f.name for f in cycle()))
+
+
+def fault_name(text: str) -> str | None:
+    """The fault ``text`` names ("broken mapping file" or "broken-mapping-file"), or None."""
+    wanted = " ".join(text.replace("-", " ").split()).lower()
+    return next((n for n in fault_names() if n == wanted), None)
+
+
+def schedule(duration: float, warmup: float, tail: float, spacing: float = 8.0,
+             only: tuple[str, ...] = ()) -> list[tuple[float, Fault]]:
+    """(start time in seconds from the run's start, fault): as many whole cycles as fit; with
+    ``only``, a cycle holds just the faults of those names (to repeat one fault many times)."""
     available = max(0.0, duration - warmup - tail)
-    per_cycle = len(cycle())
+
+    def one_cycle() -> list[Fault]:
+        return [f for f in cycle() if not only or f.name in only]
+
+    per_cycle = len(one_cycle())
     rounds = max(1, int(available // (per_cycle * spacing)))
-    faults = [f for _ in range(rounds) for f in cycle()]
+    faults = [f for _ in range(rounds) for f in one_cycle()]
     step = available / len(faults)
     return [(warmup + i * step, f) for i, f in enumerate(faults)]
 

@@ -45,6 +45,7 @@ class SoakOptions:
     fps: float = 45.0
     disk: str = "auto"                  # auto, tmpfs, hook
     faults: bool = True
+    only: tuple[str, ...] = ()          # run only the faults of these names (faults.fault_names)
     seed: int = 7
     folder: Path | None = None
     namespaced: bool = False            # the process has a private mount namespace (tmpfs allowed)
@@ -228,7 +229,8 @@ def run_soak(options: SoakOptions) -> SoakResult:
         if not app.record.start():
             raise RuntimeError("the take did not start: " + (messages.get("record").text if messages.get("record") else ""))
         drained0, frames0 = app.queue.drained, frames.count
-        plan = fault_kinds.schedule(options.duration, options.warmup, tail=6.0) if options.faults else []
+        plan = (fault_kinds.schedule(options.duration, options.warmup, tail=6.0, only=options.only)
+                if options.faults else [])
         result.faults_planned = len(plan)
         thread = threading.Thread(target=run_faults, args=(ctx, plan, t0, t_end, result.faults),
                                   name="soak-faults", daemon=True)
