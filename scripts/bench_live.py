@@ -109,7 +109,7 @@ def main() -> int:
     server = start_xvfb() if not os.environ.get("DISPLAY") else None
     from puppeteer.app.live import LiveApp
     from puppeteer.app.show import DeviceSpec, Show
-    from puppeteer.app.surface import WindowSurface
+    from puppeteer.pipeline.surface import WindowSurface
     from puppeteer.render.offscreen import parse_size
 
     size = parse_size(args.size)

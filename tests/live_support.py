@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from puppeteer.app.show import load_show
-from puppeteer.app.surface import OffscreenSurface, read_image
+from puppeteer.pipeline.surface import OffscreenSurface, read_image
 
 SIZE = (480, 270)
 

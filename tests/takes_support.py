@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from puppeteer.app.frame import Frame
+from puppeteer.pipeline.frame import Frame
 from puppeteer.face.controls import FaceState
 from puppeteer.inputs.events import ControlEvent
 

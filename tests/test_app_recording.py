@@ -4,7 +4,7 @@ stops, and a failing one is a message, never a crash."""
 import pytest
 
 from puppeteer.app import recording
-from puppeteer.app.frame import Frame
+from puppeteer.pipeline.frame import Frame
 from puppeteer.app.messages import Messages
 from puppeteer.app.recording import RecordControl, register_recorder, unregister_recorder
 from puppeteer.face.controls import FaceState

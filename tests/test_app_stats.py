@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from puppeteer.app.frame import Frame
+from puppeteer.pipeline.frame import Frame
 from puppeteer.app.stats import LatencyStats, Ring
 from puppeteer.face.controls import FaceState
 from puppeteer.inputs.events import ControlEvent

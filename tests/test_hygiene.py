@@ -61,7 +61,7 @@ def test_opening_and_closing_a_device_leaves_no_thread_or_port(kind, sim):
 
 
 def test_recording_takes_leaves_no_writer_thread_or_file_open(tmp_path, space):
-    from puppeteer.app.frame import Frame
+    from puppeteer.pipeline.frame import Frame
     from puppeteer.face.controls import FaceState
     from puppeteer.takes.recorder import TakeRecorder
     recorder = TakeRecorder(space, tmp_path)
@@ -130,7 +130,7 @@ def show_file(folder, frames_fps: int = 30) -> "os.PathLike":
 def test_the_live_app_releases_every_gl_object_it_made(gl_ctx, tmp_path, sim):
     from puppeteer.app.live import LiveApp
     from puppeteer.app.show import load_show
-    from puppeteer.app.surface import OffscreenSurface
+    from puppeteer.pipeline.surface import OffscreenSurface
     show = load_show(show_file(tmp_path))
     objects = GlObjects(gl_ctx)
     try:

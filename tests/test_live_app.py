@@ -8,7 +8,7 @@ import time
 import numpy as np
 import pytest
 
-from puppeteer.app.surface import read_image
+from puppeteer.pipeline.surface import read_image
 from puppeteer.inputs.events import ControlEvent
 from puppeteer.render.window import WindowInput
 from tests.headless import gl_ctx  # noqa: F401
@@ -238,7 +238,7 @@ def test_help_and_transport_draw_and_keys_drive_the_transport(app_factory):
 def test_without_presets_the_digits_recall_expressions(gl_ctx, tmp_path, sim):
     from puppeteer.app.live import LiveApp
     from puppeteer.app.show import Show
-    from puppeteer.app.surface import OffscreenSurface
+    from puppeteer.pipeline.surface import OffscreenSurface
     show = Show(path=None, size=SIZE, msaa=0, learn_mapping=tmp_path / "learned.toml")
     surface = OffscreenSurface(SIZE, ctx=gl_ctx)
     app = LiveApp(show, surface)
@@ -281,7 +281,7 @@ def test_a_learn_file_with_only_comments_is_nothing_learned_yet(gl_ctx, tmp_path
     # mistake in the learn file must still stop it with one line
     from puppeteer.app.live import LiveApp
     from puppeteer.app.show import Show
-    from puppeteer.app.surface import OffscreenSurface
+    from puppeteer.pipeline.surface import OffscreenSurface
     from puppeteer.errors import UserError
     learned = tmp_path / "learned.toml"
     learned.write_text("# bindings learned with the panel's Learn button\n\n")

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from puppeteer.app.loop import default_camera
+from puppeteer.pipeline.camera import default_camera
 from tests.headless import backdrop, foreground, gl_ctx, xvfb_display  # noqa: F401
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -138,7 +138,7 @@ def test_command_line_mistakes_are_one_line(args, words):
 
 
 FULLSCREEN_PROBE = """
-from puppeteer.app.surface import WindowSurface
+from puppeteer.pipeline.surface import WindowSurface
 from puppeteer.render.context import RenderUnavailable
 s = WindowSurface((320, 200), vsync=False)
 sizes = [s.size]

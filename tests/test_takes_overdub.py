@@ -11,7 +11,7 @@ import re
 import numpy as np
 import pytest
 
-from puppeteer.app.clock import FixedClock
+from puppeteer.pipeline.clock import FixedClock
 from puppeteer.errors import UserError
 from puppeteer.render.window import WindowInput
 from tests.headless import gl_ctx  # noqa: F401
@@ -128,7 +128,7 @@ def test_bad_take_tables_are_one_line_with_the_line_number(tmp_path, table, word
 def test_play_is_the_live_app_on_a_fixed_clock(gl_ctx, tmp_path):
     """``play`` draws the take at the transport's position frame by frame, with the GUI, and
     two runs give the same pixels (overlay hidden: it shows frame times)."""
-    from puppeteer.app.surface import OffscreenSurface
+    from puppeteer.pipeline.surface import OffscreenSurface
     from puppeteer.takes.load import load_any
     from puppeteer.takes.playback import PlayOptions, play
     ramp = np.linspace(0.0, 1.0, 31)
@@ -149,7 +149,7 @@ def test_play_is_the_live_app_on_a_fixed_clock(gl_ctx, tmp_path):
 
 def test_play_state_follows_the_transport(gl_ctx, tmp_path):
     from puppeteer.app.live import LiveApp
-    from puppeteer.app.surface import OffscreenSurface
+    from puppeteer.pipeline.surface import OffscreenSurface
     from puppeteer.takes.load import load_any
     from puppeteer.takes.overdub import take_player
     from puppeteer.takes.playback import PlayOptions, play_show

@@ -146,7 +146,7 @@ def test_bad_modes_and_targets_are_one_line():
 
 def test_the_record_action_of_a_mapping_starts_and_stops_takes(tmp_path):
     from puppeteer import resources
-    from puppeteer.app.frame import Frame
+    from puppeteer.pipeline.frame import Frame
     from puppeteer.mapping.engine import MappingEngine
     state = FaceState(mapping_space())
     engine = MappingEngine(state)
@@ -189,7 +189,7 @@ def test_play_opens_a_window_with_the_transport(xvfb_display):  # noqa: F811 (th
 def test_the_live_apps_recorder_writes_takes_into_the_show_folder(tmp_path):
     from types import SimpleNamespace
 
-    from puppeteer.app.frame import Frame
+    from puppeteer.pipeline.frame import Frame
     from puppeteer.face.rig import default_rig
     from puppeteer.takes.live import LiveRecorder
     from puppeteer.takes.reader import load_take

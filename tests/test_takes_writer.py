@@ -220,7 +220,7 @@ def test_a_disk_that_hangs_in_write_never_blocks_the_frame_loop_nor_grows_memory
 def test_junk_values_from_a_device_never_stop_a_take(tmp_path):
     import math
 
-    from puppeteer.app.frame import Frame
+    from puppeteer.pipeline.frame import Frame
     from puppeteer.face.controls import FaceState
     from puppeteer.inputs.events import ControlEvent
     space = mapping_space()

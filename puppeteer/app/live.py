@@ -31,12 +31,12 @@ from pathlib import Path
 from puppeteer import resources
 from puppeteer.app.actions import Actions
 from puppeteer.app.blinker import BlinkSource, face_blinker
-from puppeteer.app.clock import WallClock
+from puppeteer.pipeline.clock import WallClock
 from puppeteer.app.devices import DeviceSet
 from puppeteer.app.gaze import CursorGaze
 from puppeteer.app.input import InputRouter
 from puppeteer.app.keys import KeyMap
-from puppeteer.app.loop import FrameLoop
+from puppeteer.pipeline.loop import FrameLoop
 from puppeteer.app.messages import Messages
 from puppeteer.app.presets import PresetPlayer
 from puppeteer.app.recording import RecordControl

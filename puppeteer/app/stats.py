@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from puppeteer.app.frame import Frame
+from puppeteer.pipeline.frame import Frame
 
 
 class Ring:

@@ -84,7 +84,7 @@ def _show(args: argparse.Namespace):
 
 
 def _surface(args: argparse.Namespace, show):
-    from puppeteer.app.surface import OffscreenSurface, WindowSurface
+    from puppeteer.pipeline.surface import OffscreenSurface, WindowSurface
     if args.offscreen:
         return OffscreenSurface(show.size)
     from puppeteer.render.context import RenderUnavailable
@@ -111,7 +111,7 @@ def run(args: argparse.Namespace) -> int:
     screenshot = Path(args.screenshot) if args.screenshot else None
     if screenshot is not None and not screenshot.parent.is_dir():
         raise UserError(f"cannot write screenshot {str(screenshot)!r}: no folder {str(screenshot.parent)!r}")
-    from puppeteer.app.surface import display_available
+    from puppeteer.pipeline.surface import display_available
     if not args.offscreen and not display_available():
         raise UserError("no display (DISPLAY is not set): cannot open a window; "
                         "run with --offscreen to draw into a headless context")

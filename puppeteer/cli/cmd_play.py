@@ -72,8 +72,8 @@ def load(args: argparse.Namespace):
 
 
 def run(args: argparse.Namespace) -> int:
-    from puppeteer.app.clock import FixedClock
-    from puppeteer.app.surface import OffscreenSurface, display_available
+    from puppeteer.pipeline.clock import FixedClock
+    from puppeteer.pipeline.surface import OffscreenSurface, display_available
     from puppeteer.render.offscreen import parse_size
     from puppeteer.takes.playback import PlayOptions, key_lines, play
     from puppeteer.takes.transport import Transport
@@ -108,7 +108,7 @@ def run(args: argparse.Namespace) -> int:
             surface.close()
         print(f"played {drawn} frames offscreen" + (f", last frame in {args.screenshot}" if args.screenshot else ""))
         return 0
-    from puppeteer.app.surface import WindowSurface
+    from puppeteer.pipeline.surface import WindowSurface
     from puppeteer.render.context import RenderUnavailable
     try:
         surface = WindowSurface(size, title=f"puppeteer play {args.take.name}")

@@ -1,5 +1,8 @@
 """``puppeteer render``: one offscreen frame of the posed face to a PNG.
 
+The frame is the frame composer's (``pipeline/headless.py``), as in the live loop and an export:
+the head pose controls turn the head, the gaze controls aim the eyes.
+
 Runs headless (EGL through Mesa's llvmpipe works without a GPU or a display), so it is the
 command to check a pose, make documentation images or file a bug report from any machine.
 """
@@ -28,7 +31,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from puppeteer.render.offscreen import parse_size, render_image
+    from puppeteer.pipeline.compose import DRAWN_CONTROLS
+    from puppeteer.pipeline.headless import HeadlessFace
+    from puppeteer.render.offscreen import parse_size
 
     size = parse_size(args.size)
     if args.view not in VIEWS:
@@ -38,11 +43,10 @@ def run(args: argparse.Namespace) -> int:
     options.check_combine_argument(args.combine)
     state = options.state_from_args(args, face_controls.default_space())
     rig = options.face_rig_from_args(args)
-    posed = rig.frame(state, args.combine, dc=args.dc, wrinkles=args.wrinkles)
-    options.note_undriven(state, rig.controls + ("gaze_x", "gaze_y"))
-    gaze = (state.get("gaze_x"), state.get("gaze_y"))
-    image = render_image(rig.mesh, posed.vertices, posed.normals, size=size, view=args.view,
-                         gaze=gaze, iris=args.iris, facets=posed.facets, rigid=rig.rigid(state))
+    with HeadlessFace(rig, size, args.view, iris=args.iris, combine=args.combine, dc=args.dc,
+                      wrinkles=args.wrinkles) as face:
+        image = face.image(state)
+    options.note_undriven(state, rig.controls + DRAWN_CONTROLS)
     try:
         image.save(args.out)
     except OSError as exc:

@@ -181,7 +181,7 @@ def run_soak(options: SoakOptions) -> SoakResult:
     from puppeteer.app.messages import Messages
     from puppeteer.app.recording import register_recorder, unregister_recorder
     from puppeteer.app.show import load_show
-    from puppeteer.app.surface import OffscreenSurface
+    from puppeteer.pipeline.surface import OffscreenSurface
     from puppeteer.takes.live import LiveRecorder
 
     if options.nice is not None:

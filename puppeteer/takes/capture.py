@@ -12,7 +12,7 @@ import threading
 import time
 from typing import Callable
 
-from puppeteer.app.frame import Frame
+from puppeteer.pipeline.frame import Frame
 from puppeteer.inputs.events import EventQueue
 from puppeteer.mapping.engine import MappingEngine
 

@@ -16,7 +16,7 @@ import time
 from pathlib import Path
 from typing import Callable
 
-from puppeteer.app.frame import Frame
+from puppeteer.pipeline.frame import Frame
 from puppeteer.face.controls import ControlSpace
 from puppeteer.takes import format as fmt
 from puppeteer.takes.writer import TakeWriter, reason

@@ -1,18 +1,17 @@
 """Render a take offscreen, frame by frame, the same way every time.
 
-Frame ``i`` of an export at ``fps`` shows take time ``i / fps`` exactly (a fixed-step clock, not
-the wall clock), sampled by the TakePlayer, solved by the rig (a pure function of the levels)
-and drawn by the offscreen renderer into the same EGL context, so two renders of a take give the
-same pixels (the determinism test compares their hashes). The head pose controls turn the
+Frame ``i`` of an export at ``fps`` shows take time ``i / fps`` exactly (the frame loop on a
+fixed-step clock, not the wall clock), sampled by the TakePlayer and posed and drawn by the
+frame composer (``pipeline/compose.py``, as live and ``render`` do) into one EGL context, so two
+renders of a take give the same pixels (the determinism test compares their hashes). The head pose controls turn the
 camera the other way round the head (yaw and pitch; roll is not drawn), so the face turns on
 screen while the rig stays the rig; the gaze controls aim the eyes.
 """
 
 from __future__ import annotations
 
-import ctypes
-import ctypes.util
 import math
+from collections import deque
 from typing import Iterator
 
 import numpy as np
@@ -20,28 +19,12 @@ import numpy as np
 from puppeteer.errors import UserError
 from puppeteer.face.controls import FaceState
 from puppeteer.face.rig import default_rig
+from puppeteer.pipeline.clock import FixedClock
+from puppeteer.pipeline.headless import HeadlessFace
+from puppeteer.pipeline.readback import Readback, flip
 from puppeteer.render.antialias import EXPORT_DEFAULT, Antialias, antialias, from_samples
-from puppeteer.render.camera import VIEWS
-from puppeteer.render.head_pose import head_camera, head_levels
 from puppeteer.takes.player import TakePlayer
 from puppeteer.takes.take import Take
-
-
-def flip(raw: bytes, size: tuple[int, int]) -> np.ndarray:
-    """Bottom-up packed RGB bytes -> (height, width, 3) top row first."""
-    return np.frombuffer(raw, np.uint8).reshape(size[1], size[0], 3)[::-1]
-
-
-def _gl_flush():
-    """glFlush: hands the queued draw calls to llvmpipe's threads now rather than at the read."""
-    try:
-        lib = ctypes.CDLL(ctypes.util.find_library("OpenGL") or "libOpenGL.so.0")
-        return lib.glFlush
-    except (OSError, AttributeError):   # no GLVND library: the read flushes, a little later
-        return lambda: None
-
-
-_flush = _gl_flush()
 
 
 def choose_antialias(aa: str | None = None, samples: int | None = None) -> Antialias:
@@ -58,8 +41,21 @@ def frame_count(duration: float, fps: float) -> int:
     return int(math.floor(duration * fps + 1e-9)) + 1
 
 
-class TakeRenderer:
-    """Draws face states headless at ``size``; one EGL context for all frames.
+class TakeSource:
+    """The state source of an export: the take at ``origin + t`` for loop time ``t`` (exactly)."""
+
+    def __init__(self, player: TakePlayer, origin: float) -> None:
+        self.player, self.origin = player, origin
+
+    def apply(self, time: float, state: FaceState) -> None:
+        self.player.state_at(self.origin + time, state)
+
+    def close(self) -> None:
+        pass
+
+
+class TakeRenderer(HeadlessFace):
+    """Draws face states and takes headless at ``size``; one EGL context for all frames.
 
     Args:
         size: (width, height) in pixels.
@@ -73,49 +69,14 @@ class TakeRenderer:
 
     def __init__(self, size: tuple[int, int] = (1280, 720), view: str = "front", samples: int | None = None,
                  lod: int = 0, iris: str | None = None, rig=None, aa: str | None = None) -> None:
-        from puppeteer.app.camera import LiveCamera
-        from puppeteer.render.camera import Camera
-        from puppeteer.render.offscreen import OffscreenRenderer, portrait_points
-        if view not in VIEWS:
-            Camera.preset(view, np.zeros((1, 3)))  # raises the UserError naming the views
         self.aa = choose_antialias(aa, samples)
-        self.rig = rig if rig is not None else default_rig(lod)
-        self.renderer = OffscreenRenderer(self.rig.mesh, size, self.aa.samples, iris, fxaa=self.aa.fxaa)
-        self.size = self.renderer.size
-        # the live loop's camera: its matrices are computed once per pose, not per draw call
-        self.base = LiveCamera.preset(view, portrait_points(self.rig.mesh), aspect=self.size[0] / self.size[1])
-        self._vertices = np.empty_like(self.rig.mesh.vertices)
-
-    def camera(self, state: FaceState):
-        return head_camera(self.base, *head_levels(state))
-
-    # -- one frame in three steps: prepare (numpy), draw (GL commands), read (waits for GL) ------
-    def _prepare(self, state: FaceState):
-        """What the draw needs, all on the CPU: the solve as the live loop does it (wrinkle facets,
-        the jaw's teeth), the camera and the gaze pose."""
-        levels = self.rig.levels(state)
-        posed = self.rig.frame(levels, out=self._vertices)
-        gaze = self.renderer.pose((state.get("gaze_x"), state.get("gaze_y")))
-        return posed, self.rig.rigid(levels), self.camera(state), gaze
-
-    def _draw(self, prepared) -> None:
-        posed, rigid, camera, gaze = prepared
-        r = self.renderer
-        r.scene.update(posed.vertices, posed.normals, posed.facets, rigid=rigid)
-        r.frames.render(r.scene, camera, gaze)
-        _flush()
-
-    def _read(self, into: bytearray | None = None):
-        target = self.renderer.frames.target.resolved
-        if into is None:
-            return target.read(components=3, alignment=1)
-        target.read_into(into, components=3, alignment=1)
-        return into
+        super().__init__(rig if rig is not None else default_rig(lod), size, view, self.aa.samples,
+                         fxaa=self.aa.fxaa, iris=iris, wait=False)
 
     def render_raw(self, state: FaceState) -> bytes:
         """One face state as packed RGB bytes, bottom row first (as GL reads them)."""
-        self._draw(self._prepare(state))
-        return self._read()
+        self.draw(state)
+        return self.raw()
 
     def render(self, state: FaceState) -> np.ndarray:
         """(height, width, 3) uint8 RGB of one face state, top row first."""
@@ -127,37 +88,31 @@ class TakeRenderer:
         """(index, take time, pixels) for every export frame of ``take`` from ``start`` to ``end``
         (``raw``: the bottom-up bytes of ``render_raw`` instead of an array).
 
-        ``pipelined``: frame i+1 is sampled and solved while llvmpipe's threads still draw frame
-        i (its commands are flushed first, the read waits for them), so the solver's numpy work
-        and the rasterizer overlap on two cores; the pixels are the same either way (the same
-        states reach the same draw calls). ``buffers`` > 0: raw frames are read into that many
-        reused bytearrays in turn, so a consumer must be done with a frame ``buffers`` frames
-        later (the video writer's queue is sized for it); 0: a new bytes object per frame.
+        The frames are a frame loop's (``pipeline/loop.py``) on a fixed clock: frame i shows take
+        time ``start + i / fps``. ``pipelined``: frame i is read back after frame i+1 was sampled
+        and solved, so the solver's numpy work and llvmpipe's drawing overlap on two cores
+        (``pipeline/readback.py``); the pixels are the same either way. ``buffers`` > 0: raw
+        frames are read into that many reused bytearrays in turn, so a consumer must be done
+        with a frame ``buffers`` frames later (the video writer's queue is sized for it); 0: a
+        new bytes object per frame.
         """
         player = player or TakePlayer(take)
         end = take.duration if end is None else min(end, take.duration)
         origin = float(take.times[0])
         n = frame_count(max(0.0, end - start), fps)
-        state = FaceState(take.space)
-        ring = [bytearray(self.size[0] * self.size[1] * 3) for _ in range(buffers)]
+        loop = self.loop(FaceState(take.space), FixedClock(fps))
+        loop.sources.append(TakeSource(player, origin + start))
+        ready: deque = deque()
+        readback = Readback(self.surface.fbo, lambda i, pixels: ready.append((i, pixels)),
+                            pipelined, buffers).attach(loop)
 
-        def prepare(i: int):
-            return self._prepare(player.state_at(origin + start + i / fps, state))
-        following = prepare(0) if n else None
+        def handed():
+            while ready:
+                i, pixels = ready.popleft()
+                yield i, start + i / fps, (pixels if raw else flip(pixels, self.size))
         for i in range(n):
-            self._draw(following)
-            if pipelined and i + 1 < n:
-                following = prepare(i + 1)
-            pixels = self._read(ring[i % buffers] if ring else None)
-            if not pipelined and i + 1 < n:
-                following = prepare(i + 1)
-            yield i, start + i / fps, (pixels if raw else flip(pixels, self.size))
-
-    def release(self) -> None:
-        self.renderer.release()
-
-    def __enter__(self) -> "TakeRenderer":
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.release()
+            loop.step()
+            readback.drawn(i)
+            yield from handed()
+        readback.finish()
+        yield from handed()

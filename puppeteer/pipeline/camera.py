@@ -1,4 +1,4 @@
-"""The live loop's camera: the renderer's orbit camera with its matrices computed once per pose.
+"""The frame loop's camera: the renderer's orbit camera with its matrices computed once per pose.
 
 A frame asks the camera for its view-projection matrix about seven times (the skin, the eyes,
 the openings, the face's screen rectangle) and for its axes some twenty; each view-projection
@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from puppeteer.render.camera import Camera
+from puppeteer.render.offscreen import portrait_points
 
 
 @dataclass
@@ -44,3 +45,9 @@ class LiveCamera(Camera):
 
     def view_projection(self) -> np.ndarray:
         return self._cached("view_projection", super().view_projection)
+
+
+def default_camera(mesh, size: tuple[int, int], view: str = "front") -> LiveCamera:
+    """The camera a frame loop starts with (and the live app returns to on 'reset camera'): the
+    preset ``view`` framing the portrait of ``mesh`` (``portrait_points``) at the aspect of ``size``."""
+    return LiveCamera.preset(view, portrait_points(mesh), aspect=size[0] / max(1, size[1]))

@@ -3,7 +3,7 @@ clock steps exactly and never waits."""
 
 import pytest
 
-from puppeteer.app.clock import FixedClock, WallClock
+from puppeteer.pipeline.clock import FixedClock, WallClock
 
 
 class FakeTime:

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from puppeteer.app.camera import LiveCamera
+from puppeteer.pipeline.camera import LiveCamera
 from puppeteer.render.camera import Camera
 from tests.headless import egg  # noqa: F401
 

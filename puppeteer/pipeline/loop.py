@@ -1,19 +1,21 @@
-"""The frame loop: drain events -> mappings -> state sources -> solve -> draw -> layers -> present
+"""The frame loop: drain events -> mappings -> state sources -> pose -> draw -> layers -> present
 -> hooks, once per frame, on one thread, never waiting on a device.
 
-Everything that differs between performing live, playing a take in the window and exporting a
-video is plugged in: the *clock* (wall clock, or a fixed step), the *surface* (window or
-offscreen), the *state sources* (presets, blink, cursor gaze, a take playing underneath live
-input), the *layers* drawn over the face before it is shown (the overlay and panel), and the
-*hooks* that see each finished frame (latency statistics, the take recorder, a video writer).
-Input adapters run on their own threads and only ever put events on the queue; the loop drains
-it at the start of a frame, so every event drained for frame k is visible in frame k.
+Everything that differs between performing live, playing a take, exporting a video and
+recording without a picture is plugged in: the *clock* (wall clock, or a fixed step), the
+*surface* (window, offscreen, or none at all for ``record``), the *state sources* (presets,
+blink, cursor gaze, a take playing underneath live input), the *layers* drawn over the face
+before it is shown (the overlay and panel), and the *hooks* that see each finished frame
+(latency statistics, the take recorder, a video writer). Input adapters run on their own
+threads and only ever put events on the queue; the loop drains it at the start of a frame, so
+every event drained for frame k is visible in frame k.
 
-Work is skipped when it would repeat the last frame's: the solver (vertices, normals, wrinkle
-facets, the jaw's rigid teeth) and the upload run only when a control level changed after the
-expression layer, the gaze pose only when the gaze did. The head pose controls turn the view
-(``render/head_pose.py``), as in playback and export. The vertex array the solver fills is
-allocated once.
+The face is posed and drawn by the frame composer (``pipeline/compose.py``), the one path from a
+face state to a picture: the solver runs only when a control level changed after the
+expression layer, the upload only for a newly posed face, the gaze pose only when the gaze
+moved; the head pose controls turn the view. ``before_draw`` callbacks run between the pose and
+the draw: a pipelined readback (``pipeline/readback.py``) reads the previous frame's pixels
+there, after the rasterizer finished them while this frame was solved.
 """
 
 from __future__ import annotations
@@ -22,45 +24,41 @@ import logging
 import time
 from typing import Callable
 
-import numpy as np
-
-from puppeteer.app.camera import LiveCamera
-from puppeteer.app.frame import Frame, FrameHook, StateSource
 from puppeteer.face.controls import FaceState
 from puppeteer.inputs.events import EventQueue
-from puppeteer.render.camera import Camera
-from puppeteer.render.frame import FrameRenderer
-from puppeteer.render.head_pose import head_camera
-from puppeteer.render.offscreen import portrait_points
-from puppeteer.render.scene import FaceScene
+from puppeteer.pipeline.camera import default_camera
+from puppeteer.pipeline.compose import FaceDrawer, Poser, PosedFace
+from puppeteer.pipeline.frame import Frame, FrameHook, StateSource
 
 log = logging.getLogger(__name__)
 
 Layer = Callable[["FrameLoop", float], None]     # (loop, seconds since the previous frame)
 
 
-def default_camera(mesh, size: tuple[int, int], view: str = "front") -> Camera:
-    """The camera the live app starts with (and returns to on 'reset camera')."""
-    return LiveCamera.preset(view, portrait_points(mesh), aspect=size[0] / max(1, size[1]))
-
-
 class FrameLoop:
     """Owns the per-frame order; see the module docstring for what plugs in where.
 
     Args:
-        surface: WindowSurface or OffscreenSurface (``ctx``, ``fbo``, ``size``, ``present``).
-        rig: the FaceRig solved each frame.
+        surface: WindowSurface or OffscreenSurface (``ctx``, ``fbo``, ``size``, ``present``), or
+            None: no picture (``record``), the loop runs input, mappings, sources and hooks.
+        rig: the FaceRig posed each frame.
         state: the FaceState mappings, sources and the panel write.
         engine: the MappingEngine (``step(events, now)``), or None for no live input.
         queue: the EventQueue the input sources fill.
-        clock: WallClock (live) or FixedClock (export, deterministic playback).
+        clock: WallClock (live, record) or FixedClock (export, deterministic playback).
         samples: MSAA samples for the face (0: none).
         view: the starting camera view.
         stats: a LatencyStats to receive per-phase times (it is also added as a hook).
+        fxaa: antialias the face with FXAA (export's default; ``render/antialias.py``).
+        iris: iris colour name (configs/face/eyes.toml).
+        poser, drawer: a composer's halves to share (a renderer that also draws single states);
+            by default the loop makes its own on ``surface.ctx`` and releases them on close.
     """
 
     def __init__(self, surface, rig, state: FaceState, engine, queue: EventQueue, clock,
-                 samples: int = 4, view: str = "front", stats=None) -> None:
+                 samples: int = 4, view: str = "front", stats=None, fxaa: bool = False,
+                 iris: str | None = None, poser: Poser | None = None,
+                 drawer: FaceDrawer | None = None) -> None:
         self.surface = surface
         self.rig = rig
         self.state = state
@@ -73,29 +71,36 @@ class FrameLoop:
         self.hooks: list[FrameHook] = []
         self.layers: list[Layer] = []
         self.before: list[Callable[[], None]] = []      # after input polling: reloads, device checks
+        self.before_draw: list[Callable[[], None]] = []  # posed, not drawn yet: pipelined readback
         self.errors: dict[str, int] = {}
         self.on_error: Callable[[str, Exception], None] | None = None
         self.stats = stats
         if stats is not None:
             self.hooks.append(stats)
-        self.scene = FaceScene(surface.ctx, rig.mesh)
-        self.eyes = self.scene.eyes
-        self.frames = FrameRenderer(surface.ctx, surface.size, samples)
-        self.camera = default_camera(rig.mesh, surface.size, view)
+        self.poser = poser or Poser(rig)
+        self._own_drawer = drawer is None and surface is not None
+        if surface is not None and drawer is None:
+            drawer = FaceDrawer(surface.ctx, rig.mesh, surface.size, samples, fxaa=fxaa, iris=iris)
+        self.drawer = drawer
+        self.eyes = drawer.eyes if drawer is not None else None
+        self.camera = default_camera(rig.mesh, surface.size if surface is not None else (1, 1), view)
+        self.posed: PosedFace | None = None
         self.index = 0
         self.time = 0.0
-        self._vertices = np.empty((rig.mesh.n_vertices, 3), dtype=np.float64)
-        self._levels: np.ndarray | None = None
-        self._gaze: tuple[float, float] | None = None
-        self._pose = None
-        self._gaze_idx = tuple(state.space.index.get(n) for n in ("gaze_x", "gaze_y"))
-        self._head_idx = tuple(state.space.index.get(n) for n in ("head_yaw", "head_pitch"))
         self._screenshot: list = []
-        self._last_swap: float | None = None
         self._phase = time.perf_counter
-        self.solves = 0
         self.last_rect = None          # the multisampled rectangle of the last frame
         self.started = False
+
+    @property
+    def solves(self) -> int:
+        """How many frames were solved (the others repeated the last frame's levels)."""
+        return self.poser.solves
+
+    @property
+    def frames(self):
+        """The FrameRenderer the face is composed with (None without a surface)."""
+        return self.drawer.frames if self.drawer is not None else None
 
     # -- plumbing for the app, playback and tests --------------------------------------------
     def request_screenshot(self, path, done: Callable | None = None) -> None:
@@ -103,14 +108,14 @@ class FrameLoop:
         self._screenshot.append((path, done))
 
     def reset_camera(self) -> None:
-        self.camera = default_camera(self.rig.mesh, self.surface.size, self.view)
+        size = self.surface.size if self.surface is not None else (1, 1)
+        self.camera = default_camera(self.rig.mesh, size, self.view)
 
     def _resize(self) -> None:
         size = self.surface.size
-        if size == self.frames.size or size[0] < 1 or size[1] < 1:
+        if size == self.drawer.size or size[0] < 1 or size[1] < 1:
             return
-        self.frames.release()
-        self.frames = FrameRenderer(self.surface.ctx, size, self.samples)
+        self.drawer.resize(size)
         self.camera.aspect = size[0] / size[1]
 
     def _guard(self, where: str, fn, *args) -> None:
@@ -132,12 +137,14 @@ class FrameLoop:
             self.started = True
         phase = self._phase
         stats = self.stats
+        surface = self.surface
         t = self.clock.tick()
         dt = t - self.time if self.index else 0.0
         self.time = t
         tb = phase()
-        self.surface.poll()
-        self._resize()
+        if surface is not None:
+            surface.poll()
+            self._resize()
         for fn in self.before:
             self._guard("frame callback", fn)
         t0 = phase()
@@ -147,16 +154,22 @@ class FrameLoop:
         for source in self.sources:
             self._guard(f"state source {type(source).__name__}", source.apply, t, self.state)
         t1 = phase()
-        self._solve()
+        rect = None
+        if surface is not None:
+            self.posed = self.poser.pose(self.state)
+            for fn in self.before_draw:
+                fn()
         t2 = phase()
-        rect = self.frames.render(self.scene, self._view(), self._gaze_pose(), dst=self.surface.fbo)
+        if surface is not None:
+            rect = self.drawer.draw(self.posed, self.camera, dst=surface.fbo)
         t3 = phase()
         for layer in self.layers:
             self._guard(f"layer {getattr(layer, '__name__', type(layer).__name__)}", layer, self, dt)
         t4 = phase()
         if self._screenshot:
             self._write_screenshots()
-        self.surface.present()
+        if surface is not None:
+            surface.present()
         swap = time.monotonic()
         t5 = phase()
         frame = Frame(self.index, t, self.state, events, swap)
@@ -174,37 +187,8 @@ class FrameLoop:
         self.index += 1
         return frame
 
-    def _solve(self) -> None:
-        # The rig's levels are the face state after the expression layer (emotions and action
-        # units resolved into control levels): equal levels are an equal face.
-        levels = self.rig.levels(self.state)
-        if self._levels is not None and np.array_equal(levels, self._levels):
-            return
-        self._levels = levels
-        posed = self.rig.frame(levels, out=self._vertices)
-        self.scene.update(posed.vertices, posed.normals, posed.facets, rigid=self.rig.rigid(levels))
-        self.solves += 1
-
-    def _view(self):
-        """The camera as drawn: the user's (orbit, zoom) turned against the head pose controls."""
-        iy, ip = self._head_idx
-        levels = self.state.levels
-        return head_camera(self.camera, float(levels[iy]) if iy is not None else 0.0,
-                           float(levels[ip]) if ip is not None else 0.0)
-
-    def _gaze_pose(self):
-        if self.eyes is None:
-            return None
-        ix, iy = self._gaze_idx
-        gaze = (self.state.levels[ix] if ix is not None else 0.0,
-                self.state.levels[iy] if iy is not None else 0.0)
-        if gaze != self._gaze:
-            self._gaze = gaze
-            self._pose = self.eyes.gaze_rotations(*gaze)
-        return self._pose
-
     def _write_screenshots(self) -> None:
-        from puppeteer.app.surface import read_image
+        from puppeteer.pipeline.surface import read_image
         image = read_image(self.surface.fbo)
         requests, self._screenshot = self._screenshot, []
         for path, done in requests:
@@ -222,7 +206,7 @@ class FrameLoop:
         """Run frames until ``frames`` ran, the surface closes or ``should_stop()``; the count."""
         ran = 0
         while frames is None or ran < frames:
-            if self.surface.should_close or (should_stop is not None and should_stop()):
+            if (self.surface is not None and self.surface.should_close) or (should_stop is not None and should_stop()):
                 break
             self.step()
             ran += 1
@@ -234,5 +218,5 @@ class FrameLoop:
                 obj.close()
             except Exception:
                 log.exception("closing %s failed", type(obj).__name__)
-        self.frames.release()
-        self.scene.release()
+        if self._own_drawer:
+            self.drawer.release()

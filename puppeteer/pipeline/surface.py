@@ -9,6 +9,8 @@ so one loop serves the stage, a test, a server and a streaming pipeline.
 
 from __future__ import annotations
 
+import ctypes
+import ctypes.util
 import os
 from typing import Callable
 
@@ -20,6 +22,18 @@ from puppeteer.errors import UserError
 from puppeteer.render.context import OffscreenTarget, headless_context
 
 
+def _gl_flush():
+    """glFlush: hands the queued draw calls to llvmpipe's threads now rather than at the read."""
+    try:
+        lib = ctypes.CDLL(ctypes.util.find_library("OpenGL") or "libOpenGL.so.0")
+        return lib.glFlush
+    except (OSError, AttributeError):   # no GLVND library: the read flushes, a little later
+        return lambda: None
+
+
+gl_flush = _gl_flush()
+
+
 def read_image(fbo: moderngl.Framebuffer) -> Image.Image:
     """What ``fbo`` holds now, as a PIL RGB image (top row first)."""
     width, height = fbo.size
@@ -29,11 +43,17 @@ def read_image(fbo: moderngl.Framebuffer) -> Image.Image:
 
 
 class OffscreenSurface:
-    """A plain framebuffer in a headless EGL context (or in ``ctx`` if one is given)."""
+    """A plain framebuffer in a headless EGL context (or in ``ctx`` if one is given).
+
+    ``wait``: ``present()`` waits for the frame's GL work to finish (frame times and latencies
+    mean what they mean in a window); False only flushes it, so the caller can solve the next
+    frame while the rasterizer draws this one (an export's ``Readback`` reads it later).
+    """
 
     is_window = False
 
-    def __init__(self, size: tuple[int, int], ctx: moderngl.Context | None = None) -> None:
+    def __init__(self, size: tuple[int, int], ctx: moderngl.Context | None = None, wait: bool = True) -> None:
+        self.wait = wait
         self._own_ctx = ctx is None
         self.ctx = headless_context() if ctx is None else ctx
         self.target = OffscreenTarget(self.ctx, size, samples=0)
@@ -56,7 +76,10 @@ class OffscreenSurface:
         pass
 
     def present(self) -> None:
-        self.ctx.finish()
+        if self.wait:
+            self.ctx.finish()
+        else:
+            gl_flush()
 
     def set_fullscreen(self, on: bool, monitor: int = 0) -> None:
         raise UserError("fullscreen needs a window; this run is --offscreen")

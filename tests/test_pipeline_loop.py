@@ -5,10 +5,10 @@ face changed; a failing plug-in is counted and the show goes on."""
 import numpy as np
 import pytest
 
-from puppeteer.app.clock import FixedClock
-from puppeteer.app.loop import FrameLoop
+from puppeteer.pipeline.clock import FixedClock
+from puppeteer.pipeline.loop import FrameLoop
 from puppeteer.app.stats import LatencyStats
-from puppeteer.app.surface import OffscreenSurface, read_image
+from puppeteer.pipeline.surface import OffscreenSurface, read_image
 from puppeteer.face.controls import FaceState
 from puppeteer.face.rig import default_rig
 from puppeteer.inputs.events import ControlEvent, EventQueue
