@@ -38,6 +38,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--frames", type=Path, metavar="DIR", help="render the take to a PNG sequence in DIR")
     parser.add_argument("--csv", type=Path, metavar="OUT.csv", help="one row per frame, one column per control")
     parser.add_argument("--midi", type=Path, metavar="OUT.mid", help="the take's control events as a MIDI file")
+    parser.add_argument("--pc2", type=Path, metavar="OUT.pc2",
+                        help="the take's solved vertices at --fps as a PC2 point cache (Blender's Mesh Cache "
+                             "modifier), with the rest mesh as OUT.obj beside it in the same vertex order")
     parser.add_argument("--fps", type=float, default=30.0, help="frames per second of the video (default 30)")
     parser.add_argument("--size", default="1280x720", metavar="WxH", help="video size (default 1280x720)")
     parser.add_argument("--aa", default=None, metavar="MODE",
@@ -101,7 +104,7 @@ def write(path: Path, text: str) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    take_outputs = (args.video, args.frames, args.csv, args.midi)
+    take_outputs = (args.video, args.frames, args.csv, args.midi, args.pc2)
     if args.take is not None or any(o is not None for o in take_outputs):
         export_take(args)
         if args.obj is None and args.rig is None:
@@ -136,9 +139,9 @@ def export_take(args: argparse.Namespace) -> None:
 
     if args.take is None:
         raise UserError("--video, --frames, --csv and --midi export a take: give TAKE (a take file or OpenFace CSV)")
-    if not any(o is not None for o in (args.video, args.frames, args.csv, args.midi)):
-        raise UserError(f"nothing to export from {args.take}; give --video OUT.mp4, --frames DIR, --csv OUT.csv "
-                        "or --midi OUT.mid")
+    if not any(o is not None for o in (args.video, args.frames, args.csv, args.midi, args.pc2)):
+        raise UserError(f"nothing to export from {args.take}; give --video OUT.mp4, --frames DIR, --csv OUT.csv, "
+                        "--midi OUT.mid or --pc2 OUT.pc2")
     if not 1 <= args.fps <= 240:
         raise UserError(f"bad --fps {args.fps:g}; expected 1..240 (30 or 60 for video)")
     if args.video is not None and args.video.suffix.lower() not in (".mp4", ".mkv", ".mov"):
@@ -157,6 +160,8 @@ def export_take(args: argparse.Namespace) -> None:
         from puppeteer.takes.midifile import write_midi
         tracks = write_midi(take, args.midi)
         print(f"wrote {args.midi} ({len(take.events)} events on {tracks} tracks)")
+    if args.pc2 is not None:
+        export_point_cache(take, args)
     if args.video is not None or args.frames is not None:
         from puppeteer.takes.export import export_take as render
         result = render(take, args.video, args.frames, args.fps, size, preset=args.preset, view=args.view,
@@ -165,3 +170,18 @@ def export_take(args: argparse.Namespace) -> None:
         where = " and ".join(str(p) for p in (args.video, args.frames) if p is not None)
         print(f"wrote {where} ({result.frames} frames at {args.fps:g} fps, {size[0]}x{size[1]}, {aa}, "
               f"{result.seconds:.1f} s, {result.speed:.2f}x real time)")
+
+
+def export_point_cache(take, args: argparse.Namespace) -> None:
+    """``--pc2 OUT.pc2``: the cache, and the rest mesh as OUT.obj in the cache's vertex order."""
+    from puppeteer.takes.pointcache import rest_obj_text, take_vertices, write_pc2
+
+    if args.pc2.suffix.lower() != ".pc2":
+        raise UserError(f"--pc2 {str(args.pc2)!r} must name a .pc2 file (the rest mesh goes beside it as .obj)")
+    rig = options.face_rig_from_args(args)
+    rest = args.pc2.with_suffix(".obj")
+    header = ["puppeteer rest mesh for the point cache " + args.pc2.name,
+              "vertex order = the cache's; units cm, +y up, +z out of the face, subject's right at -x"]
+    write(rest, rest_obj_text(rig.mesh.vertices, rig.mesh.triangles, header))
+    samples = write_pc2(args.pc2, take_vertices(take, rig, args.fps, args.start, args.end), rig.mesh.n_vertices)
+    print(f"wrote {args.pc2} ({samples} frames of {rig.mesh.n_vertices} points at {args.fps:g} fps) and {rest}")
