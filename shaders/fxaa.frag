@@ -106,5 +106,5 @@ void main() {
     offset = max(offset, subpix_f * subpix_f * u_subpix);
 
     vec2 at = pos + (horz ? vec2(0.0, offset * step_len) : vec2(offset * step_len, 0.0));
-    f_colour = vec4(textureLod(u_image, at, 0.0).rgb, 1.0);
+    f_colour = textureLod(u_image, at, 0.0);   // alpha too: premultiplied over a transparent backdrop
 }

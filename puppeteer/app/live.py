@@ -90,7 +90,7 @@ class LiveApp:
         samples: MSAA samples (default the show's).
     """
 
-    def __init__(self, show: Show, surface, clock=None, rig=None, samples: int | None = None,
+    def __init__(self, show: Show, surface, clock=None, rig=None, samples: int | None = None, backdrop=None,
                  messages: Messages | None = None) -> None:
         from puppeteer.face.rig import default_rig
         self.show = show
@@ -107,7 +107,8 @@ class LiveApp:
         self.clock = clock or WallClock(None if surface.is_window else show.fps)
         self.stats = LatencyStats()
         self.loop = FrameLoop(surface, self.rig, self.state, self.engine, self.queue, self.clock,
-                              show.msaa if samples is None else samples, show.view, self.stats)
+                              show.msaa if samples is None else samples, show.view, self.stats,
+                              backdrop=backdrop)
         self.loop.on_error = lambda where, exc: self.messages.say(f"{where}: {exc}", "error", key=where)
         self.devices = DeviceSet(self.queue, self.engine, self.messages)
         self.presets = PresetPlayer(show.presets, show.preset_ease)

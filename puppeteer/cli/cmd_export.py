@@ -34,7 +34,7 @@ from puppeteer.face.mesh import REGIONS
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("take", nargs="?", type=Path, metavar="TAKE",
                         help="a take file or an OpenFace CSV to export (with --video/--frames/--csv/--midi)")
-    parser.add_argument("--video", type=Path, metavar="OUT.mp4", help="render the take to H.264 video")
+    parser.add_argument("--video", type=Path, metavar="OUT.mp4", help="render the take to video: .mp4/.mkv/.mov H.264; with --background transparent .mov (ProRes 4444) or .webm (VP9) with alpha")
     parser.add_argument("--frames", type=Path, metavar="DIR", help="render the take to a PNG sequence in DIR")
     parser.add_argument("--csv", type=Path, metavar="OUT.csv", help="one row per frame, one column per control")
     parser.add_argument("--midi", type=Path, metavar="OUT.mid", help="the take's control events as a MIDI file")
@@ -62,6 +62,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--obj", type=Path, metavar="FILE.obj", help="write the posed mesh as Wavefront OBJ")
     parser.add_argument("--rig", type=Path, metavar="FILE.json", help="write mesh, regions and muscles as JSON")
     parser.add_argument("--lod", type=int, default=0, choices=LODS, help="level of detail (default 0)")
+    options.add_background_argument(parser)
     options.add_face_argument(parser)
     options.add_pose_arguments(parser, au_scale=False)
 
@@ -134,8 +135,10 @@ def run(args: argparse.Namespace) -> int:
 
 def export_take(args: argparse.Namespace) -> None:
     from puppeteer.cli.cmd_play import load
+    from puppeteer.render.background import parse_backdrop
     from puppeteer.render.offscreen import parse_size
     from puppeteer.takes.render import choose_antialias
+    from puppeteer.takes.video import codec_for
 
     if args.take is None:
         raise UserError("--video, --frames, --csv and --midi export a take: give TAKE (a take file or OpenFace CSV)")
@@ -144,8 +147,9 @@ def export_take(args: argparse.Namespace) -> None:
                         "--midi OUT.mid or --pc2 OUT.pc2")
     if not 1 <= args.fps <= 240:
         raise UserError(f"bad --fps {args.fps:g}; expected 1..240 (30 or 60 for video)")
-    if args.video is not None and args.video.suffix.lower() not in (".mp4", ".mkv", ".mov"):
-        raise UserError(f"--video {str(args.video)!r} must name a .mp4, .mkv or .mov file")
+    backdrop = parse_backdrop(args.background)
+    if args.video is not None:
+        codec_for(args.video, backdrop.alpha, 20, args.preset)      # a container that cannot hold it: one line
     size = parse_size(args.size)
     aa = choose_antialias(args.aa, args.samples).name
     take = load(args)
@@ -166,9 +170,9 @@ def export_take(args: argparse.Namespace) -> None:
         from puppeteer.takes.export import export_take as render
         result = render(take, args.video, args.frames, args.fps, size, preset=args.preset, view=args.view,
                         start=args.start, end=args.end, progress=not args.quiet,
-                        rig=options.face_rig_from_args(args) if args.face else None, aa=aa)
+                        rig=options.face_rig_from_args(args) if args.face else None, aa=aa, backdrop=backdrop)
         where = " and ".join(str(p) for p in (args.video, args.frames) if p is not None)
-        print(f"wrote {where} ({result.frames} frames at {args.fps:g} fps, {size[0]}x{size[1]}, {aa}, "
+        print(f"wrote {where} ({result.frames} frames at {args.fps:g} fps, {size[0]}x{size[1]}, {aa}, background {backdrop}, "
               f"{result.seconds:.1f} s, {result.speed:.2f}x real time)")
 
 

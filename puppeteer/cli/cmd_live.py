@@ -38,6 +38,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-vsync", action="store_true", help="do not wait for the display (measure raw speed)")
     parser.add_argument("--fps", type=float, default=None, help="pace an --offscreen run to this frame rate")
     parser.add_argument("--no-overlay", action="store_true", help="start with the overlay hidden")
+    options.add_background_argument(parser, live=True)
     options.add_face_argument(parser)
     parser.add_argument("--panel", action="store_true", help="start with the control panel open")
 
@@ -125,12 +126,17 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _perform(args: argparse.Namespace, screenshot: Path | None) -> int:
+    from puppeteer.render.background import parse_backdrop
+    backdrop = parse_backdrop(args.background)
+    if backdrop.alpha:
+        raise UserError("--background transparent: a live window has no alpha; use a key colour such as "
+                        "--background '#00ff00' and a colour-key filter in OBS")
     show, notes = _show(args)
     surface = _surface(args, show)
     from puppeteer.app.live import LiveApp
     app = None
     try:
-        app = LiveApp(show, surface, rig=options.face_rig_from_args(args, lod=0))
+        app = LiveApp(show, surface, rig=options.face_rig_from_args(args, lod=0), backdrop=backdrop)
         if args.frames is None or args.frames >= 40:
             app.stats.warmup = 10          # start-up frames (shader compiles, first events) aside
         for line in notes:

@@ -26,6 +26,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="camera preset (default front)")
     parser.add_argument("--lod", type=int, default=0, choices=LODS, help="level of detail (default 0)")
     parser.add_argument("--iris", default=None, metavar="COLOUR", help="iris colour from configs/face/eyes.toml")
+    options.add_background_argument(parser)
     options.add_face_argument(parser)
     options.add_pose_arguments(parser)
 
@@ -33,6 +34,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from puppeteer.pipeline.compose import DRAWN_CONTROLS
     from puppeteer.pipeline.headless import HeadlessFace
+    from puppeteer.render.background import parse_backdrop
     from puppeteer.render.offscreen import parse_size
 
     size = parse_size(args.size)
@@ -41,15 +43,16 @@ def run(args: argparse.Namespace) -> int:
     if args.out.suffix.lower() != ".png":
         raise UserError(f"--out {str(args.out)!r} must name a .png file")
     options.check_combine_argument(args.combine)
+    backdrop = parse_backdrop(args.background)
     state = options.state_from_args(args, face_controls.default_space())
     rig = options.face_rig_from_args(args)
     with HeadlessFace(rig, size, args.view, iris=args.iris, combine=args.combine, dc=args.dc,
-                      wrinkles=args.wrinkles) as face:
+                      wrinkles=args.wrinkles, backdrop=backdrop) as face:
         image = face.image(state)
     options.note_undriven(state, rig.controls + DRAWN_CONTROLS)
     try:
         image.save(args.out)
     except OSError as exc:
         raise UserError(f"cannot write {args.out}: {exc.strerror or exc}") from None
-    print(f"wrote {args.out} ({size[0]}x{size[1]}, {args.view})")
+    print(f"wrote {args.out} ({size[0]}x{size[1]}, {args.view}, background {backdrop})")
     return 0

@@ -169,3 +169,14 @@ def note_undriven(state: FaceState, driven: tuple[str, ...], stream=None) -> Non
     undriven = [t for t in asked if ":" not in t and t not in driven]
     if undriven:
         print(f"note: not moved by this rig: {', '.join(undriven)}", file=stream or sys.stderr)
+
+
+def add_background_argument(parser: argparse.ArgumentParser, live: bool = False) -> None:
+    """``--background``: the studio gradient, a solid key colour, or (not in a window) transparent."""
+    if live:
+        text = ("what is behind the face: studio (default) or a solid colour #rrggbb, e.g. #00ff00 for "
+                "a chroma key in OBS window capture")
+    else:
+        text = ("what is behind the face: studio (default), transparent (RGBA PNG, ProRes 4444 .mov or "
+                "VP9 .webm with alpha) or a solid colour #rrggbb (a chroma key such as #00ff00)")
+    parser.add_argument("--background", default=None, metavar="studio|transparent|#rrggbb", help=text)

@@ -28,6 +28,7 @@ import numpy as np
 from puppeteer.face.controls import FaceState
 from puppeteer.face.eyes import GazePose
 from puppeteer.face.solver import DEFAULT_DC, check_combine
+from puppeteer.render.background import Backdrop
 from puppeteer.render.camera import Camera
 from puppeteer.render.context import Rect
 from puppeteer.render.frame import FrameRenderer
@@ -124,12 +125,15 @@ class FaceDrawer:
         samples: MSAA samples for the face (0: none).
         fxaa: antialias each frame with FXAA (``render/fxaa.py``; the export's default).
         iris: iris colour name from configs/face/eyes.toml (None: the config's default).
+        backdrop: what is behind the face (``render/background.py``: the studio gradient by
+            default, a solid key colour, or transparent for frames with alpha).
     """
 
     def __init__(self, ctx, mesh, size: tuple[int, int], samples: int = 4, fxaa: bool = False,
-                 iris: str | None = None) -> None:
+                 iris: str | None = None, backdrop: Backdrop | None = None) -> None:
         self.ctx = ctx
-        self.scene = FaceScene(ctx, mesh, iris=iris)
+        self.scene = FaceScene(ctx, mesh, iris=iris, backdrop=backdrop)
+        self.backdrop = self.scene.background.backdrop
         self.eyes = self.scene.eyes
         self.samples, self.fxaa = samples, fxaa
         self.frames = FrameRenderer(ctx, size, samples, fxaa=fxaa)

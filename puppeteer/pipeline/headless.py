@@ -20,6 +20,7 @@ from puppeteer.pipeline.compose import FaceDrawer, PosedFace, Poser
 from puppeteer.pipeline.loop import FrameLoop
 from puppeteer.pipeline.readback import flip, read_raw
 from puppeteer.pipeline.surface import OffscreenSurface
+from puppeteer.render.background import Backdrop, straight_alpha
 from puppeteer.render.camera import VIEWS, Camera
 
 
@@ -35,12 +36,14 @@ class HeadlessFace:
         iris: iris colour name from configs/face/eyes.toml.
         combine, dc, wrinkles: the solver's options (``Poser``).
         wait: the surface's ``present`` waits for the GL work (False for pipelined exports).
+        backdrop: what is behind the face (``render/background.py``); a transparent one gives
+            RGBA pixels (``components`` 4), premultiplied as drawn, straight alpha in ``image``.
     """
 
     def __init__(self, rig, size: tuple[int, int] = (800, 800), view: str | Camera = "front",
                  samples: int = 4, fxaa: bool = False, iris: str | None = None,
                  combine: str = "parallel", dc: float = DEFAULT_DC, wrinkles: bool | None = None,
-                 wait: bool = True) -> None:
+                 wait: bool = True, backdrop: Backdrop | None = None) -> None:
         if not isinstance(view, Camera) and view not in VIEWS:
             Camera.preset(view, np.zeros((1, 3)))  # raises the UserError naming the views
         self.rig = rig
@@ -48,10 +51,13 @@ class HeadlessFace:
         self.surface = OffscreenSurface(size, wait=wait)
         try:
             self.size = self.surface.size
-            self.drawer = FaceDrawer(self.surface.ctx, rig.mesh, self.size, samples, fxaa=fxaa, iris=iris)
+            self.drawer = FaceDrawer(self.surface.ctx, rig.mesh, self.size, samples, fxaa=fxaa, iris=iris,
+                                     backdrop=backdrop)
         except BaseException:
             self.surface.close()
             raise
+        self.backdrop = self.drawer.backdrop
+        self.components = 4 if self.backdrop.alpha else 3
         self.view = view
         self.camera = view if isinstance(view, Camera) else default_camera(rig.mesh, self.size, view)
 
@@ -73,17 +79,23 @@ class HeadlessFace:
         self.drawer.draw(posed, self.camera if camera is None else camera, dst=self.surface.fbo, gaze=gaze)
 
     def raw(self, into: bytearray | None = None):
-        """The surface's pixels as packed RGB bytes, bottom row first (as GL reads them)."""
-        return read_raw(self.surface.fbo, into)
+        """The surface's pixels as packed RGB (RGBA over a transparent backdrop) bytes, bottom
+        row first (as GL reads them)."""
+        return read_raw(self.surface.fbo, into, self.components)
 
     def pixels(self, state: FaceState | PosedFace, camera: Camera | None = None, look_at=None) -> np.ndarray:
-        """(height, width, 3) uint8 RGB of one face state, top row first."""
+        """(height, width, 3) uint8 RGB of one face state, top row first ((h, w, 4)
+        premultiplied RGBA over a transparent backdrop)."""
         self.draw(state, camera, look_at)
-        return flip(self.raw(), self.size)
+        return flip(self.raw(), self.size, self.components)
 
     def image(self, state: FaceState | PosedFace, camera: Camera | None = None, look_at=None) -> Image.Image:
-        """One face state as a PIL RGB image."""
-        return Image.fromarray(np.ascontiguousarray(self.pixels(state, camera, look_at)), "RGB")
+        """One face state as a PIL image: RGB, or RGBA with straight alpha over a transparent
+        backdrop."""
+        pixels = self.pixels(state, camera, look_at)
+        if self.components == 4:
+            return Image.fromarray(straight_alpha(pixels), "RGBA")
+        return Image.fromarray(np.ascontiguousarray(pixels), "RGB")
 
     def loop(self, state: FaceState, clock, engine=None, queue: EventQueue | None = None) -> FrameLoop:
         """A frame loop drawing into this surface with this poser, drawer and camera."""

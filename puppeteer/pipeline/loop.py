@@ -51,6 +51,7 @@ class FrameLoop:
         stats: a LatencyStats to receive per-phase times (it is also added as a hook).
         fxaa: antialias the face with FXAA (export's default; ``render/antialias.py``).
         iris: iris colour name (configs/face/eyes.toml).
+        backdrop: what is behind the face (``render/background.py``: studio, or a key colour).
         poser, drawer: a composer's halves to share (a renderer that also draws single states);
             by default the loop makes its own on ``surface.ctx`` and releases them on close.
     """
@@ -58,7 +59,7 @@ class FrameLoop:
     def __init__(self, surface, rig, state: FaceState, engine, queue: EventQueue, clock,
                  samples: int = 4, view: str = "front", stats=None, fxaa: bool = False,
                  iris: str | None = None, poser: Poser | None = None,
-                 drawer: FaceDrawer | None = None) -> None:
+                 drawer: FaceDrawer | None = None, backdrop=None) -> None:
         self.surface = surface
         self.rig = rig
         self.state = state
@@ -80,7 +81,8 @@ class FrameLoop:
         self.poser = poser or Poser(rig)
         self._own_drawer = drawer is None and surface is not None
         if surface is not None and drawer is None:
-            drawer = FaceDrawer(surface.ctx, rig.mesh, surface.size, samples, fxaa=fxaa, iris=iris)
+            drawer = FaceDrawer(surface.ctx, rig.mesh, surface.size, samples, fxaa=fxaa, iris=iris,
+                                backdrop=backdrop)
         self.drawer = drawer
         self.eyes = drawer.eyes if drawer is not None else None
         self.camera = default_camera(rig.mesh, surface.size if surface is not None else (1, 1), view)

@@ -20,16 +20,17 @@ from typing import Callable
 import numpy as np
 
 
-def flip(raw: bytes, size: tuple[int, int]) -> np.ndarray:
-    """Bottom-up packed RGB bytes -> (height, width, 3) top row first."""
-    return np.frombuffer(raw, np.uint8).reshape(size[1], size[0], 3)[::-1]
+def flip(raw: bytes, size: tuple[int, int], components: int = 3) -> np.ndarray:
+    """Bottom-up packed RGB (or RGBA) bytes -> (height, width, components) top row first."""
+    return np.frombuffer(raw, np.uint8).reshape(size[1], size[0], components)[::-1]
 
 
-def read_raw(fbo, into: bytearray | None = None):
-    """``fbo``'s colour as packed RGB bytes, bottom row first (into ``into`` when given)."""
+def read_raw(fbo, into: bytearray | None = None, components: int = 3):
+    """``fbo``'s colour as packed RGB bytes (RGBA with ``components`` 4, premultiplied over a
+    transparent backdrop), bottom row first (into ``into`` when given)."""
     if into is None:
-        return fbo.read(components=3, alignment=1)
-    fbo.read_into(into, components=3, alignment=1)
+        return fbo.read(components=components, alignment=1)
+    fbo.read_into(into, components=components, alignment=1)
     return into
 
 
@@ -42,15 +43,17 @@ class Readback:
         consumer: ``consumer(index, raw)`` for every frame, in order.
         pipelined: read frame i while frame i+1 is being posed (see the module docstring).
         buffers: reused read buffers (0: a new bytes object per frame).
+        components: 3 for RGB, 4 for RGBA (frames over a transparent backdrop).
     """
 
     def __init__(self, fbo, consumer: Callable[[int, object], None], pipelined: bool = True,
-                 buffers: int = 0) -> None:
+                 buffers: int = 0, components: int = 3) -> None:
         self.fbo = fbo
         self.consumer = consumer
         self.pipelined = pipelined
+        self.components = components
         width, height = fbo.size
-        self._ring = [bytearray(width * height * 3) for _ in range(buffers)]
+        self._ring = [bytearray(width * height * components) for _ in range(buffers)]
         self._pending: int | None = None
         self.read = 0
 
@@ -70,7 +73,8 @@ class Readback:
         index, self._pending = self._pending, None
         if index is None:
             return
-        raw = read_raw(self.fbo, self._ring[self.read % len(self._ring)] if self._ring else None)
+        raw = read_raw(self.fbo, self._ring[self.read % len(self._ring)] if self._ring else None,
+                       self.components)
         self.read += 1
         self.consumer(index, raw)
 

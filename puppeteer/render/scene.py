@@ -12,7 +12,7 @@ import numpy as np
 
 from puppeteer.face.eyes import EyeModel, GazePose
 from puppeteer.face.mesh import FaceMesh
-from puppeteer.render.background import Background
+from puppeteer.render.background import Background, Backdrop
 from puppeteer.render.camera import Camera
 from puppeteer.render.eye_renderer import EyeRenderer
 from puppeteer.render.face_renderer import FaceRenderer
@@ -32,17 +32,18 @@ class FaceScene:
         mesh: the face; its rest vertices are drawn until ``update`` is called.
         eyes: the eye model; built from the mesh's landmarks when omitted and available.
         iris: iris colour name from configs/face/eyes.toml (default from the config).
+        backdrop: what is behind the face (``render/background.py``; default the studio gradient).
     """
 
     def __init__(self, ctx: moderngl.Context, mesh: FaceMesh, eyes: EyeModel | None = None,
-                 iris: str | None = None, studio: Studio | None = None) -> None:
+                 iris: str | None = None, studio: Studio | None = None, backdrop: Backdrop | None = None) -> None:
         self.ctx = ctx
         self.mesh = mesh
         self.studio = studio or Studio()
         if eyes is None and has_eyes(mesh):
             eyes = EyeModel.from_mesh(mesh)
         self.eyes = eyes
-        self.background = Background(ctx, self.studio)
+        self.background = Background(ctx, self.studio, backdrop)
         self.face = FaceRenderer(ctx, mesh, self.studio)
         self.eye_renderer = EyeRenderer(ctx, eyes, iris, self.studio) if eyes is not None else None
         self.mouth = MouthRenderer(ctx, mesh, self.studio) if has_mouth(mesh) else None

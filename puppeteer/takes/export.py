@@ -32,25 +32,29 @@ class ExportResult:
 def export_take(take: Take, video: Path | None = None, frames: Path | None = None, fps: float = 30.0,
                 size: tuple[int, int] = (1280, 720), samples: int | None = None, preset: str = "ultrafast",
                 view: str = "front", start: float = 0.0, end: float | None = None, progress: bool = True,
-                stream=None, pipelined: bool = True, rig=None, aa: str | None = None) -> ExportResult:
+                stream=None, pipelined: bool = True, rig=None, aa: str | None = None,
+                backdrop=None) -> ExportResult:
     """Render ``take`` at ``fps`` from ``start`` to ``end`` into an MP4 and/or a PNG folder.
 
     ``pipelined`` (the default; False only for the benchmark's before/after): the next frame is
     solved while the GPU threads draw this one, and frames are read into reused buffers. ``rig``:
     a FaceRig to draw instead of the default head (``--face RIGDIR``). ``aa``: antialiasing mode
     (``render/antialias.py``; default ``fxaa``), or ``samples`` for an MSAA mode by its count.
+    ``backdrop``: what is behind the face (``render/background.py``); a transparent one writes
+    RGBA PNGs and a video with alpha (``.mov``: ProRes 4444, ``.webm``: VP9).
     """
     if video is not None:
         check_size(size)
     end = take.duration if end is None else min(end, take.duration)
     total = frame_count(max(0.0, end - start), fps)
-    with TakeRenderer(size, view, samples, rig=rig, aa=aa) as renderer:
+    with TakeRenderer(size, view, samples, rig=rig, aa=aa, backdrop=backdrop) as renderer:
         writers = []
+        alpha = renderer.components == 4
         try:
             if video is not None:
-                writers.append(VideoWriter(video, renderer.size, fps, preset=preset))
+                writers.append(VideoWriter(video, renderer.size, fps, preset=preset, alpha=alpha))
             if frames is not None:
-                writers.append(PngWriter(frames, renderer.size))
+                writers.append(PngWriter(frames, renderer.size, alpha=alpha))
             bar = Progress(total, fps, stream=stream) if progress else None
             began = time.perf_counter()
             done = 0

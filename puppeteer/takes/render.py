@@ -65,13 +65,16 @@ class TakeRenderer(HeadlessFace):
         rig: a FaceRig to draw instead (an imported face, ``--face RIGDIR``).
         aa: antialiasing mode by name (``render/antialias.py``); with neither this nor
             ``samples``, the export's default, ``fxaa``.
+        backdrop: what is behind the face (``render/background.py``); transparent gives RGBA
+            frames (``components`` 4, premultiplied).
     """
 
     def __init__(self, size: tuple[int, int] = (1280, 720), view: str = "front", samples: int | None = None,
-                 lod: int = 0, iris: str | None = None, rig=None, aa: str | None = None) -> None:
+                 lod: int = 0, iris: str | None = None, rig=None, aa: str | None = None,
+                 backdrop=None) -> None:
         self.aa = choose_antialias(aa, samples)
         super().__init__(rig if rig is not None else default_rig(lod), size, view, self.aa.samples,
-                         fxaa=self.aa.fxaa, iris=iris, wait=False)
+                         fxaa=self.aa.fxaa, iris=iris, wait=False, backdrop=backdrop)
 
     def render_raw(self, state: FaceState) -> bytes:
         """One face state as packed RGB bytes, bottom row first (as GL reads them)."""
@@ -79,8 +82,9 @@ class TakeRenderer(HeadlessFace):
         return self.raw()
 
     def render(self, state: FaceState) -> np.ndarray:
-        """(height, width, 3) uint8 RGB of one face state, top row first."""
-        return flip(self.render_raw(state), self.size)
+        """(height, width, 3) uint8 RGB of one face state, top row first (RGBA, premultiplied,
+        over a transparent backdrop)."""
+        return flip(self.render_raw(state), self.size, self.components)
 
     def frames(self, take: Take, fps: float, start: float = 0.0, end: float | None = None,
                player: TakePlayer | None = None, raw: bool = False, pipelined: bool = True,
@@ -104,12 +108,12 @@ class TakeRenderer(HeadlessFace):
         loop.sources.append(TakeSource(player, origin + start))
         ready: deque = deque()
         readback = Readback(self.surface.fbo, lambda i, pixels: ready.append((i, pixels)),
-                            pipelined, buffers).attach(loop)
+                            pipelined, buffers, self.components).attach(loop)
 
         def handed():
             while ready:
                 i, pixels = ready.popleft()
-                yield i, start + i / fps, (pixels if raw else flip(pixels, self.size))
+                yield i, start + i / fps, (pixels if raw else flip(pixels, self.size, self.components))
         for i in range(n):
             loop.step()
             readback.drawn(i)

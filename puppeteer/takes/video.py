@@ -1,10 +1,15 @@
-"""Frames out: H.264 video through imageio-ffmpeg, PNG sequences, and a progress bar.
+"""Frames out: H.264 video (or video with alpha) through imageio-ffmpeg, PNG sequences, a progress bar.
 
 imageio-ffmpeg is a maintained binding that ships its own static FFmpeg binary in the wheel (no
 system FFmpeg needed); frames go to it as raw RGB over a pipe, so x264 encodes in its own
 process, on the other core, while the next frame renders. A feeder thread holds up to
 ``queue_frames`` frames so a pipe write never stalls the renderer. Frames arrive bottom row
 first, as GL reads them, and FFmpeg's ``vflip`` turns them (cheaper than a copy per frame here).
+
+Frames over a transparent backdrop carry alpha: RGBA, premultiplied as drawn. They become straight
+alpha (what PNG and the codecs store) on the feeder thread, and go to a codec that keeps alpha:
+ProRes 4444 in ``.mov`` (what Resolve, Premiere and Final Cut take) or VP9 in ``.webm`` (what OBS,
+browsers and three.js video textures take). H.264 has no alpha, so ``.mp4``/``.mkv`` refuse it.
 """
 
 from __future__ import annotations
@@ -19,8 +24,29 @@ import numpy as np
 from PIL import Image
 
 from puppeteer.errors import UserError
+from puppeteer.render.background import straight_alpha
 
 PRESETS = ("ultrafast", "superfast", "veryfast", "faster", "fast", "medium")
+VIDEO_SUFFIXES = (".mp4", ".mkv", ".mov", ".webm")
+ALPHA_SUFFIXES = (".mov", ".webm")
+
+
+def codec_for(path: Path, alpha: bool, crf: int, preset: str) -> tuple[str, str, list[str]]:
+    """(codec, output pixel format, FFmpeg options) for a video at ``path``; UserError for a
+    container that cannot hold what is asked."""
+    suffix = path.suffix.lower()
+    if suffix not in VIDEO_SUFFIXES:
+        raise UserError(f"--video {str(path)!r} must name a {', '.join(VIDEO_SUFFIXES)} file")
+    if alpha and suffix not in ALPHA_SUFFIXES:
+        raise UserError(f"--video {str(path)!r}: H.264 has no alpha; with --background transparent write a .mov "
+                        "(ProRes 4444) or a .webm (VP9)")
+    if suffix == ".webm":
+        return "libvpx-vp9", "yuva420p" if alpha else "yuv420p", [
+            "-b:v", "0", "-crf", str(min(63, crf + 12)), "-deadline", "realtime", "-cpu-used", "8",
+            "-row-mt", "1", "-vf", "vflip"]
+    if alpha:
+        return "prores_ks", "yuva444p10le", ["-profile:v", "4444", "-vendor", "apl0", "-vf", "vflip"]
+    return "libx264", "yuv420p", ["-crf", str(crf), "-preset", preset, "-vf", "vflip", "-movflags", "+faststart"]
 
 
 def check_size(size: tuple[int, int]) -> tuple[int, int]:
@@ -40,22 +66,25 @@ def check_writable(path: Path) -> None:
 
 
 class VideoWriter:
-    """Encodes bottom-up RGB frames of ``size`` to H.264 MP4 at ``fps``."""
+    """Encodes bottom-up RGB frames of ``size`` to H.264 at ``fps`` (``alpha``: premultiplied
+    RGBA frames to ProRes 4444 .mov or VP9 .webm with alpha; see ``codec_for``)."""
 
     queue_frames = 3
 
     def __init__(self, path: Path | str, size: tuple[int, int], fps: float, crf: int = 20,
-                 preset: str = "ultrafast") -> None:
+                 preset: str = "ultrafast", alpha: bool = False) -> None:
         import imageio_ffmpeg
         if preset not in PRESETS:
             raise UserError(f"unknown x264 preset {preset!r}; valid: {', '.join(PRESETS)}")
         self.path = Path(path)
         self.size = check_size(size)
+        self.alpha = alpha
+        codec, pix_fmt, params = codec_for(self.path, alpha, crf, preset)
         check_writable(self.path)
         self._gen = imageio_ffmpeg.write_frames(
-            str(self.path), self.size, fps=fps, codec="libx264", quality=None, macro_block_size=2,
-            ffmpeg_log_level="error", output_params=["-crf", str(crf), "-preset", preset, "-vf", "vflip",
-                                                     "-movflags", "+faststart"])
+            str(self.path), self.size, fps=fps, codec=codec, quality=None, macro_block_size=2,
+            pix_fmt_in="rgba" if alpha else "rgb24", pix_fmt_out=pix_fmt,
+            ffmpeg_log_level="error", output_params=params)
         self._gen.send(None)
         self._queue: queue.Queue = queue.Queue(self.queue_frames)
         self._error: BaseException | None = None
@@ -67,6 +96,8 @@ class VideoWriter:
         while (data := self._queue.get()) is not None:
             if self._error is None:
                 try:
+                    if self.alpha:
+                        data = straight_alpha(np.frombuffer(data, np.uint8).reshape(-1, 4)).tobytes()
                     self._gen.send(data)
                 except (OSError, RuntimeError, StopIteration) as exc:  # FFmpeg died (disk full ...)
                     self._error = exc
@@ -93,11 +124,13 @@ class VideoWriter:
 
 
 class PngWriter:
-    """Writes frames as DIR/frame_00000.png ... (bottom-up RGB in, upright images out)."""
+    """Writes frames as DIR/frame_00000.png ... (bottom-up RGB in, upright images out; with
+    ``alpha``, premultiplied RGBA in, straight-alpha RGBA PNGs out)."""
 
-    def __init__(self, folder: Path | str, size: tuple[int, int]) -> None:
+    def __init__(self, folder: Path | str, size: tuple[int, int], alpha: bool = False) -> None:
         self.folder = Path(folder)
         self.size = size
+        self.alpha = alpha
         try:
             self.folder.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
@@ -105,10 +138,14 @@ class PngWriter:
         self.frames = 0
 
     def write(self, raw: bytes) -> None:
-        pixels = np.frombuffer(raw, np.uint8).reshape(self.size[1], self.size[0], 3)[::-1]
+        components = 4 if self.alpha else 3
+        pixels = np.frombuffer(raw, np.uint8).reshape(self.size[1], self.size[0], components)[::-1]
         path = self.folder / f"frame_{self.frames:05d}.png"
         try:
-            Image.fromarray(pixels, "RGB").save(path, compress_level=1)
+            if self.alpha:
+                Image.fromarray(straight_alpha(pixels), "RGBA").save(path, compress_level=1)
+            else:
+                Image.fromarray(pixels, "RGB").save(path, compress_level=1)
         except OSError as exc:
             raise UserError(f"cannot write {path}: {exc.strerror or exc}") from None
         self.frames += 1

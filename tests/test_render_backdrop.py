@@ -1,0 +1,121 @@
+"""Backdrops: a transparent one gives correctly premultiplied edges (no fringe over white or black),
+a key colour fills every pixel the face leaves, and exports carry the alpha into PNG and video."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from puppeteer.errors import UserError
+from puppeteer.face.controls import FaceState, default_space
+from puppeteer.face.rig import default_rig
+from puppeteer.pipeline.headless import HeadlessFace
+from puppeteer.render.background import parse_backdrop, straight_alpha
+from tests.takes_support import run_cli, write_take
+
+SIZE = (160, 160)
+
+
+@pytest.fixture(scope="module")
+def smile():
+    state = FaceState(default_space())
+    state.set("expression:happiness", 0.8)
+    return state
+
+
+def render(backdrop: str, state, samples=4, fxaa=False) -> np.ndarray:
+    with HeadlessFace(default_rig(), SIZE, "three-quarter", samples=samples, fxaa=fxaa,
+                      backdrop=parse_backdrop(backdrop)) as face:
+        return np.asarray(face.image(state))
+
+
+def over(rgba: np.ndarray, colour) -> np.ndarray:
+    """Straight-alpha RGBA composited over a solid colour (as an editor does), float 0..255."""
+    a = rgba[..., 3:4] / 255.0
+    return rgba[..., :3] * a + np.asarray(colour, float) * (1.0 - a)
+
+
+def test_backdrop_names_and_mistakes():
+    assert str(parse_backdrop(None)) == "studio"
+    assert parse_backdrop("transparent").alpha
+    assert parse_backdrop("#00FF00").colour == (0.0, 1.0, 0.0)
+    with pytest.raises(UserError, match="transparent, or a colour as #rrggbb"):
+        parse_backdrop("chroma")
+
+
+def test_straight_alpha_undoes_premultiplication():
+    colour = np.array([200, 120, 40])
+    for alpha in (255, 192, 128, 64, 3):
+        premultiplied = np.round(colour * alpha / 255).astype(np.uint8)
+        out = straight_alpha(np.array([[*premultiplied, alpha]], np.uint8))[0]
+        assert out[3] == alpha
+        assert np.abs(out[:3].astype(int) - colour).max() <= 255 / alpha / 2 + 1
+    assert straight_alpha(np.zeros((1, 4), np.uint8)).tolist() == [[0, 0, 0, 0]]
+
+
+def test_a_transparent_face_over_a_colour_is_the_face_drawn_on_that_colour(smile):
+    transparent = render("transparent", smile)
+    assert transparent.shape == (*SIZE[::-1], 4)
+    alpha = transparent[..., 3]
+    assert alpha[0, 0] == 0 and alpha[SIZE[1] // 2, SIZE[0] // 2] == 255
+    edge = (alpha > 0) & (alpha < 255)
+    assert edge.sum() > 100                                     # an antialiased silhouette
+    for colour in ("#ffffff", "#000000"):
+        drawn_on = render(colour, smile).astype(float)
+        composited = over(transparent.astype(float), [int(colour[i:i + 2], 16) for i in (1, 3, 5)])
+        # premultiplied right: the edge over white is as light as the face drawn on white
+        assert np.abs(composited - drawn_on)[edge].max() <= 3.0
+        assert np.abs(composited - drawn_on).mean() <= 0.05
+
+
+def test_fxaa_edges_over_white_have_no_dark_fringe(smile):
+    transparent = render("transparent", smile, samples=0, fxaa=True).astype(float)
+    alpha = transparent[..., 3]
+    from scipy.ndimage import minimum_filter
+    on_white = over(transparent, (255, 255, 255)).mean(axis=2)
+    skin = np.where(alpha == 255, transparent[..., :3].mean(axis=2), 255.0)
+    darkest_skin_near = minimum_filter(skin, size=5)
+    edge = (alpha > 0) & (alpha < 255)
+    assert edge.sum() > 50
+    # an edge pixel is a mix of the skin beside it and white: never darker than that skin
+    assert (on_white[edge] >= darkest_skin_near[edge] - 4).all()
+
+
+def test_a_key_colour_fills_every_pixel_the_face_leaves(smile):
+    keyed = render("#00ff00", smile)
+    transparent = render("transparent", smile)
+    empty = transparent[..., 3] == 0
+    assert keyed.shape[-1] == 3 and empty.mean() > 0.3
+    assert (keyed[empty] == (0, 255, 0)).all()
+
+
+@pytest.fixture(scope="module")
+def short_take(tmp_path_factory):
+    path = tmp_path_factory.mktemp("alpha") / "blink.take"
+    return write_take(path, {"zygomatic_major_left": [0.0, 0.5, 1.0]}, fps=10.0)
+
+
+def test_export_writes_rgba_frames_and_a_video_with_alpha(tmp_path, short_take):
+    import imageio_ffmpeg
+    frames, video = tmp_path / "frames", tmp_path / "take.mov"
+    result = run_cli("export", str(short_take), "--frames", str(frames), "--video", str(video), "--fps", "10",
+                     "--size", "96x96", "--background", "transparent", "--quiet")
+    assert result.returncode == 0, result.stderr
+    pngs = sorted(frames.glob("frame_*.png"))
+    assert len(pngs) == 3
+    first = np.asarray(Image.open(pngs[0]))
+    assert first.shape == (96, 96, 4) and first[0, 0, 3] == 0 and first[48, 48, 3] == 255
+    reader = imageio_ffmpeg.read_frames(str(video), pix_fmt="rgba", bpp=4)
+    meta = next(reader)
+    decoded = [np.frombuffer(f, np.uint8).reshape(96, 96, 4) for f in reader]
+    assert "yuva" in meta.get("pix_fmt", "yuva") and len(decoded) == 3
+    assert decoded[0][0, 0, 3] <= 2 and decoded[0][48, 48, 3] >= 253          # ProRes 4444 kept the alpha
+    assert np.abs(decoded[0][48, 48, :3].astype(int) - first[48, 48, :3]).max() <= 6
+
+
+def test_alpha_into_h264_is_one_line(tmp_path, short_take):
+    result = run_cli("export", str(short_take), "--video", str(tmp_path / "take.mp4"), "--background", "transparent")
+    assert result.returncode == 2
+    assert "H.264 has no alpha" in result.stderr and len(result.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "take.mp4").exists()
