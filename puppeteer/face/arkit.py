@@ -1,0 +1,261 @@
+"""Apple ARKit's 52 face blendshapes from the face state, and back: ``configs/arkit.toml``.
+
+Avatar apps (VSeeFace, Warudo, VNyan, VMagicMirror, three-vrm viewers), Unreal's Live Link and
+Unity all read a face as ARKit's 52 weights in 0..1 ("perfect sync"). Each ``[shape.<name>]`` of
+the table says which face controls show that shape, ``weight = clip(sum gain * level, 0, 1)``,
+so the table is one matrix ``M`` (52 shapes x F *features*) applied to the control levels after
+the expression layer. A feature is a control's level, or for a signed control (gaze) one of its
+halves, ``max(level, 0)`` and ``max(-level, 0)`` ("-gaze_x" in the file).
+
+Import (a Live Link Face CSV) runs the table backwards: the features the ``[import] leave``
+list does not name are solved from the 52 weights by least squares (the pseudo-inverse of
+their columns of ``M``), clipped to each control's range, and a signed control is its positive
+half minus its negative half. Every shape with a control has at least one imported feature, and
+shapes that share one feature (eyeSquintLeft and cheekSquintLeft both read the orbital
+orbicularis oculi) agree for weights this module wrote, so export then import gives back the
+same 52 weights; what the table folds together (a blink and both lids closing) comes back as one
+of its spellings.
+
+``ARKIT_SHAPES`` is ARKit's own list (``ARFaceAnchor.BlendShapeLocation``, in the order of
+Apple's documentation); the file must name exactly those. Head pose is not a blendshape: it is
+``head_pose`` (yaw, pitch, roll in radians), which VMC sends as the head bone and Live Link Face
+writes as its HeadYaw/HeadPitch/HeadRoll columns.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+from pathlib import Path
+
+import numpy as np
+
+from puppeteer import configfile, resources
+from puppeteer.errors import unknown_name
+from puppeteer.face.controls import ControlSpace, FaceState
+
+#: ARKit's 52 blendshape names, in the order of Apple's ARFaceAnchor.BlendShapeLocation docs
+ARKIT_SHAPES = (
+    "eyeBlinkLeft", "eyeLookDownLeft", "eyeLookInLeft", "eyeLookOutLeft", "eyeLookUpLeft",
+    "eyeSquintLeft", "eyeWideLeft",
+    "eyeBlinkRight", "eyeLookDownRight", "eyeLookInRight", "eyeLookOutRight", "eyeLookUpRight",
+    "eyeSquintRight", "eyeWideRight",
+    "jawForward", "jawLeft", "jawRight", "jawOpen",
+    "mouthClose", "mouthFunnel", "mouthPucker", "mouthLeft", "mouthRight",
+    "mouthSmileLeft", "mouthSmileRight", "mouthFrownLeft", "mouthFrownRight",
+    "mouthDimpleLeft", "mouthDimpleRight", "mouthStretchLeft", "mouthStretchRight",
+    "mouthRollLower", "mouthRollUpper", "mouthShrugLower", "mouthShrugUpper",
+    "mouthPressLeft", "mouthPressRight", "mouthLowerDownLeft", "mouthLowerDownRight",
+    "mouthUpperUpLeft", "mouthUpperUpRight",
+    "browDownLeft", "browDownRight", "browInnerUp", "browOuterUpLeft", "browOuterUpRight",
+    "cheekPuff", "cheekSquintLeft", "cheekSquintRight",
+    "noseSneerLeft", "noseSneerRight",
+    "tongueOut",
+)
+HEAD_CONTROLS = ("head_yaw", "head_pitch", "head_roll")
+SHAPE_KEYS = ("facs", "doc", "from")
+
+
+@dataclass(frozen=True)
+class Feature:
+    """One column of the table: a control's level (sign +1) or its negative half (sign -1)."""
+
+    control: int        # index in the control space
+    sign: float
+
+    def name(self, space: ControlSpace) -> str:
+        return ("-" if self.sign < 0 else "") + space.controls[self.control].name
+
+
+@dataclass(frozen=True)
+class ArkitTable:
+    """The table against one control space.
+
+    Attributes:
+        names: the 52 shape names (``ARKIT_SHAPES``).
+        facs, docs: (52,) per shape, from the file.
+        features: (F,) the columns of ``gains``.
+        gains: (52, F) float64, weight of shape s = clip(gains[s] @ features, 0, 1).
+        imported: (F,) bool, the features import solves for (not in ``[import] leave``).
+    """
+
+    space: ControlSpace
+    names: tuple[str, ...]
+    facs: tuple[str, ...]
+    docs: tuple[str, ...]
+    features: tuple[Feature, ...]
+    gains: np.ndarray
+    imported: np.ndarray
+
+    def __post_init__(self) -> None:
+        cols = np.array([f.control for f in self.features], dtype=np.intp)
+        signs = np.array([f.sign for f in self.features])
+        object.__setattr__(self, "_cols", cols)
+        object.__setattr__(self, "_signs", signs)
+        pinv = np.linalg.pinv(self.gains[:, self.imported]) if self.imported.any() \
+            else np.zeros((0, len(self.names)))
+        object.__setattr__(self, "_pinv", pinv)
+        head = np.array([self.space.index.get(n, -1) for n in HEAD_CONTROLS], dtype=np.intp)
+        object.__setattr__(self, "_head", head)
+        low = np.array([c.low for c in self.space.controls])
+        high = np.array([c.high for c in self.space.controls])
+        object.__setattr__(self, "_low", low)
+        object.__setattr__(self, "_high", high)
+
+    # -- face -> ARKit ----------------------------------------------------------------------
+    def feature_values(self, levels: np.ndarray) -> np.ndarray:
+        """(F,) or (N, F) features of (C,) or (N, C) control levels (space order)."""
+        return np.maximum(levels[..., self._cols] * self._signs, 0.0)
+
+    def weights_of_levels(self, levels: np.ndarray) -> np.ndarray:
+        """(52,) or (N, 52) weights in 0..1 for resolved (C,) or (N, C) control levels."""
+        return np.clip(self.feature_values(np.asarray(levels, dtype=np.float64)) @ self.gains.T, 0.0, 1.0)
+
+    def weights(self, state: FaceState) -> np.ndarray:
+        """(52,) ARKit weights of a face state (expressions and AUs resolved first)."""
+        from puppeteer.face.expressions import expression_layer
+        levels = expression_layer(state.space).resolve(state) \
+            if state.expressions or state.action_units else state.levels
+        if state.space is not self.space:
+            levels = _reindex(levels, state.space, self.space)
+        return self.weights_of_levels(levels)
+
+    def head_pose(self, levels: np.ndarray, head_range: float) -> np.ndarray:
+        """(3,) or (N, 3) head yaw (+ subject's left), pitch (+ up), roll (+ top to the subject's
+        left) in radians from the head controls (``head_range`` degrees at a level of 1)."""
+        levels = np.asarray(levels, dtype=np.float64)
+        out = np.zeros(levels.shape[:-1] + (3,))
+        for k, i in enumerate(self._head):
+            if i >= 0:
+                out[..., k] = levels[..., i]
+        return np.radians(out * head_range)
+
+    # -- ARKit -> face ----------------------------------------------------------------------
+    def levels_of_weights(self, weights: np.ndarray, base: np.ndarray | None = None) -> np.ndarray:
+        """(C,) or (N, C) control levels that show (52,) or (N, 52) weights (see module doc).
+
+        Controls the table does not import keep ``base`` (default: each control's rest).
+        """
+        w = np.clip(np.asarray(weights, dtype=np.float64), 0.0, 1.0)
+        lead = w.shape[:-1]
+        levels = np.broadcast_to(np.array([c.rest for c in self.space.controls]) if base is None else base,
+                                 lead + (len(self.space.controls),)).copy()
+        solved = np.maximum(w @ self._pinv.T, 0.0)       # (..., F_imported)
+        cols, signs = self._cols[self.imported], self._signs[self.imported]
+        written = np.unique(cols)
+        levels[..., written] = 0.0
+        for k in range(len(cols)):
+            levels[..., cols[k]] += signs[k] * solved[..., k]
+        levels[..., written] = np.clip(levels[..., written], self._low[written], self._high[written])
+        return levels
+
+    def imported_controls(self) -> list[str]:
+        """The controls import writes, in space order."""
+        return [self.space.controls[i].name for i in np.unique(self._cols[self.imported])]
+
+    def for_rig(self, rig) -> "ArkitTable":
+        """The table for a rigged face: controls the rig does not drive show no shape (the eyes'
+        gaze is drawn by the renderer, so it stays whatever the rig)."""
+        driven = set(rig.controls) | {"gaze_x", "gaze_y"}
+        keep = np.array([self.space.controls[f.control].name in driven for f in self.features])
+        if keep.all():
+            return self
+        return ArkitTable(self.space, self.names, self.facs, self.docs, self.features,
+                          self.gains * keep[None, :], self.imported & keep)
+
+
+def _reindex(levels: np.ndarray, src: ControlSpace, dst: ControlSpace) -> np.ndarray:
+    out = np.array([c.rest for c in dst.controls])
+    for i, c in enumerate(dst.controls):
+        j = src.index.get(c.name)
+        if j is not None:
+            out[i] = levels[j]
+    return out
+
+
+def parse(doc: configfile.Document, space: ControlSpace) -> ArkitTable:
+    """Validate ``configs/arkit.toml`` against ``space`` (a ConfigError naming shape and key)."""
+    root = doc.root
+    root.check_keys(("shape", "import"), required=("shape",), kind="table")
+    shapes = root.table("shape")
+    names = tuple(shapes.keys())
+    for name in names:
+        if name not in ARKIT_SHAPES:
+            raise shapes.error(name, str(unknown_name("ARKit shape", name, ARKIT_SHAPES)))
+    missing = [n for n in ARKIT_SHAPES if n not in names]
+    if missing:
+        raise doc.error(("shape",), f"missing ARKit shapes: {', '.join(missing)} (all 52 are needed)")
+    features: list[Feature] = []
+    index: dict[Feature, int] = {}
+    rows: list[dict[int, float]] = []
+    facs, docs = [], []
+    for name in ARKIT_SHAPES:
+        entry = shapes.table(name)
+        entry.check_keys(SHAPE_KEYS, required=("facs", "doc", "from"))
+        facs.append(entry.string("facs"))
+        docs.append(entry.string("doc"))
+        sources = entry.raw("from")
+        if not isinstance(sources, dict):
+            raise entry.error("from", "from must be a table { control = gain, ... } (empty: always 0)")
+        row: dict[int, float] = {}
+        for key, gain in sources.items():
+            negative = key.startswith("-")
+            control = key[1:] if negative else key
+            where = entry.table("from")
+            if control not in space.index:
+                raise where.error(key, str(unknown_name("face control", control, space.names)))
+            if negative and space.controls[space.index[control]].low >= 0:
+                raise where.error(key, f"{control} has no negative half (its range starts at 0)")
+            configfile.check_number(gain, 0.0, 1.0, 0.0, lambda m, key=key: where.error(
+                key, f"gain {gain!r} for {key} must be a number in (0, 1]"))
+            feature = Feature(space.index[control], -1.0 if negative else 1.0)
+            if feature not in index:
+                index[feature] = len(features)
+                features.append(feature)
+            row[index[feature]] = float(gain)
+        rows.append(row)
+    gains = np.zeros((len(ARKIT_SHAPES), len(features)))
+    for s, row in enumerate(rows):
+        for f, g in row.items():
+            gains[s, f] = g
+    leave: set[int] = set()
+    if "import" in root:
+        imp = root.table("import")
+        imp.check_keys(("leave",))
+        for name in imp.strings("leave", []):
+            sided = space.sides(name)
+            if not sided:
+                raise imp.error("leave", str(unknown_name("face control", name, space.names)))
+            leave.update(space.index[s] for s in sided)
+    imported = np.array([f.control not in leave for f in features], dtype=bool)
+    for s, name in enumerate(ARKIT_SHAPES):
+        if rows[s] and not any(imported[f] for f in rows[s]):
+            raise doc.error(("shape", name, "from"),
+                            f"every control of {name} is in [import] leave: import could not show it")
+    return ArkitTable(space, ARKIT_SHAPES, tuple(facs), tuple(docs), tuple(features), gains, imported)
+
+
+def load(path: Path, space: ControlSpace) -> ArkitTable:
+    """Read and validate an ARKit table file."""
+    return parse(configfile.read(path, "ARKit table", "it needs [shape.<name>] tables"), space)
+
+
+@cache
+def _default(space: ControlSpace) -> ArkitTable:
+    return load(resources.folder("configs") / "arkit.toml", space)
+
+
+def arkit_table(space: ControlSpace, rig=None) -> ArkitTable:
+    """The table of the shipped configs for ``space`` (read once per space), for ``rig`` if given."""
+    table = _default(space)
+    return table.for_rig(rig) if rig is not None else table
+
+
+def arkit_weights(state: FaceState, rig=None) -> np.ndarray:
+    """(52,) ARKit weights in ``ARKIT_SHAPES`` order for a face state (on ``rig``'s face if given)."""
+    return arkit_table(state.space, rig).weights(state)
+
+
+def radians_to_level(angle: float | np.ndarray, head_range: float) -> np.ndarray:
+    """Head angle (radians) as a head control level (-1..1 for +-``head_range`` degrees)."""
+    return np.clip(np.degrees(angle) / head_range, -1.0, 1.0)
