@@ -120,6 +120,8 @@ def _full(replace: dict[str, str]) -> str:
 
 def test_bad_files_say_what_is_wrong(space):
     with pytest.raises(configfile.ConfigError, match="missing ARKit shapes: tongueOut"):
+        parse(_doc(_full({}).split("[shape.tongueOut]")[0]), space)
+    with pytest.raises(configfile.ConfigError, match="unknown ARKit shape 'tongueOutt'; did you mean tongueOut"):
         parse(_doc(_full({}).replace("[shape.tongueOut]", "[shape.tongueOutt]")), space)
     with pytest.raises(configfile.ConfigError, match="unknown face control 'zygomatic'"):
         parse(_doc(_full({"jawOpen": 'facs = "AU26"\ndoc = "d"\nfrom = { zygomatic = 1.0 }'})), space)
