@@ -137,6 +137,8 @@ class LiveApp:
         self.loop.layers.append(self._draw_gui)
         self.input = InputRouter(self)
         surface.set_input_handler(self.input)
+        self.outputs: list = []
+        self._use_outputs(self._open_outputs(show.outputs))   # a bad output at start: exit 2
         if show.take is not None:
             self._play_show_take(show.take)     # a bad take at start is the user's error: exit 2
         self.devices.open(show.devices)
@@ -168,6 +170,30 @@ class LiveApp:
         self.devices.check()
         self.gaze.camera = self.loop.camera
         self.gaze.size = self.surface.window_size
+
+    # -- outputs: frame hooks sending the face elsewhere (VMC, OSC; puppeteer.outputs) ---------
+    def _open_outputs(self, specs) -> list:
+        from puppeteer.outputs.open import open_output
+        opened: list = []
+        try:
+            for spec in specs:
+                say = (lambda text, level, key=f"output:{spec.url}":
+                       self.messages.say(text, level, key=key, ttl=8.0))
+                opened.append(open_output(spec, self.state.space, self.rig, say))
+        except UserError:
+            for hook in opened:
+                hook.close()
+            raise
+        return opened
+
+    def _use_outputs(self, hooks: list) -> None:
+        """Replace the running outputs by ``hooks`` (between two frames)."""
+        for old in self.outputs:
+            if old in self.loop.hooks:
+                self.loop.hooks.remove(old)
+            old.close()
+        self.outputs = list(hooks)
+        self.loop.hooks.extend(self.outputs)
 
     # -- hot reload: load (any thread), then apply (between two frames) ----------------------
     def _load_show(self):
@@ -214,11 +240,20 @@ class LiveApp:
         try:
             # a changed [take] is opened here, between two frames (a take file is read once)
             take = self._open_show_take(new.take) if new.take != self.show.take and new.take else None
-            self.devices.replace(new.devices)
+            outputs = self._open_outputs(new.outputs) if new.outputs != self.show.outputs else None
         except UserError as exc:
             self._show_failed(exc)
             return False
+        try:
+            self.devices.replace(new.devices)
+        except UserError as exc:
+            for hook in outputs or ():
+                hook.close()
+            self._show_failed(exc)
+            return False
         old, self.show = self.show, new
+        if outputs is not None:
+            self._use_outputs(outputs)
         if mapping is not None:
             self.engine.use(mapping)
         self.messages.clear("show")

@@ -20,7 +20,7 @@ from puppeteer.face.controls import ControlSpace
 from puppeteer.render.offscreen import parse_size
 
 TOP = ("title", "doc", "mappings", "window", "device", "presets", "keys", "overlay", "gaze",
-       "blink", "learn", "record", "screenshot", "preset_ease", "take")
+       "blink", "learn", "record", "screenshot", "preset_ease", "take", "output")
 WINDOW = ("size", "fullscreen", "monitor", "msaa", "vsync", "fps", "title", "view")
 DEVICE = ("url", "mapping", "label")
 OVERLAY = ("visible", "panel", "help")
@@ -28,6 +28,7 @@ GAZE = ("follow_cursor",)
 BLINK = ("auto", "seed")
 LEARN = ("mapping",)
 FOLDER = ("folder",)
+OUTPUT = ("url",)
 TAKE = ("path", "mode", "loop", "speed", "start", "play", "release")
 EMPTY_HINT = "it needs at least one [[device]], mappings = [...] or a [take]"
 
@@ -85,6 +86,7 @@ class Show:
     record_folder: Path = Path("takes")
     screenshot_folder: Path = Path(".")
     take: TakeSpec | None = None
+    outputs: tuple = ()                       # OutputSpecs (puppeteer.outputs.urls): [[output]], --output
 
     def mapping_files(self) -> tuple[Path, ...]:
         """Every mapping file the show plays, each once, devices' first."""
@@ -104,7 +106,7 @@ class _Where:
     def error(self, message: str, key: str | None = None, table: str | None = None, index: int = 0) -> UserError:
         keypath: tuple = ()
         if table is not None:
-            keypath = tuple(table.split(".", 1)) + ((index,) if table == "device" else ())
+            keypath = tuple(table.split(".", 1)) + ((index,) if table in ("device", "output") else ())
         if key is not None:
             keypath += (key,)
         return self.doc.error(keypath, message)
@@ -195,6 +197,29 @@ def _take(table: Any, where: _Where, base: Path) -> TakeSpec:
                 raise where.error(f"{key} {value:g} is out of range {low:g}..{high:g}", key, "take")
             out[key] = value
     return TakeSpec(**out)
+
+
+def _outputs(raw: Any, where: _Where) -> tuple:
+    """The [[output]] tables: ``url = "vmc:127.0.0.1:39539"`` each (docs/bridge.md)."""
+    from puppeteer.outputs.urls import parse_output
+    if not isinstance(raw, list):
+        raise where.error("output must be written [[output]] (a list of tables)", None, "output")
+    specs = []
+    for i, table in enumerate(raw):
+        _typed(table, dict, "[[output]]", where, "output", None)
+        _keys(table, OUTPUT, where, "output", i)
+        if "url" not in table:
+            raise where.error('[[output]] needs url = "..." (e.g. "vmc:127.0.0.1:39539", "osc-out:127.0.0.1:9001")',
+                              None, "output", i)
+        url = _typed(table["url"], str, "url", where, "url", "output", i)
+        try:
+            spec = parse_output(url)
+        except UserError as exc:
+            raise where.error(str(exc), "url", "output", i) from None
+        if spec in specs:
+            raise where.error(f"output {spec.url} is listed twice", "url", "output", i)
+        specs.append(spec)
+    return tuple(specs)
 
 
 def load_show(path: Path | str, space: ControlSpace | None = None) -> Show:
@@ -341,6 +366,8 @@ def load_show(path: Path | str, space: ControlSpace | None = None) -> Show:
             out[attr] = base / Path(_typed(section["folder"], str, "folder", where, "folder", table)).expanduser()
     if "take" in data:
         out["take"] = _take(data["take"], where, base)
+    if "output" in data:
+        out["outputs"] = _outputs(data["output"], where)
     if not out["devices"] and "mappings" not in out and not out["presets"] and "take" not in out:
         raise where.error("the show has no [[device]], no mappings, no presets and no [take]: nothing to perform with")
     return Show(path=path, **out)

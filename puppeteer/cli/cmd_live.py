@@ -2,13 +2,16 @@
 
     puppeteer live [--config SHOW.toml] [--size WxH] [--fullscreen] [--monitor N]
                    [--offscreen] [--frames N --screenshot FILE] [--stats] [--msaa N] [--no-vsync]
+                   [--output vmc:[HOST][:PORT]] [--output osc-out:[HOST][:PORT]]
 
 Without ``--config`` the devices plugged in are found and mapped with their profiles' default
 mappings; each input subsystem that cannot work here gets one line. Without a display the
 command says so in one line and suggests ``--offscreen``, which runs the same loop into a
 headless EGL context (servers, tests, streaming pipelines). ``--frames N --screenshot FILE``
 draws N frames and writes the last one, overlay included; ``--stats`` prints frame time and
-event-to-swap latency (median and p99) on exit. The show file format is in docs/live.md.
+event-to-swap latency (median and p99) on exit. ``--output URL`` (repeatable, added to the
+show's ``[[output]]``) sends every frame's face to an avatar app over VMC or as OSC
+(docs/bridge.md). The show file format is in docs/live.md.
 """
 
 from __future__ import annotations
@@ -39,6 +42,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--fps", type=float, default=None, help="pace an --offscreen run to this frame rate")
     parser.add_argument("--no-overlay", action="store_true", help="start with the overlay hidden")
     options.add_face_argument(parser)
+    options.add_output_argument(parser)
     parser.add_argument("--panel", action="store_true", help="start with the control panel open")
 
 
@@ -78,6 +82,8 @@ def _show(args: argparse.Namespace):
         changes["overlay"] = False
     if args.panel:
         changes["panel"] = True
+    if args.outputs:
+        changes["outputs"] = options.outputs_from_args(args, show.outputs)
     if args.offscreen and args.frames is None and changes.get("fps", show.fps) is None:
         changes["fps"] = 60.0          # an endless headless run is paced, never a busy loop
     return dataclasses.replace(show, **changes), notes

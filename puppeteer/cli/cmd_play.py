@@ -7,6 +7,8 @@ normal speed, comma reverse; the panel has a transport bar, H lists every key. `
 --frames N [--screenshot FILE]`` plays headless on a fixed clock (tests, servers, bug reports).
 A ``.mid`` file is played through ``--mapping`` (the mapping engine turns its controller events
 into the face); ``--mapping`` with a take replays the take's raw events through another mapping.
+``--output URL`` sends each played frame to an avatar app as ``live`` does (docs/bridge.md). A
+``.csv`` is an OpenFace or a Live Link Face file, told apart by its columns.
 """
 
 from __future__ import annotations
@@ -36,6 +38,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--fps", type=float, default=60.0, help="offscreen frame rate (default 60)")
     parser.add_argument("--screenshot", type=Path, metavar="FILE.png", help="offscreen: write the last frame")
     options_mod.add_face_argument(parser)
+    options_mod.add_output_argument(parser)
     parser.add_argument("--exit-at-end", action="store_true", help="close when the take ends")
     parser.add_argument("--paused", action="store_true", help="start paused (space plays)")
     parser.add_argument("--no-overlay", action="store_true", help="start with the overlay hidden (O shows it)")
@@ -79,6 +82,7 @@ def run(args: argparse.Namespace) -> int:
     from puppeteer.takes.transport import Transport
 
     size = parse_size(args.size)
+    options_mod.outputs_from_args(args)         # a bad --output is said before the take is read
     Transport._check_speed(args.speed)
     if args.samples not in (0, 1, 2, 4, 8, 16):
         raise UserError(f"--samples {args.samples} is not a sample count; valid: 0, 2, 4, 8, 16")
@@ -98,7 +102,8 @@ def run(args: argparse.Namespace) -> int:
         print(f"note: {problem}")
     rig = options_mod.face_rig_from_args(args, lod=0) if args.face else None
     options = PlayOptions(size, args.samples, args.speed, args.loop, args.start, args.view,
-                          overlay=not args.no_overlay, panel=not args.no_panel, paused=args.paused, rig=rig)
+                          overlay=not args.no_overlay, panel=not args.no_panel, paused=args.paused, rig=rig,
+                          outputs=options_mod.outputs_from_args(args))
     if args.offscreen:
         frames = args.frames if args.frames is not None else int(take.duration / abs(args.speed) * args.fps) + 1
         surface = OffscreenSurface(size)

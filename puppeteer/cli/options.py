@@ -32,6 +32,24 @@ def add_face_argument(parser: argparse.ArgumentParser) -> None:
                         help="a rigged face made by `puppeteer rig` (default: the built-in head)")
 
 
+def add_output_argument(parser: argparse.ArgumentParser) -> None:
+    """Add --output URL (repeatable): send every frame's face to an avatar app (docs/bridge.md)."""
+    parser.add_argument("--output", dest="outputs", action="append", default=[], metavar="URL",
+                        help="send the face each frame: vmc:[HOST][:PORT] (default 127.0.0.1:39539) or "
+                             "osc-out:[HOST][:PORT] (default 127.0.0.1:9001); repeatable")
+
+
+def outputs_from_args(args: argparse.Namespace, before: tuple = ()) -> tuple:
+    """The OutputSpecs of --output, after ``before`` (a show's [[output]]); one given twice is one."""
+    from puppeteer.outputs.urls import parse_output
+    specs = list(before)
+    for url in getattr(args, "outputs", []):
+        spec = parse_output(url)
+        if spec not in specs:
+            specs.append(spec)
+    return tuple(specs)
+
+
 def face_rig_from_args(args: argparse.Namespace, lod: int | None = None):
     """The FaceRig a command poses: --face RIGDIR when given, else the default head at ``lod``
     (``args.lod`` when the command has it). A RIGDIR has one level of detail, its own mesh."""

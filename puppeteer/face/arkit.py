@@ -24,7 +24,8 @@ writes as its HeadYaw/HeadPitch/HeadRoll columns.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
 
@@ -77,6 +78,8 @@ class ArkitTable:
         features: (F,) the columns of ``gains``.
         gains: (52, F) float64, weight of shape s = clip(gains[s] @ features, 0, 1).
         imported: (F,) bool, the features import solves for (not in ``[import] leave``).
+        presets: the VRM 0.x preset names of ``[vrm.<Preset>]`` (Blink, A, I, U, E, O, Joy, ...).
+        preset_gains: (P, 52), preset p = clip(preset_gains[p] @ weights, 0, 1).
     """
 
     space: ControlSpace
@@ -86,21 +89,26 @@ class ArkitTable:
     features: tuple[Feature, ...]
     gains: np.ndarray
     imported: np.ndarray
+    presets: tuple[str, ...] = ()
+    preset_gains: np.ndarray = field(default_factory=lambda: np.zeros((0, 52)))
 
     def __post_init__(self) -> None:
         cols = np.array([f.control for f in self.features], dtype=np.intp)
         signs = np.array([f.sign for f in self.features])
-        object.__setattr__(self, "_cols", cols)
-        object.__setattr__(self, "_signs", signs)
+        n = len(self.space.controls)
+        # the table as two (C, 52) matrices on a level's positive and negative halves: one
+        # frame's weights are two small products (no gather), cheap enough for every frame
+        pos, neg = np.zeros((n, len(self.names))), np.zeros((n, len(self.names)))
+        for k, (c, sign) in enumerate(zip(cols, signs)):
+            (pos if sign > 0 else neg)[c] += self.gains[:, k]
         pinv = np.linalg.pinv(self.gains[:, self.imported]) if self.imported.any() \
             else np.zeros((0, len(self.names)))
-        object.__setattr__(self, "_pinv", pinv)
         head = np.array([self.space.index.get(n, -1) for n in HEAD_CONTROLS], dtype=np.intp)
-        object.__setattr__(self, "_head", head)
-        low = np.array([c.low for c in self.space.controls])
-        high = np.array([c.high for c in self.space.controls])
-        object.__setattr__(self, "_low", low)
-        object.__setattr__(self, "_high", high)
+        for name, value in (("_cols", cols), ("_signs", signs), ("_pos", pos), ("_neg", neg),
+                            ("_has_neg", bool(neg.any())), ("_pinv", pinv), ("_head", head),
+                            ("_low", np.array([c.low for c in self.space.controls])),
+                            ("_high", np.array([c.high for c in self.space.controls]))):
+            object.__setattr__(self, name, value)
 
     # -- face -> ARKit ----------------------------------------------------------------------
     def feature_values(self, levels: np.ndarray) -> np.ndarray:
@@ -109,21 +117,36 @@ class ArkitTable:
 
     def weights_of_levels(self, levels: np.ndarray) -> np.ndarray:
         """(52,) or (N, 52) weights in 0..1 for resolved (C,) or (N, C) control levels."""
-        return np.clip(self.feature_values(np.asarray(levels, dtype=np.float64)) @ self.gains.T, 0.0, 1.0)
+        levels = np.asarray(levels, dtype=np.float64)
+        w = np.maximum(levels, 0.0) @ self._pos
+        if self._has_neg:
+            w += np.maximum(-levels, 0.0) @ self._neg
+        np.maximum(w, 0.0, out=w)          # (np.clip costs several times these two on small arrays)
+        return np.minimum(w, 1.0, out=w)
 
     def weights(self, state: FaceState) -> np.ndarray:
         """(52,) ARKit weights of a face state (expressions and AUs resolved first)."""
-        from puppeteer.face.expressions import expression_layer
-        levels = expression_layer(state.space).resolve(state) \
-            if state.expressions or state.action_units else state.levels
+        if state.expressions or state.action_units:
+            from puppeteer.face.expressions import expression_layer
+            levels = expression_layer(state.space).resolve(state)
+        else:
+            levels = state.levels
         if state.space is not self.space:
             levels = _reindex(levels, state.space, self.space)
         return self.weights_of_levels(levels)
 
+    def preset_weights(self, weights: np.ndarray) -> np.ndarray:
+        """(P,) VRM preset weights from (52,) ARKit weights."""
+        w = self.preset_gains @ weights
+        np.maximum(w, 0.0, out=w)
+        return np.minimum(w, 1.0, out=w)
+
     def head_pose(self, levels: np.ndarray, head_range: float) -> np.ndarray:
-        """(3,) or (N, 3) head yaw (+ subject's left), pitch (+ up), roll (+ top to the subject's
+        """(yaw, pitch, roll) or (N, 3) head yaw (+ subject's left), pitch (+ up), roll (+ top to the subject's
         left) in radians from the head controls (``head_range`` degrees at a level of 1)."""
         levels = np.asarray(levels, dtype=np.float64)
+        if levels.ndim == 1:
+            return tuple(math.radians(float(levels[i]) * head_range) if i >= 0 else 0.0 for i in self._head)
         out = np.zeros(levels.shape[:-1] + (3,))
         for k, i in enumerate(self._head):
             if i >= 0:
@@ -161,7 +184,7 @@ class ArkitTable:
         if keep.all():
             return self
         return ArkitTable(self.space, self.names, self.facs, self.docs, self.features,
-                          self.gains * keep[None, :], self.imported & keep)
+                          self.gains * keep[None, :], self.imported & keep, self.presets, self.preset_gains)
 
 
 def _reindex(levels: np.ndarray, src: ControlSpace, dst: ControlSpace) -> np.ndarray:
@@ -176,7 +199,7 @@ def _reindex(levels: np.ndarray, src: ControlSpace, dst: ControlSpace) -> np.nda
 def parse(doc: configfile.Document, space: ControlSpace) -> ArkitTable:
     """Validate ``configs/arkit.toml`` against ``space`` (a ConfigError naming shape and key)."""
     root = doc.root
-    root.check_keys(("shape", "import"), required=("shape",), kind="table")
+    root.check_keys(("shape", "import", "vrm"), required=("shape",), kind="table")
     shapes = root.table("shape")
     names = tuple(shapes.keys())
     for name in names:
@@ -232,7 +255,33 @@ def parse(doc: configfile.Document, space: ControlSpace) -> ArkitTable:
         if rows[s] and not any(imported[f] for f in rows[s]):
             raise doc.error(("shape", name, "from"),
                             f"every control of {name} is in [import] leave: import could not show it")
-    return ArkitTable(space, ARKIT_SHAPES, tuple(facs), tuple(docs), tuple(features), gains, imported)
+    presets, preset_gains = _presets(root)
+    return ArkitTable(space, ARKIT_SHAPES, tuple(facs), tuple(docs), tuple(features), gains, imported,
+                      presets, preset_gains)
+
+
+def _presets(root) -> tuple[tuple[str, ...], np.ndarray]:
+    """The [vrm.<Preset>] tables: {ARKit shape: gain} rows."""
+    if "vrm" not in root:
+        return (), np.zeros((0, len(ARKIT_SHAPES)))
+    names, rows = [], []
+    for name, entry in root.table("vrm").tables():
+        entry.check_keys(("doc", "from"), required=("from",))
+        entry.string("doc", "")
+        sources = entry.raw("from")
+        if not isinstance(sources, dict) or not sources:
+            raise entry.error("from", "from must be a table { <ARKit shape> = gain, ... }")
+        row = np.zeros(len(ARKIT_SHAPES))
+        where = entry.table("from")
+        for shape, gain in sources.items():
+            if shape not in ARKIT_SHAPES:
+                raise where.error(shape, str(unknown_name("ARKit shape", shape, ARKIT_SHAPES)))
+            configfile.check_number(gain, 0.0, 1.0, 0.0, lambda m, shape=shape, gain=gain: where.error(
+                shape, f"gain {gain!r} for {shape} must be a number in (0, 1]"))
+            row[ARKIT_SHAPES.index(shape)] = gain
+        names.append(name)
+        rows.append(row)
+    return tuple(names), np.array(rows)
 
 
 def load(path: Path, space: ControlSpace) -> ArkitTable:

@@ -39,6 +39,7 @@ class PlayOptions:
     panel: bool = True
     paused: bool = False
     rig: object = None          # a FaceRig to play on (``--face RIGDIR``); None: the default head
+    outputs: tuple = ()         # OutputSpecs (``--output``): each played frame is sent there too
 
 
 def key_lines() -> list[str]:
@@ -55,7 +56,7 @@ def play_show(options: PlayOptions, title: str):
     """The show ``puppeteer play`` performs: no devices, the take's window, no automatic blinks."""
     from puppeteer.app.show import Show
     return Show(path=None, title=title, size=options.size, msaa=options.samples, view=options.view,
-                overlay=options.overlay, panel=options.panel, auto_blink=False)
+                overlay=options.overlay, panel=options.panel, auto_blink=False, outputs=tuple(options.outputs))
 
 
 def play(take: Take, surface, options: PlayOptions | None = None, clock=None, frames: int | None = None,

@@ -1,0 +1,23 @@
+"""Open an output URL as a frame hook: the one place that knows which URL scheme is which sender."""
+
+from __future__ import annotations
+
+from puppeteer.face.arkit import arkit_table
+from puppeteer.face.controls import ControlSpace
+from puppeteer.outputs.sender import Say
+from puppeteer.outputs.urls import OutputSpec, parse_output
+
+
+def open_output(url: str | OutputSpec, space: ControlSpace, rig=None, say: Say | None = None):
+    """A VmcOutput or OscOutput for ``url`` over faces of ``space`` (shown on ``rig`` if given).
+
+    ``say(text, level)`` hears the sender's one-time notes (nothing listening, buffer full).
+    """
+    from puppeteer.render.head_pose import HEAD_RANGE
+    spec = url if isinstance(url, OutputSpec) else parse_output(url)
+    table = arkit_table(space, rig)
+    if spec.scheme == "vmc":
+        from puppeteer.outputs.vmc import VmcOutput
+        return VmcOutput(spec, table, HEAD_RANGE, say)
+    from puppeteer.outputs.osc_out import OscOutput
+    return OscOutput(spec, table, say)
