@@ -38,6 +38,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--frames", type=Path, metavar="DIR", help="render the take to a PNG sequence in DIR")
     parser.add_argument("--csv", type=Path, metavar="OUT.csv", help="one row per frame, one column per control")
     parser.add_argument("--midi", type=Path, metavar="OUT.mid", help="the take's control events as a MIDI file")
+    parser.add_argument("--livelink", type=Path, metavar="OUT.csv",
+                        help="the take as ARKit's 52 blendshapes in a Live Link Face CSV (Unreal, Blender, Maya)")
     parser.add_argument("--fps", type=float, default=30.0, help="frames per second of the video (default 30)")
     parser.add_argument("--size", default="1280x720", metavar="WxH", help="video size (default 1280x720)")
     parser.add_argument("--aa", default=None, metavar="MODE",
@@ -101,7 +103,7 @@ def write(path: Path, text: str) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    take_outputs = (args.video, args.frames, args.csv, args.midi)
+    take_outputs = (args.video, args.frames, args.csv, args.midi, args.livelink)
     if args.take is not None or any(o is not None for o in take_outputs):
         export_take(args)
         if args.obj is None and args.rig is None:
@@ -136,9 +138,9 @@ def export_take(args: argparse.Namespace) -> None:
 
     if args.take is None:
         raise UserError("--video, --frames, --csv and --midi export a take: give TAKE (a take file or OpenFace CSV)")
-    if not any(o is not None for o in (args.video, args.frames, args.csv, args.midi)):
-        raise UserError(f"nothing to export from {args.take}; give --video OUT.mp4, --frames DIR, --csv OUT.csv "
-                        "or --midi OUT.mid")
+    if not any(o is not None for o in (args.video, args.frames, args.csv, args.midi, args.livelink)):
+        raise UserError(f"nothing to export from {args.take}; give --video OUT.mp4, --frames DIR, --csv OUT.csv, "
+                        "--midi OUT.mid or --livelink OUT.csv")
     if not 1 <= args.fps <= 240:
         raise UserError(f"bad --fps {args.fps:g}; expected 1..240 (30 or 60 for video)")
     if args.video is not None and args.video.suffix.lower() not in (".mp4", ".mkv", ".mov"):
@@ -153,6 +155,11 @@ def export_take(args: argparse.Namespace) -> None:
         from puppeteer.takes.csvfile import write_csv
         n = write_csv(take, args.csv)
         print(f"wrote {args.csv} ({take.n_frames} rows, {n} controls)")
+    if args.livelink is not None:
+        from puppeteer.takes.livelink import write_livelink
+        rig = options.face_rig_from_args(args) if getattr(args, "face", None) else None
+        n = write_livelink(take, args.livelink, rig)
+        print(f"wrote {args.livelink} ({n} rows, 52 ARKit shapes, head and eye angles; Live Link Face CSV)")
     if args.midi is not None:
         from puppeteer.takes.midifile import write_midi
         tracks = write_midi(take, args.midi)

@@ -56,7 +56,8 @@ def load(args: argparse.Namespace):
             raise UserError("a MIDI file plays through a mapping: add --mapping FILE (e.g. nanokontrol2.toml)")
         events = read_midi(args.take, args.port)
         return take_from_events(events, mappings, 60.0, source={"kind": "midi", "file": args.take.name})
-    take = load_any(args.take, args.au_scale, args.head)
+    take = load_any(args.take, args.au_scale, args.head,
+                    rig=options_mod.face_rig_from_args(args, lod=0) if getattr(args, "face", None) else None)
     recorded_on = take.header.get("rig")
     if recorded_on:
         from puppeteer.face.rig import default_rig

@@ -1,7 +1,9 @@
-"""Open whatever the commands accept as a take: a take file or an OpenFace CSV (by extension).
+"""Open whatever the commands accept as a take: a take file, an OpenFace or a Live Link Face CSV.
 
-``.csv`` files are read as OpenFace 2 output (``openface.py``); everything else must be a take
-file (docs/takes.md), recognised by its header line, not its name.
+A ``.csv`` file is told apart by its columns: Live Link Face's ``Timecode`` and
+``BlendShapeCount`` (``livelink.py``), else OpenFace 2 output (``openface.py``, which says what it
+expected when neither fits); everything else must be a take file (docs/takes.md), recognised by
+its header line, not its name.
 """
 
 from __future__ import annotations
@@ -12,11 +14,16 @@ from puppeteer.errors import UserError
 from puppeteer.takes.take import Take
 
 
-def load_any(path: Path | str, au_scale: str = "auto", head: str = "centre", face: int | None = None) -> Take:
+def load_any(path: Path | str, au_scale: str = "auto", head: str = "centre", face: int | None = None,
+             rig=None) -> Take:
+    """The take in ``path``; ``rig``: the face a Live Link Face CSV's shapes are shown on."""
     path = Path(path)
     if not path.exists():
-        raise UserError(f"no such take or OpenFace file: {path}")
+        raise UserError(f"no such take, OpenFace or Live Link Face file: {path}")
     if path.suffix.lower() == ".csv":
+        from puppeteer.takes.livelink import header_of, is_livelink, load_livelink
+        if is_livelink(header_of(path)):
+            return load_livelink(path, rig=rig)
         from puppeteer.takes.openface import load_openface
         return load_openface(path, au_scale, head, face)
     if path.suffix.lower() in (".mid", ".midi"):
