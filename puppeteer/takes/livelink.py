@@ -21,8 +21,8 @@ right (the eyes looking to the subject's left have negative yaw, with eyeLookOut
 eyeLookInRight), pitch + down (eyeLookDown frames have positive pitch); roll + tilts the top of
 the head towards the subject's right. Gaze comes from the eyeLook shapes (what the table
 reads); the eye angles are written, not read. The timecode rate is not in the file: it is the
-smallest of 24, 25, 30, 48, 50, 60, 120 above every FF the file holds (60 for the app's
-files), and a row's time is its timecode minus the first row's.
+smallest of 24, 25, 30, 48, 50, 60, 120 above every FF of a take that holds a whole second,
+60 (the app's default) for a shorter one; a row's time is its timecode minus the first row's.
 
 Writing: one row per frame of the take, timecode from the take's start (its wall-clock start,
 ``start_unix`` in its header, in local time; an imported Live Link Face take keeps its first
@@ -112,6 +112,16 @@ def timecode(seconds: float, rate: int = WRITE_RATE) -> str:
     return f"{h:02d}:{m:02d}:{s:02d}:{int(frames):02d}.{int(round((frames % 1) * 1000)) % 1000:03d}"
 
 
+def timecode_rate(stamps: list[tuple[int, float]]) -> int | None:
+    """The timecode rate of (seconds, frames) stamps: the smallest standard rate above every
+    frame number once the take holds a whole second (its seconds field takes 3 values); a
+    shorter take cannot show its rate and is read at the app's default 60 (None: no rate fits)."""
+    top = max(f for _, f in stamps)
+    if len({s for s, _ in stamps}) < 3 and top < WRITE_RATE:
+        return WRITE_RATE
+    return next((r for r in TIMECODE_RATES if r > top), None)
+
+
 def load_livelink(path: Path | str, space: ControlSpace | None = None, rig=None) -> Take:
     """Read a Live Link Face CSV as a take of face controls; UserError naming the file if unusable."""
     path = Path(path)
@@ -135,7 +145,7 @@ def load_livelink(path: Path | str, space: ControlSpace | None = None, rig=None)
             stamps.append(parse_timecode(r[col["timecode"]]))
         except ValueError:
             raise UserError(f"{path}: row {k + 2}: timecode {r[col['timecode']]!r} is not HH:MM:SS:FF.fff") from None
-    rate = next((r for r in TIMECODE_RATES if r > max(f for _, f in stamps)), None)
+    rate = timecode_rate(stamps)
     if rate is None:
         raise UserError(f"{path}: timecode frames up to {max(f for _, f in stamps):g}: no timecode rate "
                         f"({', '.join(map(str, TIMECODE_RATES))}) has that many")
