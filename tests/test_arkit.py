@@ -129,3 +129,9 @@ def test_bad_files_say_what_is_wrong(space):
         parse(_doc(_full({"jawOpen": 'facs = "AU26"\ndoc = "d"\nfrom = { "-jaw_open" = 1.0 }'})), space)
     with pytest.raises(configfile.ConfigError, match="gain"):
         parse(_doc(_full({"jawOpen": 'facs = "AU26"\ndoc = "d"\nfrom = { jaw_open = 2.0 }'})), space)
+
+
+def test_an_action_unit_leaves_a_gaze_below_zero_alone(state):
+    state.set("gaze_x", -0.6)
+    state.set("au:AU26", 1.0)            # jaw drop: jaw_open 0.45
+    only(arkit_weights(state), {"eyeLookOutRight": 0.6, "eyeLookInLeft": 0.6, "jawOpen": 0.45})

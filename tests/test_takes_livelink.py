@@ -2,8 +2,6 @@
 ARKit weights and the face."""
 
 import csv
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -69,11 +67,11 @@ def test_the_apps_shapes_become_the_controls_that_show_them():
     assert float(first[col["LeftEyePitch"]]) < 0 < take.column("gaze_y")[0]
 
 
-def test_the_apps_file_plays_and_exports(tmp_path):
+def test_the_apps_file_plays_and_exports(tmp_path, capsys):
+    from puppeteer.cli.main import main
     out = tmp_path / "again.csv"
-    run = subprocess.run([sys.executable, "-m", "puppeteer", "export", str(APP_CSV), "--livelink", str(out)],
-                         capture_output=True, text=True, cwd=ROOT, timeout=300)
-    assert run.returncode == 0, run.stderr
+    assert main(["export", str(APP_CSV), "--livelink", str(out)]) == 0
+    assert "wrote" in capsys.readouterr().out
     with out.open(newline="") as fh:
         rows = list(csv.reader(fh))
     assert tuple(rows[0]) == COLUMNS and len(rows) == 11
@@ -84,11 +82,9 @@ def test_the_apps_file_plays_and_exports(tmp_path):
     first = load_livelink(APP_CSV)
     assert np.abs(weights_of(again) - weights_of(first)).max() < 1e-6
     shot = tmp_path / "last.png"
-    play = subprocess.run([sys.executable, "-m", "puppeteer", "play", str(APP_CSV), "--offscreen", "--size",
-                           "160x120", "--samples", "0", "--frames", "3", "--screenshot", str(shot)],
-                          capture_output=True, text=True, cwd=ROOT, timeout=300)
-    assert play.returncode == 0, play.stderr
-    assert shot.stat().st_size > 0
+    assert main(["play", str(APP_CSV), "--offscreen", "--size", "160x120", "--samples", "0",
+                 "--frames", "3", "--screenshot", str(shot)]) == 0
+    assert "played 3 frames" in capsys.readouterr().out and shot.stat().st_size > 0
 
 
 def test_export_then_import_keeps_the_52_weights_and_the_face(tmp_path):

@@ -63,7 +63,10 @@ class ExpressionLayer:
         if not (state.expressions or state.action_units):
             return state.levels.copy()
         _, from_aus, from_emotions = self.requests(state)
-        levels = np.maximum(state.levels, np.maximum(from_aus, from_emotions))
+        ask = np.maximum(from_aus, from_emotions)
+        # only what a request asks for is raised: a signed control (gaze, head) below 0 that no
+        # AU or emotion drives keeps its level instead of being lifted to the request's 0
+        levels = np.where(ask > 0, np.maximum(state.levels, ask), state.levels)
         return np.clip(levels, self.low, self.high)
 
     def resolved(self, state: FaceState) -> dict[str, float]:

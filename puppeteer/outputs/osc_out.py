@@ -6,7 +6,9 @@ Control) reads the same names it would send:
 
 - ``/puppeteer/muscle/<name> f``: each vector muscle (``configs/face/muscles.toml``);
 - ``/puppeteer/control/<name> f``: each other control (``configs/face/controls.toml``: jaw_open,
-  gaze_x, gaze_y in -1..1, the lids, blink, head_yaw/pitch/roll in -1..1);
+  the lids, blink, head_yaw/pitch/roll in -1..1), except gaze;
+- ``/puppeteer/gaze/x f``, ``/puppeteer/gaze/y f``: gaze_x, gaze_y in -1..1 (the input's signed
+  gaze addresses; its ``/puppeteer/control/`` reads 0..1);
 - ``/puppeteer/arkit/<shape> f``: each of ARKit's 52 weights (``face/arkit.py``).
 
 Control levels are the face as drawn: after the expression layer (emotions and action units
@@ -25,7 +27,12 @@ from puppeteer.outputs.sender import Say, UdpSender
 from puppeteer.outputs.urls import OutputSpec
 
 
+SIGNED = {"gaze_x": "/puppeteer/gaze/x", "gaze_y": "/puppeteer/gaze/y"}   # the input's -1..1 addresses
+
+
 def control_address(kind: str, name: str) -> str:
+    if name in SIGNED:
+        return SIGNED[name]
     return f"/puppeteer/{'muscle' if kind == 'vector' else 'control'}/{name}"
 
 
