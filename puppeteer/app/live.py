@@ -171,9 +171,9 @@ class LiveApp:
         self.gaze.camera = self.loop.camera
         self.gaze.size = self.surface.window_size
 
-    # -- outputs: frame hooks sending the face elsewhere (VMC, OSC; puppeteer.outputs) ---------
+    # -- outputs: frame hooks sending the face elsewhere (VMC, OSC; puppeteer.bridge) ---------
     def _open_outputs(self, specs) -> list:
-        from puppeteer.outputs.open import open_output
+        from puppeteer.bridge.open import open_output
         opened: list = []
         try:
             for spec in specs:

@@ -86,7 +86,7 @@ class Show:
     record_folder: Path = Path("takes")
     screenshot_folder: Path = Path(".")
     take: TakeSpec | None = None
-    outputs: tuple = ()                       # OutputSpecs (puppeteer.outputs.urls): [[output]], --output
+    outputs: tuple = ()                       # OutputSpecs (puppeteer.bridge.urls): [[output]], --output
 
     def mapping_files(self) -> tuple[Path, ...]:
         """Every mapping file the show plays, each once, devices' first."""
@@ -201,7 +201,7 @@ def _take(table: Any, where: _Where, base: Path) -> TakeSpec:
 
 def _outputs(raw: Any, where: _Where) -> tuple:
     """The [[output]] tables: ``url = "vmc:127.0.0.1:39539"`` each (docs/bridge.md)."""
-    from puppeteer.outputs.urls import parse_output
+    from puppeteer.bridge.urls import parse_output
     if not isinstance(raw, list):
         raise where.error("output must be written [[output]] (a list of tables)", None, "output")
     specs = []

@@ -41,7 +41,7 @@ def add_output_argument(parser: argparse.ArgumentParser) -> None:
 
 def outputs_from_args(args: argparse.Namespace, before: tuple = ()) -> tuple:
     """The OutputSpecs of --output, after ``before`` (a show's [[output]]); one given twice is one."""
-    from puppeteer.outputs.urls import parse_output
+    from puppeteer.bridge.urls import parse_output
     specs = list(before)
     for url in getattr(args, "outputs", []):
         spec = parse_output(url)

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from puppeteer.face.arkit import arkit_table
 from puppeteer.face.controls import ControlSpace
-from puppeteer.outputs.sender import Say
-from puppeteer.outputs.urls import OutputSpec, parse_output
+from puppeteer.bridge.sender import Say
+from puppeteer.bridge.urls import OutputSpec, parse_output
 
 
 def open_output(url: str | OutputSpec, space: ControlSpace, rig=None, say: Say | None = None):
@@ -17,7 +17,7 @@ def open_output(url: str | OutputSpec, space: ControlSpace, rig=None, say: Say |
     spec = url if isinstance(url, OutputSpec) else parse_output(url)
     table = arkit_table(space, rig)
     if spec.scheme == "vmc":
-        from puppeteer.outputs.vmc import VmcOutput
+        from puppeteer.bridge.vmc import VmcOutput
         return VmcOutput(spec, table, HEAD_RANGE, say)
-    from puppeteer.outputs.osc_out import OscOutput
+    from puppeteer.bridge.osc_out import OscOutput
     return OscOutput(spec, table, say)

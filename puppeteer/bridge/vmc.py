@@ -27,10 +27,10 @@ import math
 import numpy as np
 
 from puppeteer.face.arkit import ArkitTable
-from puppeteer.outputs import osc_encode as osc
-from puppeteer.outputs.pacing import Pacing
-from puppeteer.outputs.sender import Say, UdpSender
-from puppeteer.outputs.urls import OutputSpec
+from puppeteer.bridge import osc_encode as osc
+from puppeteer.bridge.pacing import Pacing
+from puppeteer.bridge.sender import Say, UdpSender
+from puppeteer.bridge.urls import OutputSpec
 
 HEAD_OFFSET = (0.0, 0.1, 0.0)     # metres above the neck bone: a typical VRM humanoid's
 

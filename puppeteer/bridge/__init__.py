@@ -1,4 +1,4 @@
-"""Where the face goes besides the screen: frame hooks that send every frame's face to other
+"""The face as a bridge to other programs (avatar apps, patches), besides the screen: frame hooks that send every frame's face to other
 programs (VMC avatars, OSC), opened from output URLs (``urls.py``, ``open.py``).
 
 An output is a frame hook (``on_frame(frame)``, ``close()``) on the one frame loop, so live
