@@ -41,6 +41,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--pc2", type=Path, metavar="OUT.pc2",
                         help="the take's solved vertices at --fps as a PC2 point cache (Blender's Mesh Cache "
                              "modifier), with the rest mesh as OUT.obj beside it in the same vertex order")
+    parser.add_argument("--gltf", type=Path, metavar="OUT.glb",
+                        help="glTF 2.0 binary: the face with morph targets, eyes and teeth as nodes; with TAKE "
+                             "also an animation of the morph weights, eyes and jaw at --fps")
+    parser.add_argument("--targets", default="arkit", metavar="arkit|controls",
+                        help="the glTF's morph targets: ARKit's 52 blendshapes (default) or one per face control")
+    parser.add_argument("--livelink", type=Path, metavar="OUT.csv",
+                        help="the take as ARKit's 52 blendshapes in a Live Link Face CSV (Unreal, Blender, Maya)")
     parser.add_argument("--fps", type=float, default=30.0, help="frames per second of the video (default 30)")
     parser.add_argument("--size", default="1280x720", metavar="WxH", help="video size (default 1280x720)")
     parser.add_argument("--aa", default=None, metavar="MODE",
@@ -105,14 +112,18 @@ def write(path: Path, text: str) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    take_outputs = (args.video, args.frames, args.csv, args.midi, args.pc2)
+    take_outputs = (args.video, args.frames, args.csv, args.midi, args.pc2, args.livelink)
     if args.take is not None or any(o is not None for o in take_outputs):
         export_take(args)
         if args.obj is None and args.rig is None:
             return 0
+    elif args.gltf is not None:
+        export_gltf(None, args)
+        if args.obj is None and args.rig is None:
+            return 0
     if args.obj is None and args.rig is None:
-        raise UserError("nothing to export; give TAKE with --video/--frames/--csv/--midi, --obj FILE.obj "
-                        "and/or --rig FILE.json")
+        raise UserError("nothing to export; give TAKE with --video/--frames/--csv/--midi/--pc2/--livelink/--gltf, "
+                        "--gltf FILE.glb, --obj FILE.obj and/or --rig FILE.json")
     options.check_combine_argument(args.combine)
     state = options.state_from_args(args, face_controls.default_space())
     rig = options.face_rig_from_args(args)
@@ -142,9 +153,10 @@ def export_take(args: argparse.Namespace) -> None:
 
     if args.take is None:
         raise UserError("--video, --frames, --csv and --midi export a take: give TAKE (a take file or OpenFace CSV)")
-    if not any(o is not None for o in (args.video, args.frames, args.csv, args.midi, args.pc2)):
+    if not any(o is not None for o in (args.video, args.frames, args.csv, args.midi, args.pc2, args.livelink,
+                                       args.gltf)):
         raise UserError(f"nothing to export from {args.take}; give --video OUT.mp4, --frames DIR, --csv OUT.csv, "
-                        "--midi OUT.mid or --pc2 OUT.pc2")
+                        "--midi OUT.mid, --pc2 OUT.pc2, --livelink OUT.csv or --gltf OUT.glb")
     if not 1 <= args.fps <= 240:
         raise UserError(f"bad --fps {args.fps:g}; expected 1..240 (30 or 60 for video)")
     backdrop = parse_backdrop(args.background)
@@ -160,12 +172,19 @@ def export_take(args: argparse.Namespace) -> None:
         from puppeteer.takes.csvfile import write_csv
         n = write_csv(take, args.csv)
         print(f"wrote {args.csv} ({take.n_frames} rows, {n} controls)")
+    if args.livelink is not None:
+        from puppeteer.takes.livelink import write_livelink
+        rig = options.face_rig_from_args(args) if getattr(args, "face", None) else None
+        n = write_livelink(take, args.livelink, rig)
+        print(f"wrote {args.livelink} ({n} rows, 52 ARKit shapes, head and eye angles; Live Link Face CSV)")
     if args.midi is not None:
         from puppeteer.takes.midifile import write_midi
         tracks = write_midi(take, args.midi)
         print(f"wrote {args.midi} ({len(take.events)} events on {tracks} tracks)")
     if args.pc2 is not None:
         export_point_cache(take, args)
+    if args.gltf is not None:
+        export_gltf(take, args)
     if args.video is not None or args.frames is not None:
         from puppeteer.takes.export import export_take as render
         result = render(take, args.video, args.frames, args.fps, size, preset=args.preset, view=args.view,
@@ -189,3 +208,18 @@ def export_point_cache(take, args: argparse.Namespace) -> None:
     write(rest, rest_obj_text(rig.mesh.vertices, rig.mesh.triangles, header))
     samples = write_pc2(args.pc2, take_vertices(take, rig, args.fps, args.start, args.end), rig.mesh.n_vertices)
     print(f"wrote {args.pc2} ({samples} frames of {rig.mesh.n_vertices} points at {args.fps:g} fps) and {rest}")
+
+
+def export_gltf(take, args: argparse.Namespace) -> None:
+    """``--gltf OUT.glb``: the face (and with a take, its animation at --fps) as binary glTF."""
+    from puppeteer.takes.gltf import GltfScene, write_glb
+
+    if args.gltf.suffix.lower() != ".glb":
+        raise UserError(f"--gltf {str(args.gltf)!r} must name a .glb file (binary glTF)")
+    rig = options.face_rig_from_args(args)
+    space = take.space if take is not None else face_controls.default_space()
+    scene = GltfScene(rig, space, args.targets, iris=getattr(args, "iris", None))
+    animation = scene.take_animation(take, args.fps, args.start, args.end) if take is not None else None
+    write_glb(scene.document(animation), args.gltf)
+    what = f", an animation of {animation['frames']} frames at {args.fps:g} fps" if animation else ""
+    print(f"wrote {args.gltf} ({rig.mesh.n_vertices} vertices, {len(scene.targets)} {args.targets} morph targets{what})")

@@ -109,13 +109,18 @@ def control_targets(rig, space) -> list[Target]:
 
 
 def control_weights(targets: list[Target], state: FaceState) -> np.ndarray:
-    """Weights of ``control_targets`` showing ``state``: each control's level over its end."""
+    """Weights of ``control_targets`` showing ``state``: each control's level (after the
+    expression layer) over its end."""
     out = np.zeros(len(targets))
     space = state.space
+    levels = state.levels
+    if state.expressions or state.action_units:
+        from puppeteer.face.expressions import expression_layer
+        levels = expression_layer(space).resolve(state)
     for k, target in enumerate(targets):
         name, signed = target.name.rstrip("-"), target.name.endswith("-")
         control = space.controls[space.index[name]]
-        level = float(state.levels[space.index[name]])
+        level = float(levels[space.index[name]])
         end = control.low if signed else control.high
         out[k] = float(np.clip((level - control.rest) / (end - control.rest), 0.0, 1.0))
     return out
