@@ -39,6 +39,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--screenshot", type=Path, metavar="FILE.png", help="offscreen: write the last frame")
     options_mod.add_face_argument(parser)
     options_mod.add_output_argument(parser)
+    parser.add_argument("--mtc-out", metavar="PORT", default=None,
+                        help="send MIDI Time Code for the take to this MIDI output port (a DAW follows it)")
+    parser.add_argument("--chase-mtc", metavar="PORT", default=None,
+                        help="follow the MIDI Time Code a DAW sends to this MIDI input port")
+    parser.add_argument("--timecode-rate", default=None, metavar="24|25|29.97df|30",
+                        help="MTC rate for a take without a start timecode (default 30)")
     parser.add_argument("--exit-at-end", action="store_true", help="close when the take ends")
     parser.add_argument("--paused", action="store_true", help="start paused (space plays)")
     parser.add_argument("--no-overlay", action="store_true", help="start with the overlay hidden (O shows it)")
@@ -85,6 +91,9 @@ def run(args: argparse.Namespace) -> int:
     size = parse_size(args.size)
     options_mod.outputs_from_args(args)         # a bad --output is said before the take is read
     Transport._check_speed(args.speed)
+    if args.timecode_rate is not None:
+        from puppeteer.timecode.smpte import parse_rate
+        parse_rate(args.timecode_rate)
     if args.samples not in (0, 1, 2, 4, 8, 16):
         raise UserError(f"--samples {args.samples} is not a sample count; valid: 0, 2, 4, 8, 16")
     if args.screenshot is not None and not args.offscreen:
@@ -104,7 +113,8 @@ def run(args: argparse.Namespace) -> int:
     rig = options_mod.face_rig_from_args(args, lod=0) if args.face else None
     options = PlayOptions(size, args.samples, args.speed, args.loop, args.start, args.view,
                           overlay=not args.no_overlay, panel=not args.no_panel, paused=args.paused, rig=rig,
-                          outputs=options_mod.outputs_from_args(args))
+                          outputs=options_mod.outputs_from_args(args), mtc_out=args.mtc_out,
+                          chase_mtc=args.chase_mtc, timecode_rate=args.timecode_rate)
     if args.offscreen:
         frames = args.frames if args.frames is not None else int(take.duration / abs(args.speed) * args.fps) + 1
         surface = OffscreenSurface(size)

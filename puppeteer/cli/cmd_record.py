@@ -31,6 +31,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--fps", type=float, default=None, help="frames per second (default: the show's, or 60)")
     parser.add_argument("--overwrite", action="store_true", help="replace an existing take file")
     parser.add_argument("--quiet", action="store_true", help="no progress line every second")
+    parser.add_argument("--chase-mtc", metavar="PORT", default=None,
+                        help="stamp the take with the MIDI Time Code a DAW sends to this MIDI input port")
+    parser.add_argument("--timecode-rate", default=None, metavar="24|25|29.97df|30",
+                        help="rate of the take's start timecode from the wall clock (default: the take's fps "
+                             "when it is one of them, else 30)")
     add_face_argument(parser)
 
 
@@ -85,9 +90,14 @@ def run(args: argparse.Namespace) -> int:
     mapping = engine.load(*mappings)
     queue = EventQueue()
     sources = [open_source(url, queue) for url in urls]
+    timecode = record_timecode(args, fps)
     recorder = TakeRecorder(state.space, args.out, fps, fmt.rig_identity(rig), mapping,
-                            {"kind": "record", "inputs": urls}, overwrite=args.overwrite)
-    if not recorder.start():
+                            {"kind": "record", "inputs": urls}, overwrite=args.overwrite, timecode=timecode)
+    started = recorder.start()
+    timecode.close()
+    if timecode.note:
+        print(f"note: {timecode.note}", file=sys.stderr, flush=True)
+    if not started:
         raise UserError(recorder.message)
     print(recorder.message, file=sys.stderr, flush=True)
     recorder.on_message = lambda line: print(line, file=sys.stderr, flush=True)
@@ -116,3 +126,16 @@ def run(args: argparse.Namespace) -> int:
     complete = recorder.message.startswith("take saved")
     print(f"wrote {path}: {capture.frames} frames" + ("" if complete else " (incomplete, see above)"))
     return 0 if complete else 1
+
+
+def record_timecode(args: argparse.Namespace, fps: float):
+    """The take's start timecode source (``--chase-mtc PORT``, ``--timecode-rate``)."""
+    from puppeteer.inputs.midi import backend
+    from puppeteer.takes.format import default_timecode_rate
+    from puppeteer.takes.mtcsync import RecordTimecode
+    from puppeteer.timecode.smpte import parse_rate
+    rate = parse_rate(args.timecode_rate or default_timecode_rate(fps))
+    try:
+        return RecordTimecode(rate, args.chase_mtc, open_input=backend.open_input)
+    except backend.MidiUnavailable as exc:
+        raise UserError(f"{exc}; {backend.port_list()}") from None

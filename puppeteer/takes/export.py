@@ -29,6 +29,23 @@ class ExportResult:
         return self.video_seconds / self.seconds if self.seconds > 0 else float("inf")
 
 
+def export_timecode(take: Take, start: float = 0.0, fps: float = 30.0):
+    """The SMPTE timecode of an export's first frame (the take's start timecode plus ``start``),
+    counted at the video's own rate (a container's timecode track runs at its frame rate), None
+    for a take without one or a rate that has no timecode (not a whole number, nor 29.97)."""
+    tc = take.timecode
+    if tc is None:
+        return None
+    from puppeteer.timecode.smpte import RATES, Rate, from_seconds
+    if abs(fps - 30000 / 1001) < 1e-3:
+        rate = RATES["29.97df"]
+    elif abs(fps - round(fps)) < 1e-6:
+        rate = RATES.get(str(round(fps))) or Rate(str(round(fps)), round(fps), float(round(fps)), False, 3)
+    else:
+        return None
+    return from_seconds(tc.time + start + 1e-4, rate)
+
+
 def export_take(take: Take, video: Path | None = None, frames: Path | None = None, fps: float = 30.0,
                 size: tuple[int, int] = (1280, 720), samples: int | None = None, preset: str = "ultrafast",
                 view: str = "front", start: float = 0.0, end: float | None = None, progress: bool = True,
@@ -52,7 +69,8 @@ def export_take(take: Take, video: Path | None = None, frames: Path | None = Non
         alpha = renderer.components == 4
         try:
             if video is not None:
-                writers.append(VideoWriter(video, renderer.size, fps, preset=preset, alpha=alpha))
+                writers.append(VideoWriter(video, renderer.size, fps, preset=preset, alpha=alpha,
+                                           timecode=export_timecode(take, start, fps)))
             if frames is not None:
                 writers.append(PngWriter(frames, renderer.size, alpha=alpha))
             bar = Progress(total, fps, stream=stream) if progress else None

@@ -72,11 +72,18 @@ def mapping_info(mapping) -> dict | None:
 
 
 def header(space: ControlSpace, fps: float, rig_id: str | None = None, mapping=None,
-           source: dict | None = None, now: float | None = None) -> dict:
-    """The header record of a new take (``now``: wall-clock start, seconds since the epoch)."""
+           source: dict | None = None, now: float | None = None, timecode: dict | None = None) -> dict:
+    """The header record of a new take (``now``: wall-clock start, seconds since the epoch;
+    ``timecode``: {"timecode": "HH:MM:SS:FF", "timecode_rate": "25", "timecode_source": ...},
+    the SMPTE timecode of the first frame, by default from the wall clock at ``now``)."""
     now = time.time() if now is None else now
     targets = targets_of(space)
-    return {
+    if timecode is None:
+        from puppeteer.timecode.smpte import from_seconds, parse_rate, time_of_day
+        rate = parse_rate(default_timecode_rate(fps))
+        timecode = {"timecode": str(from_seconds(time_of_day(now), rate)), "timecode_rate": rate.name,
+                    "timecode_source": "wall clock"}
+    return {**timecode,
         "type": "header", "format": FORMAT, "version": VERSION,
         "created": _dt.datetime.fromtimestamp(now, _dt.timezone.utc).isoformat(timespec="milliseconds"),
         "start_unix": now,
@@ -88,6 +95,15 @@ def header(space: ControlSpace, fps: float, rig_id: str | None = None, mapping=N
         "rest": rest_of(space, targets),
         "clock": "seconds since the take started (frames: the loop's clock; events: time.monotonic)",
     }
+
+
+def default_timecode_rate(fps: float) -> str:
+    """The timecode rate a take at ``fps`` is stamped with: its own when it is one (24, 25,
+    29.97, 30), else 30 (a 60 fps live take counts 30 timecode frames a second, as video does)."""
+    for name, value in (("24", 24.0), ("25", 25.0), ("29.97df", 30000 / 1001), ("30", 30.0)):
+        if abs(fps - value) < 0.01:
+            return name
+    return "30"
 
 
 def event_record(frame: int, t: float, ev: ControlEvent) -> dict:

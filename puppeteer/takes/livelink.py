@@ -223,7 +223,8 @@ def livelink_rows(take: Take, rig=None) -> list[list[str]]:
 
 def _start_of_day(take: Take) -> float:
     """Seconds of the day the take started: a Live Link Face take's first timecode, else the
-    take's wall-clock start (local time), else midnight."""
+    take's SMPTE start timecode (``Take.timecode``: from the wall clock or chased from MIDI Time
+    Code while recording), else its wall-clock start (local time), else midnight."""
     source = take.header.get("source") or {}
     if source.get("kind") == "livelink":
         try:
@@ -231,6 +232,8 @@ def _start_of_day(take: Take) -> float:
             return seconds + frames / float(source.get("timecode_rate") or WRITE_RATE)
         except ValueError:
             pass
+    if take.timecode is not None:
+        return take.timecode.time
     unix = take.header.get("start_unix")
     if not isinstance(unix, (int, float)) or isinstance(unix, bool):
         return 0.0

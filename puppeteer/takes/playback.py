@@ -40,6 +40,9 @@ class PlayOptions:
     paused: bool = False
     rig: object = None          # a FaceRig to play on (``--face RIGDIR``); None: the default head
     outputs: tuple = ()         # OutputSpecs (``--output``): each played frame is sent there too
+    mtc_out: str | None = None  # a MIDI output port: send MIDI Time Code for the take (a DAW follows)
+    chase_mtc: str | None = None  # a MIDI input port: follow the MIDI Time Code a DAW sends
+    timecode_rate: str | None = None  # the MTC rate for a take without a start timecode (default 30)
 
 
 def key_lines() -> list[str]:
@@ -72,8 +75,37 @@ def play(take: Take, surface, options: PlayOptions | None = None, clock=None, fr
         player, transport = take_player(take, "take", options.loop, options.speed, options.start,
                                         playing=not options.paused)
         app.play_take(player, transport, name)
+        sync_mtc(app, take, transport, options)
         if exit_at_end:
             app.loop.before.append(lambda: transport.finished(app.loop.time) and app.quit())
         return app.run(frames, screenshot)
     finally:
         app.close()
+
+
+def sync_mtc(app, take: Take, transport, options: PlayOptions) -> None:
+    """Open ``--mtc-out`` and ``--chase-mtc`` ports for ``transport`` (UserError when the port
+    cannot be opened, naming the ports there are)."""
+    if options.mtc_out is None and options.chase_mtc is None:
+        return
+    from puppeteer.errors import UserError
+    from puppeteer.inputs.midi import backend
+    from puppeteer.takes.mtcsync import MtcChase, MtcOut
+    from puppeteer.timecode.smpte import DEFAULT_RATE, parse_rate
+    tc = take.timecode
+    rate = tc.rate if tc is not None else parse_rate(options.timecode_rate or DEFAULT_RATE)
+    start = tc.time if tc is not None else 0.0
+    loop_time = lambda: app.loop.time                                       # noqa: E731
+    try:
+        if options.mtc_out is not None:
+            port = backend.open_output(options.mtc_out)
+            app.loop.hooks.append(MtcOut(port, rate, transport, loop_time, start))
+            app.messages.say(f"MTC out on {options.mtc_out!r} at {rate.name} fps from {tc or '00:00:00:00'}", "info")
+        if options.chase_mtc is not None:
+            chase = MtcChase(transport, loop_time, rate, start)
+            chase.port = backend.open_input(options.chase_mtc, chase.feed)
+            app.loop.sources.insert(0, chase)           # before the take player reads the transport
+            app.messages.say(f"chasing MTC on {options.chase_mtc!r}", "info")
+    except backend.MidiUnavailable as exc:
+        raise UserError(f"{exc}; {backend.port_list()}") from None
+

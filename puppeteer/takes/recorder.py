@@ -42,11 +42,13 @@ class TakeRecorder:
         source: what drove the face, for the header (e.g. {"kind": "record", "inputs": [...]}).
         writer_options: passed to TakeWriter (``opener``, ``max_backlog``, ``overwrite``).
         on_message: called with every one-line status change (the overlay shows them).
+        timecode: called at the start of each take for the header's timecode fields
+            (``format.header``; e.g. chased from MIDI Time Code); None: from the wall clock.
     """
 
     def __init__(self, space: ControlSpace, out: Path | str, fps: float = 60.0, rig_id: str | None = None,
                  mapping=None, source: dict | None = None, on_message: Callable[[str], None] | None = None,
-                 **writer_options) -> None:
+                 timecode: Callable[[], dict] | None = None, **writer_options) -> None:
         self.space = space
         self.out = Path(out)
         self.fps = fps
@@ -54,6 +56,7 @@ class TakeRecorder:
         self.mapping = mapping
         self.source = source
         self.on_message = on_message
+        self.timecode = timecode
         self.writer_options = writer_options
         self.writer: TakeWriter | None = None
         self.path: Path | None = None
@@ -75,7 +78,8 @@ class TakeRecorder:
         if self.writer is not None:
             return True
         path = self.out / take_name() if self.out.is_dir() else self.out
-        header = fmt.header(self.space, self.fps, self.rig_id, fmt.mapping_info(self.mapping), self.source)
+        header = fmt.header(self.space, self.fps, self.rig_id, fmt.mapping_info(self.mapping), self.source,
+                            timecode=self.timecode() if self.timecode is not None else None)
         try:
             self.writer = TakeWriter(path, header, on_message=self._say, **self.writer_options)
         except OSError as exc:

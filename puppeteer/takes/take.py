@@ -75,6 +75,31 @@ class Take:
         return len(self.times)
 
     @property
+    def timecode(self):
+        """The SMPTE timecode (``timecode/smpte.py``) of the first frame, from the header's
+        ``timecode`` and ``timecode_rate``; None for a take without one (an OpenFace clip, a take
+        from before timecodes) or with one that does not parse (a note in ``problems``)."""
+        text = self.header.get("timecode")
+        if not text:
+            return None
+        from puppeteer.errors import UserError
+        from puppeteer.timecode.smpte import parse_rate, parse_timecode
+        try:
+            return parse_timecode(str(text), parse_rate(self.header.get("timecode_rate") or "30"))
+        except UserError as exc:
+            if str(exc) not in self.problems:
+                self.problems.append(f"header timecode ignored: {exc}")
+            return None
+
+    def timecode_at(self, i: int):
+        """The timecode of frame ``i`` (start + its time), None without a start timecode."""
+        start = self.timecode
+        if start is None:
+            return None
+        from puppeteer.timecode.smpte import from_seconds
+        return from_seconds(start.time + float(self.times[i] - self.times[0]) + 1e-4, start.rate)
+
+    @property
     def duration(self) -> float:
         """Seconds from the first to the last frame."""
         return float(self.times[-1] - self.times[0]) if len(self.times) else 0.0

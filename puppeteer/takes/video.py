@@ -67,12 +67,13 @@ def check_writable(path: Path) -> None:
 
 class VideoWriter:
     """Encodes bottom-up RGB frames of ``size`` to H.264 at ``fps`` (``alpha``: premultiplied
-    RGBA frames to ProRes 4444 .mov or VP9 .webm with alpha; see ``codec_for``)."""
+    RGBA frames to ProRes 4444 .mov or VP9 .webm with alpha; see ``codec_for``); ``timecode``:
+    the first frame's SMPTE timecode, written as the file's ``timecode`` metadata."""
 
     queue_frames = 3
 
     def __init__(self, path: Path | str, size: tuple[int, int], fps: float, crf: int = 20,
-                 preset: str = "ultrafast", alpha: bool = False) -> None:
+                 preset: str = "ultrafast", alpha: bool = False, timecode=None) -> None:
         import imageio_ffmpeg
         if preset not in PRESETS:
             raise UserError(f"unknown x264 preset {preset!r}; valid: {', '.join(PRESETS)}")
@@ -80,6 +81,8 @@ class VideoWriter:
         self.size = check_size(size)
         self.alpha = alpha
         codec, pix_fmt, params = codec_for(self.path, alpha, crf, preset)
+        if timecode is not None:       # the first frame's SMPTE timecode, as editors and players read it
+            params = params + ["-timecode", str(timecode)]
         check_writable(self.path)
         self._gen = imageio_ffmpeg.write_frames(
             str(self.path), self.size, fps=fps, codec=codec, quality=None, macro_block_size=2,

@@ -74,3 +74,12 @@ def open_input(port: str, callback, name: str | None = None):
 
 def open_output(port: str, name: str | None = None):
     return _call(name, f"opening output {port!r}", lambda b: b.open_output(port))
+
+
+def port_list(name: str | None = None) -> str:
+    """'MIDI ports here: ...' for an error line that names a port which is not there."""
+    try:
+        names = sorted(set(input_names(name)) | set(output_names(name)))
+    except MidiUnavailable as exc:
+        return str(exc)
+    return f"MIDI ports here: {', '.join(names)}" if names else "no MIDI ports here"
