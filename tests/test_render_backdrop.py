@@ -119,3 +119,15 @@ def test_alpha_into_h264_is_one_line(tmp_path, short_take):
     assert result.returncode == 2
     assert "H.264 has no alpha" in result.stderr and len(result.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "take.mp4").exists()
+
+
+def test_the_live_window_shows_a_key_colour_for_obs(tmp_path):
+    shot = tmp_path / "live.png"
+    result = run_cli("live", "--offscreen", "--frames", "3", "--screenshot", str(shot), "--size", "160x120",
+                     "--background", "#00ff00", "--no-overlay")
+    assert result.returncode == 0, result.stderr
+    pixels = np.asarray(Image.open(shot).convert("RGB"))
+    assert tuple(pixels[2, 2]) == (0, 255, 0) and tuple(pixels[-3, -3]) == (0, 255, 0)
+    assert tuple(pixels[60, 80]) != (0, 255, 0)                         # the face in the middle
+    refused = run_cli("live", "--offscreen", "--frames", "1", "--background", "transparent")
+    assert refused.returncode == 2 and "a live window has no alpha" in refused.stderr
