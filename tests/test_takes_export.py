@@ -120,9 +120,11 @@ def test_csv_has_one_row_per_frame_and_one_column_per_control(tmp_path, clip):
     write_csv(clip, tmp_path / "c.csv")
     with open(tmp_path / "c.csv", newline="") as fh:
         rows = list(csv.reader(fh))
-    assert rows[0] == ["time"] + clip.targets
+    assert clip.timecode is not None                                 # a recorded take is stamped
+    assert rows[0] == ["time", "timecode"] + clip.targets
     assert len(rows) == clip.n_frames + 1
-    values = np.array([[float(x) for x in r[1:]] for r in rows[1:]])
+    assert [r[1] for r in rows[1:3]] == [str(clip.timecode_at(0)), str(clip.timecode_at(1))]
+    values = np.array([[float(x) for x in r[2:]] for r in rows[1:]])
     assert np.array_equal(values, clip.values)                       # exactly, not rounded
     assert np.array_equal(np.array([float(r[0]) for r in rows[1:]]), clip.times - clip.times[0])
     n = write_csv(clip, tmp_path / "m.csv", only_moving=True)

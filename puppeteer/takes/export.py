@@ -15,6 +15,7 @@ from pathlib import Path
 from puppeteer.takes.render import TakeRenderer, frame_count
 from puppeteer.takes.take import Take
 from puppeteer.takes.video import PngWriter, Progress, VideoWriter, check_size
+from puppeteer.timecode.smpte import RATES, Rate, from_seconds
 
 
 @dataclass
@@ -36,7 +37,6 @@ def export_timecode(take: Take, start: float = 0.0, fps: float = 30.0):
     tc = take.timecode
     if tc is None:
         return None
-    from puppeteer.timecode.smpte import RATES, Rate, from_seconds
     if abs(fps - 30000 / 1001) < 1e-3:
         rate = RATES["29.97df"]
     elif abs(fps - round(fps)) < 1e-6:

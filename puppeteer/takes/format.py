@@ -27,6 +27,7 @@ from pathlib import Path
 
 from puppeteer.face.controls import ControlSpace
 from puppeteer.inputs.events import ControlEvent
+from puppeteer.timecode.smpte import from_seconds, parse_rate, time_of_day
 
 FORMAT = "puppeteer-take"
 VERSION = 1
@@ -79,7 +80,6 @@ def header(space: ControlSpace, fps: float, rig_id: str | None = None, mapping=N
     now = time.time() if now is None else now
     targets = targets_of(space)
     if timecode is None:
-        from puppeteer.timecode.smpte import from_seconds, parse_rate, time_of_day
         rate = parse_rate(default_timecode_rate(fps))
         timecode = {"timecode": str(from_seconds(time_of_day(now), rate)), "timecode_rate": rate.name,
                     "timecode_source": "wall clock"}

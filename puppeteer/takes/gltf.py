@@ -32,10 +32,22 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+import pygltflib as g
 
 from puppeteer.errors import UserError, unknown_name
+from puppeteer.face.arkit import ARKIT_SHAPES, arkit_table
 from puppeteer.face.controls import FaceState
+from puppeteer.face.expressions import expression_layer
+from puppeteer.face.eyes import EyeModel
+from puppeteer.face.mouth_interior import MouthInterior
+from puppeteer.face.teeth import vertex_normals
 from puppeteer.pipeline.compose import DRAWN_CONTROLS, Poser
+from puppeteer.render.complexion import flush_weights
+from puppeteer.render.eye_renderer import uv_sphere
+from puppeteer.render.mouth_renderer import has_mouth
+from puppeteer.render.scene import has_eyes
+from puppeteer.takes.player import TakePlayer
+from puppeteer.takes.render import frame_count
 
 M = 0.01                       # metres per centimetre
 TARGET_SETS = ("arkit", "controls")
@@ -80,7 +92,6 @@ class Target:
 
 def arkit_targets(rig, space) -> list[Target]:
     """The 52 ARKit shapes, each as the face state of that shape alone at full weight."""
-    from puppeteer.face.arkit import ARKIT_SHAPES, arkit_table
     table = arkit_table(space, rig)
     targets = []
     for k, name in enumerate(ARKIT_SHAPES):
@@ -115,7 +126,6 @@ def control_weights(targets: list[Target], state: FaceState) -> np.ndarray:
     space = state.space
     levels = state.levels
     if state.expressions or state.action_units:
-        from puppeteer.face.expressions import expression_layer
         levels = expression_layer(space).resolve(state)
     for k, target in enumerate(targets):
         name, signed = target.name.rstrip("-"), target.name.endswith("-")
@@ -135,7 +145,6 @@ class Layout:
     accessors: list = field(default_factory=list)
 
     def accessor(self, array: np.ndarray, kind: str, target: int | None = None, bounds: bool = False) -> int:
-        import pygltflib as g
         data = np.ascontiguousarray(array, dtype=np.uint32 if kind == "SCALAR_UINT" else np.float32)
         while len(self.blob) % 4:
             self.blob.append(0)
@@ -154,7 +163,6 @@ class Layout:
 
 def skin_colours(mesh) -> np.ndarray:
     """(N, 3) linear albedo per vertex: skin, the redder flush zones, lips, brows (as skin.frag)."""
-    from puppeteer.render.complexion import flush_weights
     tint = np.asarray(mesh.tint, dtype=np.float64)
     flush = flush_weights(mesh.vertices, mesh.landmarks)[:, None]
     albedo = (1 - flush) * linear(SKIN) + flush * linear(FLUSH)
@@ -165,13 +173,11 @@ def skin_colours(mesh) -> np.ndarray:
 
 
 def normals_of(positions: np.ndarray, triangles: np.ndarray) -> np.ndarray:
-    from puppeteer.face.teeth import vertex_normals
     return vertex_normals(np.asarray(positions, dtype=np.float64), np.asarray(triangles))
 
 
 def eyeball(config, iris_name: str | None, rings: int = 32, segments: int = 48):
     """(positions cm about the centre, normals, linear colours, triangles) of one eyeball."""
-    from puppeteer.render.eye_renderer import uv_sphere
     points, triangles = uv_sphere(rings, segments)
     points = points.astype(np.float64)
     iris = config.iris(iris_name)
@@ -199,7 +205,6 @@ class GltfScene:
         self.poser = Poser(rig)
         self.targets = arkit_targets(rig, space) if targets == "arkit" else control_targets(rig, space)
         if targets == "arkit":
-            from puppeteer.face.arkit import arkit_table
             self.table = arkit_table(space, rig)
         self.iris = iris
         self.rest = self._posed(FaceState(space))
@@ -215,9 +220,7 @@ class GltfScene:
         return np.vstack([vertices, interior.cavity(vertices, interior.jaw_angle(posed.rigid))])
 
     def _interior(self):
-        from puppeteer.render.mouth_renderer import has_mouth
         if not hasattr(self, "_mouth"):
-            from puppeteer.face.mouth_interior import MouthInterior
             self._mouth = MouthInterior(self.rig.mesh) if has_mouth(self.rig.mesh) else None
         return self._mouth
 
@@ -238,7 +241,6 @@ class GltfScene:
 
     def document(self, animation: dict | None = None):
         """The pygltflib GLTF2 document (``animation``: from ``take_animation``)."""
-        import pygltflib as g
         layout = Layout()
         mesh = self.rig.mesh
         n = mesh.n_vertices
@@ -284,9 +286,7 @@ class GltfScene:
                 meshes.append(g.Mesh(name=name, primitives=prims))
                 nodes.append(g.Node(name=name, mesh=len(meshes) - 1, translation=(pivot * M).tolist()))
                 children.append(len(nodes) - 1)
-        from puppeteer.render.scene import has_eyes
         if has_eyes(mesh):
-            from puppeteer.face.eyes import EyeModel
             eyes = EyeModel.from_mesh(mesh)
             positions, normals, colours, triangles = eyeball(eyes.config, self.iris)
             meshes.append(g.Mesh(name="eyeball", primitives=[primitive(positions, normals, colours, triangles, 3)]))
@@ -309,7 +309,6 @@ class GltfScene:
         return doc
 
     def _animation(self, layout: Layout, nodes: list, animation: dict):
-        import pygltflib as g
         times = layout.accessor(animation["times"], "SCALAR", bounds=True)
         samplers, channels = [], []
 
@@ -330,10 +329,6 @@ class GltfScene:
     def take_animation(self, take, fps: float, start: float = 0.0, end: float | None = None) -> dict:
         """Per export frame of ``take`` (frame i at take time start + i/fps, as the video
         export): morph weights, eye rotations and the jaw's transform."""
-        from puppeteer.face.eyes import EyeModel
-        from puppeteer.render.scene import has_eyes
-        from puppeteer.takes.player import TakePlayer
-        from puppeteer.takes.render import frame_count
         end = take.duration if end is None else min(end, take.duration)
         count = frame_count(max(0.0, end - start), fps)
         player, state = TakePlayer(take), FaceState(take.space)

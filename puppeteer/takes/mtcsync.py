@@ -19,7 +19,7 @@ import threading
 import time
 
 from puppeteer.timecode.mtc import MtcReader, MtcSender
-from puppeteer.timecode.smpte import Rate
+from puppeteer.timecode.smpte import Rate, from_seconds, time_of_day
 
 RESYNC_FRAMES = 1.5
 
@@ -53,7 +53,7 @@ class MtcOut:
         self.sender.close()
         try:
             self.port.close()
-        except Exception:           # a port that went away already: nothing left to close
+        except Exception:  # noqa: BLE001  a port that went away already raises whatever its backend raises
             pass
 
 
@@ -120,7 +120,6 @@ class RecordTimecode:
             self.port = open_input(port_name, lambda message: self.reader.feed(message, time.monotonic()))
 
     def __call__(self) -> dict:
-        from puppeteer.timecode.smpte import from_seconds, time_of_day
         if self.port is not None:
             deadline = time.monotonic() + self.wait
             while self.reader.position(time.monotonic()) is None and time.monotonic() < deadline:

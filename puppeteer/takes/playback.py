@@ -19,9 +19,13 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from puppeteer.app.keys import DEFAULT_KEYS, DESCRIPTIONS
+from puppeteer.errors import UserError
+from puppeteer.inputs.midi import backend
+from puppeteer.takes.mtcsync import MtcChase, MtcOut
 from puppeteer.takes.overdub import take_player
 from puppeteer.takes.take import Take
 from puppeteer.takes.transport import COMMANDS
+from puppeteer.timecode.smpte import DEFAULT_RATE, parse_rate
 
 #: the keys of the transport (the live app's defaults; a show's [keys] can rebind them)
 TRANSPORT_KEYS = {key: action for key, action in DEFAULT_KEYS.items() if action.partition(":")[0] in COMMANDS}
@@ -88,10 +92,6 @@ def sync_mtc(app, take: Take, transport, options: PlayOptions) -> None:
     cannot be opened, naming the ports there are)."""
     if options.mtc_out is None and options.chase_mtc is None:
         return
-    from puppeteer.errors import UserError
-    from puppeteer.inputs.midi import backend
-    from puppeteer.takes.mtcsync import MtcChase, MtcOut
-    from puppeteer.timecode.smpte import DEFAULT_RATE, parse_rate
     tc = take.timecode
     rate = tc.rate if tc is not None else parse_rate(options.timecode_rate or DEFAULT_RATE)
     start = tc.time if tc is not None else 0.0

@@ -15,9 +15,11 @@ from pathlib import Path
 
 import numpy as np
 
+from puppeteer.errors import UserError
 from puppeteer.face.controls import ControlSpace, FaceState
 from puppeteer.inputs.events import ControlEvent
 from puppeteer.mapping.space import mapping_space
+from puppeteer.timecode.smpte import from_seconds, parse_rate, parse_timecode
 
 
 @dataclass(frozen=True)
@@ -82,8 +84,6 @@ class Take:
         text = self.header.get("timecode")
         if not text:
             return None
-        from puppeteer.errors import UserError
-        from puppeteer.timecode.smpte import parse_rate, parse_timecode
         try:
             return parse_timecode(str(text), parse_rate(self.header.get("timecode_rate") or "30"))
         except UserError as exc:
@@ -96,7 +96,6 @@ class Take:
         start = self.timecode
         if start is None:
             return None
-        from puppeteer.timecode.smpte import from_seconds
         return from_seconds(start.time + float(self.times[i] - self.times[0]) + 1e-4, start.rate)
 
     @property

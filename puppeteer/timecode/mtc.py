@@ -143,7 +143,7 @@ class MtcSender:
         try:
             self.port.send(message)
             self.sent += 1
-        except Exception:               # a port that went away: count, keep the show going
+        except Exception:  # noqa: BLE001  a port that went away raises its backend's error: count it, keep the show going
             self.errors += 1
 
     def step(self, state: dict) -> float:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import re
+import time as _time
 from dataclasses import dataclass
 
 from puppeteer.errors import UserError
@@ -128,6 +129,5 @@ def parse_timecode(text: str, rate: Rate) -> Timecode:
 
 def time_of_day(unix: float) -> float:
     """Seconds since local midnight of a wall-clock time (a take's timecode from the clock)."""
-    import time as _time
     t = _time.localtime(unix)
     return t.tm_hour * 3600 + t.tm_min * 60 + t.tm_sec + (unix - math.floor(unix))
