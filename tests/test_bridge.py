@@ -270,3 +270,22 @@ def test_a_bad_output_in_a_show_names_the_line(tmp_path):
     show = write_show(tmp_path, [], '\n[[output]]\nurl = "vmc:1?sped=3"\n')
     with pytest.raises(UserError, match=r"show.toml:\d+.*unknown option 'sped'"):
         load_show(show)
+
+
+def test_play_sends_the_take_as_it_plays(receiver, capsys):
+    """Playback goes through the same frame hooks: each played frame's 52 weights are the take's."""
+    from pathlib import Path
+
+    from puppeteer.cli.main import main
+    from puppeteer.takes.load import load_any
+    clip = Path(__file__).parent / "data" / "livelink" / "S07-001-head.csv"
+    assert main(["play", str(clip), "--offscreen", "--size", "160x120", "--samples", "0", "--fps", "30",
+                 "--frames", "6", "--no-overlay", "--no-panel", "--output", f"vmc:127.0.0.1:{receiver.port}"]) == 0
+    receiver.wait_for(6 * 56)
+    bundles = receiver.bundles()
+    assert len(bundles) == 6
+    take = load_any(clip)
+    for i, b in enumerate(bundles):          # 30 fps playback of a 30 fps take: frame i is row i
+        expected = arkit_weights(take.state(i))
+        got = blend(b)
+        assert [got[n] for n in ARKIT_SHAPES] == pytest.approx(list(expected), abs=1e-4)
