@@ -165,3 +165,16 @@ def test_a_failed_write_leaves_no_file(tmp_path, monkeypatch):
     with pytest.raises(UserError, match="No space left"):
         write_livelink(take, tmp_path / "x.csv")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_shows_take_can_be_a_live_link_face_csv(tmp_path):
+    import shutil
+
+    from puppeteer.app.show import load_show
+    from puppeteer.takes.overdub import show_take
+    shutil.copy(APP_CSV, tmp_path / "capture.csv")
+    (tmp_path / "show.toml").write_text('title = "t"\n[take]\npath = "capture.csv"\nmode = "take"\nloop = false\n')
+    player, transport = show_take(load_show(tmp_path / "show.toml").take)
+    state = FaceState(mapping_space())
+    player.apply(0.0, state)
+    assert state.get("gaze_y") == pytest.approx(load_livelink(APP_CSV).column("gaze_y")[0])

@@ -42,7 +42,7 @@ class DeviceSpec:
 
 @dataclass(frozen=True)
 class TakeSpec:
-    """The show's ``[take]``: a take (or OpenFace .csv) playing underneath live input.
+    """The show's ``[take]``: a take (or an OpenFace or Live Link Face .csv) playing underneath live input.
 
     ``mode`` says who wins per control (``puppeteer.takes.player``): ``override`` (a control
     the performer moves is live until it rests for ``release`` seconds), ``add`` (the take's
@@ -176,7 +176,7 @@ def _take(table: Any, where: _Where, base: Path) -> TakeSpec:
     _typed(table, dict, "[take]", where, "take", None)
     _keys(table, TAKE, where, "take")
     if "path" not in table:
-        raise where.error("[take] needs path = \"...\" (a take file or an OpenFace .csv)", None, "take")
+        raise where.error("[take] needs path = \"...\" (a take file, an OpenFace or a Live Link Face .csv)", None, "take")
     path = base / Path(_typed(table["path"], str, "path", where, "path", "take")).expanduser()
     if not path.is_file():
         raise where.error(f"take file {str(path)!r} does not exist", "path", "take")
