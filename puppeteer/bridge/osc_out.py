@@ -53,8 +53,7 @@ class OscOutput:
         self.bundles = 0
 
     def encode(self, state) -> bytes:
-        from puppeteer.face.expressions import expression_layer
-        levels = expression_layer(state.space).resolve(state) \
+        levels = self.table._layer(state.space).resolve(state) \
             if state.expressions or state.action_units else state.levels
         weights = self.table.weights_of_levels(levels) if state.space is self.table.space \
             else self.table.weights(state)

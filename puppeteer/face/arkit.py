@@ -127,8 +127,7 @@ class ArkitTable:
     def weights(self, state: FaceState) -> np.ndarray:
         """(52,) ARKit weights of a face state (expressions and AUs resolved first)."""
         if state.expressions or state.action_units:
-            from puppeteer.face.expressions import expression_layer
-            levels = expression_layer(state.space).resolve(state)
+            levels = self._layer(state.space).resolve(state)
         else:
             levels = state.levels
         if state.space is not self.space:
@@ -140,6 +139,19 @@ class ArkitTable:
         w = self.preset_gains @ weights
         np.maximum(w, 0.0, out=w)
         return np.minimum(w, 1.0, out=w)
+
+    def _layer(self, space: ControlSpace):
+        """The expression layer of ``space``, kept for this table's own space: looking it up
+        in the layer cache hashes the whole control space, a measurable part of a frame."""
+        if space is not self.space:
+            from puppeteer.face.expressions import expression_layer
+            return expression_layer(space)
+        layer = self.__dict__.get("_own_layer")
+        if layer is None:
+            from puppeteer.face.expressions import expression_layer
+            layer = expression_layer(space)
+            object.__setattr__(self, "_own_layer", layer)
+        return layer
 
     def head_pose(self, levels: np.ndarray, head_range: float) -> np.ndarray:
         """(yaw, pitch, roll) or (N, 3) head yaw (+ subject's left), pitch (+ up), roll (+ top to the subject's

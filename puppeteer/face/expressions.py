@@ -41,6 +41,7 @@ class ExpressionLayer:
         self.emotion_index = {name: i for i, name in enumerate(rules.names)}
         self.low = np.array([c.low for c in space.controls])
         self.high = np.array([c.high for c in space.controls])
+        self._last: tuple[tuple, np.ndarray] | None = None
 
     def requests(self, state: FaceState) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(AU intensities (A,), AU-driven levels (C,), emotion-driven levels (C,)) of ``state``."""
@@ -62,6 +63,17 @@ class ExpressionLayer:
         """(C,) final control levels in ``space`` order (a new array; the state is not changed)."""
         if not (state.expressions or state.action_units):
             return state.levels.copy()
+        # the frame loop solves a state and its outputs (VMC, OSC) read the same state in the
+        # same frame: the last result is kept, so the second reader pays a comparison only
+        key = (state.levels.tobytes(), tuple(state.expressions.items()), tuple(state.action_units.items()))
+        last = self._last
+        if last is not None and last[0] == key:
+            return last[1].copy()
+        levels = self._resolve(state)
+        self._last = (key, levels.copy())
+        return levels
+
+    def _resolve(self, state: FaceState) -> np.ndarray:
         _, from_aus, from_emotions = self.requests(state)
         ask = np.maximum(from_aus, from_emotions)
         # only what a request asks for is raised: a signed control (gaze, head) below 0 that no
