@@ -83,7 +83,7 @@ def run(tree: Path, frames: int, size: str, extra: list[str]) -> tuple[float, fl
     cmd = [sys.executable, "-m", "puppeteer", "live", "--config", str(tree / "configs/shows/demo.toml"),
            "--offscreen", "--frames", str(frames), "--size", size, "--stats", "--no-overlay", *extra]
     env = dict(os.environ, PYTHONPATH=str(tree))
-    out = subprocess.run(cmd, capture_output=True, text=True, cwd=tree, env=env, timeout=900)
+    out = subprocess.run(cmd, capture_output=True, text=True, cwd=tree, env=env, timeout=900, check=False)
     if out.returncode != 0:
         raise SystemExit(f"{' '.join(cmd)} failed:\n{out.stderr}")
     return float(FRAME.search(out.stdout).group(1)), float(HOOKS.search(out.stdout).group(1))

@@ -13,13 +13,13 @@ from pythonosc.dispatcher import Dispatcher
 from pythonosc.osc_bundle import OscBundle
 from pythonosc.osc_server import BlockingOSCUDPServer
 
-from puppeteer.errors import UserError
-from puppeteer.face.arkit import ARKIT_SHAPES, arkit_weights
-from puppeteer.inputs.osc.addresses import direct_target
 from puppeteer.bridge.open import open_output
 from puppeteer.bridge.sender import UdpSender
 from puppeteer.bridge.urls import parse_output
 from puppeteer.bridge.vmc import head_quaternion
+from puppeteer.errors import UserError
+from puppeteer.face.arkit import ARKIT_SHAPES, arkit_weights
+from puppeteer.inputs.osc.addresses import direct_target
 from tests.headless import gl_ctx  # noqa: F401
 from tests.live_support import make_app, write_show
 

@@ -12,8 +12,13 @@ from puppeteer.face.arkit import ARKIT_SHAPES, arkit_table
 from puppeteer.face.controls import FaceState
 from puppeteer.mapping.space import mapping_space
 from puppeteer.takes import format as fmt
-from puppeteer.takes.livelink import (COLUMNS, load_livelink, parse_timecode, timecode,
-                                      write_livelink)
+from puppeteer.takes.livelink import (
+    COLUMNS,
+    load_livelink,
+    parse_timecode,
+    timecode,
+    write_livelink,
+)
 from puppeteer.takes.load import load_any
 from puppeteer.takes.take import Take
 
@@ -157,7 +162,7 @@ def test_a_failed_write_leaves_no_file(tmp_path, monkeypatch):
     take = synthetic_take(["jaw_open"], frames=3)
     with pytest.raises(UserError, match="no folder"):
         write_livelink(take, tmp_path / "missing" / "x.csv")
-    import puppeteer.takes.livelink as livelink
+    from puppeteer.takes import livelink
 
     def broken(*args, **kwargs):
         raise OSError(28, "No space left on device")
@@ -174,7 +179,7 @@ def test_a_shows_take_can_be_a_live_link_face_csv(tmp_path):
     from puppeteer.takes.overdub import show_take
     shutil.copy(APP_CSV, tmp_path / "capture.csv")
     (tmp_path / "show.toml").write_text('title = "t"\n[take]\npath = "capture.csv"\nmode = "take"\nloop = false\n')
-    player, transport = show_take(load_show(tmp_path / "show.toml").take)
+    player, _transport = show_take(load_show(tmp_path / "show.toml").take)
     state = FaceState(mapping_space())
     player.apply(0.0, state)
     assert state.get("gaze_y") == pytest.approx(load_livelink(APP_CSV).column("gaze_y")[0])

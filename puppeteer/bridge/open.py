@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from puppeteer.face.arkit import arkit_table
-from puppeteer.face.controls import ControlSpace
 from puppeteer.bridge.sender import Say
 from puppeteer.bridge.urls import OutputSpec, parse_output
+from puppeteer.face.arkit import arkit_table
+from puppeteer.face.controls import ControlSpace
 
 
 def open_output(url: str | OutputSpec, space: ControlSpace, rig=None, say: Say | None = None):

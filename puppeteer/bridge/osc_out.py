@@ -20,12 +20,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from puppeteer.face.arkit import ArkitTable
 from puppeteer.bridge import osc_encode as osc
 from puppeteer.bridge.pacing import Pacing
 from puppeteer.bridge.sender import Say, UdpSender
 from puppeteer.bridge.urls import OutputSpec
-
+from puppeteer.face.arkit import ArkitTable
 
 SIGNED = {"gaze_x": "/puppeteer/gaze/x", "gaze_y": "/puppeteer/gaze/y"}   # the input's -1..1 addresses
 

@@ -16,7 +16,7 @@ from __future__ import annotations
 import errno
 import logging
 import socket
-from typing import Callable
+from collections.abc import Callable
 
 log = logging.getLogger(__name__)
 

@@ -26,11 +26,11 @@ import math
 
 import numpy as np
 
-from puppeteer.face.arkit import ArkitTable
 from puppeteer.bridge import osc_encode as osc
 from puppeteer.bridge.pacing import Pacing
 from puppeteer.bridge.sender import Say, UdpSender
 from puppeteer.bridge.urls import OutputSpec
+from puppeteer.face.arkit import ArkitTable
 
 HEAD_OFFSET = (0.0, 0.1, 0.0)     # metres above the neck bone: a typical VRM humanoid's
 

@@ -14,8 +14,8 @@ import argparse
 import json
 
 from puppeteer import bench
-from puppeteer.cli.cmd_info import LODS
 from puppeteer.cli import options
+from puppeteer.cli.cmd_info import LODS
 from puppeteer.errors import UserError
 from puppeteer.face import rig as face_rig
 

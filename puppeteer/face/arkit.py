@@ -188,7 +188,7 @@ class ArkitTable:
         """The controls import writes, in space order."""
         return [self.space.controls[i].name for i in np.unique(self._cols[self.imported])]
 
-    def for_rig(self, rig) -> "ArkitTable":
+    def for_rig(self, rig) -> ArkitTable:
         """The table for a rigged face: controls the rig does not drive show no shape (the eyes'
         gaze is drawn by the renderer, so it stays whatever the rig)."""
         driven = set(rig.controls) | {"gaze_x", "gaze_y"}
@@ -241,7 +241,7 @@ def parse(doc: configfile.Document, space: ControlSpace) -> ArkitTable:
                 raise where.error(key, str(unknown_name("face control", control, space.names)))
             if negative and space.controls[space.index[control]].low >= 0:
                 raise where.error(key, f"{control} has no negative half (its range starts at 0)")
-            configfile.check_number(gain, 0.0, 1.0, 0.0, lambda m, key=key: where.error(
+            configfile.check_number(gain, 0.0, 1.0, 0.0, lambda m, key=key, gain=gain, where=where: where.error(
                 key, f"gain {gain!r} for {key} must be a number in (0, 1]"))
             feature = Feature(space.index[control], -1.0 if negative else 1.0)
             if feature not in index:
@@ -288,7 +288,7 @@ def _presets(root) -> tuple[tuple[str, ...], np.ndarray]:
         for shape, gain in sources.items():
             if shape not in ARKIT_SHAPES:
                 raise where.error(shape, str(unknown_name("ARKit shape", shape, ARKIT_SHAPES)))
-            configfile.check_number(gain, 0.0, 1.0, 0.0, lambda m, shape=shape, gain=gain: where.error(
+            configfile.check_number(gain, 0.0, 1.0, 0.0, lambda m, shape=shape, gain=gain, where=where: where.error(
                 shape, f"gain {gain!r} for {shape} must be a number in (0, 1]"))
             row[ARKIT_SHAPES.index(shape)] = gain
         names.append(name)

@@ -109,7 +109,7 @@ def timecode(seconds: float, rate: int = WRITE_RATE) -> str:
         whole, frames = whole + 1, 0.0
     h, rest = divmod(int(whole) % 86400, 3600)
     m, s = divmod(rest, 60)
-    return f"{h:02d}:{m:02d}:{s:02d}:{int(frames):02d}.{int(round((frames % 1) * 1000)) % 1000:03d}"
+    return f"{h:02d}:{m:02d}:{s:02d}:{int(frames):02d}.{round((frames % 1) * 1000) % 1000:03d}"
 
 
 def timecode_rate(stamps: list[tuple[int, float]]) -> int | None:
