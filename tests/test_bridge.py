@@ -289,3 +289,25 @@ def test_play_sends_the_take_as_it_plays(receiver, capsys):
         expected = arkit_weights(take.state(i))
         got = blend(b)
         assert [got[n] for n in ARKIT_SHAPES] == pytest.approx(list(expected), abs=1e-4)
+
+
+def test_editing_the_shows_outputs_replaces_them_between_frames(gl_ctx, tmp_path, sim, receiver):
+    show = write_show(tmp_path, [], f'\n[[output]]\nurl = "osc-out:127.0.0.1:{free_port()}"\n')
+    app = make_app(show, gl_ctx)
+    try:
+        app.loop.step()
+        first = app.outputs[0]
+        show.write_text(show.read_text().replace(f"osc-out:127.0.0.1:{first.spec.port}",
+                                                 f"vmc:127.0.0.1:{receiver.port}"))
+        assert app.reload_show()
+        assert first not in app.loop.hooks and len(app.outputs) == 1
+        assert app.outputs[0].spec.scheme == "vmc" and app.outputs[0] in app.loop.hooks
+        app.loop.step()
+        receiver.wait_for(56)
+        assert len(receiver.bundles()) == 1
+        show.write_text(show.read_text().replace(f"vmc:127.0.0.1:{receiver.port}", "vmc:1?bad=1"))
+        assert not app.reload_show()                         # a bad output keeps the running one
+        assert app.outputs[0].spec.port == receiver.port and app.messages.has("show")
+    finally:
+        app.close()
+        app.surface.close()
