@@ -80,3 +80,23 @@ def test_record_names_the_imported_face_in_the_take_header(rigdir, tmp_path, cap
                  "--duration", "0.3", "--quiet"]) == 0
     rig_id = load_take(out).header["rig"]
     assert rig_id == fmt.rig_identity(face_rig(rigdir)) != fmt.rig_identity(default_rig(0))
+
+
+def test_arkit_out_of_the_imported_face(rigdir, tmp_path, capsys):
+    """A rigged --face exports Live Link Face CSV and sends VMC like the default head."""
+    import csv
+    from pathlib import Path
+
+    from puppeteer.face.arkit import arkit_table
+    from puppeteer.face.anymesh.rigdir import face_rig
+    from puppeteer.mapping.space import mapping_space
+    from puppeteer.takes.livelink import COLUMNS
+    clip = Path(__file__).parent / "data" / "livelink" / "S07-001-head.csv"
+    out = tmp_path / "face.csv"
+    assert main(["export", str(clip), "--face", str(rigdir), "--livelink", str(out)]) == 0
+    with out.open(newline="") as fh:
+        rows = list(csv.reader(fh))
+    assert tuple(rows[0]) == COLUMNS and len(rows) == 11
+    table = arkit_table(mapping_space(), face_rig(rigdir))
+    driven = table.gains.any(axis=1)
+    assert driven[table.names.index("jawOpen")] and driven[table.names.index("mouthSmileLeft")]
