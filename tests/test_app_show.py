@@ -7,7 +7,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from puppeteer import resources
-from puppeteer.app.show import Show, default_mapping_for, load_show
+from puppeteer.app.show import Show, load_show
+from puppeteer.inputs.resolve import resolve
 from puppeteer.errors import UserError
 
 DEMO = resources.config_path("shows", "demo.toml")
@@ -48,8 +49,8 @@ def test_device_without_mapping_gets_the_profile_default(tmp_path):
     assert show.size == (640, 360) and show.auto_blink and show.blink_seed == 0
     blinky = load_show(write(tmp_path, GOOD + "\n[blink]\nauto = false\nseed = 7\n", "b.toml"))
     assert not blinky.auto_blink and blinky.blink_seed == 7
-    assert default_mapping_for("sim:gamepad") == resources.config_path("mappings", "dualshock4.toml")
-    assert default_mapping_for("osc:9000") is None
+    assert resolve("sim:gamepad").mapping == resources.config_path("mappings", "dualshock4.toml")
+    assert resolve("osc:9000").mapping is None
 
 
 BAD = [

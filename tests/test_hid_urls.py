@@ -6,8 +6,15 @@ import pytest
 
 from puppeteer.errors import UserError
 from puppeteer.inputs.events import EventQueue
-from puppeteer.inputs.hid.urls import open_replay, open_sim_gamepad
-from puppeteer.inputs.osc.urls import open_osc
+from puppeteer.inputs.open import open_source
+
+
+def open_replay(spec, queue):
+    return open_source(f"hidreplay:{spec}", queue)
+
+
+def open_osc(spec, queue):
+    return open_source(f"osc:{spec}", queue)
 
 DATA = Path(__file__).parent / "data" / "hid"
 
@@ -22,7 +29,7 @@ def test_hidreplay_url_replays_a_take():
 def test_sim_gamepad_loops_the_shipped_demo_take():
     queue = EventQueue()
     seen = set()
-    with open_sim_gamepad("gamepad?speed=20", queue) as src:
+    with open_source("sim:gamepad?speed=20", queue) as src:
         while not {"left_stick_x", "right_trigger", "cross", "dpad_left"} <= seen and queue.wait(2.0):
             seen.update(src.model.name_of(e.control) for e in queue.drain() if e.value > 0.6)
         assert src.model.profile.name == "dualshock4"
@@ -31,7 +38,7 @@ def test_sim_gamepad_loops_the_shipped_demo_take():
 
 @pytest.mark.parametrize("call, problem", [
     (lambda: open_replay("?speed=1", EventQueue()), "needs a file"),
-    (lambda: open_replay(f"{DATA / 'saitek.txt'}?speed=quick", EventQueue()), "bad speed"),
+    (lambda: open_replay(f"{DATA / 'saitek.txt'}?speed=quick", EventQueue()), "bad value 'quick' for option 'speed'"),
     (lambda: open_osc("ninethousand", EventQueue()), "bad OSC port"),
     (lambda: open_osc("70000", EventQueue()), "outside"),
 ])
@@ -43,6 +50,10 @@ def test_bad_urls(call, problem):
 def test_osc_url_defaults_to_loopback():
     assert open_osc("9001", EventQueue()).host == "127.0.0.1"
     assert open_osc("9001?host=0.0.0.0", EventQueue()).host == "0.0.0.0"
+    assert open_osc("9001?host=::", EventQueue()).host == "::"
+    assert open_osc("9001?host=localhost", EventQueue()).host == "127.0.0.1"
+    with pytest.raises(UserError, match="ambiguous"):
+        open_osc("9001?host=0", EventQueue())
 
 
 def test_simulate_gamepad_command_maps_the_demo_take(capsys):

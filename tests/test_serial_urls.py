@@ -4,7 +4,11 @@ import pytest
 
 from puppeteer.errors import UserError
 from puppeteer.inputs.events import EventQueue
-from puppeteer.inputs.serial.urls import open_serial, open_sim_sliders
+from puppeteer.inputs.open import open_source
+
+
+def open_serial(spec, queue):
+    return open_source(f"serial:{spec}", queue)
 
 
 def test_port_urls_take_options_and_profiles():
@@ -20,8 +24,8 @@ def test_port_urls_take_options_and_profiles():
 
 @pytest.mark.parametrize("spec, problem", [
     ("", "needs a port"),
-    ("/dev/ttyACM0?protocol=midi", "unknown serial protocol 'midi'"),
-    ("/dev/ttyACM0?baud=fast", "baud and channels are integers"),
+    ("/dev/ttyACM0?protocol=midi", "unknown protocol 'midi'"),
+    ("/dev/ttyACM0?baud=fast", "bad value 'fast' for option 'baud'"),
     ("/dev/ttyACM0?profile=nope", "unknown serial device profile 'nope'"),
 ])
 def test_bad_urls_are_one_line_user_errors(spec, problem):
@@ -31,7 +35,7 @@ def test_bad_urls_are_one_line_user_errors(spec, problem):
 
 def test_sim_sliders_sweeps_through_the_adapter():
     queue = EventQueue()
-    src = open_sim_sliders("sliders?pattern=sweep&rate=200&protocol=deej", queue)
+    src = open_source("sim:sliders?pattern=sweep&rate=200&protocol=deej", queue)
     seen = {}
     with src:
         while len(seen) < 8 and queue.wait(2.0):

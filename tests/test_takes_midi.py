@@ -131,7 +131,7 @@ def test_a_mid_plays_down_the_simulated_wire_into_the_real_adapter(tmp_path, rec
 
 @pytest.mark.parametrize("url, words", [
     ("midifile:nope.mid", "no MIDI file"),
-    ("midifile:{mid}?speed=0", "bad speed"),
+    ("midifile:{mid}?speed=0", "bad value '0' for option 'speed'"),
     ("midifile:{mid}?colour=red", "unknown option 'colour'"),
 ])
 def test_bad_midifile_urls_are_one_line(tmp_path, recorded, url, words):

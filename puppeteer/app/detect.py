@@ -2,18 +2,22 @@
 
 Every input kind's lister (``puppeteer.inputs.discover.LISTERS``) is asked what it sees. A kind
 that cannot work on this machine (no ALSA sequencer, no hidraw access, no serial ports) gives
-one clear line; a device whose profile is known is opened with that profile's default mapping.
-When nothing is found the app still starts, with the control panel open so the face can be
-played with the mouse, and a hint to try the demo show with simulated devices.
+one clear line; a device seen is opened with the default mapping of the profile its URL
+resolves to (``puppeteer.inputs.resolve``); one nothing maps says so once. When nothing is
+found the app still starts, with the control panel open so the face can be played with the
+mouse, and a hint to try the demo show with simulated devices.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from puppeteer.app.show import DeviceSpec, Show, default_mapping_for
+from puppeteer.app.show import DeviceSpec, Show, unmapped_told
+from puppeteer.errors import UserError
+from puppeteer.inputs.resolve import resolve
 
 DEMO_HINT = "try --config configs/shows/demo.toml (simulated devices)"
+UNMAPPED_FIX = 'write a show file with a [[device]] url = "..." and mapping = "FILE.toml" (docs/live.md)'
 
 
 @dataclass(frozen=True)
@@ -40,13 +44,16 @@ def detect(listers: dict | None = None) -> Detection:
             missing.append(f"{kind}: no devices found")
         for item in found:
             if item.profile and item.url:
-                mapping = default_mapping_for(f"midi:{item.profile}") if kind == "midi" else None
-                if mapping is None:
-                    mapping = default_mapping_for(item.url)
-                devices.append(DeviceSpec(item.url, mapping, f"{item.profile} ({item.name})"))
+                try:
+                    device = resolve(item.url)
+                except UserError as exc:   # a lister's URL no scheme reads: say so, start anyway
+                    missing.append(f"{kind}: {item.name}: {exc}")
+                    continue
+                devices.append((DeviceSpec(item.url, device.mapping, f"{item.profile} ({item.name})"),
+                                device, False))
             else:
                 ignored.append(f"{kind}: {item.name} (no profile; write a show file to map it)")
-    return Detection(tuple(devices), tuple(missing), tuple(ignored))
+    return Detection(unmapped_told(devices, False, UNMAPPED_FIX), tuple(missing), tuple(ignored))
 
 
 def detected_show(detection: Detection, **window) -> Show:

@@ -17,7 +17,6 @@ import time
 from dataclasses import dataclass
 
 from puppeteer.app.show import DeviceSpec
-from puppeteer.errors import UserError
 from puppeteer.inputs.events import EventQueue
 from puppeteer.inputs.open import open_source
 
@@ -53,6 +52,15 @@ class DeviceSet:
     def _start(self, device: Device) -> None:
         self.engine.attach(device.source)
         device.source.start()
+        self._tell_unmapped(device)
+
+    def _tell_unmapped(self, device: Device) -> None:
+        """A device nothing maps is told once (the overlay keeps it; the log has it once)."""
+        key = f"unmapped:{device.spec.url}"
+        if device.spec.unmapped:
+            self.messages.say(device.spec.unmapped, "warning", key=key, sticky=True)
+        else:
+            self.messages.clear(key)
 
     def replace(self, specs: tuple[DeviceSpec, ...]) -> None:
         """Make the open devices those of ``specs``: keep unchanged URLs, open new, stop gone."""
@@ -63,6 +71,7 @@ class DeviceSet:
             if spec.url in keep:
                 device = keep.pop(spec.url)
                 device.spec = spec
+                self._tell_unmapped(device)
                 fresh.append(device)
             else:
                 device = Device(spec, open_source(spec.url, self.queue))
@@ -88,7 +97,8 @@ class DeviceSet:
             self._closing.append(thread)
         if device.source in self.engine.sources:
             self.engine.sources.remove(device.source)
-        self.messages.clear(f"device:{device.spec.url}")
+        for key in ("device", "unmapped", "notice"):
+            self.messages.clear(f"{key}:{device.spec.url}")
 
     junk_interval = 1.0          # seconds between two junk reports of one device
 
@@ -113,6 +123,10 @@ class DeviceSet:
                 self.messages.say(f"{label} not found{reason}; still looking", "warning", key=key, sticky=True)
             elif status == "connected":
                 self.messages.clear(key)
+            if status == "connected" and getattr(source, "notice", None):
+                # e.g. an OSC port open to the network: said with the bound address, kept on screen
+                self.messages.say(f"{label}: {source.notice}", "warning", key=f"notice:{device.spec.url}",
+                                  sticky=True)
             device.last_status = status
 
     def _report_junk(self, device: Device, now: float) -> None:
@@ -158,11 +172,3 @@ class DeviceSet:
             thread.join(2.0)
         self._closing = []
 
-
-def check_urls(specs: tuple[DeviceSpec, ...]) -> None:
-    """Fail early, in one line, for URLs that no scheme can open (before a window opens)."""
-    from puppeteer.inputs.open import SCHEMES, parse_url
-    for spec in specs:
-        scheme, _, _ = parse_url(spec.url)
-        if scheme not in SCHEMES:
-            raise UserError(f"unknown input scheme {scheme!r} in {spec.url!r}")

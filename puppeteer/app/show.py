@@ -10,6 +10,7 @@ means the shipped default).
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -17,6 +18,7 @@ from typing import Any
 from puppeteer import configfile, resources
 from puppeteer.errors import UserError, unknown_name
 from puppeteer.face.controls import ControlSpace
+from puppeteer.inputs.resolve import no_mapping_line, resolve
 from puppeteer.render.offscreen import parse_size
 
 TOP = ("title", "doc", "mappings", "window", "device", "presets", "keys", "overlay", "gaze",
@@ -37,6 +39,7 @@ class DeviceSpec:
     url: str
     mapping: Path | None          # None: no mapping of its own
     label: str
+    unmapped: str | None = None   # the one line to tell when nothing maps this device
 
 
 @dataclass(frozen=True)
@@ -142,32 +145,6 @@ def resolve_mapping(name: str, base: Path) -> Path:
     return path
 
 
-def default_mapping_for(url: str) -> Path | None:
-    """The shipped default mapping of the device a URL names (``sim:nanokontrol2``,
-    ``midi:nanokontrol2``, ``sim:gamepad``), or None if no profile is known for it."""
-    from puppeteer.inputs import profiles
-    scheme, _, rest = url.partition(":")
-    name = rest.split("?", 1)[0]
-    sim_profiles = {"gamepad": "dualshock4", "sliders": "sliderbox8"}
-    name = sim_profiles.get(name, name) if scheme == "sim" else name
-    try:
-        profile = profiles.get(name)
-    except UserError:
-        profile = profiles.match_port(name) if name else None
-        if profile is None:
-            for kind in ("hid", "serial"):
-                try:
-                    profile = profiles.match_port(name, kind) if name else None
-                except Exception:  # a kind without port matching
-                    profile = None
-                if profile is not None:
-                    break
-    if profile is None:
-        return None
-    path = profile.mapping_path()
-    return path if path is not None and path.exists() else None
-
-
 def _take(table: Any, where: _Where, base: Path) -> TakeSpec:
     from puppeteer.takes.player import MODES
     from puppeteer.takes.transport import Transport
@@ -199,7 +176,6 @@ def _take(table: Any, where: _Where, base: Path) -> TakeSpec:
 
 def load_show(path: Path | str, space: ControlSpace | None = None) -> Show:
     """Read and validate a show file; UserError with ``file:line`` for the first problem."""
-    from puppeteer.inputs.open import SCHEMES, parse_url
     from puppeteer.mapping.space import mapping_space
     path = Path(path)
     space = space or mapping_space()
@@ -257,20 +233,18 @@ def load_show(path: Path | str, space: ControlSpace | None = None) -> Show:
                               None, "device", i)
         url = _typed(dev["url"], str, "url", where, "url", "device", i)
         try:
-            scheme, _, _ = parse_url(url)
-            if scheme not in SCHEMES:
-                raise UserError(f"unknown input scheme {scheme!r} in {url!r}; valid: {', '.join(SCHEMES)}")
+            device = resolve(url)
         except UserError as exc:
             raise where.error(str(exc), "url", "device", i) from None
         if "mapping" in dev:
             name = _typed(dev["mapping"], str, "mapping", where, "mapping", "device", i)
             mapping = None if name == "none" else resolve_mapping(name, base)
         else:
-            mapping = default_mapping_for(url)
+            mapping = device.mapping
         if mapping is not None and not mapping.exists():
             raise where.error(f"mapping file {str(mapping)!r} does not exist", "mapping", "device", i)
-        label = _typed(dev.get("label", url.split("?", 1)[0]), str, "label", where, "label", "device", i)
-        devices.append(DeviceSpec(url, mapping, label))
+        label = _typed(dev.get("label", device.label), str, "label", where, "label", "device", i)
+        devices.append((DeviceSpec(url, mapping, label), device, dev.get("mapping") == "none"))
     out["devices"] = tuple(devices)
 
     if "mappings" in data:
@@ -343,4 +317,20 @@ def load_show(path: Path | str, space: ControlSpace | None = None) -> Show:
         out["take"] = _take(data["take"], where, base)
     if not out["devices"] and "mappings" not in out and not out["presets"] and "take" not in out:
         raise where.error("the show has no [[device]], no mappings, no presets and no [take]: nothing to perform with")
+    out["devices"] = unmapped_told(out["devices"], bool(out.get("mappings")),
+                                   f'add mapping = "FILE.toml" to its [[device]] in {path.name}')
     return Show(path=path, **out)
+
+
+def unmapped_told(devices, others: bool, fix: str) -> tuple[DeviceSpec, ...]:
+    """The specs, each device that nothing maps carrying its one line (``no_mapping_line``).
+
+    ``devices`` are (spec, Resolved, refused) triples; a device is unmapped when it has no
+    mapping of its own, the show plays no other mapping files (``others``) and the user did
+    not say ``mapping = "none"`` on purpose."""
+    out = []
+    for spec, device, refused in devices:
+        if spec.mapping is None and not others and not refused:
+            spec = dataclasses.replace(spec, unmapped=no_mapping_line(device, fix))
+        out.append(spec)
+    return tuple(out)

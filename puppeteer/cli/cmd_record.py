@@ -34,24 +34,23 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_face_argument(parser)
 
 
-def default_mappings(urls: list[str]) -> list[Path]:
-    """The default mapping of each input's device profile (``sim:nanokontrol2`` -> nanokontrol2.toml)."""
-    from puppeteer.inputs import profiles
-    from puppeteer.inputs.open import parse_url
-    found = []
-    aliases = {"gamepad": "dualshock4", "sliders": "sliderbox8"}
+def input_mappings(urls: list[str], show_mappings: list[Path], defaults: set[str]) -> tuple[list[Path], list[str]]:
+    """The mappings to record with when ``--mapping`` is not given: the show's, then each
+    input's default (its resolved profile's, ``puppeteer.inputs.resolve``) for the inputs in
+    ``defaults``; and the one line for each input that nothing maps."""
+    from puppeteer.inputs.resolve import no_mapping_line, resolve
+    found = list(show_mappings)
+    unmapped = []
     for url in urls:
-        _, rest, _ = parse_url(url)
-        name = aliases.get(rest.lower(), rest)
-        try:
-            path = profiles.get(name).mapping_path()
-        except UserError:
-            path = None
-        if path is None:
-            raise UserError(f"no default mapping for input {url!r}; give one with --mapping FILE")
-        if path not in found:
-            found.append(path)
-    return found
+        if url not in defaults:
+            continue
+        device = resolve(url)
+        if device.mapping is not None:
+            if device.mapping not in found:
+                found.append(device.mapping)
+        elif not show_mappings:
+            unmapped.append(no_mapping_line(device, "run with --mapping FILE (or give it a mapping in the show)"))
+    return found, unmapped
 
 
 def run(args: argparse.Namespace) -> int:
@@ -70,9 +69,10 @@ def run(args: argparse.Namespace) -> int:
     if not urls:
         raise UserError("nothing to record from; give --config SHOW.toml or --input URL")
     mappings = [find_mapping(m) for m in args.mappings]
-    if not mappings and show is not None:
-        mappings = list(show.mappings) + [m for m in default_mappings(list(show.defaults)) if m not in show.mappings]
-    mappings = mappings or default_mappings(urls)
+    unmapped: list[str] = []
+    if not mappings:
+        defaults = set(show.defaults if show else ()) | set(args.inputs)
+        mappings, unmapped = input_mappings(urls, list(show.mappings if show else ()), defaults)
     fps = args.fps or (show.fps if show else 60.0)
     if not 1 <= fps <= 1000 or (args.duration is not None and args.duration <= 0):
         raise UserError("--fps must be 1..1000 and --duration positive")
@@ -90,6 +90,8 @@ def run(args: argparse.Namespace) -> int:
     if not recorder.start():
         raise UserError(recorder.message)
     print(recorder.message, file=sys.stderr, flush=True)
+    for line in unmapped:            # raw events are still recorded: a mapping can be applied later
+        print(f"puppeteer record: {line}", file=sys.stderr, flush=True)
     recorder.on_message = lambda line: print(line, file=sys.stderr, flush=True)
 
     def progress(frames: int, t: float) -> None:

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import itertools
 from pathlib import Path
-from urllib.parse import parse_qsl
+from typing import Any
 
 from puppeteer.errors import UserError
 from puppeteer.inputs.events import EventQueue
@@ -22,6 +22,7 @@ from puppeteer.inputs.midi import simbackend
 from puppeteer.inputs.midi.backend import SIM
 from puppeteer.inputs.midi.simulate import Player
 from puppeteer.inputs.midi.simsource import PlayedMidiSource
+from puppeteer.inputs.url import Option, Scheme
 from puppeteer.takes.midifile import midi_steps, tracks
 
 FORM = "midifile:PATH[?port=NAME&speed=1&loop=0]"
@@ -58,25 +59,28 @@ class MidiFileSource(PlayedMidiSource):
 
 
 
-def open_midifile(spec: str, queue: EventQueue) -> MidiFileSource:
-    path, _, query = spec.partition("?")
-    try:
-        options = dict(parse_qsl(query, strict_parsing=bool(query)))
-    except ValueError:
-        raise UserError(f"bad options {query!r}; form: {FORM}") from None
-    unknown = set(options) - {"port", "speed", "loop"}
-    if unknown:
-        raise UserError(f"unknown option {sorted(unknown)[0]!r}; form: {FORM}")
-    try:
-        speed = float(options.get("speed", 1.0))
-    except ValueError:
-        speed = -1.0
-    if not 0 < speed <= 16:
-        raise UserError(f"bad speed {options.get('speed')!r}; expected a number in (0, 16]; form: {FORM}")
-    loop = options.get("loop", "0").lower() in ("1", "true", "yes", "on")
-    if not path or not Path(path).is_file():
-        raise UserError(f"no MIDI file {path!r}; form: {FORM}")
-    return MidiFileSource(queue, path, options.get("port"), speed, loop)
+OPTIONS = {"port": Option("text", None), "speed": Option("number", 1.0, high=16.0, above=0.0),
+           "loop": Option("flag", False)}
 
 
-SCHEMES = {"midifile": (open_midifile, FORM)}
+def open_midifile(rest: str, options: dict[str, Any], queue: EventQueue) -> MidiFileSource:
+    if not rest or not Path(rest).is_file():
+        raise UserError(f"no MIDI file {rest!r}; form: {FORM}")
+    return MidiFileSource(queue, rest, options["port"], options["speed"], options["loop"])
+
+
+def identify_midifile(rest: str, options: dict[str, Any]) -> str | None:
+    """The controller the file plays: its ``port=`` or first track name, as a port name."""
+    from puppeteer.inputs import profiles
+    name = options.get("port")
+    if name is None:
+        try:
+            found = tracks(Path(rest))
+        except (UserError, OSError):
+            return None              # opening it says what is wrong with the file
+        name = found[0][0] if found else None
+    profile = profiles.match_port(name, "midi") if name else None
+    return profile.name if profile else None
+
+
+SCHEMES = {"midifile": Scheme(open_midifile, FORM, OPTIONS, identify_midifile)}

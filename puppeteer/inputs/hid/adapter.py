@@ -20,7 +20,6 @@ hid-recorder replay backend: the code below does not know which one it talks to.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from urllib.parse import parse_qs, urlsplit
 
 from puppeteer.errors import UserError
 from puppeteer.inputs.events import ControlEvent, EventQueue
@@ -28,11 +27,13 @@ from puppeteer.inputs.hid.backend import HidapiBackend, HidUnavailable, absent_r
 from puppeteer.inputs.hid.descriptor import DescriptorError, parse
 from puppeteer.inputs.hid.pad import PadModel
 from puppeteer.inputs.hid.profile import PadProfile, load_profiles, profile_for
+from puppeteer.inputs.url import Option, read_options, split_url
 from puppeteer.inputs.source import DeviceLost, DeviceUnavailable, InputSource
 from puppeteer.inputs.waitable import WaitableStatus
 
 REPORT_BUFFER = 1024   # bytes asked for per read; longer than any pad report
 DRAIN_LIMIT = 256      # reports taken per _read call, so stop() is never starved
+SELECTOR_OPTIONS = {"serial": Option("text", None), "index": Option("integer", 0, 0, 255)}
 
 
 @dataclass(frozen=True)
@@ -48,14 +49,14 @@ class PadSelector:
     @classmethod
     def parse(cls, text: str) -> "PadSelector":
         """``054c:09cc``, ``054c:09cc?serial=AB12``, ``*`` or empty (first pad), ``*?index=1``,
-        ``path=/dev/hidraw3``."""
-        parts = urlsplit(f"x:{text}")
-        spec, query = parts.path, parse_qs(parts.query)
-        serial = query.get("serial", [None])[0]
-        try:
-            index = int(query.get("index", ["0"])[0])
-        except ValueError:
-            raise UserError(f"bad HID pad index {query['index'][0]!r}; expected a number") from None
+        ``path=/dev/hidraw3`` (options read by the one URL option parser)."""
+        split = split_url(f"hid:{text}")
+        options = read_options(split.pairs, SELECTOR_OPTIONS, f"hid:{text}")
+        return cls.of(split.rest, options["serial"], options["index"])
+
+    @classmethod
+    def of(cls, spec: str, serial: str | None = None, index: int = 0) -> "PadSelector":
+        """The selector of a URL's device part (``054c:09cc``, ``*``, ``path=...``) and options."""
         if spec.startswith("path="):
             return cls(path=spec[5:].encode(), index=index)
         if spec in ("", "*"):
@@ -64,7 +65,7 @@ class PadSelector:
         try:
             return cls(int(vid, 16), int(pid, 16) if pid else None, serial, index=index)
         except ValueError:
-            raise UserError(f"bad HID pad {text!r}; expected VID:PID in hex like 054c:09cc, "
+            raise UserError(f"bad HID pad {spec!r}; expected VID:PID in hex like 054c:09cc, "
                             f"'*' for the first game pad, or path=/dev/hidrawN") from None
 
     def fits(self, info: dict) -> bool:

@@ -50,6 +50,31 @@ def _hex_bytes(text: str, where: str) -> tuple[int, bytes]:
     return length, data
 
 
+def _ids(rest: str, where: str) -> tuple[int, int, int]:
+    """An ``I:`` line's ``<bus> <vendor> <product>`` (hex)."""
+    try:
+        bus, vendor, product = (int(p, 16) for p in rest.split())
+    except ValueError:
+        raise UserError(f"{where}: expected 'I: <bus> <vendor> <product>' in hex") from None
+    return bus, vendor, product
+
+
+def recorded_ids(path: str | Path) -> tuple[int, int] | None:
+    """The (vendor, product) of a hid-recorder file's first ``I:`` line, read without parsing
+    the reports (a long take is not read to learn what pad it is); None when the file cannot
+    be read or has no usable ``I:`` line (opening it says why)."""
+    try:
+        with open(path, encoding="utf-8", errors="replace") as file:
+            for number, line in enumerate(file, 1):
+                if line.startswith("I:"):
+                    return _ids(line[2:].strip(), f"{path}:{number}")[1:]
+                if line.startswith("E:"):
+                    return None
+    except (OSError, UserError):
+        return None
+    return None
+
+
 def parse_recording(text: str, source: str = "recording") -> list[Recording]:
     """Parse hid-recorder text into one Recording per device index."""
     devices: dict[int, Recording] = {}
@@ -75,10 +100,7 @@ def parse_recording(text: str, source: str = "recording") -> list[Recording]:
         elif tag == "P":
             rec.phys = rest
         elif tag == "I":
-            try:
-                rec.bus, rec.vendor_id, rec.product_id = (int(p, 16) for p in rest.split())
-            except ValueError:
-                raise UserError(f"{where}: expected 'I: <bus> <vendor> <product>' in hex") from None
+            rec.bus, rec.vendor_id, rec.product_id = _ids(rest, where)
         elif tag == "E":
             stamp, _, payload = rest.partition(" ")
             try:

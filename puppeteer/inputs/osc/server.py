@@ -13,6 +13,8 @@ parse is dropped and counted in ``bad['malformed']``, arguments that are not fin
 
 from __future__ import annotations
 
+import ipaddress
+import logging
 import socket
 import threading
 import time
@@ -23,6 +25,7 @@ from puppeteer.inputs.osc.packet import parse_datagram
 from puppeteer.inputs.source import DeviceUnavailable, InputSource
 from puppeteer.inputs.waitable import WaitableStatus
 
+log = logging.getLogger(__name__)
 DEFAULT_PORT = 9000
 DEFAULT_HOST = "127.0.0.1"
 MAX_DATAGRAM = 65535
@@ -52,6 +55,19 @@ class OscSource(WaitableStatus, InputSource):
         self._sock = sock
         self.address = sock.getsockname()[:2]
         self.bound.set()
+        if self.notice:
+            log.warning("%s", self.notice)
+
+    @property
+    def notice(self) -> str | None:
+        """What the performer must know about where this port listens: None on loopback, else
+        the bound address (anyone who can reach it can drive the face)."""
+        if self.address is None or ipaddress.ip_address(self.address[0]).is_loopback:
+            return None
+        host, port = self.address
+        where = "every network interface" if ipaddress.ip_address(host).is_unspecified else "the network"
+        shown = f"[{host}]" if ":" in host else host
+        return f"OSC listening on {where} at {shown}:{port}: anyone who can reach it can drive the face"
 
     def _read(self, timeout: float) -> list[ControlEvent]:
         sock = self._sock

@@ -11,53 +11,66 @@
 from __future__ import annotations
 
 import dataclasses
-from urllib.parse import parse_qs
+from typing import Any
 
 from puppeteer.errors import UserError
 from puppeteer.inputs.events import EventQueue
 from puppeteer.inputs.serial import profile as profiles
 from puppeteer.inputs.serial.adapter import SerialSource
 from puppeteer.inputs.serial.profile import SerialProfile
-from puppeteer.inputs.serial.simulator import SliderBoxSimulator
+from puppeteer.inputs.serial.simulator import PATTERNS, SliderBoxSimulator
+from puppeteer.inputs.url import Option, Scheme
+
+SERIAL_FORM = ("serial:PORT|PROFILE[?profile=P&baud=N&protocol=deej|numbers|framed|firmata"
+               "&channels=N&range=LOW,HIGH&serial=USB_SERIAL]")
+SLIDERS_FORM = ("sim:sliders[?protocol=framed|deej|numbers&pattern=sweep|random|hands|script"
+                "&script=FILE&rate=100&channels=8&tick=0]")
+BOX_OPTIONS = {"baud": Option("integer", None, 1, 10_000_000), "channels": Option("integer", None, 1, 128),
+               "range": Option("pair", None), "protocol": Option("choice", None, choices=profiles.PROTOCOLS)}
+SERIAL_OPTIONS = {**BOX_OPTIONS, "profile": Option("text", None), "serial": Option("text", None)}
+SLIDERS_OPTIONS = {**BOX_OPTIONS, "protocol": Option("choice", "framed", choices=profiles.PROTOCOLS),
+                   "pattern": Option("choice", "sweep", choices=PATTERNS), "script": Option("text", None),
+                   "rate": Option("number", 100.0, high=10_000.0, above=0.0),
+                   "tick": Option("number", 0.0, 0.0, 1.0)}
 
 
-def _split(spec: str) -> tuple[str, dict[str, str]]:
-    # pyserial URLs carry their own "://" and queries; only ours follow the last "?"
-    base, _, query = spec.rpartition("?") if "?" in spec else (spec, "", "")
-    return base, {k: v[-1] for k, v in parse_qs(query).items()}
-
-
-def _profile(base: SerialProfile, query: dict[str, str]) -> SerialProfile:
-    changes = {}
-    try:
-        if "baud" in query:
-            changes["baud"] = int(query["baud"])
-        if "channels" in query:
-            changes["channels"] = int(query["channels"])
-        if "range" in query:
-            changes["low"], changes["high"] = (float(v) for v in query["range"].split(","))
-    except ValueError:
-        raise UserError("bad serial option: baud and channels are integers, range is low,high") from None
-    if "protocol" in query:
-        if query["protocol"] not in profiles.PROTOCOLS:
-            raise UserError(f"unknown serial protocol {query['protocol']!r}; valid: {', '.join(profiles.PROTOCOLS)}")
-        changes["protocol"] = query["protocol"]
+def _profile(base: SerialProfile, options: dict[str, Any]) -> SerialProfile:
+    """``base`` with what the URL's options change (baud, channels, range, protocol)."""
+    changes: dict[str, Any] = {key: options[key] for key in ("baud", "channels", "protocol")
+                               if options[key] is not None}
+    if options["range"] is not None:
+        low, high = options["range"]
+        if low == high:
+            raise UserError(f"serial range {low:g},{high:g} is empty; give two different values low,high")
+        changes["low"], changes["high"] = low, high
     return dataclasses.replace(base, **changes)
 
 
-def open_serial(spec: str, queue: EventQueue) -> SerialSource:
-    base, query = _split(spec)
-    if not base:
+def _known() -> dict[str, SerialProfile]:
+    return {p.name.lower(): p for p in profiles.load_profiles()}
+
+
+def open_serial(rest: str, options: dict[str, Any], queue: EventQueue) -> SerialSource:
+    if not rest:
         raise UserError("serial: needs a port or a profile, e.g. serial:/dev/ttyACM0 or serial:sliderbox8")
-    known = {p.name.lower(): p for p in profiles.load_profiles()}
-    if base.lower() in known:
-        return SerialSource(queue, None, _profile(known[base.lower()], query), query.get("serial"))
-    if "profile" in query:
-        start = profiles.get(query["profile"])   # UserError naming the known ones
+    known = _known()
+    if rest.lower() in known:
+        return SerialSource(queue, None, _profile(known[rest.lower()], options), options["serial"])
+    if options["profile"] is not None:
+        start = profiles.get(options["profile"])   # UserError naming the known ones
         name = start.name
     else:
-        start, name = SerialProfile("serial", baud=9600), base
-    return SerialSource(queue, base, _profile(start, query), name=name)
+        start, name = SerialProfile("serial", baud=9600), rest
+    return SerialSource(queue, rest, _profile(start, options), name=name)
+
+
+def identify_serial(rest: str, options: dict[str, Any]) -> str | None:
+    """``serial:sliderbox8`` or ``?profile=sliderbox8`` name the box; a bare port does not."""
+    known = _known()
+    for name in (rest, options.get("profile")):
+        if name and name.lower() in known:
+            return known[name.lower()].name
+    return None
 
 
 class SimulatedSliderSource(SerialSource):
@@ -77,24 +90,19 @@ class SimulatedSliderSource(SerialSource):
         self.simulator.stop()
 
 
-def open_sim_sliders(spec: str, queue: EventQueue) -> SimulatedSliderSource:
-    _, query = _split(spec)
-    box = profiles.get("sliderbox8")
-    profile = _profile(dataclasses.replace(box, protocol=query.get("protocol", "framed")), query)
-    try:
-        rate = float(query.get("rate", 100))
-    except ValueError:
-        raise UserError(f"bad rate={query['rate']!r}; expected frames per second") from None
-    try:
-        tick = float(query.get("tick", 0))
-    except ValueError:
-        raise UserError(f"bad tick={query['tick']!r}; expected seconds") from None
-    sim = SliderBoxSimulator(profile.protocol, profile.channels or 8, query.get("pattern", "sweep"),
-                             rate, query.get("script"), tick=tick)
+SIMULATED_BOX = "sliderbox8"      # the box sim:sliders plays (devices/sliderbox8.toml)
+
+
+def open_sim_sliders(rest: str, options: dict[str, Any], queue: EventQueue) -> SimulatedSliderSource:
+    profile = _profile(profiles.get(SIMULATED_BOX), options)
+    sim = SliderBoxSimulator(profile.protocol, profile.channels or 8, options["pattern"],
+                             options["rate"], options["script"], tick=options["tick"])
     return SimulatedSliderSource(queue, sim, profile)
 
 
-SCHEMES = {"serial": (open_serial, "serial:PORT|PROFILE[?profile=P&baud=N&protocol=deej|numbers|framed|firmata"
-                                   "&channels=N&range=LOW,HIGH&serial=USB_SERIAL]")}
-SIMULATORS = {"sliders": (open_sim_sliders, "sim:sliders[?protocol=framed|deej|numbers&pattern=sweep|random|hands|script"
-                                            "&script=FILE&rate=100&channels=8&tick=0]")}
+def identify_sim_sliders(rest: str, options: dict[str, Any]) -> str | None:
+    return SIMULATED_BOX
+
+
+SCHEMES = {"serial": Scheme(open_serial, SERIAL_FORM, SERIAL_OPTIONS, identify_serial)}
+SIMULATORS = {"sliders": Scheme(open_sim_sliders, SLIDERS_FORM, SLIDERS_OPTIONS, identify_sim_sliders)}
