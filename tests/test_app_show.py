@@ -56,7 +56,7 @@ def test_device_without_mapping_gets_the_profile_default(tmp_path):
 BAD = [
     ('titel = "x"\n', 1, "did you mean title"),
     ('[window]\nsize = "big"\n', 2, "bad image size"),
-    ('[window]\n\nmsaa = 3\n', 3, "valid: 0, 2, 4"),
+    ('[window]\n\nmsaa = 3\n', 3, "valid: 0, 1, 2, 4"),
     ('[window]\nfullscreen = "yes"\n', 2, "true or false"),
     ('[[device]]\nurl = "nosuch:thing"\n', 2, "unknown input scheme"),
     ('[[device]]\nlabel = "x"\n', 1, "needs url"),

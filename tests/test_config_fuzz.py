@@ -59,7 +59,7 @@ def _show(path: Path):
 
 def _record_show(path: Path):
     from puppeteer.takes import show
-    return show._read(path)       # the reader used when the live app is not installed
+    return show.load_show(path)   # record's reading of a show (the same reader as live's)
 
 
 def _call(module: str, name: str) -> Callable[[Path], object]:

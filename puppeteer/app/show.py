@@ -15,23 +15,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from puppeteer import configfile, resources
-from puppeteer.errors import UserError, unknown_name
+from puppeteer.configfile.show import read_show, section
+from puppeteer.errors import UserError
 from puppeteer.face.controls import ControlSpace
-from puppeteer.inputs.resolve import no_mapping_line, resolve
-from puppeteer.render.offscreen import parse_size
-
-TOP = ("title", "doc", "mappings", "window", "device", "presets", "keys", "overlay", "gaze",
-       "blink", "learn", "record", "screenshot", "preset_ease", "take")
-WINDOW = ("size", "fullscreen", "monitor", "msaa", "vsync", "fps", "title", "view")
-DEVICE = ("url", "mapping", "label")
-OVERLAY = ("visible", "panel", "help")
-GAZE = ("follow_cursor",)
-BLINK = ("auto", "seed")
-LEARN = ("mapping",)
-FOLDER = ("folder",)
-TAKE = ("path", "mode", "loop", "speed", "start", "play", "release")
-EMPTY_HINT = "it needs at least one [[device]], mappings = [...] or a [take]"
+from puppeteer.inputs.resolve import no_mapping_line
+from puppeteer.takes.show import show_checks, show_mapping
 
 
 @dataclass(frozen=True)
@@ -98,227 +86,88 @@ class Show:
         return tuple(seen)
 
 
-class _Where:
-    """Errors at a key of the show, placed by the file's Document (``device`` is an array of tables)."""
-
-    def __init__(self, doc: configfile.Document) -> None:
-        self.doc = doc
-
-    def error(self, message: str, key: str | None = None, table: str | None = None, index: int = 0) -> UserError:
-        keypath: tuple = ()
-        if table is not None:
-            keypath = tuple(table.split(".", 1)) + ((index,) if table == "device" else ())
-        if key is not None:
-            keypath += (key,)
-        return self.doc.error(keypath, message)
-
-
-def _keys(table: dict, allowed: tuple[str, ...], where: _Where, name: str | None, index: int = 0) -> None:
-    for key in table:
-        if key not in allowed:
-            what = "top-level key" if name is None else "key"
-            message = str(unknown_name(what, key, allowed))
-            if name is not None:
-                message = message.replace(f"{key!r}", f"{key!r} in [{name}]", 1)
-            raise where.error(message, key, name, index)
-
-
-def _typed(value: Any, kind, what: str, where: _Where, key: str, table: str | None, index: int = 0):
-    ok = isinstance(value, kind) and not (kind is not bool and isinstance(value, bool))
-    if not ok:
-        names = {str: "a string", bool: "true or false", int: "an integer", (int, float): "a number",
-                 list: "a list", dict: "a table"}
-        raise where.error(f"{what} must be {names.get(kind, kind)}, got {configfile.describe(value)}",
-                          key, table, index)
-    return value
-
-
-def resolve_mapping(name: str, base: Path) -> Path:
-    """A mapping path from a show: relative to the show's folder, else a shipped default."""
-    path = Path(name).expanduser()
-    if not path.is_absolute():
-        local = base / path
-        if local.exists() or path.parent != Path("."):
-            return local
-        shipped = resources.config_path("mappings", name)
-        return shipped if shipped.exists() else local
-    return path
-
-
-def _take(table: Any, where: _Where, base: Path) -> TakeSpec:
-    from puppeteer.takes.player import MODES
-    from puppeteer.takes.transport import Transport
-    _typed(table, dict, "[take]", where, "take", None)
-    _keys(table, TAKE, where, "take")
-    if "path" not in table:
-        raise where.error("[take] needs path = \"...\" (a take file or an OpenFace .csv)", None, "take")
-    path = base / Path(_typed(table["path"], str, "path", where, "path", "take")).expanduser()
+def _take(table, base: Path) -> TakeSpec:
+    path = base / Path(table["path"]).expanduser()
     if not path.is_file():
-        raise where.error(f"take file {str(path)!r} does not exist", "path", "take")
-    out: dict[str, Any] = {"path": path}
-    if "mode" in table:
-        mode = _typed(table["mode"], str, "mode", where, "mode", "take")
-        if mode not in MODES:
-            raise where.error(str(unknown_name("take mode", mode, MODES)), "mode", "take")
-        out["mode"] = mode
-    for key in ("loop", "play"):
-        if key in table:
-            out[key] = _typed(table[key], bool, key, where, key, "take")
-    for key, low, high in (("speed", Transport.MIN_SPEED, Transport.MAX_SPEED), ("start", 0.0, 1e7),
-                           ("release", 0.0, 60.0)):
-        if key in table:
-            value = float(_typed(table[key], (int, float), key, where, key, "take"))
-            if not low <= value <= high:
-                raise where.error(f"{key} {value:g} is out of range {low:g}..{high:g}", key, "take")
-            out[key] = value
-    return TakeSpec(**out)
+        raise table.error("path", f"take file {str(path)!r} does not exist")
+    return TakeSpec(path, **{key: table[key] for key in ("mode", "loop", "speed", "start", "play", "release")
+                             if key in table})
 
 
-def load_show(path: Path | str, space: ControlSpace | None = None) -> Show:
-    """Read and validate a show file; UserError with ``file:line`` for the first problem."""
-    from puppeteer.mapping.space import mapping_space
-    path = Path(path)
-    space = space or mapping_space()
-    doc = configfile.read(path, "show file", EMPTY_HINT)
-    data, where = doc.data, _Where(doc)
-    base = path.parent
-    _keys(data, TOP, where, None)
-    out: dict[str, Any] = {}
-    if "title" in data:
-        out["title"] = _typed(data["title"], str, "title", where, "title", None)
-
-    window = _typed(data.get("window", {}), dict, "[window]", where, "window", None)
-    _keys(window, WINDOW, where, "window")
-    if "size" in window:
-        size = _typed(window["size"], str, "size", where, "size", "window")
-        try:
-            out["size"] = parse_size(size)
-        except UserError as exc:
-            raise where.error(str(exc), "size", "window") from None
-    for key, kind in (("fullscreen", bool), ("vsync", bool)):
-        if key in window:
-            out[key] = _typed(window[key], kind, key, where, key, "window")
-    if "monitor" in window:
-        out["monitor"] = _typed(window["monitor"], int, "monitor", where, "monitor", "window")
-        if out["monitor"] < 0:
-            raise where.error(f"monitor must be 0 or more, got {out['monitor']}", "monitor", "window")
-    if "msaa" in window:
-        msaa = _typed(window["msaa"], int, "msaa", where, "msaa", "window")
-        if msaa not in (0, 1, 2, 4, 8, 16):
-            raise where.error(f"msaa {msaa} is not a sample count; valid: 0, 2, 4, 8, 16", "msaa", "window")
-        out["msaa"] = msaa
-    if "fps" in window:
-        fps = _typed(window["fps"], (int, float), "fps", where, "fps", "window")
-        if not 1 <= fps <= 1000:
-            raise where.error(f"fps {fps} is out of range 1..1000", "fps", "window")
-        out["fps"] = float(fps)
-    if "title" in window:
-        out["title"] = _typed(window["title"], str, "title", where, "title", "window")
-    if "view" in window:
-        from puppeteer.render.camera import VIEWS
-        view = _typed(window["view"], str, "view", where, "view", "window")
-        if view not in VIEWS:
-            raise where.error(str(unknown_name("view", view, VIEWS)), "view", "window")
-        out["view"] = view
-
-    devices = []
-    raw_devices = data.get("device", [])
-    if not isinstance(raw_devices, list):
-        raise where.error("device must be written [[device]] (a list of tables)", None, "device")
-    for i, dev in enumerate(raw_devices):
-        _typed(dev, dict, "[[device]]", where, "device", None)
-        _keys(dev, DEVICE, where, "device", i)
-        if "url" not in dev:
-            raise where.error("[[device]] needs url = \"...\" (e.g. \"sim:nanokontrol2\", \"midi:nanokontrol2\")",
-                              None, "device", i)
-        url = _typed(dev["url"], str, "url", where, "url", "device", i)
-        try:
-            device = resolve(url)
-        except UserError as exc:
-            raise where.error(str(exc), "url", "device", i) from None
-        if "mapping" in dev:
-            name = _typed(dev["mapping"], str, "mapping", where, "mapping", "device", i)
-            mapping = None if name == "none" else resolve_mapping(name, base)
-        else:
-            mapping = device.mapping
-        if mapping is not None and not mapping.exists():
-            raise where.error(f"mapping file {str(mapping)!r} does not exist", "mapping", "device", i)
-        label = _typed(dev.get("label", device.label), str, "label", where, "label", "device", i)
-        devices.append((DeviceSpec(url, mapping, label), device, dev.get("mapping") == "none"))
-    out["devices"] = tuple(devices)
-
-    if "mappings" in data:
-        names = _typed(data["mappings"], list, "mappings", where, "mappings", None)
-        paths = []
-        for name in names:
-            _typed(name, str, "each of mappings", where, "mappings", None)
-            p = resolve_mapping(name, base)
-            if not p.exists():
-                raise where.error(f"mapping file {str(p)!r} does not exist", "mappings", None)
-            paths.append(p)
-        out["mappings"] = tuple(paths)
-
-    presets = _typed(data.get("presets", {}), dict, "[presets]", where, "presets", None)
-    out["presets"] = {}
+def _presets(presets, space: ControlSpace) -> dict[str, dict[str, float]]:
+    out = {}
     for name, levels in presets.items():
-        table = f"presets.{name}"
-        _typed(levels, dict, f"preset {name!r}", where, name, "presets")
         checked = {}
         for target, level in levels.items():
             try:
                 space.check_target(target)
             except UserError as exc:
-                raise where.error(f"preset {name!r}: {exc}", target, table) from None
-            _typed(level, (int, float), f"preset {name!r} level of {target}", where, target, table)
+                raise levels.error(target, f"preset {name!r}: {exc}") from None
             low, high = (space.control(target).low, space.control(target).high) if ":" not in target else (0.0, 1.0)
             if not low <= level <= high:
-                raise where.error(f"preset {name!r}: level {level} of {target} is outside [{low:g}, {high:g}]",
-                                  target, table)
+                raise levels.error(target, f"preset {name!r}: level {level:g} of {target} is outside "
+                                           f"[{low:g}, {high:g}]")
             checked[target] = float(level)
-        out["presets"][name] = checked
+        out[name] = checked
+    return out
 
-    keys = _typed(data.get("keys", {}), dict, "[keys]", where, "keys", None)
-    out["keys"] = {}
+
+def _devices(shown, base: Path, others: bool, show_name: str) -> tuple[DeviceSpec, ...]:
+    devices = []
+    for dev in shown.get("device", []):
+        url, device = dev["url"]
+        name = dev.get("mapping")
+        mapping = device.mapping if name is None else None if name == "none" else show_mapping(name, base)
+        if mapping is not None and not mapping.exists():
+            raise dev.error("mapping", f"mapping file {str(mapping)!r} does not exist")
+        devices.append((DeviceSpec(url, mapping, dev.get("label", device.label)), device, name == "none"))
+    return unmapped_told(devices, others, f'add mapping = "FILE.toml" to its [[device]] in {show_name}')
+
+
+def load_show(path: Path | str, space: ControlSpace | None = None) -> Show:
+    """Read and validate a show file; UserError with ``file:line:col`` for the first problem."""
     from puppeteer.app.keys import check_binding
+    from puppeteer.mapping.space import mapping_space
+    path = Path(path)
+    space = space or mapping_space()
+    shown = read_show(path, show_checks())
+    base = path.parent
+    window, blink = section(shown, "window"), section(shown, "blink")
+    out: dict[str, Any] = {key: window[key] for key in ("size", "fullscreen", "monitor", "msaa", "vsync", "view")
+                           if key in window}
+    for key, value in (("title", shown.get("title")), ("title", window.get("title")),
+                       ("fps", window.get("fps")), ("preset_ease", shown.get("preset_ease")),
+                       ("auto_blink", blink.get("auto")), ("blink_seed", blink.get("seed"))):
+        if value is not None:
+            out[key] = value
+    for table, fields in (("overlay", {"visible": "overlay", "panel": "panel", "help": "help"}),
+                          ("gaze", {"follow_cursor": "follow_cursor"})):
+        checked = section(shown, table)
+        out.update({attr: checked[key] for key, attr in fields.items() if key in checked})
+    if "mappings" in shown:
+        paths = [show_mapping(name, base) for name in shown["mappings"]]
+        for p in paths:
+            if not p.exists():
+                raise shown.error("mappings", f"mapping file {str(p)!r} does not exist")
+        out["mappings"] = tuple(paths)
+    out["devices"] = _devices(shown, base, bool(out.get("mappings")), path.name)
+    out["presets"] = _presets(section(shown, "presets"), space)
+    keys = section(shown, "keys")
     for key, action in keys.items():
-        _typed(action, str, f"action of key {key!r}", where, key, "keys")
         try:
             check_binding(key, action, out["presets"])
         except UserError as exc:
-            raise where.error(str(exc), key, "keys") from None
-        out["keys"][key] = action
-
-    for table, allowed, fields in (("overlay", OVERLAY, {"visible": "overlay", "panel": "panel", "help": "help"}),
-                                   ("gaze", GAZE, {"follow_cursor": "follow_cursor"}),
-                                   ("blink", BLINK, {"auto": "auto_blink"})):
-        section = _typed(data.get(table, {}), dict, f"[{table}]", where, table, None)
-        _keys(section, allowed, where, table)
-        for key, attr in fields.items():
-            if key in section:
-                out[attr] = _typed(section[key], bool, key, where, key, table)
-    if "seed" in data.get("blink", {}):
-        out["blink_seed"] = _typed(data["blink"]["seed"], int, "seed", where, "seed", "blink")
-    if "preset_ease" in data:
-        ease = _typed(data["preset_ease"], (int, float), "preset_ease", where, "preset_ease", None)
-        if not 0 <= ease <= 10:
-            raise where.error(f"preset_ease {ease} s is out of range 0..10", "preset_ease", None)
-        out["preset_ease"] = float(ease)
-
-    learn = _typed(data.get("learn", {}), dict, "[learn]", where, "learn", None)
-    _keys(learn, LEARN, where, "learn")
+            raise keys.error(key, str(exc)) from None
+    out["keys"] = dict(keys.items())
+    learn = section(shown, "learn")
     if "mapping" in learn:
-        out["learn_mapping"] = base / Path(_typed(learn["mapping"], str, "mapping", where, "mapping", "learn")).expanduser()
+        out["learn_mapping"] = base / Path(learn["mapping"]).expanduser()
     for table, attr in (("record", "record_folder"), ("screenshot", "screenshot_folder")):
-        section = _typed(data.get(table, {}), dict, f"[{table}]", where, table, None)
-        _keys(section, FOLDER, where, table)
-        if "folder" in section:
-            out[attr] = base / Path(_typed(section["folder"], str, "folder", where, "folder", table)).expanduser()
-    if "take" in data:
-        out["take"] = _take(data["take"], where, base)
-    if not out["devices"] and "mappings" not in out and not out["presets"] and "take" not in out:
-        raise where.error("the show has no [[device]], no mappings, no presets and no [take]: nothing to perform with")
-    out["devices"] = unmapped_told(out["devices"], bool(out.get("mappings")),
-                                   f'add mapping = "FILE.toml" to its [[device]] in {path.name}')
+        folder = section(shown, table).get("folder")
+        if folder is not None:
+            out[attr] = base / Path(folder).expanduser()
+    if "take" in shown:
+        out["take"] = _take(shown["take"], base)
     return Show(path=path, **out)
 
 

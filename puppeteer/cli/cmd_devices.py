@@ -15,6 +15,23 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--profiles", action="store_true", help="also list the known device profiles")
 
 
+def _match(found: discover.Found) -> str:
+    """What ``live`` would do with a device: its profile and default mapping, as the resolver
+    (``puppeteer.inputs.resolve``) says for its URL."""
+    from puppeteer.errors import UserError
+    from puppeteer.inputs.resolve import resolve
+    hint = {"hid": "x, rz, button_1", "serial": "0, 1, 2", "osc": "/1/fader1"}.get(found.kind, "cc:1:7")
+    try:
+        device = resolve(found.url) if found.url else None
+    except UserError:
+        device = None
+    if device is None or device.profile is None:
+        name = f"profile {found.profile}" if found.profile else "no profile"
+        return f"{name} (use addresses such as {hint})"
+    mapping = f"mapping {device.mapping.name}" if device.mapping else "no default mapping"
+    return f"profile {device.profile.name}, {mapping}"
+
+
 def run(args: argparse.Namespace) -> int:
     for kind, lister in discover.LISTERS.items():
         try:
@@ -25,9 +42,7 @@ def run(args: argparse.Namespace) -> int:
         if not found:
             print(f"{kind.upper()}: no devices")
         for f in found:
-            hint = {"hid": "x, rz, button_1", "serial": "0, 1, 2", "osc": "/1/fader1"}.get(f.kind, "cc:1:7")
-            match = f"profile {f.profile}" if f.profile else f"no profile (use addresses such as {hint})"
-            print(f"{kind.upper()}: {f.name}  [{f.direction}]  {match}  -> {f.url}")
+            print(f"{kind.upper()}: {f.name}  [{f.direction}]  {_match(f)}  -> {f.url}")
     if args.profiles:
         for p in profiles.profiles().values():
             print(f"profile {p.name}: {p.title} ({p.kind}, ports {', '.join(p.ports)}, "

@@ -42,6 +42,19 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-panel", action="store_true", help="start with the control panel hidden (P shows it)")
 
 
+def _midi_file_mapping(path: Path, port: str | None) -> Path:
+    """The default mapping of the controller a MIDI file was played on (its ``--port`` or track
+    name, resolved as ``midifile:`` URLs are); UserError with the one line when none is known."""
+    from urllib.parse import urlencode
+
+    from puppeteer.inputs.resolve import no_mapping_line, resolve
+    device = resolve(f"midifile:{path}" + (f"?{urlencode({'port': port})}" if port else ""))
+    if device.mapping is None:
+        raise UserError(no_mapping_line(device, "a MIDI file plays through a mapping: add --mapping FILE "
+                                                "(e.g. nanokontrol2.toml)"))
+    return device.mapping
+
+
 def load(args: argparse.Namespace):
     from puppeteer.takes.load import load_any
     from puppeteer.takes.show import find_mapping
@@ -50,7 +63,7 @@ def load(args: argparse.Namespace):
         from puppeteer.takes.midifile import read_midi
         from puppeteer.takes.remap import take_from_events
         if not mappings:
-            raise UserError("a MIDI file plays through a mapping: add --mapping FILE (e.g. nanokontrol2.toml)")
+            mappings = [_midi_file_mapping(args.take, args.port)]
         events = read_midi(args.take, args.port)
         return take_from_events(events, mappings, 60.0, source={"kind": "midi", "file": args.take.name})
     take = load_any(args.take, args.au_scale, args.head)

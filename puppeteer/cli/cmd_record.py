@@ -34,22 +34,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_face_argument(parser)
 
 
-def input_mappings(urls: list[str], show_mappings: list[Path], defaults: set[str]) -> tuple[list[Path], list[str]]:
-    """The mappings to record with when ``--mapping`` is not given: the show's, then each
-    input's default (its resolved profile's, ``puppeteer.inputs.resolve``) for the inputs in
-    ``defaults``; and the one line for each input that nothing maps."""
+def input_mappings(urls: list[str]) -> tuple[list[Path], list[str]]:
+    """Each ``--input``'s default mapping (its resolved profile's, ``puppeteer.inputs.resolve``)
+    and the one line for each input that nothing maps."""
     from puppeteer.inputs.resolve import no_mapping_line, resolve
-    found = list(show_mappings)
-    unmapped = []
+    found, unmapped = [], []
     for url in urls:
-        if url not in defaults:
-            continue
         device = resolve(url)
         if device.mapping is not None:
-            if device.mapping not in found:
-                found.append(device.mapping)
-        elif not show_mappings:
-            unmapped.append(no_mapping_line(device, "run with --mapping FILE (or give it a mapping in the show)"))
+            found.append(device.mapping)
+        else:
+            unmapped.append(no_mapping_line(device, "run with --mapping FILE"))
     return found, unmapped
 
 
@@ -70,9 +65,10 @@ def run(args: argparse.Namespace) -> int:
         raise UserError("nothing to record from; give --config SHOW.toml or --input URL")
     mappings = [find_mapping(m) for m in args.mappings]
     unmapped: list[str] = []
-    if not mappings:
-        defaults = set(show.defaults if show else ()) | set(args.inputs)
-        mappings, unmapped = input_mappings(urls, list(show.mappings if show else ()), defaults)
+    if not mappings:                 # the show's (its devices' and extras), then each --input's default
+        defaults, unmapped = input_mappings(args.inputs)
+        mappings = list(dict.fromkeys(list(show.mappings if show else ()) + defaults))
+        unmapped = list(show.unmapped if show else ()) + unmapped
     fps = args.fps or (show.fps if show else 60.0)
     if not 1 <= fps <= 1000 or (args.duration is not None and args.duration <= 0):
         raise UserError("--fps must be 1..1000 and --duration positive")
@@ -82,7 +78,7 @@ def run(args: argparse.Namespace) -> int:
     rig = face_rig_from_args(args, lod=0)  # the take's header names the face it was made for
     state = FaceState(mapping_space())
     engine = MappingEngine(state)
-    mapping = engine.load(*mappings)
+    mapping = engine.load(*mappings) if mappings else None   # raw events are recorded all the same
     queue = EventQueue()
     sources = [open_source(url, queue) for url in urls]
     recorder = TakeRecorder(state.space, args.out, fps, fmt.rig_identity(rig), mapping,

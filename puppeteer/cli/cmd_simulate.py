@@ -11,7 +11,6 @@ from __future__ import annotations
 import argparse
 import time
 
-from puppeteer import resources
 from puppeteer.errors import UserError
 from puppeteer.face.controls import FaceState
 from puppeteer.inputs import profiles
@@ -47,8 +46,15 @@ def _pattern_args(words: list[str]) -> tuple[str, str | None]:
     return name, rest[0] if rest else None
 
 
-#: simulators of other input kinds: name -> the profile whose default mapping they use
-OTHER_SIMULATORS = {"gamepad": "dualshock4", "sliders": "sliderbox8"}
+def _mapping(args: argparse.Namespace, url: str):
+    """The device ``url`` simulates (``puppeteer.inputs.resolve``) and the mapping to play it
+    with: ``--mapping``, else its profile's default; UserError with the one line if neither."""
+    from puppeteer.inputs.resolve import no_mapping_line, resolve
+    device = resolve(url)
+    mapping = args.mapping or device.mapping
+    if mapping is None:
+        raise UserError(no_mapping_line(device, "give one with --mapping FILE"))
+    return device, mapping
 
 
 def _run_other(args: argparse.Namespace) -> int:
@@ -59,7 +65,6 @@ def _run_other(args: argparse.Namespace) -> int:
 
     from puppeteer.inputs.open import open_source
     name, script = _pattern_args(args.pattern)
-    profile = profiles.get(OTHER_SIMULATORS[args.profile])
     if args.profile == "gamepad":
         if name == "random":
             raise UserError("simulate gamepad replays a take: --pattern sweep (the demo) or script TAKE.txt")
@@ -68,17 +73,19 @@ def _run_other(args: argparse.Namespace) -> int:
         if args.rate <= 0:
             raise UserError("--rate must be positive")
         options = {"pattern": name, "rate": args.rate, **({"script": script} if script else {})}
-    mapping = args.mapping or resources.config_path("mappings", profile.mapping)
+    url = f"sim:{args.profile}" + (f"?{urlencode(options)}" if options else "")
+    device, mapping = _mapping(args, url)
+    title = device.profile.title if device.profile else args.profile
     engine = MappingEngine(FaceState(mapping_space()))
     engine.load(mapping)
     for action in ACTIONS:
         engine.on_action(action, lambda arg, ev, a=action: print(f"  action {a}  (from {ev.control})"))
     queue = EventQueue()
-    source = open_source(f"sim:{args.profile}" + (f"?{urlencode(options)}" if options else ""), queue)
+    source = open_source(url, queue)
     engine.attach(source)
     seconds = 5.0 if args.seconds is None else args.seconds
     where = f" on {source.simulator.path}" if hasattr(source, "simulator") else ""
-    print(f"simulating {profile.title}{where}, mapping {mapping}, {seconds:g} s")
+    print(f"simulating {title}{where}, mapping {mapping}, {seconds:g} s")
     _loop(engine, source, queue, seconds, 1.0 / args.fps)
     print(f"done: {source.events} events, bad frames: {dict(source.bad) or 'none'}, "
           f"state writes: {engine.stats['writes']}")
@@ -86,15 +93,14 @@ def _run_other(args: argparse.Namespace) -> int:
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.profile in OTHER_SIMULATORS:
+    from puppeteer.inputs.open import SIMULATORS
+    if args.profile in SIMULATORS:
         return _run_other(args)
     profile = profiles.get(args.profile)
     name, script = _pattern_args(args.pattern)
     if args.rate <= 0 or args.fps <= 0:
         raise UserError("--rate and --fps must be positive")
-    mapping = args.mapping or profile.mapping_path()
-    if mapping is None:
-        raise UserError(f"profile {profile.name} has no default mapping; give one with --mapping FILE")
+    _, mapping = _mapping(args, f"sim:{profile.name}")
     state = FaceState(mapping_space())
     engine = MappingEngine(state)
     engine.load(mapping)

@@ -15,8 +15,9 @@ never silently dropped and every scheme fails the same way, in one line that nam
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any
 from urllib.parse import parse_qsl
 
 from puppeteer.errors import UserError, unknown_name
@@ -166,4 +167,4 @@ class Scheme:
     open: Callable[[str, dict[str, Any], Any], Any]
     form: str
     options: dict[str, Option] = field(default_factory=dict)
-    identify: Callable[[str, dict[str, Any]], "str | None"] = _nobody
+    identify: Callable[[str, dict[str, Any]], str | None] = _nobody

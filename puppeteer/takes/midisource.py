@@ -20,8 +20,8 @@ from puppeteer.errors import UserError
 from puppeteer.inputs.events import EventQueue
 from puppeteer.inputs.midi import simbackend
 from puppeteer.inputs.midi.backend import SIM
-from puppeteer.inputs.midi.simulate import Player
 from puppeteer.inputs.midi.simsource import PlayedMidiSource
+from puppeteer.inputs.midi.simulate import Player
 from puppeteer.inputs.url import Option, Scheme
 from puppeteer.takes.midifile import midi_steps, tracks
 

@@ -1,6 +1,9 @@
 """What ``puppeteer record`` needs of a show file: its devices, mappings, frame rate, take folder.
 
-The show file format is the live app's (docs/live.md)::
+The show file format is the live app's (docs/live.md) and so is the reader: both read through
+``puppeteer.configfile.show.read_show`` with the checks of ``show_checks`` (input URLs, image
+sizes, views, take modes and speeds), so a file ``live`` refuses is refused here with the same
+line. The keys used here::
 
     mappings = ["extra.toml"]        # played with the devices' own mappings
     [window]
@@ -11,22 +14,20 @@ The show file format is the live app's (docs/live.md)::
     [record]
     folder = "takes"
 
-When the live app's own loader (``puppeteer.app.show``) is installed it reads the file, with its
-full validation; otherwise this reader takes the keys above and leaves the live app's other
-tables (presets, keys, overlay, ...) alone. Relative paths are relative to the show file; a
-mapping name that is not a file there is taken from configs/mappings/. Mistakes are one line.
+Relative paths are relative to the show file; a mapping name that is not a file there is taken
+from configs/mappings/ (``show_mapping``). A device that nothing maps gets its one line
+(``puppeteer.inputs.resolve.no_mapping_line``) in ``unmapped``.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
-from puppeteer import configfile, resources
-from puppeteer.errors import UserError
-
-TOP = ("title", "doc", "preset_ease", "mappings", "window", "device", "presets", "keys", "overlay", "gaze",
-       "blink", "learn", "record", "screenshot")     # the live app's (puppeteer.app.show.TOP)
+from puppeteer import resources
+from puppeteer.configfile.show import read_show, section
+from puppeteer.errors import UserError, unknown_name
+from puppeteer.inputs.resolve import no_mapping_line, resolve
 
 
 @dataclass(frozen=True)
@@ -36,12 +37,49 @@ class ShowInputs:
     mappings: tuple[Path, ...]           # each device's mapping (or its profile's), then the extras
     fps: float = 60.0
     record_folder: Path = Path("takes")
-    defaults: tuple[str, ...] = field(default=())   # device URLs whose profile mapping applies
+    unmapped: tuple[str, ...] = ()       # one line per device that nothing maps
 
 
-def find_mapping(name: str | Path, near: Path | None = None) -> Path:
-    """A mapping file by path, relative to ``near`` (the show's folder) or in configs/mappings/."""
-    candidates = ([near / name] if near is not None else []) + [Path(name), resources.config_path("mappings", str(name))]
+def show_checks() -> dict:
+    """The show schema's named checks (``puppeteer.configfile.show``), from the layers that
+    know the answers; ``url`` gives (url, Resolved)."""
+    from puppeteer.render.camera import VIEWS
+    from puppeteer.render.offscreen import parse_size
+    from puppeteer.takes.player import MODES
+    from puppeteer.takes.transport import Transport
+
+    def choice(kind: str, names):
+        def checked(value: str) -> str:
+            if value not in names:
+                raise unknown_name(kind, value, names)
+            return value
+        return checked
+
+    def speed(value: float) -> float:
+        if not Transport.MIN_SPEED <= value <= Transport.MAX_SPEED:
+            raise UserError(f"speed {value:g} is out of range {Transport.MIN_SPEED:g}..{Transport.MAX_SPEED:g}")
+        return value
+
+    return {"url": lambda url: (url, resolve(url)), "size": parse_size, "view": choice("view", VIEWS),
+            "take_mode": choice("take mode", MODES), "take_speed": speed}
+
+
+def show_mapping(name: str, base: Path) -> Path:
+    """A mapping path from a show: relative to the show's folder, else a shipped default (the
+    path may not exist: the caller says so at the key)."""
+    path = Path(name).expanduser()
+    if not path.is_absolute():
+        local = base / path
+        if local.exists() or path.parent != Path("."):
+            return local
+        shipped = resources.config_path("mappings", name)
+        return shipped if shipped.exists() else local
+    return path
+
+
+def find_mapping(name: str | Path) -> Path:
+    """A mapping file named on the command line: by path, else in configs/mappings/."""
+    candidates = [Path(name), resources.config_path("mappings", str(name))]
     for path in candidates:
         if path.is_file():
             return path
@@ -49,44 +87,31 @@ def find_mapping(name: str | Path, near: Path | None = None) -> Path:
                     f"{', '.join(dict.fromkeys(str(c.parent) for c in candidates))})")
 
 
+def existing(table, key: str, path: Path) -> Path:
+    if not path.exists():
+        raise table.error(key, f"mapping file {str(path)!r} does not exist")
+    return path
+
+
 def load_show(path: Path | str) -> ShowInputs:
     path = Path(path)
-    try:
-        from puppeteer.app.show import load_show as live_load_show
-    except ModuleNotFoundError:
-        return _read(path)
-    show = live_load_show(path)
-    return ShowInputs(path, tuple(d.url for d in show.devices), tuple(show.mapping_files()),
-                      float(show.fps or 60.0), Path(show.record_folder))
-
-
-def _find(table: configfile.Table, key: str, name: str, near: Path) -> Path:
-    """``find_mapping``, its error placed at the show file's key."""
-    try:
-        return find_mapping(name, near)
-    except UserError as exc:
-        raise table.error(key, str(exc)) from None
-
-
-def _read(path: Path) -> ShowInputs:
-    top = configfile.read(path, "show file", "it needs at least one [[device]] or mappings = [...]").root
-    top.check_keys(TOP)                  # the live app's tables this reader does not use are left alone
+    shown = read_show(path, show_checks())
     near = path.parent
-    urls, mappings, defaults = [], [], []
-    for dev in top.array("device"):
-        dev.check_keys(("url", "mapping", "label"), required=("url",))
-        url = dev.string("url")
-        if not url:
-            raise dev.error("url", "a device needs a url (e.g. url = \"midi:nanokontrol2\")")
+    extras = [existing(shown, "mappings", show_mapping(m, near)) for m in shown.get("mappings", [])]
+    urls, mappings, unmapped = [], [], []
+    for dev in shown.get("device", []):
+        url, device = dev["url"]
         urls.append(url)
-        mapping = dev.string("mapping", None)
-        if mapping is None:
-            defaults.append(url)
-        elif mapping != "none":
-            mappings.append(_find(dev, "mapping", mapping, near))
-    extra = [top.raw("mappings")] if isinstance(top.raw("mappings", []), str) else top.strings("mappings", [])
-    mappings += [_find(top, "mappings", m, near) for m in extra]
-    fps = top.table("window", {}).number("fps", 1.0, 1000.0, 60.0)
-    folder = Path(top.table("record", {}).string("folder", "takes")).expanduser()
-    return ShowInputs(path, tuple(urls), tuple(mappings), float(fps),
-                      folder if folder.is_absolute() else near / folder, tuple(defaults))
+        name = dev.get("mapping")
+        if name == "none":
+            continue
+        mapping = existing(dev, "mapping", show_mapping(name, near)) if name is not None else device.mapping
+        if mapping is not None:
+            mappings.append(mapping)
+        elif not extras:
+            unmapped.append(no_mapping_line(device, f'add mapping = "FILE.toml" to its [[device]] in {path.name} '
+                                                    f'or run with --mapping FILE'))
+    fps = section(shown, "window").get("fps", 60.0)
+    folder = Path(section(shown, "record").get("folder", "takes")).expanduser()
+    return ShowInputs(path, tuple(urls), tuple(dict.fromkeys(mappings + extras)), float(fps),
+                      folder if folder.is_absolute() else near / folder, tuple(unmapped))

@@ -27,8 +27,8 @@ from puppeteer.inputs.hid.backend import HidapiBackend, HidUnavailable, absent_r
 from puppeteer.inputs.hid.descriptor import DescriptorError, parse
 from puppeteer.inputs.hid.pad import PadModel
 from puppeteer.inputs.hid.profile import PadProfile, load_profiles, profile_for
-from puppeteer.inputs.url import Option, read_options, split_url
 from puppeteer.inputs.source import DeviceLost, DeviceUnavailable, InputSource
+from puppeteer.inputs.url import Option, read_options, split_url
 from puppeteer.inputs.waitable import WaitableStatus
 
 REPORT_BUFFER = 1024   # bytes asked for per read; longer than any pad report
