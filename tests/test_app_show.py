@@ -59,6 +59,8 @@ BAD = [
     ('[window]\n\nmsaa = 3\n', 3, "valid: 0, 1, 2, 4"),
     ('[window]\nfullscreen = "yes"\n', 2, "true or false"),
     ('[[device]]\nurl = "nosuch:thing"\n', 2, "unknown input scheme"),
+    ('[[device]]\n\nurl = "hid:054c:09cc?deadzone=0.1"\n', 3, "unknown option 'deadzone' in 'hid:054c:09cc?deadzone=0.1'"),
+    ('[[device]]\nurl = "osc:9000?host=0"\n', 2, "ambiguous"),
     ('[[device]]\nlabel = "x"\n', 1, "needs url"),
     ('[[device]]\nurl = "sim:nanokontrol2"\nmapping = "missing.toml"\n', 3, "does not exist"),
     ('[[device]]\nurl = "sim:nanokontrol2"\n[presets.a]\nzygomatic_majr_left = 1\n', 4, "did you mean"),

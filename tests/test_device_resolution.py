@@ -217,3 +217,41 @@ def test_an_osc_port_open_to_the_network_is_said_with_its_address(tmp_path, monk
     assert app.show.devices[0].label == "osc:0?host=0.0.0.0"
     said = [r.getMessage() for r in caplog.records if "OSC listening on every network interface at 0.0.0.0:" in r.getMessage()]
     assert said and any(s.startswith("osc:0?host=0.0.0.0: OSC listening") for s in said)   # overlay line, labelled
+
+
+SHOWS = [
+    ('[[device]]\nurl = "osc:9000"\n[take]\npath = "t.take"\nmod = "add"\n', "unknown key 'mod' in [take]; did you mean mode"),
+    ('[[device]]\nurl = "osc:9000?hots=1"\n', "unknown option 'hots'"),
+    ('[[device]]\nurl = "osc:9000"\n[window]\nfps = 0\n', "window.fps: 0 is outside"),
+    ('[[device]]\nurl = "osc:9000"\n[take]\nspeed = 2\n', "[take] needs path"),
+]
+
+
+@pytest.mark.parametrize("text, words", SHOWS)
+def test_live_and_record_read_a_show_alike(tmp_path, text, words):
+    """One schema, one reader: the same file gives the same line to live and to record."""
+    from puppeteer.app.show import load_show as live_show
+    from puppeteer.errors import UserError
+    from puppeteer.takes.show import load_show as record_show
+    path = tmp_path / "show.toml"
+    path.write_text(text)
+    lines = []
+    for load in (live_show, record_show):
+        with pytest.raises(UserError) as info:
+            load(path)
+        lines.append(str(info.value))
+    assert lines[0] == lines[1] and lines[0].startswith(f"{path}:") and words in lines[0], lines
+
+
+def test_record_reads_a_show_with_a_take_and_tells_the_unmapped_device(tmp_path):
+    from puppeteer.takes.show import load_show
+    take = tmp_path / "t.take"
+    take.write_text("")
+    path = tmp_path / "show.toml"
+    path.write_text(f'[[device]]\nurl = "hidreplay:{DEMO}"\n[[device]]\nurl = "osc:9000"\n'
+                    '[take]\npath = "t.take"\nmode = "add"\n[window]\nfps = 30\n')
+    shown = load_show(path)
+    assert shown.inputs == (f"hidreplay:{DEMO}", "osc:9000") and shown.mappings == (DS4_MAPPING,)
+    assert shown.fps == 30.0
+    (line,) = shown.unmapped
+    assert line.startswith("no mapping for 'osc:9000'") and "show.toml or run with --mapping FILE" in line

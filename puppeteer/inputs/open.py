@@ -97,10 +97,7 @@ def _midi_profile(rest: str, options: dict[str, Any]) -> str | None:
     from puppeteer.inputs import profiles
     if not rest:
         return None                  # every input: which devices is known once they are open
-    known = {p.name.lower(): p for p in profiles.profiles().values()}
-    if rest.lower() in known:
-        return known[rest.lower()].name
-    found = profiles.match_port(rest, "midi")
+    found = profiles.find(rest) or profiles.match_port(rest, "midi")
     return found.name if found else None
 
 
@@ -121,8 +118,8 @@ def _sim(rest: str, options: dict[str, Any], queue: EventQueue) -> InputSource:
 
 def _sim_profile(rest: str, options: dict[str, Any]) -> str | None:
     from puppeteer.inputs import profiles
-    known = {p.name.lower(): p for p in profiles.profiles().values()}
-    return known[rest.lower()].name if rest.lower() in known else None
+    found = profiles.find(rest)
+    return found.name if found else None
 
 
 register_scheme("midi", Scheme(_midi, MIDI_FORM, MIDI_OPTIONS, _midi_profile))

@@ -163,13 +163,20 @@ def profiles(folder: Path | None = None) -> dict[str, Profile]:
     return dict(_load_folder(folder or resources.folder("devices")))
 
 
-def get(name: str, folder: Path | None = None) -> Profile:
-    found = profiles(folder)
+def find(name: str, folder: Path | None = None) -> Profile | None:
+    """The profile called ``name`` (any case), or None."""
     key = name.lower()
-    for profile in found.values():
+    for profile in profiles(folder).values():
         if profile.name.lower() == key:
             return profile
-    raise unknown_name("device profile", name, found)
+    return None
+
+
+def get(name: str, folder: Path | None = None) -> Profile:
+    profile = find(name, folder)
+    if profile is None:
+        raise unknown_name("device profile", name, profiles(folder))
+    return profile
 
 
 def match_port(port_name: str, kind: str = "midi", folder: Path | None = None) -> Profile | None:

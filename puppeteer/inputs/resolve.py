@@ -47,13 +47,8 @@ def resolve(url: str) -> Resolved:
     """The device ``url`` names and its default mapping; UserError for a URL no scheme reads."""
     parsed = parse(url)
     name = parsed.scheme.identify(parsed.rest, parsed.options)
-    profile = profile_named(name) if name else None
+    profile = profiles.find(name) if name else None
     return Resolved(url, parsed.name, profile, default_mapping(profile))
-
-
-def profile_named(name: str) -> Profile | None:
-    known = {p.name.lower(): p for p in profiles.profiles().values()}
-    return known.get(name.lower())
 
 
 def default_mapping(profile: Profile | None) -> Path | None:

@@ -33,7 +33,8 @@ class Option:
     ``kind``: ``text`` (as written), ``number`` (a finite float), ``integer``, ``flag``
     (1/0/true/false...), ``choice`` (one of ``choices``) or ``pair`` (``low,high``: two finite
     numbers). ``low``/``high`` bound numbers and integers (inclusive; ``above`` is a strict
-    lower bound, for "positive")."""
+    lower bound, for "positive"); ``check`` is the scheme's own test of a value (an OSC host),
+    run when the URL is read, so a show file refuses it at load, not when the device opens."""
 
     kind: str = "text"
     default: Any = None
@@ -41,6 +42,7 @@ class Option:
     high: float = math.inf
     above: float | None = None
     choices: tuple[str, ...] = ()
+    check: Callable[[Any], Any] | None = None     # converts or refuses (UserError) the typed value
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
@@ -105,7 +107,11 @@ def read_options(pairs, options: dict[str, Option], url: str, form: str = "") ->
         seen[key] = text
     out = {}
     for key, option in options.items():
-        out[key] = _value(key, seen[key], option, url) if key in seen else option.default
+        if key in seen:
+            value = _value(key, seen[key], option, url)
+            out[key] = option.check(value) if option.check is not None else value
+        else:
+            out[key] = option.default
     return out
 
 

@@ -20,7 +20,6 @@ from puppeteer.inputs.osc.server import DEFAULT_HOST, DEFAULT_PORT, OscSource
 from puppeteer.inputs.url import Option, Scheme
 
 FORM = "osc:[PORT][?host=127.0.0.1|0.0.0.0|::|<interface address>]"
-OPTIONS = {"host": Option("text", DEFAULT_HOST)}
 LOOPBACK_NAMES = ("localhost",)
 
 
@@ -39,8 +38,7 @@ def check_host(host: str) -> str:
                     f"0.0.0.0 or :: (every interface), or one interface's address")
 
 
-def is_loopback(host: str) -> bool:
-    return ipaddress.ip_address(host).is_loopback
+OPTIONS = {"host": Option("text", DEFAULT_HOST, check=check_host)}
 
 
 def open_osc(rest: str, options: dict[str, Any], queue: EventQueue) -> OscSource:
@@ -50,7 +48,7 @@ def open_osc(rest: str, options: dict[str, Any], queue: EventQueue) -> OscSource
         raise UserError(f"bad OSC port {rest!r}; expected a number like osc:9000") from None
     if not 0 <= port <= 65535:
         raise UserError(f"OSC port {port} outside 0..65535")
-    return OscSource(queue, port, check_host(options["host"]))
+    return OscSource(queue, port, options["host"])
 
 
 SCHEMES = {"osc": Scheme(open_osc, FORM, OPTIONS)}
