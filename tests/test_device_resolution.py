@@ -255,3 +255,23 @@ def test_record_reads_a_show_with_a_take_and_tells_the_unmapped_device(tmp_path)
     assert shown.fps == 30.0
     (line,) = shown.unmapped
     assert line.startswith("no mapping for 'osc:9000'") and "show.toml or run with --mapping FILE" in line
+
+
+def test_play_of_a_midi_file_uses_its_controllers_default_mapping(tmp_path):
+    import argparse
+
+    import mido
+
+    from puppeteer.cli.cmd_play import load
+    from puppeteer.errors import UserError
+    mid = mido.MidiFile()
+    mid.tracks.append(mido.MidiTrack([mido.MetaMessage("track_name", name="nanoKONTROL2 MIDI 1"),
+                                      mido.Message("control_change", control=0, value=0, time=0),
+                                      mido.Message("control_change", control=0, value=127, time=240)]))
+    mid.save(tmp_path / "faders.mid")
+    args = argparse.Namespace(take=tmp_path / "faders.mid", mappings=[], port=None)
+    take = load(args)                # fader1 up: nanokontrol2.toml's smile
+    assert take.column("zygomatic_major_left").max() > 0.9 and take.column("jaw_open").max() == 0.0
+    args = argparse.Namespace(take=tmp_path / "faders.mid", mappings=[], port="Some Synth")
+    with pytest.raises(UserError, match="no mapping for 'midifile:.*add --mapping FILE"):
+        load(args)

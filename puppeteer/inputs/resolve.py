@@ -31,6 +31,7 @@ class Resolved:
     scheme: str
     profile: Profile | None
     mapping: Path | None
+    unknown: str = "no device profile in devices/ knows it"   # the scheme's reason for no profile
 
     @property
     def label(self) -> str:
@@ -48,7 +49,7 @@ def resolve(url: str) -> Resolved:
     parsed = parse(url)
     name = parsed.scheme.identify(parsed.rest, parsed.options)
     profile = profiles.find(name) if name else None
-    return Resolved(url, parsed.name, profile, default_mapping(profile))
+    return Resolved(url, parsed.name, profile, default_mapping(profile), parsed.scheme.unknown)
 
 
 def default_mapping(profile: Profile | None) -> Path | None:
@@ -61,7 +62,7 @@ def no_mapping_line(resolved: Resolved, fix: str) -> str:
     """The one line for a device nothing maps: which device, why, and ``fix`` (what to do
     where the user is, e.g. 'add mapping = "FILE.toml" to its [[device]] or run with --mapping')."""
     if resolved.profile is None:
-        why = "no device profile in devices/ knows it"
+        why = resolved.unknown
     else:
         why = f"profile {resolved.profile.name} has no default mapping"
     return f"no mapping for {resolved.describe()} ({why}): {fix}; it will not move the face"

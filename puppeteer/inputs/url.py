@@ -174,3 +174,4 @@ class Scheme:
     form: str
     options: dict[str, Option] = field(default_factory=dict)
     identify: Callable[[str, dict[str, Any]], str | None] = _nobody
+    unknown: str = "no device profile in devices/ knows it"   # why identify can say None

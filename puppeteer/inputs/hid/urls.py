@@ -79,6 +79,8 @@ def identify_sim_gamepad(rest: str, options: dict[str, Any]) -> str | None:
     return profile_of_ids(*ids) if ids else None
 
 
-SCHEMES = {"hid": Scheme(open_hid, HID_FORM, SELECTOR_OPTIONS, identify_hid),
+UNKNOWN_PAD = ("no HID profile in devices/ lists its VID:PID, or the URL names none "
+               "(write hid:VID:PID; `puppeteer devices` lists the pads)")
+SCHEMES = {"hid": Scheme(open_hid, HID_FORM, SELECTOR_OPTIONS, identify_hid, UNKNOWN_PAD),
            "hidreplay": Scheme(open_replay, REPLAY_FORM, REPLAY_OPTIONS, identify_replay)}
 SIMULATORS = {"gamepad": Scheme(open_sim_gamepad, GAMEPAD_FORM, GAMEPAD_OPTIONS, identify_sim_gamepad)}
