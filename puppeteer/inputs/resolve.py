@@ -32,12 +32,13 @@ class Resolved:
     profile: Profile | None
     mapping: Path | None
     unknown: str = "no device profile in devices/ knows it"   # the scheme's reason for no profile
+    base: str = ""                # the URL without its options
 
     @property
     def label(self) -> str:
         """What the overlay calls the device: the URL without its options, except where the
         options say something the performer must see (OSC's host)."""
-        return self.url if self.scheme == "osc" else self.url.split("?", 1)[0]
+        return self.url if self.scheme == "osc" else (self.base or self.url)
 
     def describe(self) -> str:
         """``'hid:054c:09cc' (Sony DualShock 4)``, or the URL alone for an unknown device."""
@@ -49,7 +50,7 @@ def resolve(url: str) -> Resolved:
     parsed = parse(url)
     name = parsed.scheme.identify(parsed.rest, parsed.options)
     profile = profiles.find(name) if name else None
-    return Resolved(url, parsed.name, profile, default_mapping(profile), parsed.scheme.unknown)
+    return Resolved(url, parsed.name, profile, default_mapping(profile), parsed.scheme.unknown, parsed.split.base)
 
 
 def default_mapping(profile: Profile | None) -> Path | None:

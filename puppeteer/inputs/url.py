@@ -74,8 +74,8 @@ class SplitUrl:
 
     @property
     def base(self) -> str:
-        """The URL without its options (``hid:054c:09cc``)."""
-        return f"{self.scheme}:{self.rest}"
+        """The URL as written, without its options (``hid:054c:09cc``)."""
+        return self.url.partition("?")[0]
 
 
 def split_url(url: str, forms: str = "") -> SplitUrl:
