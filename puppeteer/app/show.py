@@ -1,11 +1,14 @@
 """The show file: which devices a performance uses, their mappings, presets, keys and the window.
 
-A show is a TOML file (format in ``docs/live.md``); ``load_show`` validates all of it before
-anything is used and fails with one line, ``file:line:col: key: what is wrong`` (read and
-placed by ``puppeteer.configfile``), with the valid choices for names. The live app hot-reloads
-it: a show that fails to load leaves the running one in place (see ``live.py``). Relative paths are relative to the show file; a mapping name that is
-not a file there is looked up in ``configs/mappings/`` (so ``mapping = "nanokontrol2.toml"``
-means the shipped default).
+A show is a TOML file (format in ``docs/live.md``), read against the one show schema by the one
+reader (``puppeteer.configfile.show``, which ``record`` uses too); ``load_show`` then checks what
+only the live app can judge (preset targets, key bindings, files that must exist) and fails with
+one line, ``file:line:col: key: what is wrong``, with the valid choices for names. The live app
+hot-reloads it: a show that fails to load leaves the running one in place (see ``live.py``).
+Relative paths are relative to the show file; a mapping name that is not a file there is looked
+up in ``configs/mappings/`` (so ``mapping = "nanokontrol2.toml"`` means the shipped default). A
+device without ``mapping`` gets the default mapping of the profile its URL resolves to
+(``puppeteer.inputs.resolve``); one that nothing maps carries its one line (``unmapped``).
 """
 
 from __future__ import annotations
