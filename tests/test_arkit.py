@@ -125,8 +125,8 @@ def test_bad_files_say_what_is_wrong(space):
         parse(_doc(_full({}).replace("[shape.tongueOut]", "[shape.tongueOutt]")), space)
     with pytest.raises(configfile.ConfigError, match="unknown face control 'zygomatic'"):
         parse(_doc(_full({"jawOpen": 'facs = "AU26"\ndoc = "d"\nfrom = { zygomatic = 1.0 }'})), space)
-    with pytest.raises(configfile.ConfigError, match="no negative half"):
-        parse(_doc(_full({"jawOpen": 'facs = "AU26"\ndoc = "d"\nfrom = { "-jaw_open" = 1.0 }'})), space)
+    with pytest.raises(configfile.ConfigError, match=r"in \(0, 1\] \(its range starts at 0\)"):
+        parse(_doc(_full({"jawOpen": 'facs = "AU26"\ndoc = "d"\nfrom = { jaw_open = -1.0 }'})), space)
     with pytest.raises(configfile.ConfigError, match="gain"):
         parse(_doc(_full({"jawOpen": 'facs = "AU26"\ndoc = "d"\nfrom = { jaw_open = 2.0 }'})), space)
 

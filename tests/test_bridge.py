@@ -103,11 +103,12 @@ def test_output_urls_default_to_loopback(url, host, port):
 
 @pytest.mark.parametrize("url, words", [
     ("vmx:1", "unknown output kind 'vmx'; valid: vmc:"),
-    ("vmc:1?colour=2", "unknown option 'colour'; valid: presets, rate"),
+    ("vmc:1?colour=2", "unknown option 'colour' in 'vmc:1?colour=2'; valid: presets, rate"),
     ("vmc:1?rate=2&rate=3", "option 'rate' given twice"),
     ("vmc:host:port", "port 'port' is not a number in 1..65535"),
     ("vmc:70000", "not a number in 1..65535"),
-    ("vmc:?rate=0", "rate '0' must be a number"),
+    ("vmc:?rate=0", "bad value '0' for option 'rate'"),
+    ("vmc:?presets=maybe", "expected 1 or 0"),
     ("osc-out:?presets=1", "unknown option 'presets'"),
     ("vmc:::1", "IPv6 host in brackets"),
 ])

@@ -7,7 +7,8 @@ is 127.0.0.1:9001, one above the OSC input's default 9000 so a show that listens
 never hears itself. A single number is the port (``vmc:39540``); an IPv6 host is bracketed
 (``vmc:[::1]:39539``).
 
-Options, each at most once (an unknown or repeated one is refused with the valid names):
+Options, each at most once (an unknown or repeated one is refused with the valid names, by the
+one URL option parser every input scheme uses):
 ``rate=N`` sends at most N bundles a second (default: one per frame, the most there is);
 ``presets=1`` (vmc only) adds the VRM 0.x preset expressions (Blink, A, I, U, E, O, Joy,
 Angry, Sorrow, Fun) computed from the same ARKit weights.
@@ -15,15 +16,17 @@ Angry, Sorrow, Fun) computed from the same ARKit weights.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from urllib.parse import parse_qsl
 
-from puppeteer.errors import UserError, unknown_name
+from puppeteer.errors import UserError
+from puppeteer.inputs.url import Option, read_options
 
 DEFAULT_HOST = "127.0.0.1"
+_RATE = Option("number", None, above=0.0, high=1000.0)      # bundles a second
 SCHEMES = {
-    "vmc": (39539, ("rate", "presets"), "vmc:[HOST][:PORT][?rate=N&presets=1]"),
-    "osc-out": (9001, ("rate",), "osc-out:[HOST][:PORT][?rate=N]"),
+    "vmc": (39539, {"rate": _RATE, "presets": Option("flag", False)}, "vmc:[HOST][:PORT][?rate=N&presets=1]"),
+    "osc-out": (9001, {"rate": _RATE}, "osc-out:[HOST][:PORT][?rate=N]"),
 }
 
 
@@ -33,45 +36,32 @@ class OutputSpec:
     host: str
     port: int
     rate: float | None = None               # bundles per second at most; None: every frame
-    options: dict[str, str] = field(default_factory=dict, compare=False)
+    presets: bool = False                   # vmc: the VRM presets too
 
     @property
     def url(self) -> str:
         host = f"[{self.host}]" if ":" in self.host else self.host
         return f"{self.scheme}:{host}:{self.port}"
 
-    def flag(self, name: str) -> bool:
-        return self.options.get(name, "0").lower() in ("1", "true", "yes", "on")
-
 
 def parse_output(url: str) -> OutputSpec:
-    """The spec of an output URL; UserError naming the URL and the forms it may take."""
+    """The spec of an output URL; UserError naming the URL and the forms it may take.
+
+    Options go through the one URL option parser (``puppeteer.inputs.url.read_options``): an
+    unknown or repeated key, or a bad value, is refused the way an input URL's is."""
     scheme, colon, rest = url.partition(":")
     if not colon or scheme not in SCHEMES:
         raise UserError(f"bad output {url!r}: unknown output kind {scheme!r}; valid: "
                         + ", ".join(form for _, _, form in SCHEMES.values()))
-    default_port, allowed, form = SCHEMES[scheme]
+    default_port, options, form = SCHEMES[scheme]
     address, _, query = rest.partition("?")
-    options: dict[str, str] = {}
-    for key, value in parse_qsl(query, keep_blank_values=True):
-        if key not in allowed:
-            raise UserError(f"bad output {url!r}: {unknown_name('option', key, allowed)}")
-        if key in options:
-            raise UserError(f"bad output {url!r}: option {key!r} given twice")
-        options[key] = value
+    try:
+        pairs = parse_qsl(query, keep_blank_values=True, strict_parsing=bool(query))
+    except ValueError:
+        raise UserError(f"bad options {query!r} in output {url!r}; expected key=value&key=value") from None
+    values = read_options(pairs, options, url, form)
     host, port = _address(address, default_port, url, form)
-    rate = None
-    if "rate" in options:
-        try:
-            rate = float(options["rate"])
-        except ValueError:
-            rate = -1.0
-        if not 0 < rate <= 1000:
-            raise UserError(f"bad output {url!r}: rate {options['rate']!r} must be a number of "
-                            f"bundles per second in (0, 1000]")
-    if "presets" in options and options["presets"].lower() not in ("0", "1", "true", "false", "yes", "no", "on", "off"):
-        raise UserError(f"bad output {url!r}: presets={options['presets']!r}; valid: 0, 1")
-    return OutputSpec(scheme, host, port, rate, options)
+    return OutputSpec(scheme, host, port, values["rate"], bool(values.get("presets", False)))
 
 
 def _address(text: str, default_port: int, url: str, form: str) -> tuple[str, int]:

@@ -57,7 +57,7 @@ class VmcOutput:
         self.spec = spec
         self.table = table
         self.head_range = head_range
-        self.presets = spec.flag("presets") and bool(table.presets)
+        self.presets = spec.presets and bool(table.presets)
         self.sender = sender or UdpSender(spec.host, spec.port, f"output {spec.url}", say)
         self.pacing = Pacing(spec.rate)
         names = list(table.names) + (list(table.presets) if self.presets else [])

@@ -5,7 +5,8 @@ Unity all read a face as ARKit's 52 weights in 0..1 ("perfect sync"). Each ``[sh
 the table says which face controls show that shape, ``weight = clip(sum gain * level, 0, 1)``,
 so the table is one matrix ``M`` (52 shapes x F *features*) applied to the control levels after
 the expression layer. A feature is a control's level, or for a signed control (gaze) one of its
-halves, ``max(level, 0)`` and ``max(-level, 0)`` ("-gaze_x" in the file).
+halves, ``max(level, 0)`` and ``max(-level, 0)`` (a negative gain in the file: ``gaze_x = -1.0``
+reads the negative half).
 
 Import (a Live Link Face CSV) runs the table backwards: the features the ``[import] leave``
 list does not name are solved from the 52 weights by least squares (the pseudo-inverse of
@@ -233,16 +234,19 @@ def parse(doc: configfile.Document, space: ControlSpace) -> ArkitTable:
         if not isinstance(sources, dict):
             raise entry.error("from", "from must be a table { control = gain, ... } (empty: always 0)")
         row: dict[int, float] = {}
-        for key, gain in sources.items():
-            negative = key.startswith("-")
-            control = key[1:] if negative else key
+        for control, gain in sources.items():
             where = entry.table("from")
             if control not in space.index:
-                raise where.error(key, str(unknown_name("face control", control, space.names)))
-            if negative and space.controls[space.index[control]].low >= 0:
-                raise where.error(key, f"{control} has no negative half (its range starts at 0)")
-            configfile.check_number(gain, 0.0, 1.0, 0.0, lambda m, key=key, gain=gain, where=where: where.error(
-                key, f"gain {gain!r} for {key} must be a number in (0, 1]"))
+                raise where.error(control, str(unknown_name("face control", control, space.names)))
+            signed = space.controls[space.index[control]].low < 0
+            configfile.check_number(gain, -1.0 if signed else 0.0, 1.0, None,
+                                    lambda m, control=control, gain=gain, where=where, signed=signed: where.error(
+                control, f"gain {gain!r} for {control} must be a number in "
+                         + ("[-1, 1] (negative: its negative half)" if signed else "(0, 1] (its range starts at 0)")))
+            if gain == 0:
+                raise where.error(control, f"gain 0 for {control}: leave the control out instead")
+            negative = gain < 0
+            gain = abs(gain)
             feature = Feature(space.index[control], -1.0 if negative else 1.0)
             if feature not in index:
                 index[feature] = len(features)
