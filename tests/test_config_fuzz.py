@@ -43,6 +43,12 @@ def _action_units(path: Path):
     return action_units.load(path, default_space())
 
 
+def _arkit(path: Path):
+    from puppeteer.face import arkit
+    from puppeteer.face.controls import default_space
+    return arkit.load(path, default_space())
+
+
 def _learn(path: Path):
     from puppeteer.face.controls import FaceState
     from puppeteer.inputs.events import ControlEvent
@@ -99,6 +105,7 @@ LOADERS = {
                        _config("face", "controls.toml"), "kind"),
     "expressions": Loader("puppeteer.face.emotions", _emotions, _config("expressions.toml"), "emfacs"),
     "action_units": Loader("puppeteer.face.action_units", _action_units, _config("action_units.toml"), "name"),
+    "arkit": Loader("puppeteer.face.arkit", _arkit, _config("arkit.toml"), "facs"),
     "mapping": Loader("puppeteer.mapping.loader", _call("puppeteer.mapping.loader", "load_mapping"),
                       _config("mappings", "nanokontrol2.toml"), "control"),
     "learn": Loader("puppeteer.mapping.learn", _learn, _config("mappings", "nanokontrol2.toml"), "control",
