@@ -5,7 +5,7 @@ commands a user runs (``puppeteer rig`` then ``puppeteer render --face``); docs/
 its triangles coloured by region (the majority region of their corners), lip vertices white,
 brow vertices black.
 
-    PYTHONPATH=. python3 scripts/render_any_mesh_docs.py [--data ../shared/data/meshes]
+    PYTHONPATH=. python3 scripts/render_any_mesh_docs.py [--data examples/faces]
 """
 
 from __future__ import annotations
@@ -57,10 +57,8 @@ def regions(rigdir: Path) -> Image.Image:
 
 def run() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--data", type=Path, default=Path(__file__).resolve().parents[1].parent / "shared" / "data" / "meshes")
+    parser.add_argument("--data", type=Path, default=Path(__file__).resolve().parents[1] / "examples" / "faces")
     args = parser.parse_args()
-    if not args.data.is_dir():
-        args.data = Path(__file__).resolve().parents[1].parent.parent / "shared" / "data" / "meshes"
     with tempfile.TemporaryDirectory() as work:
         rigdir = Path(work) / "mp"
         main(["rig", str(args.data / "mediapipe_canonical_face.obj"), "--landmarks",

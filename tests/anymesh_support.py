@@ -1,5 +1,5 @@
-"""Shared data for the any-mesh tests: the MediaPipe canonical face (read from ../shared/data, never
-copied into the repository) rigged once per session, and helpers on its landmarks."""
+"""Shared data for the any-mesh tests: the MediaPipe canonical face (examples/faces, Apache-2.0, see
+its NOTICE.md) rigged once per session, and helpers on its landmarks."""
 
 from __future__ import annotations
 
@@ -9,9 +9,7 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-DATA = ROOT.parent / "shared" / "data" / "meshes"                   # ../shared, as in CI
-if not DATA.is_dir():                                               # a worktree one level further down
-    DATA = ROOT.parent.parent / "shared" / "data" / "meshes"
+DATA = ROOT / "examples" / "faces"
 MP_OBJ = DATA / "mediapipe_canonical_face.obj"
 MP_LANDMARKS = DATA / "mediapipe_canonical_face.landmarks.toml"
 

@@ -1,5 +1,6 @@
 """Shared fixtures. The head is built once per session (and cached on disk between runs).
-The input and mapping tests get the simulated MIDI backend, the control space and a face state."""
+The input and mapping tests get the simulated MIDI backend, the control space and a face state;
+the take tests an OpenFace 2 clip written by the tests (tests/openface_support.py)."""
 
 import pytest
 
@@ -30,3 +31,10 @@ def space():
 @pytest.fixture
 def state(space):
     return FaceState(space)
+
+
+@pytest.fixture(scope="session")
+def openface_csv(tmp_path_factory):
+    """An OpenFace 2 FeatureExtraction CSV with smiles and blinks at known times (openface_support)."""
+    from tests.openface_support import write_openface
+    return write_openface(tmp_path_factory.mktemp("openface") / "clip.csv")

@@ -15,9 +15,6 @@ from puppeteer.face.controls import FaceState
 from puppeteer.inputs.events import ControlEvent
 
 ROOT = Path(__file__).resolve().parents[1]
-OPENFACE = ROOT.parent / "shared" / "data" / "openface" / "2people_60fps_p0.csv"   # ../shared, as in CI
-if not OPENFACE.exists():  # a worktree one level further down (wt/NAME)
-    OPENFACE = ROOT.parent.parent / "shared" / "data" / "openface" / "2people_60fps_p0.csv"
 
 
 class FakeDisk:

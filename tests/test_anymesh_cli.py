@@ -9,7 +9,6 @@ import pytest
 
 from anymesh_support import MP_LANDMARKS, MP_OBJ
 from puppeteer.cli.main import main
-from takes_support import OPENFACE
 
 
 def _pixels(path) -> bytes:
@@ -46,11 +45,11 @@ def test_live_offscreen_performs_the_imported_face(rigdir, tmp_path, capsys):
     assert _pixels(shots["imported"]) != _pixels(shots["default"])
 
 
-def test_play_an_openface_take_on_the_imported_face(rigdir, tmp_path, capsys):
+def test_play_an_openface_take_on_the_imported_face(rigdir, tmp_path, capsys, openface_csv):
     shots = {}
     for name, face in (("imported", ["--face", str(rigdir)]), ("default", [])):
         shots[name] = tmp_path / f"{name}.png"
-        assert main(["play", str(OPENFACE), *face, "--offscreen", "--frames", "2", "--size", "96x96",
+        assert main(["play", str(openface_csv), *face, "--offscreen", "--frames", "2", "--size", "96x96",
                      "--screenshot", str(shots[name])]) == 0
     assert _pixels(shots["imported"]) != _pixels(shots["default"])
 

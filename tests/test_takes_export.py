@@ -13,14 +13,14 @@ from puppeteer.takes.csvfile import write_csv
 from puppeteer.takes.export import export_take
 from puppeteer.takes.openface import load_openface
 from puppeteer.takes.render import TakeRenderer, frame_count
-from tests.takes_support import OPENFACE, run_cli
+from tests.takes_support import run_cli
 
 SIZE = (160, 120)
 
 
 @pytest.fixture(scope="module")
-def clip():
-    return load_openface(OPENFACE)
+def clip(openface_csv):
+    return load_openface(openface_csv)
 
 
 def hashes(take, start, end, fps=30, aa=None, **options):
@@ -83,13 +83,13 @@ def test_video_export_has_every_frame_at_the_size(tmp_path, clip):
     assert np.abs(first - frames[0].astype(int)).mean() < 4   # the video is the PNG, lossy
 
 
-def test_export_command_writes_video_frames_and_csv_from_an_openface_file(tmp_path):
-    done = run_cli("export", str(OPENFACE), "--video", str(tmp_path / "o.mp4"), "--frames", str(tmp_path / "f"),
+def test_export_command_writes_video_frames_and_csv_from_an_openface_file(tmp_path, openface_csv):
+    done = run_cli("export", str(openface_csv), "--video", str(tmp_path / "o.mp4"), "--frames", str(tmp_path / "f"),
                    "--csv", str(tmp_path / "o.csv"), "--size", "160x120", "--start", "1", "--end", "1.5")
     assert done.returncode == 0, done.stderr
     assert "x real time" in done.stdout and "100%" in done.stderr   # progress bar to the end
     assert (tmp_path / "o.mp4").stat().st_size > 1000 and len(list((tmp_path / "f").glob("*.png"))) == 16
-    again = run_cli("export", str(OPENFACE), "--frames", str(tmp_path / "g"), "--size", "160x120",
+    again = run_cli("export", str(openface_csv), "--frames", str(tmp_path / "g"), "--size", "160x120",
                     "--start", "1", "--end", "1.5", "--quiet")
     assert again.returncode == 0
     digest = lambda d: [hashlib.sha256(p.read_bytes()).hexdigest() for p in sorted(d.glob("*.png"))]  # noqa: E731
@@ -106,8 +106,8 @@ def test_export_command_writes_video_frames_and_csv_from_an_openface_file(tmp_pa
     (["--video", "x.mp4", "--samples", "4", "--aa", "fxaa"], "not both"),
     ([], "nothing to export"),
 ])
-def test_export_mistakes_are_one_line(tmp_path, extra, words):
-    done = run_cli("export", str(OPENFACE), *[e if not e.startswith("x.") else str(tmp_path / e) for e in extra])
+def test_export_mistakes_are_one_line(tmp_path, openface_csv, extra, words):
+    done = run_cli("export", str(openface_csv), *[e if not e.startswith("x.") else str(tmp_path / e) for e in extra])
     assert done.returncode == 2 and words in done.stderr and done.stderr.count("\n") == 1, done.stderr
 
 

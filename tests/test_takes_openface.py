@@ -1,4 +1,8 @@
-"""OpenFace 2 CSV import: the shared 30 s clip's smiles and blinks land in the face state on time."""
+"""OpenFace 2 CSV import: smiles and blinks at known times land in the face state on time.
+
+The clip is one the tests write in OpenFace 2's real column layout (tests/openface_support.py);
+the tests about the real 30 s recording read it from ../shared and skip without it.
+"""
 
 from __future__ import annotations
 
@@ -12,23 +16,24 @@ from puppeteer.errors import UserError
 from puppeteer.face.controls import FaceState
 from puppeteer.takes.openface import load_openface
 from puppeteer.takes.player import TakePlayer
-from tests.takes_support import OPENFACE
+from tests.openface_support import BLINKS, FPS, SECONDS, SMILES, real_recording, write_openface
 
 
-def csv_columns(path=OPENFACE):
+def csv_columns(path):
     with open(path, newline="") as fh:
         rows = list(csv.DictReader(fh))
+    rows = [r for r in rows if r.get(" face_id", "0").strip() == "0"]
     return {k.strip(): np.array([float(r[k]) for r in rows]) for k in rows[0]}
 
 
 @pytest.fixture(scope="module")
-def clip():
-    return csv_columns()
+def clip(openface_csv):
+    return csv_columns(openface_csv)
 
 
 @pytest.fixture(scope="module")
-def take():
-    return load_openface(OPENFACE)
+def take(openface_csv):
+    return load_openface(openface_csv)
 
 
 def face_trace(take, target, times):
@@ -42,39 +47,52 @@ def face_trace(take, target, times):
 
 
 def test_every_frame_of_the_clip_is_imported(take, clip):
-    assert take.n_frames == len(clip["timestamp"])
+    assert take.n_frames == len(clip["timestamp"]) == int(SECONDS * FPS) + 1
     assert np.allclose(take.times, clip["timestamp"] - clip["timestamp"][0])
     assert take.header["source"]["kind"] == "openface"
-    assert abs(take.fps - (len(clip["timestamp"]) - 1) / clip["timestamp"][-1]) < 1e-3
+    assert abs(take.fps - FPS) < 0.05
 
 
-@pytest.mark.parametrize("au", ["AU45", "AU12"])
-def test_peaks_appear_in_the_face_state_at_the_same_times(take, clip, au):
-    """Peaks found in the CSV are peaks of the face state, at the same time, at the same height."""
+def peaks_in_the_face(take, clip, au, known=None):
+    """Peaks of the CSV column are peaks of the face state, at the same times (and at ``known``)
+    and at the same heights."""
     raw = clip[f"{au}_r"]
     ts = clip["timestamp"] - clip["timestamp"][0]
-    grid = np.arange(0.0, ts[-1], 1.0 / 120.0)          # sample the face twice as densely as the clip
+    grid = np.arange(0.0, ts[-1], 1.0 / (2 * take.fps))     # sample the face twice as densely as the clip
     face = face_trace(take, f"au:{au}", grid)
     scale = take.header["source"]["au_scale"]
-    if au == "AU12":   # the clip's one smile is at its very start: compare where the maxima are
-        assert abs(grid[np.argmax(face)] - ts[np.argmax(raw)]) <= 1.0 / 58
-        assert face.max() == pytest.approx(raw.max() / scale)
-        return
-    peaks, _ = find_peaks(raw, prominence=0.2)
-    assert len(peaks) >= 4                              # the clip blinks several times
-    face_peaks, _ = find_peaks(face, prominence=0.2 / scale)
-    assert len(face_peaks) == len(peaks)
+    peaks, _ = find_peaks(raw, prominence=0.2 * scale)
+    face_peaks, _ = find_peaks(face, prominence=0.2)
+    assert len(peaks) >= 1 and len(face_peaks) == len(peaks)
     for csv_peak, face_peak in zip(peaks, face_peaks):
-        assert abs(grid[face_peak] - ts[csv_peak]) <= 1.0 / 58   # within one frame of the clip
-    at_frames = face_trace(take, f"au:{au}", ts[peaks])            # and at the clip's own times,
-    assert np.allclose(at_frames, raw[peaks] / scale)               # exactly the clip's values
+        assert abs(grid[face_peak] - ts[csv_peak]) <= 1.01 / take.fps   # within one frame of the clip
+    if known is not None:
+        assert np.allclose(ts[peaks], known, atol=0.5 / take.fps)
+    at_frames = face_trace(take, f"au:{au}", ts[peaks])                 # and at the clip's own times,
+    assert np.allclose(at_frames, raw[peaks] / scale)                   # exactly the clip's values
+    return ts[peaks]
 
 
-def test_the_clip_is_on_the_0_to_1_scale_already_and_auto_sees_it(take, clip):
-    assert take.header["source"]["au_scale"] == 1.0
-    assert "already divided by 5" in take.header["source"]["au_scale_reason"]
-    forced = load_openface(OPENFACE, au_scale="5")
-    assert np.allclose(forced.column("au:AU45"), clip["AU45_r"] / 5)
+@pytest.mark.parametrize("au, known", [("AU45", BLINKS), ("AU12", SMILES)])
+def test_blinks_and_smiles_appear_in_the_face_state_at_their_times(take, clip, au, known):
+    peaks_in_the_face(take, clip, au, known)
+
+
+def test_raw_output_is_on_the_0_to_5_scale_and_auto_sees_it(take, clip):
+    assert take.header["source"]["au_scale"] == 5.0
+    assert "AUxx_c" in take.header["source"]["au_scale_reason"]
+    assert take.column("au:AU45").max() == pytest.approx(clip["AU45_r"].max() / 5)
+    forced = load_openface(take.path, au_scale="1")
+    assert forced.column("au:AU45").max() == 1.0                        # 3.5 on a 0..1 scale: clipped
+
+
+def test_a_cleaned_file_is_on_the_0_to_1_scale_already_and_auto_sees_it(tmp_path, take):
+    clean = load_openface(write_openface(tmp_path / "clean.csv", layout="clean"))
+    assert clean.header["source"]["au_scale"] == 1.0
+    assert "already divided by 5" in clean.header["source"]["au_scale_reason"]
+    assert np.allclose(clean.column("au:AU45"), take.column("au:AU45"))
+    forced = load_openface(tmp_path / "clean.csv", au_scale="5")
+    assert np.allclose(forced.column("au:AU45"), take.column("au:AU45") / 5)
 
 
 def test_gaze_and_head_pose_become_controls(take, clip):
@@ -88,43 +106,37 @@ def test_gaze_and_head_pose_become_controls(take, clip):
     assert np.corrcoef(take.column("gaze_y"), clip["gaze_angle_y"] - clip["pose_Rx"])[0, 1] < -0.99
 
 
-def full_output(tmp_path, failed: slice):
-    """The shared clip rewritten as raw OpenFace output: leading spaces, face_id, landmarks, AUxx_c,
-    0..5 intensities, and a stretch of lost frames (success 0, garbage values)."""
-    with open(OPENFACE, newline="") as fh:
-        rows = list(csv.reader(fh))
-    head, body = rows[0], rows[1:]
-    au = [i for i, n in enumerate(head) if n.endswith("_r")]
-    names = head[:1] + ["face_id"] + head[1:] + ["x_0", "y_0"] + [head[i][:-2] + "_c" for i in au]
-    out = []
-    for n, row in enumerate(body):
-        row = list(row)
-        for i in au:
-            row[i] = f"{float(row[i]) * 5:.2f}"
-        lost = failed.start <= n < failed.stop
-        if lost:
-            row[head.index("success")] = "0"
-            for i in au:
-                row[i] = "-1"
-        out.append(row[:1] + ["0"] + row[1:] + ["512.3", "300.1"] + [("1" if float(row[i]) > 0.5 else "0") for i in au])
-        other = [("0" if i in au else v) for i, v in enumerate(row)]
-        out.append(other[:1] + ["1"] + other[1:] + ["0", "0"] + ["0"] * len(au))   # a second, still face
-    path = tmp_path / "full.csv"
-    path.write_text("\n".join(", ".join(r) for r in [names] + out) + "\n")
-    return path
-
-
-def test_full_openface_output_is_read_and_lost_frames_are_held(tmp_path, clip):
-    path = full_output(tmp_path, slice(400, 430))
-    take = load_openface(path)
-    assert take.header["source"]["au_scale"] == 5.0 and take.n_frames == len(clip["timestamp"])
-    au45 = take.column("au:AU45")
-    assert np.allclose(au45[:400], np.round(clip["AU45_r"][:400] * 5, 2) / 5)
-    assert np.all(au45[400:430] == au45[399])           # held over from the last tracked frame
-    assert au45[430] == pytest.approx(round(clip["AU45_r"][430] * 5, 2) / 5)
-    assert any("held over" in p for p in take.problems)
+def test_lost_frames_are_held_and_only_the_chosen_face_is_read(tmp_path, take):
+    path = write_openface(tmp_path / "full.csv", lost=(100, 130), second_face=True)
+    lossy = load_openface(path)
+    assert lossy.header["source"]["au_scale"] == 5.0 and lossy.n_frames == take.n_frames
+    au45, clean = lossy.column("au:AU45"), take.column("au:AU45")
+    assert np.array_equal(au45[:100], clean[:100])
+    assert np.all(au45[100:130] == au45[99])            # held over from the last tracked frame
+    assert au45[130] == clean[130]
+    assert any("held over" in p for p in lossy.problems)
     other = load_openface(path, face=1)
     assert other.column("au:AU45").max() == 0.0
+    with pytest.raises(UserError, match="no face_id 2; valid: 0, 1"):
+        load_openface(path, face=2)
+
+
+def test_the_real_recording_is_imported_frame_for_frame_on_its_own_scale():
+    """The real 30 s recording (../shared): every frame, its blinks and its one smile on time, and
+    auto sees that the cleaned file is divided by 5 already."""
+    path = real_recording()
+    clip, take = csv_columns(path), load_openface(path)
+    assert take.n_frames == len(clip["timestamp"])
+    assert np.allclose(take.times, clip["timestamp"] - clip["timestamp"][0])
+    assert abs(take.fps - (len(clip["timestamp"]) - 1) / clip["timestamp"][-1]) < 1e-3
+    assert take.header["source"]["au_scale"] == 1.0
+    assert "already divided by 5" in take.header["source"]["au_scale_reason"]
+    assert len(peaks_in_the_face(take, clip, "AU45")) >= 4          # the recording blinks several times
+    raw, ts = clip["AU12_r"], clip["timestamp"] - clip["timestamp"][0]
+    grid = np.arange(0.0, ts[-1], 1.0 / 120.0)      # its one smile is at its very start: where the maxima are
+    face = face_trace(take, "au:AU12", grid)
+    assert abs(grid[np.argmax(face)] - ts[np.argmax(raw)]) <= 1.0 / 58
+    assert face.max() == pytest.approx(raw.max())
 
 
 @pytest.mark.parametrize("text, words", [
@@ -140,8 +152,8 @@ def test_unusable_files_are_one_line_errors(tmp_path, text, words):
     assert "\n" not in str(err.value)
 
 
-def test_bad_options_are_one_line_errors():
+def test_bad_options_are_one_line_errors(openface_csv):
     with pytest.raises(UserError, match="valid: auto, 1, 5"):
-        load_openface(OPENFACE, au_scale="3")
+        load_openface(openface_csv, au_scale="3")
     with pytest.raises(UserError, match="valid: centre, camera"):
-        load_openface(OPENFACE, head="up")
+        load_openface(openface_csv, head="up")

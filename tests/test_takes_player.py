@@ -20,7 +20,8 @@ from puppeteer.takes.recorder import TakeRecorder
 from puppeteer.takes.take import Take
 from puppeteer.takes.transport import Transport, command, stepped
 from tests.headless import xvfb_display  # noqa: F401
-from tests.takes_support import OPENFACE, ROOT, run_cli
+from tests.openface_support import SECONDS
+from tests.takes_support import ROOT, run_cli
 
 
 def ramp_take(seconds=4.0, fps=10):
@@ -163,9 +164,9 @@ def test_the_record_action_of_a_mapping_starts_and_stops_takes(tmp_path):
     assert take.complete and take.n_frames == 4
 
 
-def test_play_offscreen_writes_the_frame_at_the_position(tmp_path):
+def test_play_offscreen_writes_the_frame_at_the_position(tmp_path, openface_csv):
     out = tmp_path / "last.png"
-    done = run_cli("play", str(OPENFACE), "--offscreen", "--frames", "3", "--size", "160x120", "--start", "7.3",
+    done = run_cli("play", str(openface_csv), "--offscreen", "--frames", "3", "--size", "160x120", "--start", "7.3",
                    "--screenshot", str(out))
     assert done.returncode == 0, done.stderr
     from PIL import Image
@@ -173,15 +174,15 @@ def test_play_offscreen_writes_the_frame_at_the_position(tmp_path):
     assert "played 3 frames" in done.stdout
 
 
-def test_play_without_a_display_says_so_in_one_line():
+def test_play_without_a_display_says_so_in_one_line(openface_csv):
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
-    done = subprocess.run([sys.executable, "-m", "puppeteer", "play", str(OPENFACE)], cwd=ROOT, capture_output=True,
+    done = subprocess.run([sys.executable, "-m", "puppeteer", "play", str(openface_csv)], cwd=ROOT, capture_output=True,
                           text=True, env=dict(env, PYTHONPATH=str(ROOT)), timeout=60)
     assert done.returncode == 2 and "--offscreen" in done.stderr and done.stderr.count("\n") == 1
 
 
-def test_play_opens_a_window_with_the_transport(xvfb_display):  # noqa: F811 (the fixture)
-    done = run_cli("play", str(OPENFACE), "--size", "320x180", "--frames", "20", "--start", "30.9")
+def test_play_opens_a_window_with_the_transport(xvfb_display, openface_csv):  # noqa: F811 (the fixture)
+    done = run_cli("play", str(openface_csv), "--size", "320x180", "--frames", "20", "--start", str(SECONDS + 0.9))
     assert done.returncode == 0, done.stderr
     assert "played 20 frames" in done.stdout and "space play/pause the take" in done.stdout
 
