@@ -233,7 +233,7 @@ def table1_rows(rig: FaceRig, repeat: int) -> dict:
         mesh.subregions.get("lower_lip", np.zeros(mesh.n_vertices, bool))
     away = np.ones(mesh.n_vertices, bool)
     if lips.any():
-        from scipy.spatial import cKDTree
+        from scipy.spatial import cKDTree  # noqa: PLC0415 - scipy.spatial only for the bench's projection
         away = cKDTree(mesh.vertices[lips]).query(mesh.vertices)[0] > 0.8
     agreement = max(float(np.abs(results["cut-off"][0] - reference_corners).max()),
                     float(np.abs(results["project"][0] - results["all-5"][0])[away].max()))

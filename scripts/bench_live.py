@@ -21,7 +21,6 @@ Starts its own Xvfb when DISPLAY is not set. A benchmark, not a test: it asserts
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 import os
 import select

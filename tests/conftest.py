@@ -1,6 +1,8 @@
 """Shared fixtures. The head is built once per session (and cached on disk between runs).
 The input and mapping tests get the simulated MIDI backend, the control space and a face state;
-the take tests an OpenFace 2 clip written by the tests (tests/openface_support.py)."""
+the GL tests one headless context, the egg test head (tests/headless.py), a renderer per module
+and a private X server; the take tests an OpenFace 2 clip written by the tests
+(tests/openface_support.py)."""
 
 import pytest
 
@@ -38,3 +40,74 @@ def openface_csv(tmp_path_factory):
     """An OpenFace 2 FeatureExtraction CSV with smiles and blinks at known times (openface_support)."""
     from tests.openface_support import write_openface
     return write_openface(tmp_path_factory.mktemp("openface") / "clip.csv")
+
+
+@pytest.fixture(scope="session")
+def gl_ctx():
+    """One headless EGL context for the whole session (creating one takes tens of ms)."""
+    from puppeteer.render.context import headless_context
+    ctx = headless_context()
+    yield ctx
+    ctx.release()
+
+
+@pytest.fixture(scope="session")
+def egg():
+    """The ellipsoid test head (tests/headless.py; the real head is ``head``)."""
+    from tests.headless import egg_head
+    return egg_head()
+
+
+@pytest.fixture(scope="module")
+def render_mesh(head):
+    """The mesh the module's ``renderer`` draws: the real head unless the module overrides this."""
+    return head
+
+
+@pytest.fixture(scope="module")
+def renderer(request, gl_ctx, render_mesh):
+    """An OffscreenRenderer of ``render_mesh`` at the module's ``SIZE``, shared by its tests."""
+    from puppeteer.render.offscreen import OffscreenRenderer
+    r = OffscreenRenderer(render_mesh, request.module.SIZE, ctx=gl_ctx)
+    yield r
+    r.release()
+
+
+@pytest.fixture(scope="session")
+def xvfb_display():
+    """A private Xvfb server on a free display, DISPLAY pointing at it for the session.
+
+    Xvfb picks the display itself (-displayfd) and writes its number once it accepts
+    connections, so the fixture waits on that pipe instead of sleeping. A missing Xvfb fails
+    the tests that use this (CI installs it), it is never a skip.
+    """
+    import os
+    import select
+    import subprocess
+
+    read_fd, write_fd = os.pipe()
+    server = subprocess.Popen(
+        ["Xvfb", "-displayfd", str(write_fd), "-screen", "0", "640x480x24", "-nolisten", "tcp"],
+        pass_fds=(write_fd,), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    os.close(write_fd)
+    text = b""
+    try:
+        while not text.endswith(b"\n"):
+            ready, _, _ = select.select([read_fd], [], [], 20.0)
+            chunk = os.read(read_fd, 32) if ready else b""
+            if not chunk:
+                raise RuntimeError(f"Xvfb did not report a display (exit status {server.poll()})")
+            text += chunk
+    finally:
+        os.close(read_fd)
+    old = os.environ.get("DISPLAY")
+    os.environ["DISPLAY"] = ":" + text.decode().strip()
+    try:
+        yield os.environ["DISPLAY"]
+    finally:
+        if old is None:
+            os.environ.pop("DISPLAY", None)
+        else:
+            os.environ["DISPLAY"] = old
+        server.terminate()
+        server.wait(timeout=10)

@@ -1,8 +1,9 @@
-"""Shared GL test fixtures: one headless EGL context per session and a test head mesh.
+"""GL test helpers: a test head mesh and the backdrop, mask and projection helpers of the render tests.
 
 ``egg_head`` is an ellipsoid "head" FaceMesh about 16 cm wide and 24 cm tall with two eye
 openings, a mouth opening, lip and brow tint and the eye-centre landmarks, so the renderer can be
-tested without the real head. Test modules import the fixtures they use from here.
+tested without the real head. The fixtures built on these (gl_ctx, egg, renderer, xvfb_display)
+are in conftest.py.
 """
 
 from __future__ import annotations
@@ -10,10 +11,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import pytest
-
 from puppeteer.face.mesh import FaceMesh
-from puppeteer.render.context import headless_context
 
 SEMI_AXES = (8.0, 12.0, 10.0)
 EYE_X, EYE_Y = 3.2, 2.5
@@ -74,29 +72,6 @@ def egg_head(rings: int = 64, segments: int = 96, eyeball_radius: float = 1.2) -
                     tint=tint, landmarks=landmarks)
 
 
-_GL_CTX = pytest.StashKey()
-
-
-@pytest.fixture(scope="session")
-def gl_ctx(request):
-    """One headless EGL context for the whole session (creating one takes tens of ms).
-
-    Each test module imports this fixture, which would give each module its own context; the
-    context is kept in the session's stash instead, so all modules share one.
-    """
-    stash = request.config.stash
-    if _GL_CTX not in stash:
-        stash[_GL_CTX] = headless_context()
-        request.config.add_cleanup(stash[_GL_CTX].release)
-    return stash[_GL_CTX]
-
-
-@pytest.fixture(scope="session")
-def egg() -> FaceMesh:
-    """The ellipsoid test head (the real head is conftest's ``head``)."""
-    return egg_head()
-
-
 def backdrop(ctx, size) -> np.ndarray:
     """(H, W, 3) uint8 image of the studio background alone, for telling the head apart."""
     from puppeteer.render.background import Background
@@ -120,43 +95,3 @@ def to_image_xy(camera, points, size) -> np.ndarray:
     """(N, 2) pixel column and row (row 0 at the top, as in images) of world points."""
     p = camera.project(np.asarray(points, float).reshape(-1, 3), size)
     return np.c_[p[:, 0], size[1] - p[:, 1]]
-
-
-@pytest.fixture(scope="session")
-def xvfb_display():
-    """A private Xvfb server on a free display, DISPLAY pointing at it for the session.
-
-    Xvfb picks the display itself (-displayfd) and writes its number once it accepts
-    connections, so the fixture waits on that pipe instead of sleeping. A missing Xvfb fails
-    the tests that use this (CI installs it), it is never a skip.
-    """
-    import os
-    import select
-    import subprocess
-
-    read_fd, write_fd = os.pipe()
-    server = subprocess.Popen(
-        ["Xvfb", "-displayfd", str(write_fd), "-screen", "0", "640x480x24", "-nolisten", "tcp"],
-        pass_fds=(write_fd,), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    os.close(write_fd)
-    text = b""
-    try:
-        while not text.endswith(b"\n"):
-            ready, _, _ = select.select([read_fd], [], [], 20.0)
-            chunk = os.read(read_fd, 32) if ready else b""
-            if not chunk:
-                raise RuntimeError(f"Xvfb did not report a display (exit status {server.poll()})")
-            text += chunk
-    finally:
-        os.close(read_fd)
-    old = os.environ.get("DISPLAY")
-    os.environ["DISPLAY"] = ":" + text.decode().strip()
-    try:
-        yield os.environ["DISPLAY"]
-    finally:
-        if old is None:
-            os.environ.pop("DISPLAY", None)
-        else:
-            os.environ["DISPLAY"] = old
-        server.terminate()
-        server.wait(timeout=10)

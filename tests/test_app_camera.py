@@ -4,7 +4,6 @@ import numpy as np
 
 from puppeteer.app.camera import LiveCamera
 from puppeteer.render.camera import Camera
-from tests.headless import egg  # noqa: F401
 
 
 def same(a: Camera, b: Camera) -> bool:

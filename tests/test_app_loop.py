@@ -14,7 +14,6 @@ from puppeteer.face.rig import default_rig
 from puppeteer.inputs.events import ControlEvent, EventQueue
 from puppeteer.mapping.engine import MappingEngine
 from puppeteer.mapping.loader import load_mapping
-from tests.headless import gl_ctx  # noqa: F401
 
 SIZE = (320, 240)
 

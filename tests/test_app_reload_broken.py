@@ -7,7 +7,6 @@ import pytest
 
 from puppeteer import configfile
 from puppeteer.inputs.events import ControlEvent
-from tests.headless import gl_ctx  # noqa: F401
 from tests.live_support import make_app, write_show
 
 GARBAGE = {
@@ -22,7 +21,7 @@ GARBAGE = {
 
 
 @pytest.fixture
-def app(gl_ctx, tmp_path, sim):  # noqa: F811
+def app(gl_ctx, tmp_path, sim):
     app = make_app(write_show(tmp_path, []), gl_ctx)
     assert app.devices.wait_connected(5.0) == []
     yield app

@@ -10,7 +10,6 @@ from puppeteer.errors import UserError
 from puppeteer.face.controls import FaceState
 from puppeteer.face.eyes import EyeModel
 from puppeteer.render.camera import Camera
-from tests.headless import egg  # noqa: F401
 
 
 def test_preset_eases_from_where_the_face_was(space):

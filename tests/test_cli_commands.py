@@ -62,7 +62,7 @@ def test_info_text_lists_regions_muscles_and_controls(rigs, capsys):
     rig = rigs(1)
     assert str(rig.mesh.n_vertices) in out and "level of detail 1" in out
     first, last = rig.mesh.region_ranges["left_upper_face"]
-    assert f"left_upper_face" in out and f"{first} .. {last}" in out
+    assert "left_upper_face" in out and f"{first} .. {last}" in out
     for name in default_space().names:
         assert name in out
 
@@ -76,13 +76,13 @@ def test_export_obj_is_the_posed_mesh_with_normals_and_groups(rigs, capsys, tmp_
     want = rig.solve({NAMES[0]: 0.8, NAMES[5]: 0.4}, "sequential")
     assert np.abs(want - rig.mesh.vertices).max() > 1e-3, "the levels must move the stand-in"
     lines = path.read_text().splitlines()
-    v = np.array([list(map(float, l.split()[1:])) for l in lines if l.startswith("v ")])
-    vn = np.array([list(map(float, l.split()[1:])) for l in lines if l.startswith("vn ")])
-    faces = [l for l in lines if l.startswith("f ")]
+    v = np.array([list(map(float, line.split()[1:])) for line in lines if line.startswith("v ")])
+    vn = np.array([list(map(float, line.split()[1:])) for line in lines if line.startswith("vn ")])
+    faces = [line for line in lines if line.startswith("f ")]
     np.testing.assert_allclose(v, want, atol=1e-6)
     np.testing.assert_allclose(vn, rig.normals(want), atol=1e-5)
     assert len(faces) == rig.mesh.n_triangles
-    groups = [l.split()[1] for l in lines if l.startswith("g ")]
+    groups = [line.split()[1] for line in lines if line.startswith("g ")]
     assert groups and set(groups) <= set(REGIONS.values()) and len(groups) == len(set(groups))
     tris = np.array([[int(p.split("//")[0]) - 1 for p in f.split()[1:]] for f in faces])
     assert sorted(map(tuple, tris.tolist())) == sorted(map(tuple, rig.mesh.triangles.tolist()))

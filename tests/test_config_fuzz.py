@@ -211,7 +211,7 @@ def test_the_registry_covers_every_module_that_reads_toml():
             readers.add(module)
     assert readers, "the scan found no loader at all"
     assert readers <= {loader.module for loader in LOADERS.values()}, (
-        f"modules read TOML without a LOADERS entry: {sorted(readers - {l.module for l in LOADERS.values()})}")
+        f"modules read TOML without a LOADERS entry: {sorted(readers - {loader.module for loader in LOADERS.values()})}")
 
 
 def test_only_configfile_parses_toml():

@@ -42,21 +42,21 @@ def test_the_rule_per_eye(rc, rq, lc, lq, blink):
 
 
 def test_examples_from_the_paper():
-    r, l = coupled(0.0, 0.3, 0.0, 0.0)          # squeezing alone closes the lid to twice the squeeze
-    assert (r.close, r.squeeze) == (pytest.approx(0.6), 0.3)
-    r, l = coupled(1.0, 0.0, 0.0, 0.0)          # a wink squeezes the winking eye by half
-    assert (r.close, r.squeeze) == (1.0, 0.5) and (l.close, l.squeeze) == (0.0, 0.0)
-    r, l = coupled(1.0, 0.0, 1.0, 0.0)          # both eyes closing: no squeeze
-    assert r.squeeze == l.squeeze == 0.0
-    r, l = coupled(0.0, 0.0, 0.0, 0.0, blink=1.0)  # a blink closes both, it is never a wink
-    assert (r.close, r.squeeze, l.close, l.squeeze) == (1.0, 0.0, 1.0, 0.0)
+    right, left = coupled(0.0, 0.3, 0.0, 0.0)          # squeezing alone closes the lid to twice the squeeze
+    assert (right.close, right.squeeze) == (pytest.approx(0.6), 0.3)
+    right, left = coupled(1.0, 0.0, 0.0, 0.0)          # a wink squeezes the winking eye by half
+    assert (right.close, right.squeeze) == (1.0, 0.5) and (left.close, left.squeeze) == (0.0, 0.0)
+    right, left = coupled(1.0, 0.0, 1.0, 0.0)          # both eyes closing: no squeeze
+    assert right.squeeze == left.squeeze == 0.0
+    right, left = coupled(0.0, 0.0, 0.0, 0.0, blink=1.0)  # a blink closes both, it is never a wink
+    assert (right.close, right.squeeze, left.close, left.squeeze) == (1.0, 0.0, 1.0, 0.0)
     r, _ = coupled(0.9, 0.8, 0.0, 0.0)          # min, not the extraction's max: 2 x 0.8 caps at 1
     assert r.close == 1.0
 
 
 def test_an_eye_shut_by_its_squeeze_counts_as_closing():
-    r, l = coupled(1.0, 0.0, 0.0, 0.4)          # the left eye is shut to 0.8 by its squeeze
-    assert l.close == pytest.approx(0.8) and r.squeeze == 0.0
+    right, left = coupled(1.0, 0.0, 0.0, 0.4)          # the left eye is shut to 0.8 by its squeeze
+    assert left.close == pytest.approx(0.8) and right.squeeze == 0.0
 
 
 def test_the_wink_squeeze_fades_continuously_as_the_other_eye_closes():

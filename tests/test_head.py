@@ -50,7 +50,7 @@ def test_closed_manifold_with_three_openings(head):
     loops, adj = boundary_loops(head.triangles)
     assert len(loops) == 3                         # two eye openings and the lip seam
     assert all(len(n) == 2 for n in adj.values())  # each opening is a simple loop
-    centres = sorted(head.vertices[l].mean(axis=0)[1] for l in loops)
+    centres = sorted(head.vertices[loop].mean(axis=0)[1] for loop in loops)
     mouth_y = head.landmarks["upper_lip_inner"][1]
     assert abs(centres[0] - mouth_y) < 0.5         # the lowest opening is the mouth
     v = head.vertices
@@ -73,15 +73,15 @@ def test_regions_ordered_and_described(head):
     for name, (first, last) in ranges.items():
         assert last - first >= 20, name
     text = resources.config_path("face", "regions.txt").read_text()
-    body = "".join(l + "\n" for l in text.splitlines() if not l.startswith("#"))
+    body = "".join(line + "\n" for line in text.splitlines() if not line.startswith("#"))
     assert body == head.description()
 
 
 def test_regions_lie_where_the_paper_puts_them(head):
     v = head.vertices
     def centre(name):
-        f, l = head.region_ranges[name]
-        return v[f:l + 1].mean(axis=0)
+        first, last = head.region_ranges[name]
+        return v[first:last + 1].mean(axis=0)
     for side, sign in (("right", -1), ("left", 1)):
         assert np.all(np.sign(v[slice(*np.array(head.region_ranges[f"{side}_middle_face"]) + [0, 1]), 0]) == sign)
         lower, middle = centre(f"{side}_lower_face"), centre(f"{side}_middle_face")
@@ -102,14 +102,14 @@ def test_eye_openings_hold_eyeballs(head):
         d = np.linalg.norm(head.vertices - c, axis=1)
         assert d.min() > radius                        # nothing cuts into the eyeball
         loops, _ = boundary_loops(head.triangles)
-        margin = min(loops, key=lambda l: np.linalg.norm(head.vertices[l].mean(0)[:2] - c[:2]))
+        margin = min(loops, key=lambda loop: np.linalg.norm(head.vertices[loop].mean(0)[:2] - c[:2]))
         # the lid margin lies close around the eyeball (lids wrap it)
         assert np.median(d[margin]) < radius + 0.3
 
 
 def test_lip_seam_is_two_surfaces(head):
     loops, _ = boundary_loops(head.triangles)
-    mouth = min(loops, key=lambda l: head.vertices[l].mean(0)[1])
+    mouth = min(loops, key=lambda loop: head.vertices[loop].mean(0)[1])
     upper = mouth[np.isin(head.region[mouth], [2, 7])]
     lower = mouth[np.isin(head.region[mouth], [1, 6])]
     assert len(upper) >= 10 and len(lower) >= 10       # separate vertices above and below

@@ -20,7 +20,6 @@ import pytest
 from puppeteer import resources
 from puppeteer.inputs.events import EventQueue
 from puppeteer.inputs.open import open_source
-from tests.headless import gl_ctx, xvfb_display  # noqa: F401
 
 ROUNDS = 3
 DEVICE_URLS = {

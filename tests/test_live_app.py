@@ -8,10 +8,8 @@ import time
 import numpy as np
 import pytest
 
-from puppeteer.app.surface import read_image
 from puppeteer.inputs.events import ControlEvent
 from puppeteer.render.window import WindowInput
-from tests.headless import gl_ctx  # noqa: F401
 from tests.live_support import SIZE, make_app, pixels, settle, write_show
 
 

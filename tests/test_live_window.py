@@ -18,7 +18,7 @@ import pytest
 from PIL import Image
 
 from puppeteer.app.loop import default_camera
-from tests.headless import backdrop, foreground, gl_ctx, xvfb_display  # noqa: F401
+from tests.headless import backdrop, foreground
 
 ROOT = Path(__file__).resolve().parent.parent
 SIZE = (480, 360)

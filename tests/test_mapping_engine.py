@@ -164,7 +164,7 @@ def test_device_loss_holds_or_eases_to_neutral(state, policy):
 
 
 def test_feedback_follows_the_face_but_not_the_hand(state):
-    e = engine_for(state, f'[[map]]\ncontrol = "cc:1:16"\ntarget = "jaw_open"\nfeedback = true\ncurve = "gamma"\ngamma = 2.0\n')
+    e = engine_for(state, '[[map]]\ncontrol = "cc:1:16"\ntarget = "jaw_open"\nfeedback = true\ncurve = "gamma"\ngamma = 2.0\n')
     src = FakeSource({NANO: "connected"})
     e.attach(src)
     e.step([cc_event("cc:1:16", 100, device=NANO)], 1.0)

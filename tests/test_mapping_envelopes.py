@@ -32,7 +32,8 @@ def test_momentary_toggle_trigger():
     m.release(0.1)
     assert m.update(0.1) == 0.0
     t = Button("toggle")
-    t.press(1.0, 0.0); t.release(0.1)
+    t.press(1.0, 0.0)
+    t.release(0.1)
     assert t.update(0.2) == 1.0
     t.press(1.0, 0.3)
     assert t.update(0.3) == 0.0

@@ -13,18 +13,15 @@ from puppeteer.face.head.shape import HeadShape
 from puppeteer.face.mouth_interior import MouthInterior
 from puppeteer.face.rig import default_rig
 from puppeteer.render.mouth_renderer import MIN_OPENING, MouthRenderer
-from puppeteer.render.offscreen import OffscreenRenderer
-from tests.headless import backdrop, foreground, gl_ctx, to_image_xy  # noqa: F401
+from tests.headless import backdrop, foreground, to_image_xy
 
 RIG = default_rig(0)
 SIZE = (400, 400)
 
 
 @pytest.fixture(scope="module")
-def renderer(gl_ctx):
-    r = OffscreenRenderer(RIG.mesh, SIZE, ctx=gl_ctx)
-    yield r
-    r.release()
+def render_mesh():
+    return RIG.mesh
 
 
 def opening_mask(camera, vertices, rim) -> np.ndarray:

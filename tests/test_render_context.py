@@ -10,7 +10,6 @@ from puppeteer.errors import UserError
 from puppeteer.render import context as context_module
 from puppeteer.render.background import Background
 from puppeteer.render.context import OffscreenTarget, RenderUnavailable, headless_context
-from tests.headless import gl_ctx  # noqa: F401  (fixture)
 
 
 def test_headless_context_is_core_33_or_better(gl_ctx):

@@ -8,7 +8,7 @@ import pytest
 from puppeteer.render.camera import Camera
 from puppeteer.render.offscreen import OffscreenRenderer
 from puppeteer.render.openings import boundary_loops
-from tests.headless import gl_ctx, egg, to_image_xy  # noqa: F401
+from tests.headless import to_image_xy
 
 SIZE = (120, 120)
 

@@ -9,17 +9,14 @@ from puppeteer.render.camera import VIEWS, Camera
 from puppeteer.render.lights import Studio
 from puppeteer.render.offscreen import OffscreenRenderer, parse_size, render_image
 from puppeteer.errors import UserError
-from tests.headless import (EYE_X, EYE_Y, MOUTH_Y, backdrop, foreground, gl_ctx, egg,  # noqa: F401
-                            surface_z, to_image_xy)
+from tests.headless import EYE_X, EYE_Y, MOUTH_Y, backdrop, foreground, surface_z, to_image_xy
 
 SIZE = (160, 200)
 
 
 @pytest.fixture(scope="module")
-def renderer(gl_ctx, egg):
-    r = OffscreenRenderer(egg, SIZE, ctx=gl_ctx)
-    yield r
-    r.release()
+def render_mesh(egg):
+    return egg
 
 
 @pytest.fixture(scope="module")

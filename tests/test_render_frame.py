@@ -8,7 +8,7 @@ from puppeteer.render.camera import Camera
 from puppeteer.render.complexion import flush_weights
 from puppeteer.render.frame import FrameRenderer, screen_rect
 from puppeteer.render.scene import FaceScene
-from tests.headless import backdrop, foreground, gl_ctx, egg  # noqa: F401
+from tests.headless import backdrop, foreground
 
 SIZE = (200, 120)
 

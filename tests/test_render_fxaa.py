@@ -11,7 +11,7 @@ from puppeteer.render.antialias import MODES, antialias, from_samples
 from puppeteer.render.fxaa import EDGE, EDGE_MIN
 from puppeteer.render.offscreen import OffscreenRenderer
 from puppeteer.takes.render import choose_antialias
-from tests.headless import backdrop, egg, foreground, gl_ctx  # noqa: F401
+from tests.headless import backdrop, foreground
 
 SIZE = (200, 240)
 

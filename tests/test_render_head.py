@@ -10,16 +10,9 @@ from PIL import Image, ImageDraw, ImageFilter
 from puppeteer.render.camera import VIEWS, Camera
 from puppeteer.render.offscreen import OffscreenRenderer, portrait_points
 from puppeteer.render.openings import boundary_loops
-from tests.headless import backdrop, foreground, gl_ctx, to_image_xy  # noqa: F401
+from tests.headless import backdrop, foreground, to_image_xy
 
 SIZE = (200, 200)
-
-
-@pytest.fixture(scope="module")
-def renderer(gl_ctx, head):
-    r = OffscreenRenderer(head, SIZE, ctx=gl_ctx)
-    yield r
-    r.release()
 
 
 @pytest.mark.parametrize("view", list(VIEWS))

@@ -11,7 +11,6 @@ from puppeteer.render.frame import FrameRenderer
 from puppeteer.render.openings import boundary_loops, intersect, merge_rects, opening_rects
 from puppeteer.render.programs import set_uniforms
 from puppeteer.render.scene import FaceScene
-from tests.headless import egg_head, gl_ctx, egg  # noqa: F401
 
 CUBE_V = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], float)
 CUBE_QUADS = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]

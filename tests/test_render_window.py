@@ -18,7 +18,7 @@ import pytest
 from puppeteer.render.camera import Camera
 from puppeteer.render.context import RenderUnavailable
 from puppeteer.render.offscreen import OffscreenRenderer
-from tests.headless import backdrop, foreground, gl_ctx, egg, xvfb_display  # noqa: F401
+from tests.headless import backdrop, foreground
 
 SIZE = (128, 96)
 ROOT = Path(__file__).resolve().parent.parent

@@ -7,6 +7,9 @@ It runs with real-time scheduling (``--realtime``; root in CI), because on a sha
 machine the show must come before other jobs for a frame never to take over 50 ms: the script
 reports the scheduling it got and the load it ran under. The script's exit status says whether
 every target was met; the JSON it writes is checked here for what each target rests on.
+
+A suite of its own (``-m soak``): the README's test command leaves it out, CI runs it as a second
+step (.ci/run). The quick tests of the soak's parts are in the default suite (test_soak_*.py).
 """
 
 from __future__ import annotations
@@ -22,6 +25,8 @@ import pytest
 
 from puppeteer import resources
 from puppeteer.soak.report import host_caused
+
+pytestmark = pytest.mark.soak
 
 ROOT = resources.folder("configs").parent
 DURATION = 60
@@ -78,7 +83,7 @@ def test_frames_stay_under_50_ms_after_the_warm_up_but_for_two_stalls_of_the_sho
 
 def test_every_event_of_every_device_is_applied_or_dropped_with_a_reason(soak):
     _, result = soak
-    assert {l["kind"] for l in result["ledgers"]} == {"midi", "serial", "hid"}
+    assert {ledger["kind"] for ledger in result["ledgers"]} == {"midi", "serial", "hid"}
     for ledger in result["ledgers"]:
         assert ledger["balanced"], ledger["checks"]
         assert ledger["emitted"] == ledger["applied"] + sum(ledger["dropped"].values())

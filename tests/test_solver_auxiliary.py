@@ -97,7 +97,7 @@ def test_auxiliary_points_move_like_the_vertices_they_copy(scheme):
 def test_carried_points_follow_and_are_settled_at_rest():
     stage = Midpoint()
     rig = FaceRig(MESH, MUSCLES, [stage])
-    n, own = MESH.n_vertices, stage.layouts[-1].own
+    own = stage.layouts[-1].own
     settled = 0.5 * (MESH.vertices[COPIED[1]] + MESH.vertices[COPIED[2]])
     np.testing.assert_array_equal(rig.mesh.vertices[COPIED[0]], settled)
     np.testing.assert_array_equal(rig.solve(np.zeros(5)), rig.mesh.vertices)

@@ -14,7 +14,6 @@ import pytest
 from puppeteer.app.clock import FixedClock
 from puppeteer.errors import UserError
 from puppeteer.render.window import WindowInput
-from tests.headless import gl_ctx  # noqa: F401
 from tests.live_support import SIZE, make_app, settle, write_show
 from tests.takes_support import write_take
 

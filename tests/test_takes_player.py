@@ -19,7 +19,6 @@ from puppeteer.takes.playback import TRANSPORT_KEYS
 from puppeteer.takes.recorder import TakeRecorder
 from puppeteer.takes.take import Take
 from puppeteer.takes.transport import Transport, command, stepped
-from tests.headless import xvfb_display  # noqa: F401
 from tests.openface_support import SECONDS
 from tests.takes_support import ROOT, run_cli
 
@@ -181,7 +180,7 @@ def test_play_without_a_display_says_so_in_one_line(openface_csv):
     assert done.returncode == 2 and "--offscreen" in done.stderr and done.stderr.count("\n") == 1
 
 
-def test_play_opens_a_window_with_the_transport(xvfb_display, openface_csv):  # noqa: F811 (the fixture)
+def test_play_opens_a_window_with_the_transport(xvfb_display, openface_csv):
     done = run_cli("play", str(openface_csv), "--size", "320x180", "--frames", "20", "--start", str(SECONDS + 0.9))
     assert done.returncode == 0, done.stderr
     assert "played 20 frames" in done.stdout and "space play/pause the take" in done.stdout

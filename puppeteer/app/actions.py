@@ -78,7 +78,7 @@ class Actions:
             self.app.messages.say("no take is playing (puppeteer play TAKE, or a show's [take])",
                                   key="transport", ttl=2.0)
             return
-        from puppeteer.takes.transport import command
+        from puppeteer.takes.transport import command  # noqa: PLC0415 - the transport commands only when a take is played
         line = command(transport, name, arg, self.app.loop.time)
         self.app.messages.say(f"take {line}", key="transport", ttl=1.5)
 

@@ -35,7 +35,7 @@ def envelope(t: float, attack: float = ATTACK, hold: float = HOLD, release: floa
 def face_blinker(seed: int, auto: bool, start: float):
     """The face's automatic Blinker if this checkout has one (``puppeteer.face.blink``), else None."""
     try:
-        from puppeteer.face.blink import Blinker
+        from puppeteer.face.blink import Blinker  # noqa: PLC0415 - the blink model only when blinking is on
     except ImportError:
         return None
     return Blinker(seed=seed, auto=auto, start=start)

@@ -24,7 +24,7 @@ class Detection:
 
 
 def detect(listers: dict | None = None) -> Detection:
-    from puppeteer.inputs import discover
+    from puppeteer.inputs import discover  # noqa: PLC0415 - device listing only when a show asks for detection
     listers = discover.LISTERS if listers is None else listers
     devices, missing, ignored = [], [], []
     for kind, lister in listers.items():
@@ -33,7 +33,7 @@ def detect(listers: dict | None = None) -> Detection:
         except discover.Unavailable as exc:
             missing.append(f"{kind}: {exc}")
             continue
-        except Exception as exc:   # a lister crashing must not stop the show from starting
+        except Exception as exc:  # noqa: BLE001 - a lister crashing must not stop the show from starting
             missing.append(f"{kind}: cannot list devices ({type(exc).__name__}: {exc})")
             continue
         if not found:

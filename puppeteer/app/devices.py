@@ -17,7 +17,6 @@ import time
 from dataclasses import dataclass
 
 from puppeteer.app.show import DeviceSpec
-from puppeteer.errors import UserError
 from puppeteer.inputs.events import EventQueue
 from puppeteer.inputs.open import open_source
 
@@ -157,12 +156,3 @@ class DeviceSet:
         for thread in self._closing:
             thread.join(2.0)
         self._closing = []
-
-
-def check_urls(specs: tuple[DeviceSpec, ...]) -> None:
-    """Fail early, in one line, for URLs that no scheme can open (before a window opens)."""
-    from puppeteer.inputs.open import SCHEMES, parse_url
-    for spec in specs:
-        scheme, _, _ = parse_url(spec.url)
-        if scheme not in SCHEMES:
-            raise UserError(f"unknown input scheme {scheme!r} in {spec.url!r}")

@@ -82,7 +82,7 @@ def check_binding(key: str, action: str, presets: dict | None = None) -> None:
         except ValueError:
             raise UserError(f"seek needs seconds, e.g. seek:+5 or seek:-5, got {action!r}") from None
     if name in ("play", "goto", "loop", "speed"):
-        from puppeteer.takes.transport import Transport, command
+        from puppeteer.takes.transport import Transport, command  # noqa: PLC0415 - the transport only when a key binding is checked
         command(Transport(1.0), name, arg, 0.0)     # the transport's own check of the argument
 
 

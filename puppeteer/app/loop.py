@@ -204,7 +204,7 @@ class FrameLoop:
         return self._pose
 
     def _write_screenshots(self) -> None:
-        from puppeteer.app.surface import read_image
+        from puppeteer.app.surface import read_image  # noqa: PLC0415 - image writing only when a screenshot is asked for
         image = read_image(self.surface.fbo)
         requests, self._screenshot = self._screenshot, []
         for path, done in requests:

@@ -107,7 +107,7 @@ class BackgroundLoader:
     def _run(self, name: str, load) -> None:
         try:
             result = (name, load(), None)
-        except Exception as exc:   # a UserError is the usual case; anything else is reported too
+        except Exception as exc:  # noqa: BLE001 - a UserError is the usual case; anything else is reported too
             result = (name, None, exc)
         with self._lock:
             self._done.append(result)

@@ -158,7 +158,7 @@ def default_mapping_for(url: str) -> Path | None:
             for kind in ("hid", "serial"):
                 try:
                     profile = profiles.match_port(name, kind) if name else None
-                except Exception:  # a kind without port matching
+                except Exception:  # noqa: BLE001 - a kind without port matching
                     profile = None
                 if profile is not None:
                     break

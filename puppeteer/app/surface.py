@@ -77,7 +77,7 @@ class WindowSurface:
 
     def __init__(self, size: tuple[int, int], title: str = "puppeteer", vsync: bool = True,
                  fullscreen: bool = False, monitor: int = 0, visible: bool = True) -> None:
-        from puppeteer.render.window import GlfwWindow  # the only module that imports glfw
+        from puppeteer.render.window import GlfwWindow  # noqa: PLC0415 - the only module that imports glfw: offscreen runs never load it
         self.window = GlfwWindow(size, title=title, vsync=vsync, visible=visible)
         self.ctx = self.window.ctx
         self.monitor = monitor

@@ -120,7 +120,7 @@ def default_space() -> ControlSpace:
 
 def load_space(configs: Path) -> ControlSpace:
     """Build the control space from a configs folder."""
-    from puppeteer.face.muscles import load_muscles
+    from puppeteer.face.muscles import load_muscles  # noqa: PLC0415 - the muscle file only when a control space is loaded
     muscles = load_muscles(configs / "face" / "muscles.toml")
     controls = [Control(name, "vector", doc=doc) for name, doc in zip(muscles.names, muscles.doc)]
     controls += load_controls(configs / "face" / "controls.toml")

@@ -83,10 +83,6 @@ class FaceMesh:
                 out[name] = (int(idx[0]), int(idx[-1]))
         return out
 
-    def region_slice(self, name: str) -> slice:
-        first, last = self.region_ranges[name]
-        return slice(first, last + 1)
-
     def description(self) -> str:
         """The paper's description file: one line per region with its first and last vertex."""
         lines = []

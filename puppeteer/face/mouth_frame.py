@@ -70,14 +70,6 @@ class MouthFrame:
         nu = np.where(yp >= 0.0, angle, TAU - angle)
         return mu, nu % TAU
 
-    def front_point(self, mu: np.ndarray, nu: np.ndarray, a: float | None = None) -> np.ndarray:
-        """(L, 2) x, y of elliptic coordinates (foci at +-``a``, default the corners)."""
-        a = self.half_width if a is None else a
-        mu, nu = np.asarray(mu, dtype=np.float64), np.asarray(nu, dtype=np.float64)
-        x = self.centre[0] - a * np.cosh(mu) * np.cos(nu)
-        y = self.seam_y(x) + a * np.sinh(mu) * np.sin(nu)
-        return np.stack([x, y], axis=-1)
-
     def arch_z(self, x: np.ndarray) -> np.ndarray:
         """z of the seam's parabola in depth: the middle of the seam to the corners (the arch)."""
         s = (np.asarray(x, dtype=np.float64) - self.centre[0]) / self.half_width

@@ -233,8 +233,8 @@ class FaceRig:
 @cache
 def default_rig(lod: int = 0) -> FaceRig:
     """The procedural default head at level of detail ``lod`` with configs/face/muscles.toml."""
-    from puppeteer.face.head import build_head
-    from puppeteer.face.stages import default_stages
+    from puppeteer.face.head import build_head  # noqa: PLC0415 - the head build only when the default rig is made
+    from puppeteer.face.stages import default_stages  # noqa: PLC0415 - the stages only when the default rig is made
     mesh = build_head(lod)
     return FaceRig(mesh, default_muscles(), default_stages(mesh))
 

@@ -24,7 +24,7 @@ def default_stages(mesh: FaceMesh) -> list[Stage]:
 
 
 def _register() -> None:
-    from puppeteer.face.eyelids.stage import eyelid_stage
+    from puppeteer.face.eyelids.stage import eyelid_stage  # noqa: PLC0415 - the eyelid stage registers itself when the stages are first asked for
     FACTORIES.append(mouth_stage)
     FACTORIES.append(eyelid_stage)
 

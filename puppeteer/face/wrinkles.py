@@ -45,7 +45,6 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.spatial import cKDTree
 
-from puppeteer.face import geometry
 from puppeteer.face.muscles import MuscleSet
 from puppeteer.face.waters import flagged_pairs, unit_axes
 

@@ -34,7 +34,7 @@ def headless_context(require: tuple[int, int] = (3, 3)) -> moderngl.Context:
     version = require[0] * 100 + require[1] * 10
     try:
         ctx = moderngl.create_standalone_context(require=version, backend="egl")
-    except Exception as exc:  # moderngl raises bare Exception for every loader failure
+    except Exception as exc:  # noqa: BLE001 - moderngl raises bare Exception for every loader failure
         reason = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
         raise RenderUnavailable(
             f"headless OpenGL {require[0]}.{require[1]} unavailable through EGL ({reason}); "

@@ -174,11 +174,6 @@ class GlfwWindow:
         width, height = glfw.get_window_size(self.handle)
         return int(width), int(height)
 
-    @property
-    def cursor_pos(self) -> tuple[float, float]:
-        x, y = glfw.get_cursor_pos(self.handle)
-        return float(x), float(y)
-
     def set_input_handler(self, handler: Callable[[WindowInput], None]) -> None:
         """Call ``handler(WindowInput)`` for every key, character, mouse and resize happening.
 
@@ -216,10 +211,6 @@ class GlfwWindow:
         glfw.set_scroll_callback(self.handle, scroll)
         glfw.set_framebuffer_size_callback(self.handle, resize)
         glfw.set_window_focus_callback(self.handle, focus)
-
-    @staticmethod
-    def monitor_count() -> int:
-        return len(glfw.get_monitors() or [])
 
     @property
     def fullscreen(self) -> bool:

@@ -12,11 +12,15 @@ import logging
 import re
 import time
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from puppeteer.soak import faults as fault_kinds
 from puppeteer.soak.watch import MessageLog
+
+if TYPE_CHECKING:                       # run.py builds the context and imports this module
+    from puppeteer.soak.run import SoakContext
 
 log = logging.getLogger(__name__)
 

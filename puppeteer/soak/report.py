@@ -43,8 +43,8 @@ def targets(result) -> list[Target]:
         Target("max frame time after warm-up", f"{ft.max() if len(ft) else 0:.1f} ms", f"<= {MAX_FRAME_MS:g} ms",
                bool(len(ft)) and float(ft.max()) <= MAX_FRAME_MS),
         Target("memory growth", f"{growth / 1048576:+.2f} MB", "< 5 MB", growth < MAX_GROWTH),
-        Target("every event accounted for", ", ".join(f"{l.label} {'ok' if l.balanced else 'NO'}" for l in result.ledgers),
-               "all ledgers balance", bool(result.ledgers) and all(l.balanced for l in result.ledgers)),
+        Target("every event accounted for", ", ".join(f"{ledger.label} {'ok' if ledger.balanced else 'NO'}" for ledger in result.ledgers),
+               "all ledgers balance", bool(result.ledgers) and all(ledger.balanced for ledger in result.ledgers)),
         Target("take loads complete",
                f"{take.get('frames', 0)}/{take.get('frames_drawn', 0)} frames, "
                f"{take.get('events', 0)}/{take.get('events_drained', 0)} events",
@@ -141,11 +141,11 @@ def lines(result) -> list[str]:
            f"{((result.rss_end - result.shared_end) - (result.rss_start - result.shared_start)) / 1048576:+.2f} MB "
            f"anonymous, {(result.shared_end - result.shared_start) / 1048576:+.2f} MB file-backed); every 10 s: "
            + " ".join(f"{rss / 1048576:.1f}" for _, rss in result.rss_curve)]
-    for l in result.ledgers:
-        out.append(f"{l.label}: {l.sent} {l.unit} sent (lost on the wire: {_counts(l.wire_lost) or 'none'}), {l.received} "
-                   f"read ({_counts(l.outcomes)}); junk: {_counts(l.junk) or 'none'}")
-        out.append(f"{l.label}: {l.emitted} events in, {l.applied} applied, dropped: {_counts(l.dropped) or 'none'}"
-                   f" -> {'balanced' if l.balanced else 'NOT BALANCED: ' + '; '.join(l.failures())}")
+    for ledger in result.ledgers:
+        out.append(f"{ledger.label}: {ledger.sent} {ledger.unit} sent (lost on the wire: {_counts(ledger.wire_lost) or 'none'}), {ledger.received} "
+                   f"read ({_counts(ledger.outcomes)}); junk: {_counts(ledger.junk) or 'none'}")
+        out.append(f"{ledger.label}: {ledger.emitted} events in, {ledger.applied} applied, dropped: {_counts(ledger.dropped) or 'none'}"
+                   f" -> {'balanced' if ledger.balanced else 'NOT BALANCED: ' + '; '.join(ledger.failures())}")
     take = result.take
     if take.get("loaded"):
         out.append(f"take: {take['frames']} frames (drawn while recording: {take['frames_drawn']}), {take['events']} "
@@ -200,7 +200,7 @@ def as_json(result) -> dict:
             "worst_paused_s": result.worst_paused,
             "rss_start": result.rss_start, "rss_end": result.rss_end,
             "shared_start": result.shared_start, "shared_end": result.shared_end,
-            "ledgers": [l.as_dict() for l in result.ledgers],
+            "ledgers": [ledger.as_dict() for ledger in result.ledgers],
             "faults": [{**vars(f), "ok": f.ok} for f in result.faults], "faults_planned": result.faults_planned,
             "take": result.take, "close_s": result.close_s, "threads_left": result.threads_left,
             "fds_before": result.fds_before, "fds_after": result.fds_after, "disk": result.disk_kind,
@@ -213,8 +213,8 @@ def markdown_table(result) -> str:
     rows += [f"| {t.name} | {t.value} | {t.goal} | {'met' if t.ok else '**missed**'} |" for t in targets(result)]
     ft = result.frame_ms
     rows += ["", "| device | sent | read | events in | applied | dropped (reason) | balanced |", "|---|---|---|---|---|---|---|"]
-    rows += [f"| {l.label} | {l.sent} {l.unit} | {l.received} | {l.emitted} | {l.applied} | "
-             f"{_counts(l.dropped) or 'none'} | {'yes' if l.balanced else '**no**'} |" for l in result.ledgers]
+    rows += [f"| {ledger.label} | {ledger.sent} {ledger.unit} | {ledger.received} | {ledger.emitted} | {ledger.applied} | "
+             f"{_counts(ledger.dropped) or 'none'} | {'yes' if ledger.balanced else '**no**'} |" for ledger in result.ledgers]
     rows += ["", f"Frames {result.frames}; after warm-up median {_pct(ft, 50):.1f} ms, p99 {_pct(ft, 99):.1f} ms, "
                  f"max {ft.max() if len(ft) else 0:.1f} ms."]
     return "\n".join(rows)

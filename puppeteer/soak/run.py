@@ -157,7 +157,7 @@ def _check_take(ctx: SoakContext, frames_recorded: int, events_recorded: int, re
     path = recorder.takes[-1]
     try:
         take = load_take(path)
-    except Exception as exc:        # the target is that it loads: say why it did not
+    except Exception as exc:  # noqa: BLE001 - the target is that it loads: say why it did not
         return {"loaded": False, "path": str(path), "problem": str(exc)}
     for rec in records:            # what the file held while its disk was full
         if rec.on_disk >= 0:

@@ -70,6 +70,6 @@ def export_take(take: Take, video: Path | None = None, frames: Path | None = Non
             for w in writers:  # an error midway: stop the encoder, keep the message of the first error
                 try:
                     w.close()
-                except Exception:
+                except Exception:  # noqa: BLE001 - closing after an error: the first error is the one to report
                     pass
     return ExportResult(done, seconds, done / fps)

@@ -17,10 +17,10 @@ def load_any(path: Path | str, au_scale: str = "auto", head: str = "centre", fac
     if not path.exists():
         raise UserError(f"no such take or OpenFace file: {path}")
     if path.suffix.lower() == ".csv":
-        from puppeteer.takes.openface import load_openface
+        from puppeteer.takes.openface import load_openface  # noqa: PLC0415 - the OpenFace reader only for a .csv
         return load_openface(path, au_scale, head, face)
     if path.suffix.lower() in (".mid", ".midi"):
         raise UserError(f"{path} is a MIDI file: play it through a mapping with "
                         f"`puppeteer play {path.name} --mapping FILE`")
-    from puppeteer.takes.reader import load_take
+    from puppeteer.takes.reader import load_take  # noqa: PLC0415 - the take reader only for a take
     return load_take(path)

@@ -54,7 +54,7 @@ def au_target(space: ControlSpace, number: int) -> str:
 
 
 def _eye_range() -> tuple[float, float, float]:
-    from puppeteer.face.eyes import default_config
+    from puppeteer.face.eyes import default_config  # noqa: PLC0415 - the eye config only when gaze columns are read
     r = default_config().ranges["right"]
     return r.yaw, r.up, r.down
 

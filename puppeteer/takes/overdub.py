@@ -24,7 +24,7 @@ def take_player(take: Take, mode: str = "take", loop: bool = False, speed: float
 
 def show_take(spec) -> tuple[TakePlayer, Transport]:
     """The player and transport of a show's ``[take]`` (``puppeteer.app.show.TakeSpec``)."""
-    from puppeteer.takes.load import load_any
+    from puppeteer.takes.load import load_any  # noqa: PLC0415 - the take loaders only when a show plays a take
     take = load_any(spec.path)
     return take_player(take, spec.mode, spec.loop, spec.speed, spec.start, spec.play, spec.release)
 

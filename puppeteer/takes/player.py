@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from puppeteer.errors import UserError
+from puppeteer.errors import UserError, unknown_name
 from puppeteer.face.controls import FaceState
 from puppeteer.takes.take import Take
 from puppeteer.takes.transport import Transport
@@ -51,7 +51,6 @@ class TakePlayer:
         if wanted is not None:
             missing = wanted - set(take.targets)
             if missing:
-                from puppeteer.errors import unknown_name
                 raise unknown_name("take target", sorted(missing)[0], take.targets)
         self._columns = [(j, t) for j, t in take.playable if wanted is None or t in wanted]
         self._rest = np.array(take.header.get("rest") or [0.0] * len(take.targets), dtype=np.float64)

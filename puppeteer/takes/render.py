@@ -73,9 +73,9 @@ class TakeRenderer:
 
     def __init__(self, size: tuple[int, int] = (1280, 720), view: str = "front", samples: int | None = None,
                  lod: int = 0, iris: str | None = None, rig=None, aa: str | None = None) -> None:
-        from puppeteer.app.camera import LiveCamera
-        from puppeteer.render.camera import Camera
-        from puppeteer.render.offscreen import OffscreenRenderer, portrait_points
+        from puppeteer.app.camera import LiveCamera  # noqa: PLC0415 - cameras and GL only when frames are rendered: CSV and MIDI export never load them
+        from puppeteer.render.camera import Camera  # noqa: PLC0415 - cameras and GL only when frames are rendered
+        from puppeteer.render.offscreen import OffscreenRenderer, portrait_points  # noqa: PLC0415 - cameras and GL only when frames are rendered
         if view not in VIEWS:
             Camera.preset(view, np.zeros((1, 3)))  # raises the UserError naming the views
         self.aa = choose_antialias(aa, samples)

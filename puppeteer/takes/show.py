@@ -52,7 +52,7 @@ def find_mapping(name: str | Path, near: Path | None = None) -> Path:
 def load_show(path: Path | str) -> ShowInputs:
     path = Path(path)
     try:
-        from puppeteer.app.show import load_show as live_load_show
+        from puppeteer.app.show import load_show as live_load_show  # noqa: PLC0415 - the live show loader only when a show file is read
     except ModuleNotFoundError:
         return _read(path)
     show = live_load_show(path)

@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import math
 
+from puppeteer.errors import UserError, unknown_name
+
 
 class Transport:
     """Take time for loop-clock time ``now``; ``duration`` is the take's length in seconds."""
@@ -32,7 +34,6 @@ class Transport:
     @classmethod
     def _check_speed(cls, speed: float) -> float:
         if not math.isfinite(speed) or not cls.MIN_SPEED <= speed <= cls.MAX_SPEED:
-            from puppeteer.errors import UserError
             raise UserError(f"bad speed {speed!r}; valid: {cls.MIN_SPEED:g} to {cls.MAX_SPEED:g} (1 is real time)")
         return float(speed)
 
@@ -116,7 +117,6 @@ def _seconds(text: str, command: str) -> float:
     except ValueError:
         value = math.nan
     if not math.isfinite(value):
-        from puppeteer.errors import UserError
         raise UserError(f"{command} needs seconds, e.g. {command}:5, got {text!r}")
     return value
 
@@ -126,7 +126,6 @@ def command(transport: Transport, name: str, arg: str, now: float) -> str:
 
     UserError (one line, the valid choices) for an unknown command or argument.
     """
-    from puppeteer.errors import UserError, unknown_name
     if name == "play":
         if arg in ("", "toggle"):
             transport.toggle(now)

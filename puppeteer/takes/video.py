@@ -46,7 +46,7 @@ class VideoWriter:
 
     def __init__(self, path: Path | str, size: tuple[int, int], fps: float, crf: int = 20,
                  preset: str = "ultrafast") -> None:
-        import imageio_ffmpeg
+        import imageio_ffmpeg  # noqa: PLC0415 - the FFmpeg wrapper only when a video is written
         if preset not in PRESETS:
             raise UserError(f"unknown x264 preset {preset!r}; valid: {', '.join(PRESETS)}")
         self.path = Path(path)

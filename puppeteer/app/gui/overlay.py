@@ -45,7 +45,7 @@ def draw_overlay(app) -> None:
     rows = app.devices.rows()
     imgui.separator()
     if app.transport is not None:
-        from puppeteer.takes.transport import status
+        from puppeteer.takes.transport import status  # noqa: PLC0415 - the transport only when a take is played
         imgui.text_colored(AMBER if app.transport.playing else GREY, f"take {app.take_name}")
         imgui.text(status(app.transport, app.loop.time))
         if rows:
@@ -80,7 +80,7 @@ class ControlLabels:
         self._names: dict[str, list[tuple[str | None, str]]] = {}
 
     def __call__(self, engine, device: str, control: str) -> str:
-        from puppeteer.inputs.select import selects
+        from puppeteer.inputs.select import selects  # noqa: PLC0415 - input selection only when the overlay names a control
         if engine.mapping is not self._mapping:
             self._mapping = engine.mapping
             self._names = {}
@@ -99,12 +99,12 @@ LABELS = ControlLabels()
 @lru_cache(maxsize=1024)
 def control_label(device: str, control: str) -> str:
     """'fader1 (nanokontrol2)' when a profile knows the port, else the address and port."""
-    from puppeteer.inputs import profiles
+    from puppeteer.inputs import profiles  # noqa: PLC0415 - profiles only when the overlay names a control
     profile = None
     if ":" in control:                    # a MIDI address: the profile may have a name for it
         try:
             profile = profiles.match_port(device)
-        except Exception:   # a profile folder problem must not take the overlay down
+        except Exception:  # noqa: BLE001 - a profile folder problem must not take the overlay down
             profile = None
     name = profile.name_of(control) if profile is not None else None
     if name:

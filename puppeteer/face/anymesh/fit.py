@@ -36,7 +36,6 @@ from puppeteer.face.anymesh.landmark_file import LandmarkFile, check_range, voca
 from puppeteer.face.anymesh.orient import Placement, place
 from puppeteer.face.anymesh.reference import reference_landmarks
 from puppeteer.face.anymesh.warp import Similarity, ThinPlate
-from puppeteer.face.eyes import SIDES
 from puppeteer.face.mesh import FaceMesh, SUBREGIONS
 from puppeteer.face.muscles import MuscleSet
 
@@ -59,7 +58,7 @@ class RiggedFace(NamedTuple):
 
 
 def _reference():
-    from puppeteer.face.rig import default_rig
+    from puppeteer.face.rig import default_rig  # noqa: PLC0415 - the default rig (a head build) only when a mesh is rigged
     rig = default_rig(0)
     return rig.mesh, rig.muscles
 

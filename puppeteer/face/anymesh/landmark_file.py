@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from puppeteer import configfile, resources
-from puppeteer.errors import UserError, unknown_name
+from puppeteer.errors import UserError
 
 UNITS = {"mm": 0.1, "cm": 1.0, "m": 100.0, "in": 2.54}
 MESH_KEYS = ("units", "scale", "up", "out")

@@ -165,8 +165,8 @@ def load_rigdir(path: Path | str) -> tuple[FaceMesh, MuscleSet]:
 
 @lru_cache(maxsize=4)
 def _cached_rig(path: str, stamp: tuple):
-    from puppeteer.face.rig import FaceRig
-    from puppeteer.face.stages import default_stages
+    from puppeteer.face.rig import FaceRig  # noqa: PLC0415 - the rig only when a rig directory is loaded
+    from puppeteer.face.stages import default_stages  # noqa: PLC0415 - the stages only when a rig directory is loaded
     mesh, muscles = load_rigdir(path)
     return FaceRig(mesh, muscles, default_stages(mesh))
 

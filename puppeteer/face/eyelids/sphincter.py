@@ -77,8 +77,8 @@ class Zone:
     def radius(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         """The zone's radius of points (x, y): 1 on its edge."""
         dx = np.asarray(x) - self.centre[0]
-        l = np.where(dx * self.side > 0, self.lateral, self.medial)
-        return np.hypot(dx / l, (np.asarray(y) - self.centre[1]) / self.vertical)
+        half = np.where(dx * self.side > 0, self.lateral, self.medial)
+        return np.hypot(dx / half, (np.asarray(y) - self.centre[1]) / self.vertical)
 
     def falloff(self, r: np.ndarray) -> np.ndarray:
         return bump((np.asarray(r) - self.inner) / (1.0 - self.inner))
@@ -107,8 +107,8 @@ def zone(mesh: FaceMesh, side: str, cfg: LidConfig) -> Zone:
     flagged = np.isin(mesh.region, [REGION_NUMBER[f"{side}_{r}"] for r in REGIONS])
     v = mesh.vertices
     dx = v[:, 0] - centre[0]
-    l = np.where(dx * sign > 0, lateral, medial)
-    reach = np.hypot(dx / (l + cfg.sphincter_reach), (v[:, 1] - centre[1]) / (vertical + cfg.sphincter_reach))
+    half = np.where(dx * sign > 0, lateral, medial)
+    reach = np.hypot(dx / (half + cfg.sphincter_reach), (v[:, 1] - centre[1]) / (vertical + cfg.sphincter_reach))
     front = v[:, 2] > eye[2] - 2.0 * max(lateral, vertical)
     scale = math.sqrt(0.5 * (lateral + medial) * vertical)
     return Zone(centre, lateral, medial, vertical, sign, cfg.sphincter_inner, cfg.sphincter_k / scale,

@@ -211,10 +211,6 @@ class EyelidStage(Stage):
             found = self._pitches[key] = tuple(math.radians(gaze[side].pitch) for side in SIDES)
         return found
 
-    def lid_pose(self, levels) -> tuple[np.ndarray, np.ndarray]:
-        """(4,) turns [right upper, right lower, left upper, left lower] and (2,) closings."""
-        return self._pose(np.asarray(levels, dtype=np.float64))[1:3]
-
     # -- the step -------------------------------------------------------------------------------
     def add_displacement(self, positions: np.ndarray, amounts: np.ndarray, delta: np.ndarray,
                          only: int | None = None) -> None:

@@ -78,7 +78,7 @@ def build_head(lod: int = 0) -> FaceMesh:
         return _load(path)
     except (OSError, ValueError, KeyError):
         pass
-    from puppeteer.face.head.build import build
+    from puppeteer.face.head.build import build  # noqa: PLC0415 - build.py imports this package: a cycle at module level
     mesh = build(head_params(), lod)
     for arr in (mesh.vertices, mesh.triangles, mesh.region, mesh.tint):
         arr.setflags(write=False)

@@ -159,7 +159,7 @@ def ear_rings(e: dict) -> np.ndarray:
     build.py casts rays through them onto the head.
     """
     r = e["rings"]
-    (tu, tv, r1), (bu, bv, r2) = e["upper"], e["lower"]
+    (tu, tv, _), (bu, bv, _) = e["upper"], e["lower"]
     cu, cv = 0.5 * (tu + bu), 0.5 * (tv + bv)
     ang = np.linspace(0, 2 * np.pi, 720, endpoint=False)
     du, dv = np.cos(ang), np.sin(ang)

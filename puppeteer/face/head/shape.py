@@ -96,11 +96,6 @@ class EyeShape:
         q = 1 - ((x - self.centre[0]) / ax) ** 2 - ((y - self.centre[1]) / ay) ** 2
         return self.centre[2] + az * np.sqrt(np.maximum(q, 0.0)), q
 
-    def elliptic_radius(self, x, y):
-        p = self.p
-        return np.sqrt(((x - self.centre[0]) / p["half_length"]) ** 2
-                       + ((y - self.centre[1]) / (0.5 * (p["upper_height"] + p["lower_height"]))) ** 2)
-
 
 class MouthShape:
     """The lip seam, the vermilion borders and the lip relief."""

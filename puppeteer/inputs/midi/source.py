@@ -98,7 +98,7 @@ class MidiSource(InputSource):
             try:
                 events.extend(port.decoder.decode(msg, stamp))
                 intake["decoded"] += 1
-            except Exception:  # a message mido accepted but we cannot use: count, never crash
+            except Exception:  # noqa: BLE001 - a message mido accepted but we cannot use: count, never crash
                 self._own_bad["undecodable"] += 1
                 intake["undecodable"] += 1
         now = time.monotonic()

@@ -84,5 +84,5 @@ def parse_datagram(data: bytes) -> list[tuple[str, list]] | None:
         return None
     try:
         return [(m.message.address, list(m.message.params)) for m in OscPacket(data).messages]
-    except Exception:  # python-osc raises ParseError, and IndexError/struct.error on some junk
+    except Exception:  # noqa: BLE001 - python-osc raises ParseError, and IndexError/struct.error on some junk
         return None
