@@ -33,7 +33,7 @@ import math
 import os
 import platform
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 
 import numpy as np
 import scipy.sparse as sp
@@ -47,7 +47,7 @@ PAPER_FPS = {"before": 20.5, "cut-off": 30.5, "all-5": 35.0}
 LEVEL = 0.5
 
 
-def time_interleaved(variants: dict[str, Callable[[], object]], repeat: int, warmup: int = 2) -> dict[str, np.ndarray]:
+def time_interleaved(variants: Mapping[str, Callable[[], object]], repeat: int, warmup: int = 2) -> dict[str, np.ndarray]:
     """Seconds per call of each variant, ``repeat`` rounds, one call of each per round."""
     for _ in range(warmup):
         for fn in variants.values():

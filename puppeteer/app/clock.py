@@ -17,20 +17,10 @@ moment on the monotonic scale the mapping engine expects.
 from __future__ import annotations
 
 import time
-from typing import Protocol
 
+from puppeteer.pipeline.types import Clock
 
-class Clock(Protocol):
-    fps: float | None
-
-    def start(self) -> None: ...
-
-    def tick(self) -> float:
-        """Wait (if this clock paces) and return the next frame's time in seconds."""
-
-    @property
-    def now(self) -> float:
-        """The current frame's moment on the ``time.monotonic`` scale."""
+__all__ = ["Clock", "FixedClock", "WallClock"]
 
 
 class WallClock:

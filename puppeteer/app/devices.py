@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from puppeteer.app.show import DeviceSpec
 from puppeteer.inputs.events import EventQueue
 from puppeteer.inputs.open import open_source
+from puppeteer.inputs.source import InputSource
 
 log = logging.getLogger(__name__)
 NOT_JUNK = ("partial_line", "open_failed")   # counted, but expected: a line cut by opening the port
@@ -27,7 +28,7 @@ NOT_JUNK = ("partial_line", "open_failed")   # counted, but expected: a line cut
 @dataclass
 class Device:
     spec: DeviceSpec
-    source: object
+    source: InputSource
     last_status: str = "connecting"
     junk_seen: int = 0          # junk (bad) and ignored SysEx counts already reported
     sysex_seen: int = 0

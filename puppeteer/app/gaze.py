@@ -15,6 +15,7 @@ import math
 import numpy as np
 
 from puppeteer.face.controls import FaceState
+from puppeteer.render.camera import Camera
 
 
 def cursor_ray(camera, cursor: tuple[float, float], size: tuple[int, int]) -> np.ndarray:
@@ -48,7 +49,7 @@ class CursorGaze:
         self.eyes = eyes
         self.enabled = enabled and eyes is not None
         self.cursor: tuple[float, float] | None = None
-        self.camera = None
+        self.camera: Camera | None = None
         self.size: tuple[int, int] = (1, 1)
 
     def toggle(self) -> bool:

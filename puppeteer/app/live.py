@@ -27,6 +27,7 @@ from __future__ import annotations
 import gc
 import logging
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from puppeteer import resources
 from puppeteer.app.actions import Actions
@@ -49,6 +50,10 @@ from puppeteer.inputs.events import EventQueue
 from puppeteer.mapping.engine import MappingEngine
 from puppeteer.mapping.loader import holds_anything
 from puppeteer.mapping.space import mapping_space
+
+if TYPE_CHECKING:
+    from puppeteer.app.gui.context import Gui
+    from puppeteer.mapping.learn import Learner
 
 log = logging.getLogger(__name__)
 
@@ -123,16 +128,16 @@ class LiveApp:
         self.act = Actions(self)
         self.selected: str | None = None
         self.overlay_visible, self.panel_visible, self.help_visible = show.overlay, show.panel, show.help
-        self.gui = None
+        self.gui: Gui | None = None
         self._shown = (False, False, False)
-        self.learner = None
+        self.learner: Learner | None = None
         self._quit = False
         self.watcher = FileWatcher(self.watched(show))
         self.loader = BackgroundLoader()
         self.reload_in_background = True    # False: load edited files on the frame thread (tests)
         from puppeteer.mapping.spec import ACTIONS
         for name in ACTIONS:
-            self.engine.on_action(name, lambda arg, ev, n=name: self.act(f"{n}:{arg}" if arg else n, "device"))
+            self.engine.on_action(name, self._device_action(name))
         self.loop.before.append(self._between_frames)
         self.loop.layers.append(self._draw_gui)
         self.input = InputRouter(self)
@@ -140,6 +145,12 @@ class LiveApp:
         if show.take is not None:
             self._play_show_take(show.take)     # a bad take at start is the user's error: exit 2
         self.devices.open(show.devices)
+
+    def _device_action(self, name: str):
+        """The engine's callback for action ``name`` fired by a control: the app acts on it."""
+        def fire(arg, event) -> None:
+            self.act(f"{name}:{arg}" if arg else name, "device")
+        return fire
 
     # -- configuration ---------------------------------------------------------------------
     def mapping_files(self, show: Show) -> tuple[Path, ...]:
@@ -172,6 +183,7 @@ class LiveApp:
     # -- hot reload: load (any thread), then apply (between two frames) ----------------------
     def _load_show(self):
         """Read and validate the show file and the mappings it names (no side effects)."""
+        assert self.show.path is not None, "only a show read from a file is reloaded"
         new = load_show(self.show.path, self.state.space)
         files = self.mapping_files(new)
         return new, (self._load_mappings(files) if files else None)
@@ -224,8 +236,9 @@ class LiveApp:
         self.messages.clear("show")
         self.messages.clear("mapping")
         if new.take != old.take:
-            if take is not None:
-                self.play_take(*take, new.take.path.name)
+            if take is not None and new.take is not None:
+                player, transport = take
+                self.play_take(player, transport, new.take.path.name)
             else:
                 self.stop_take()
         self.presets.presets, self.presets.ease = dict(new.presets), new.preset_ease
@@ -286,7 +299,8 @@ class LiveApp:
         return show_take(spec)
 
     def _play_show_take(self, spec) -> None:
-        self.play_take(*self._open_show_take(spec), spec.path.name)
+        player, transport = self._open_show_take(spec)
+        self.play_take(player, transport, spec.path.name)
 
     # -- the panel's side ------------------------------------------------------------------
     def set_from_panel(self, target: str, value: float) -> None:

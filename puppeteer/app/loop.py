@@ -25,8 +25,9 @@ from typing import Callable
 import numpy as np
 
 from puppeteer.app.camera import LiveCamera
-from puppeteer.app.frame import Frame, FrameHook, StateSource
+from puppeteer.pipeline.types import Clock, Engine, Frame, FrameHook, StateSource, Surface
 from puppeteer.face.controls import FaceState
+from puppeteer.face.eyes import GazePose
 from puppeteer.inputs.events import EventQueue
 from puppeteer.render.camera import Camera
 from puppeteer.render.frame import FrameRenderer
@@ -59,8 +60,8 @@ class FrameLoop:
         stats: a LatencyStats to receive per-phase times (it is also added as a hook).
     """
 
-    def __init__(self, surface, rig, state: FaceState, engine, queue: EventQueue, clock,
-                 samples: int = 4, view: str = "front", stats=None) -> None:
+    def __init__(self, surface: Surface, rig, state: FaceState, engine: Engine | None, queue: EventQueue,
+                 clock: Clock, samples: int = 4, view: str = "front", stats=None) -> None:
         self.surface = surface
         self.rig = rig
         self.state = state
@@ -87,14 +88,14 @@ class FrameLoop:
         self._vertices = np.empty((rig.mesh.n_vertices, 3), dtype=np.float64)
         self._levels: np.ndarray | None = None
         self._gaze: tuple[float, float] | None = None
-        self._pose = None
+        self._pose: GazePose | None = None
         self._gaze_idx = tuple(state.space.index.get(n) for n in ("gaze_x", "gaze_y"))
         self._head_idx = tuple(state.space.index.get(n) for n in ("head_yaw", "head_pitch"))
         self._screenshot: list = []
         self._last_swap: float | None = None
         self._phase = time.perf_counter
         self.solves = 0
-        self.last_rect = None          # the multisampled rectangle of the last frame
+        self.last_rect: tuple[int, int, int, int] | None = None     # the multisampled rectangle of the last frame
         self.started = False
 
     # -- plumbing for the app, playback and tests --------------------------------------------

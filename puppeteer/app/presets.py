@@ -25,7 +25,7 @@ class PresetPlayer:
         self._start: float | None = None
         self._from: FaceState | None = None
         self._to: FaceState | None = None
-        self._pending: tuple[str, dict[str, float]] | None = None
+        self._pending: tuple[str, dict[str, float] | None] | None = None
 
     def names(self) -> list[str]:
         return list(self.presets)
@@ -59,6 +59,7 @@ class PresetPlayer:
             self._from, self._to, self._start, self.active = state.copy(), target, time, name
         if self._to is None:
             return
+        assert self._from is not None and self._start is not None     # set with _to
         w = 1.0 if self.ease <= 0 else min(1.0, max(0.0, (time - self._start) / self.ease))
         w = w * w * (3.0 - 2.0 * w)
         np.copyto(state.levels, self._from.levels + (self._to.levels - self._from.levels) * w)

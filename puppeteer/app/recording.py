@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import importlib
 import logging
-from typing import Callable, Protocol
+from typing import Any, Callable, Protocol
 
 log = logging.getLogger(__name__)
 
@@ -65,7 +65,7 @@ class RecordControl:
         self.app = app
         self.messages = messages
         self._factory = factory
-        self.recorder = None
+        self.recorder: Any = None       # the take recorder the factory builds (takes.live.LiveRecorder)
 
     @property
     def available(self) -> bool:

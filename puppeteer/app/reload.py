@@ -16,6 +16,7 @@ from __future__ import annotations
 import os
 import threading
 import time
+from typing import Any
 from pathlib import Path
 
 
@@ -106,7 +107,7 @@ class BackgroundLoader:
 
     def _run(self, name: str, load) -> None:
         try:
-            result = (name, load(), None)
+            result: tuple[str, Any, BaseException | None] = (name, load(), None)
         except Exception as exc:  # noqa: BLE001 - a UserError is the usual case; anything else is reported too
             result = (name, None, exc)
         with self._lock:

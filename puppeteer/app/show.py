@@ -150,6 +150,7 @@ def default_mapping_for(url: str) -> Path | None:
     name = rest.split("?", 1)[0]
     sim_profiles = {"gamepad": "dualshock4", "sliders": "sliderbox8"}
     name = sim_profiles.get(name, name) if scheme == "sim" else name
+    profile: profiles.Profile | None
     try:
         profile = profiles.get(name)
     except UserError:

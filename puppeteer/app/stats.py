@@ -118,7 +118,7 @@ class LatencyStats:
     def summary(self) -> Summary:
         ft = self.frame_times.values()
         lat = self.latencies.values()
-        seconds = (self._last_swap - self._first_swap) if self._first_swap is not None else 0.0
+        seconds = (self._last_swap - self._first_swap) if self._first_swap is not None and self._last_swap is not None else 0.0
         counted = len(ft)
 
         def pct(a: np.ndarray, q: float) -> float:

@@ -17,6 +17,7 @@ import argparse
 import dataclasses
 import logging
 import sys
+from typing import Any
 from pathlib import Path
 
 from puppeteer.cli import options
@@ -54,7 +55,7 @@ def _show(args: argparse.Namespace):
         notes = list(found.missing) + list(found.ignored)
         if not found.devices:
             notes.append(f"no controllers found: the control panel is open; {DEMO_HINT}")
-    changes = {}
+    changes: dict[str, Any] = {}
     if args.size:
         from puppeteer.render.offscreen import parse_size
         changes["size"] = parse_size(args.size)

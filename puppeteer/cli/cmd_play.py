@@ -12,10 +12,14 @@ into the face); ``--mapping`` with a take replays the take's raw events through 
 from __future__ import annotations
 
 import argparse
+from typing import TYPE_CHECKING
 from pathlib import Path
 
 from puppeteer.cli import options as options_mod
 from puppeteer.errors import UserError
+
+if TYPE_CHECKING:
+    from puppeteer.pipeline.types import Surface
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -101,7 +105,7 @@ def run(args: argparse.Namespace) -> int:
                           overlay=not args.no_overlay, panel=not args.no_panel, paused=args.paused, rig=rig)
     if args.offscreen:
         frames = args.frames if args.frames is not None else int(take.duration / abs(args.speed) * args.fps) + 1
-        surface = OffscreenSurface(size)
+        surface: Surface = OffscreenSurface(size)
         try:
             drawn = play(take, surface, options, FixedClock(args.fps), frames, args.screenshot, args.exit_at_end)
         finally:

@@ -11,11 +11,11 @@ from __future__ import annotations
 import argparse
 import time
 
-from puppeteer import resources
 from puppeteer.errors import UserError
 from puppeteer.face.controls import FaceState
 from puppeteer.inputs import profiles
 from puppeteer.inputs.events import EventQueue
+from puppeteer.inputs.source import InputSource
 from puppeteer.inputs.midi.simsource import SimulatedMidiSource
 from puppeteer.inputs.midi.simulate import PATTERNS, pattern
 from puppeteer.mapping.engine import MappingEngine
@@ -68,11 +68,13 @@ def _run_other(args: argparse.Namespace) -> int:
         if args.rate <= 0:
             raise UserError("--rate must be positive")
         options = {"pattern": name, "rate": args.rate, **({"script": script} if script else {})}
-    mapping = args.mapping or resources.config_path("mappings", profile.mapping)
+    mapping = args.mapping or profile.mapping_path()
+    if mapping is None:
+        raise UserError(f"profile {profile.name} has no default mapping; give one with --mapping FILE")
     engine = MappingEngine(FaceState(mapping_space()))
     engine.load(mapping)
     for action in ACTIONS:
-        engine.on_action(action, lambda arg, ev, a=action: print(f"  action {a}  (from {ev.control})"))
+        engine.on_action(action, _print_action(action, with_argument=False))
     queue = EventQueue()
     source = open_source(f"sim:{args.profile}" + (f"?{urlencode(options)}" if options else ""), queue)
     engine.attach(source)
@@ -99,8 +101,7 @@ def run(args: argparse.Namespace) -> int:
     engine = MappingEngine(state)
     engine.load(mapping)
     for action in ACTIONS:
-        engine.on_action(action, lambda arg, ev, a=action: print(
-            f"  action {a}{':' + arg if arg else ''}  (from {ev.control})"))
+        engine.on_action(action, _print_action(action, with_argument=True))
     steps = pattern(name, profile, script, args.rate, args.seed)
     queue = EventQueue()
     source = SimulatedMidiSource(queue, profile, steps)
@@ -116,7 +117,14 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _loop(engine: MappingEngine, source: SimulatedMidiSource, queue: EventQueue, seconds: float,
+def _print_action(action: str, with_argument: bool):
+    """The engine's callback for ``action``: one line naming it (and its argument) and the control."""
+    def show(arg, event) -> None:
+        print(f"  action {action}{':' + arg if with_argument and arg else ''}  (from {event.control})")
+    return show
+
+
+def _loop(engine: MappingEngine, source: InputSource, queue: EventQueue, seconds: float,
           frame: float) -> None:
     shown = engine.state.as_dict()
     start = time.monotonic()

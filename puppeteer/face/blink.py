@@ -33,6 +33,7 @@ import math
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -76,8 +77,9 @@ def load_timing(path: Path | None = None) -> BlinkTiming:
     doc = configfile.read(path, "blink file")
     top = doc.root
     top.check_keys([k for k, _, _ in NUMBERS] + list(RANGES), required=[k for k, _, _ in NUMBERS] + list(RANGES))
-    numbers = {key: top.number(key, low, high) for key, low, high in NUMBERS}
-    timing = BlinkTiming(**numbers, **{k: _range(top, k) for k in RANGES})
+    numbers: dict[str, Any] = {key: top.number(key, low, high) for key, low, high in NUMBERS}
+    ranges: dict[str, Any] = {k: _range(top, k) for k in RANGES}
+    timing = BlinkTiming(**numbers, **ranges)
     longest = timing.close[1] + timing.hold[1] + timing.open[1]
     if not longest < timing.min_interval < timing.mean_interval:
         raise doc.error(("min_interval",), f"need the longest blink ({longest:g} s) < min_interval "

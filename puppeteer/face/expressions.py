@@ -77,7 +77,7 @@ def targets(space: ControlSpace, au_names: tuple[str, ...]) -> dict[str, tuple[i
 
     Paired muscles may be named without their side; a side-less name means both.
     """
-    out = {name: (i,) for i, name in enumerate(au_names)}
+    out: dict[str, tuple[int, ...]] = {name: (i,) for i, name in enumerate(au_names)}
     a = len(au_names)
     for c in space.controls:
         out[c.name] = (a + space.index[c.name],)

@@ -95,9 +95,9 @@ class GazePose:
 class IrisColour:
     """sRGB colours of an iris: near the pupil, towards the edge, and the limbal ring."""
 
-    pupil_side: tuple[float, float, float]
-    outer: tuple[float, float, float]
-    limbus: tuple[float, float, float]
+    pupil_side: tuple[float, ...]     # three each (the reader checks the count)
+    outer: tuple[float, ...]
+    limbus: tuple[float, ...]
 
 
 @dataclass(frozen=True)

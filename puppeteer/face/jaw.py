@@ -54,7 +54,7 @@ def lip_share(nu: np.ndarray, corner: float) -> np.ndarray:
     return corner + (0.5 - corner) * s * s - 0.5 * s ** 3
 
 
-def rotation_x(angle: np.ndarray) -> np.ndarray:
+def rotation_x(angle: float | np.ndarray) -> np.ndarray:
     """(..., 3, 3) rotations about +x by ``angle`` (positive opens: the chin goes down and back)."""
     angle = np.asarray(angle, dtype=np.float64)
     c, s = np.cos(angle), np.sin(angle)

@@ -38,11 +38,11 @@ class JawParams:
 @dataclass(frozen=True)
 class OrisParams:
     narrow: float
-    opening: tuple[float, float]
+    opening: tuple[float, ...]
     thicken: float
     protrude: float
     evert: float              # radians
-    skin_fade: tuple[float, float]
+    skin_fade: tuple[float, ...]
 
 
 @dataclass(frozen=True)

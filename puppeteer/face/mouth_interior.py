@@ -91,13 +91,13 @@ class MouthInterior:
         self.depth = np.concatenate([np.zeros(k), *[np.full(k, (i + 1) / (len(RINGS) + 1)) for i in range(len(RINGS))],
                                      [1.0]])
         upper = teeth.ArchPlacement(ys - INCISAL_DROP * s, zs - LIP_TO_TEETH * s, False, s)
-        lower = teeth.ArchPlacement(upper.occlusal_y + OVERBITE * s, upper.front_z - OVERJET * s, True, s)
+        jaw_arch = teeth.ArchPlacement(upper.occlusal_y + OVERBITE * s, upper.front_z - OVERJET * s, True, s)
         self.upper_teeth = teeth.arch_teeth(teeth.UPPER, upper)
-        self.lower_teeth = teeth.arch_teeth(teeth.LOWER, lower)
+        self.lower_teeth = teeth.arch_teeth(teeth.LOWER, jaw_arch)
         self.upper_gums = teeth.gum_band(teeth.UPPER, upper, GUM_DEPTH * s)
-        self.lower_gums = teeth.gum_band(teeth.LOWER, lower, GUM_DEPTH * s)
+        self.lower_gums = teeth.gum_band(teeth.LOWER, jaw_arch, GUM_DEPTH * s)
         (tx, ty, tz), radii = TONGUE
-        self.tongue = _tongue(np.array([cx + tx * s, lower.occlusal_y + ty * s, lower.front_z + tz * s]),
+        self.tongue = _tongue(np.array([cx + tx * s, jaw_arch.occlusal_y + ty * s, jaw_arch.front_z + tz * s]),
                               np.array(radii) * s)
 
     @staticmethod

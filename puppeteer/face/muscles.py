@@ -98,7 +98,7 @@ class MuscleSet:
 
     def region_names(self, i: int) -> list[str]:
         """Names of the regions muscle ``i`` may move."""
-        return [REGIONS[r + 1] for r in np.flatnonzero(self.regions[i])]
+        return [REGIONS[int(r) + 1] for r in np.flatnonzero(self.regions[i])]
 
     def as_dicts(self) -> list[dict[str, Any]]:
         """One dict per muscle in the file's own vocabulary (degrees, region names)."""
@@ -130,25 +130,25 @@ def _fail(source, muscle: str, message: str, key: str | None = None) -> UserErro
     return UserError(f"{source}: muscle {muscle}: {message}")
 
 
-def _number(source: str, muscle: str, key: str, value: Any) -> float:
+def _number(source: configfile.Document | str, muscle: str, key: str, value: Any) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
         raise _fail(source, muscle, f"{key} must be a finite number, got {value!r}", key)
     return float(value)
 
 
-def _point(source: str, muscle: str, key: str, value: Any) -> list[float]:
+def _point(source: configfile.Document | str, muscle: str, key: str, value: Any) -> list[float]:
     if not isinstance(value, list) or len(value) != 3:
         raise _fail(source, muscle, f"{key} must be a list of three numbers [x, y, z] in cm, got {value!r}", key)
     return [_number(source, muscle, key, v) for v in value]
 
 
-def _strings(source: str, muscle: str, key: str, value: Any) -> list[str]:
+def _strings(source: configfile.Document | str, muscle: str, key: str, value: Any) -> list[str]:
     if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
         raise _fail(source, muscle, f"{key} must be a list of strings, got {value!r}", key)
     return value
 
 
-def _regions(source: str, muscle: str, value: Any) -> np.ndarray:
+def _regions(source: configfile.Document | str, muscle: str, value: Any) -> np.ndarray:
     names = _strings(source, muscle, "regions", value)
     if not names:
         raise _fail(source, muscle, f"regions is empty; valid: {', '.join(REGIONS.values())}", "regions")
@@ -163,7 +163,7 @@ def _regions(source: str, muscle: str, value: Any) -> np.ndarray:
     return flags
 
 
-def _one(source: str, name: str, entry: Any) -> dict[str, Any]:
+def _one(source: configfile.Document | str, name: str, entry: Any) -> dict[str, Any]:
     """Validate one muscle table and return its values in solver units."""
     if not isinstance(entry, dict):
         raise _fail(source, name, f"must be a table [muscle.{name}], got {entry!r}")

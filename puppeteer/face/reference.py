@@ -47,7 +47,7 @@ def increments(level, dc):
     return out
 
 
-def _muscle(muscles: MuscleSet, m: int):
+def _muscle(muscles: MuscleSet, m: int) -> tuple[list[float], list[float], float, float, float, float]:
     return (muscles.v1[m].tolist(), muscles.v2[m].tolist(), float(muscles.omega[m]),
             float(muscles.rs[m]), float(muscles.rf[m]), float(muscles.k[m]))
 
@@ -114,8 +114,8 @@ def synthetic_face(nx: int = 16, ny: int = 14, width: float = 14.0, height: floa
     gx, gy = np.meshgrid(xs, ys)
     gz = bulge * (1.0 - (gx / width) ** 2 * 2 - (gy / height) ** 2 * 2)
     pts = np.stack([gx.ravel(), gy.ravel(), gz.ravel()], axis=1)
-    col, row = np.meshgrid(np.arange(nx), np.arange(ny))
-    col, row = col.ravel(), row.ravel()
+    grid_col, grid_row = np.meshgrid(np.arange(nx), np.arange(ny))
+    col, row = grid_col.ravel(), grid_row.ravel()
     band = np.clip(((row - 1) * 5) // max(ny - 2, 1), 0, 4)
     region = np.where(pts[:, 0] < 0, 1 + band, 6 + band)
     border = (col == 0) | (col == nx - 1) | (row == 0) | (row == ny - 1)
@@ -166,8 +166,8 @@ def random_muscles(rng: np.random.Generator, mesh: FaceMesh, count: int, spread:
             regions[m, np.unique(mesh.region[near]) - 1] = True
     else:
         regions = rng.random((count, len(REGIONS))) < 0.5
-    names = tuple(names) if names is not None else tuple(f"muscle_{m}" for m in range(count))
-    return MuscleSet(names=names, v1=v1, v2=v2, omega=omega,
+    labels = tuple(names) if names is not None else tuple(f"muscle_{m}" for m in range(count))
+    return MuscleSet(names=labels, v1=v1, v2=v2, omega=omega,
                      rs=rs, rf=rf, k=k, regions=regions, au=tuple(("AU12",) for _ in range(count)),
                      doc=tuple("" for _ in range(count)), wrinkle_height=np.zeros(count),
                      wrinkle_count=np.zeros(count, dtype=np.int64), source="<random>")

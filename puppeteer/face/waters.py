@@ -210,6 +210,14 @@ class PairBlock:
     per vertex gathers a vertex's rows together again.
     """
 
+    # per pair, set from _CONSTANTS in __init__ (see pair_constants)
+    rf2: np.ndarray
+    cos2: np.ndarray
+    rs: np.ndarray
+    nfin: np.ndarray
+    fout: np.ndarray
+    ang: np.ndarray
+
     def __init__(self, table: dict[str, np.ndarray], pv: np.ndarray, pm: np.ndarray,
                  cap: int | None = None) -> None:
         self.size = len(pv)
@@ -388,6 +396,7 @@ class MuscleStage(Stage):
                          only: int | None = None) -> None:
         # the increments as Python floats: for a few dozen muscles that is cheaper than the
         # handful of small array operations it replaces, once per step
+        step: float | np.ndarray
         if only is not None:
             step = float(amounts[only])
             if not step:

@@ -222,8 +222,8 @@ class WrinkleField:
         """Whether any muscle with wrinkles is contracted."""
         return bool(self.size) and bool(np.any(contractions[self.muscles] > 0.0))
 
-    def amplitudes(self, contractions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(S,) heights in cm and (S,) facet weights of ``self.vertices`` for (K,) contractions."""
+    def amplitudes(self, contractions: np.ndarray) -> np.ndarray:
+        """(2, S): (S,) heights in cm and (S,) facet weights of ``self.vertices`` for (K,) contractions."""
         scale = np.clip(contractions, 0.0, 1.0)[self.pm]
         return np.maximum.reduceat(self.profile * scale, self.starts, axis=1)
 

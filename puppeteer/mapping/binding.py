@@ -98,7 +98,8 @@ class Binding:
         if self.button is not None:
             return self._feed_button(ev, now)
         if self.mode == "relative":
-            steps = ev.value if ev.relative else relative.decode(ev.raw, self.spec["encoding"])
+            assert self.acc is not None          # made with the relative mode
+            steps = ev.value if ev.relative else relative.decode(int(ev.raw), self.spec["encoding"])
             if self.spec["invert"]:
                 steps = -steps
             self.goal = self.acc.add(steps, current)
@@ -114,17 +115,19 @@ class Binding:
         return True
 
     def _feed_button(self, ev: ControlEvent, now: float) -> bool | str:
+        button = self.button
+        assert button is not None               # called only for a button binding
         down = ev.velocity > 0.0 if ev.kind == "note" else ev.value >= 0.5
-        if down == self.button.pressed:
+        if down == button.pressed:
             return False  # repeats of the same state (a CC button resending 127) change nothing
         if not down:
-            self.button.release(now)
+            button.release(now)
             return not self.spec.action
         if self.spec.action:
-            self.button.pressed = True
+            button.pressed = True
             return "press"
         strength = ev.velocity if ev.kind == "note" else ev.value
-        self.button.press(self.shape(strength) if self.spec["velocity"] else 1.0, now)
+        button.press(self.shape(strength) if self.spec["velocity"] else 1.0, now)
         return True
 
     def ease_to_rest(self, now: float) -> None:

@@ -153,6 +153,7 @@ class MappingEngine:
 
     def _fire(self, b: Binding, ev: ControlEvent) -> None:
         name = b.spec.action
+        assert name is not None                 # fired only for an action binding
         self.stats["actions"] += 1
         callbacks = self._actions.get(name)
         if not callbacks:

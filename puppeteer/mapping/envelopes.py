@@ -18,7 +18,7 @@ class Envelope:
     def __init__(self, attack: float = 0.05, hold: float = 0.15, release: float = 0.4) -> None:
         self.attack, self.hold, self.release = max(0.0, attack), max(0.0, hold), max(0.0, release)
         self.peak = 0.0
-        self._start = None   # time of the strike
+        self._start: float | None = None   # time of the strike
         self._from = 0.0     # level when struck
 
     def strike(self, peak: float, now: float) -> None:

@@ -16,6 +16,7 @@ Sources queue the messages and send them from their own thread; nothing here blo
 from __future__ import annotations
 
 from puppeteer.inputs.select import selects
+from puppeteer.inputs.source import InputSource
 
 
 class Feedback:
@@ -31,7 +32,7 @@ class Feedback:
     def reset(self) -> None:
         self._shown: dict[int, int] = {}
         self._ref: dict[int, float] = {}
-        self._routes: dict[int, list[tuple[object, str]]] = {}
+        self._routes: dict[int, list[tuple[InputSource, str]]] = {}
         self._next = 0.0
         self._next_refresh = 0.0
 

@@ -66,7 +66,7 @@ class Learner:
             raise UserError("learn needs exactly one of a target or an action")
         if target is not None:
             self.engine.state.space.check_target(target)
-        elif action.partition(":")[0] not in ACTIONS:
+        elif action is not None and action.partition(":")[0] not in ACTIONS:
             raise unknown_name("action", action.partition(":")[0], ACTIONS)
         if self._file() is None:
             raise UserError("learn needs a mapping file to write to (none is loaded, or several are: "
@@ -116,6 +116,8 @@ class Learner:
     def bind(self, ev: ControlEvent, target: str | None, action: str | None) -> Learned:
         """Write the binding for ``ev``'s control and reload the engine."""
         path = self._file()
+        if path is None:
+            raise UserError("learn needs a mapping file to write to (none is loaded, or several are)")
         address = self._finest(ev)
         profile = profiles.match_port(ev.device)
         name = profile.name_of(address) if profile else None

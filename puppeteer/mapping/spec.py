@@ -50,7 +50,6 @@ def _choice(choices: tuple[str, ...]):
         if v not in choices:
             raise ValueError(f"unknown value {v!r}; valid: {', '.join(choices)}")
         return v
-    check.choices = choices
     return check
 
 

@@ -169,7 +169,7 @@ class Camera:
     def view_projection(self) -> np.ndarray:
         return self.projection_matrix() @ self.view_matrix()
 
-    def to_view(self, direction: np.ndarray) -> np.ndarray:
+    def to_view(self, direction: np.ndarray | tuple[float, float, float]) -> np.ndarray:
         """A direction given in camera space (x right, y up, z towards the viewer) in world space."""
         right, up, back = self.axes()
         d = np.asarray(direction, float)

@@ -33,7 +33,7 @@ def headless_context(require: tuple[int, int] = (3, 3)) -> moderngl.Context:
     """
     version = require[0] * 100 + require[1] * 10
     try:
-        ctx = moderngl.create_standalone_context(require=version, backend="egl")
+        ctx = moderngl.create_standalone_context(require=version, backend="egl")  # type: ignore[arg-type]  # moderngl-stubs: backend is a string (moderngl docs)
     except Exception as exc:  # noqa: BLE001 - moderngl raises bare Exception for every loader failure
         reason = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
         raise RenderUnavailable(
@@ -92,6 +92,7 @@ class OffscreenTarget:
     def _framebuffer(self, samples: int, sampleable: bool):
         """A colour+depth framebuffer; with ``sampleable`` the colour is a (multisample) texture
         that shaders can read sample by sample, else a renderbuffer."""
+        colour: moderngl.Texture | moderngl.Renderbuffer
         if sampleable:
             colour = self.ctx.texture(self.size, 4, samples=samples)
         else:

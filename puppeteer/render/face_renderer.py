@@ -29,6 +29,8 @@ covers it, so only a closed head gets cheaper.
 
 from __future__ import annotations
 
+from typing import Any
+
 import moderngl
 import numpy as np
 
@@ -73,8 +75,12 @@ def eye_centres(landmarks: dict) -> tuple[tuple[float, float, float], ...]:
     conjunctiva rather than the mouth's dark interior.
     """
     far = (0.0, 0.0, 1.0e6)
-    return tuple(tuple(float(c) for c in landmarks[f"eye_{side}_center"]) if f"eye_{side}_center" in landmarks
-                 else far for side in ("right", "left"))
+    def centre(side: str) -> tuple[float, float, float]:
+        if f"eye_{side}_center" not in landmarks:
+            return far
+        x, y, z = (float(c) for c in landmarks[f"eye_{side}_center"])
+        return x, y, z
+    return centre("right"), centre("left")
 
 
 class FaceRenderer:
@@ -86,7 +92,7 @@ class FaceRenderer:
         self.n_vertices = mesh.n_vertices
         self.triangles = np.asarray(mesh.triangles)
         self.loops = boundary_loops(self.triangles, self.n_vertices)
-        self._incidence = None
+        self._incidence: Any = None
         self.program = load_program(ctx, "skin.vert", "skin.frag", defines=("WRINKLES",))
         self.plain = load_program(ctx, "skin.vert", "skin.frag")
         self.browless = load_program(ctx, "skin.vert", "skin.frag", defines=("NO_BROW",))
@@ -97,7 +103,7 @@ class FaceRenderer:
         self.tint = ctx.buffer(np.ascontiguousarray(np.c_[tint, flush], dtype=np.float32).tobytes())
         self.ibo = ctx.buffer(np.ascontiguousarray(self.triangles, dtype=np.int32).tobytes(), dynamic=True)
         self._no_brow = browless_triangles(tint, self.triangles)
-        self._wrinkled = None
+        self._wrinkled: np.ndarray | None = None
         self.n_browless = self.n_plain = 0      # the ibo's ranges: browless, plain, wrinkled
         self.vao = self._vertex_array(self.program)
         self.plain_vao = self._vertex_array(self.plain)
@@ -117,7 +123,8 @@ class FaceRenderer:
                          u_caruncle=srgb_to_linear(CARUNCLE), u_eye_right=right, u_eye_left=left,
                          u_wrap=WRAP, u_roughness=ROUGHNESS, u_specular=SPECULAR, u_rim=RIM)
         self.vertices = np.asarray(mesh.vertices, dtype=np.float64)
-        self.lo = self.hi = None
+        self.lo: np.ndarray = self.vertices.min(axis=0)     # (re)computed by update()
+        self.hi: np.ndarray = self.vertices.max(axis=0)
         self.update(mesh.vertices, None)
 
     def update(self, vertices: np.ndarray, normals: np.ndarray | None,

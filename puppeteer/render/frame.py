@@ -25,6 +25,7 @@ antialiases it into the destination: the export's default, half the CPU time of 
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import moderngl
 import numpy as np
@@ -68,7 +69,7 @@ class FrameRenderer:
         self.size = self.target.size
         self.fxaa = Fxaa(ctx, self.size) if fxaa else None
         self._backdrop: OffscreenTarget | None = None
-        self._backdrop_of = None
+        self._backdrop_of: Any = None
         self._composite = load_program(ctx, "background.vert", "composite.frag")
         set_uniforms(self._composite, u_samples_tex=0, u_samples=max(self.target.samples, 1))
         self._composite_vao = ctx.vertex_array(self._composite, [])
@@ -128,6 +129,7 @@ class FrameRenderer:
         dst.use()
         old = dst.scissor
         dst.scissor = rect
+        assert self.target.colour_texture is not None     # made sampleable for compositing
         self.target.colour_texture.use(0)
         self.ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         self.ctx.enable(moderngl.BLEND)
@@ -136,7 +138,7 @@ class FrameRenderer:
             self._composite_vao.render(moderngl.TRIANGLES, vertices=3)
         finally:
             self.ctx.disable(moderngl.BLEND)
-            self.ctx.blend_func = moderngl.DEFAULT_BLENDING
+            self.ctx.blend_func = moderngl.DEFAULT_BLENDING  # type: ignore[assignment]  # moderngl-stubs: DEFAULT_BLENDING is typed as an int
             dst.scissor = old
 
     def read_image(self):

@@ -22,7 +22,8 @@ def srgb_to_linear(c) -> tuple[float, float, float]:
     """An sRGB colour in 0..1 as linear RGB (the exact piecewise curve)."""
     c = np.asarray(c, dtype=np.float64)
     lin = np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
-    return tuple(float(x) for x in lin)
+    r, g, b = (float(x) for x in lin)
+    return r, g, b
 
 
 @dataclass(frozen=True)

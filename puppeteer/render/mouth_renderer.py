@@ -97,7 +97,7 @@ class MouthRenderer:
                      u_bounce=tuple(0.35 * c for c in srgb_to_linear(INNER_LIP)))
         self.rim_positions = np.asarray(mesh.vertices, dtype=np.float64)[it.rim]
         self._rest_rim_z = float(self.rim_positions[:, 2].mean())
-        self._camera_key = None
+        self._camera_key: tuple | None = None
         self.update(mesh.vertices, None)
 
     def _vao(self, program, vbo, triangles, layout, names) -> moderngl.VertexArray:

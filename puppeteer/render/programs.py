@@ -66,6 +66,6 @@ def set_uniforms(program: moderngl.Program, **values) -> None:
         uniform = program[name]
         if isinstance(value, (bytes, bytearray)):
             # The compiler may shorten an array to the elements the shader reads: write those.
-            uniform.write(value[:uniform.array_length * uniform.dimension * 4])
+            uniform.write(value[:uniform.array_length * uniform.dimension * 4])  # type: ignore[union-attr]  # moderngl-stubs: a program member is typed as a union
         else:
-            uniform.value = value
+            uniform.value = value  # type: ignore[union-attr]  # moderngl-stubs: a program member is typed as a union

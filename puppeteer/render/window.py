@@ -223,7 +223,7 @@ class GlfwWindow:
             return
         if not on:
             x, y, width, height = self._windowed or (50, 50, 1280, 720)
-            glfw.set_window_monitor(self.handle, None, x, y, width, height, 0)
+            glfw.set_window_monitor(self.handle, None, x, y, width, height, 0)  # type: ignore[arg-type]  # glfw: None leaves fullscreen (glfwSetWindowMonitor docs)
             return
         monitors = glfw.get_monitors() or []
         if not 0 <= monitor < len(monitors):

@@ -63,6 +63,7 @@ class PauseWatcher:
         try:
             self._proc = subprocess.Popen([sys.executable, "-c", _WATCHER, str(priority), str(late)],
                                           stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+            assert self._proc.stdout is not None        # stdout=PIPE
             self.ranked = bool(json.loads(self._proc.stdout.readline() or "{}").get("ranked"))
         except (OSError, ValueError):      # no watcher: the report shows no pauses and says so
             self._proc = None

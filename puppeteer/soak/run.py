@@ -59,7 +59,7 @@ class SoakResult:
     wall: float = 0.0
     frames: int = 0
     frame_ms: np.ndarray = field(default_factory=lambda: np.zeros(0))      # after warm-up
-    worst: list[tuple[float, float, str]] = field(default_factory=list)     # (ms, at s, during)
+    worst: list[tuple[float, float, str, dict[str, float]]] = field(default_factory=list)     # (ms, at s, during, phase ms)
     rss_start: int = 0
     rss_end: int = 0
     shared_start: int = 0                                   # of which file-backed or shared (statm)
@@ -195,7 +195,7 @@ def run_soak(options: SoakOptions) -> SoakResult:
     result = SoakResult(options, nice=os.nice(0), scheduling=policy, machine=f"{os.cpu_count()} cores, {platform.machine()}, Python "
                                          f"{platform.python_version()}")
     own_tmp = tempfile.TemporaryDirectory(prefix="puppeteer-soak-") if options.folder is None else None
-    folder = Path(own_tmp.name) if own_tmp else Path(options.folder)
+    folder = Path(own_tmp.name) if own_tmp else Path(str(options.folder))
     disk = take_disk(folder / "takes", options.disk, options.namespaced)
     result.disk_kind = disk.kind
     factory = lambda app: LiveRecorder(app, **disk.recorder_options())  # noqa: E731
@@ -227,7 +227,8 @@ def run_soak(options: SoakOptions) -> SoakResult:
         t0 = time.monotonic()
         t_end = t0 + options.duration
         if not app.record.start():
-            raise RuntimeError("the take did not start: " + (messages.get("record").text if messages.get("record") else ""))
+            said = messages.get("record")
+            raise RuntimeError("the take did not start: " + (said.text if said else ""))
         drained0, frames0 = app.queue.drained, frames.count
         plan = (fault_kinds.schedule(options.duration, options.warmup, tail=6.0, only=options.only)
                 if options.faults else [])

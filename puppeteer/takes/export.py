@@ -45,7 +45,7 @@ def export_take(take: Take, video: Path | None = None, frames: Path | None = Non
     end = take.duration if end is None else min(end, take.duration)
     total = frame_count(max(0.0, end - start), fps)
     with TakeRenderer(size, view, samples, rig=rig, aa=aa) as renderer:
-        writers = []
+        writers: list[VideoWriter | PngWriter] = []
         try:
             if video is not None:
                 writers.append(VideoWriter(video, renderer.size, fps, preset=preset))

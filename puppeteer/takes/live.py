@@ -75,6 +75,6 @@ class LiveRecorder:
 try:
     from puppeteer.app.recording import register_recorder
 except ModuleNotFoundError:   # the live app is not installed: nothing to register with
-    register_recorder = None
-if register_recorder is not None:
+    pass
+else:
     register_recorder(LiveRecorder)

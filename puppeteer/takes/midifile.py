@@ -67,6 +67,7 @@ def _messages(ev: ControlEvent) -> list[mido.Message] | None:
         return [mido.Message("program_change", channel=ch, program=min(127, max(0, raw)))]
     if addr.kind in ("nrpn", "rpn"):
         sel = (99, 98) if addr.kind == "nrpn" else (101, 100)
+        assert addr.number is not None          # an nrpn or rpn address always has its number
         out = [cc(sel[0], addr.number >> 7), cc(sel[1], addr.number & 127)]
         if ev.relative:
             out.append(cc(96 if ev.value > 0 else 97, raw))

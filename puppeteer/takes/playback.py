@@ -72,7 +72,10 @@ def play(take: Take, surface, options: PlayOptions | None = None, clock=None, fr
                                         playing=not options.paused)
         app.play_take(player, transport, name)
         if exit_at_end:
-            app.loop.before.append(lambda: transport.finished(app.loop.time) and app.quit())
+            def quit_at_end() -> None:
+                if transport.finished(app.loop.time):
+                    app.quit()
+            app.loop.before.append(quit_at_end)
         return app.run(frames, screenshot)
     finally:
         app.close()

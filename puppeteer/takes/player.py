@@ -113,7 +113,7 @@ class TakePlayer:
     def _targets_for(self, state: FaceState) -> list:
         """(column, kind, key, low, high) for each played target in ``state``'s space (cached)."""
         if self._plan is None or self._plan[0] is not state.space:
-            plan = []
+            plan: list[tuple[int, str, str | int, float, float]] = []
             space = state.space
             for j, target in self._columns:
                 kind, _, name = target.partition(":")

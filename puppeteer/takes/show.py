@@ -72,7 +72,9 @@ def _read(path: Path) -> ShowInputs:
     top = configfile.read(path, "show file", "it needs at least one [[device]] or mappings = [...]").root
     top.check_keys(TOP)                  # the live app's tables this reader does not use are left alone
     near = path.parent
-    urls, mappings, defaults = [], [], []
+    urls: list = []
+    mappings: list = []
+    defaults: list = []
     for dev in top.array("device"):
         dev.check_keys(("url", "mapping", "label"), required=("url",))
         url = dev.string("url")

@@ -71,7 +71,7 @@ class VideoWriter:
                 except (OSError, RuntimeError, StopIteration) as exc:  # FFmpeg died (disk full ...)
                     self._error = exc
 
-    def write(self, raw: bytes) -> None:
+    def write(self, raw: bytes | np.ndarray) -> None:
         if self._error is not None:
             self._fail()
         self._queue.put(raw)
@@ -104,7 +104,7 @@ class PngWriter:
             raise UserError(f"cannot create {self.folder}: {exc.strerror or exc}") from None
         self.frames = 0
 
-    def write(self, raw: bytes) -> None:
+    def write(self, raw: bytes | np.ndarray) -> None:
         pixels = np.frombuffer(raw, np.uint8).reshape(self.size[1], self.size[0], 3)[::-1]
         path = self.folder / f"frame_{self.frames:05d}.png"
         try:

@@ -36,7 +36,8 @@ REASONS = {errno.ENOSPC: "disk full", errno.EDQUOT: "disk quota exceeded", errno
 
 def reason(exc: OSError) -> str:
     """A short phrase for an OS error (``disk full``), falling back to its own text."""
-    return REASONS.get(exc.errno, exc.strerror or str(exc))
+    found = REASONS.get(exc.errno) if exc.errno is not None else None
+    return found or exc.strerror or str(exc)
 
 
 def open_take_file(path: Path, overwrite: bool = False):
@@ -78,7 +79,7 @@ class TakeWriter:
         self._queue: deque[dict] = deque()
         self._pending = bytearray()
         self._pending_time = None    # take time of the last frame encoded into _pending
-        self._gap = [0, 0, ""]       # frames, events, reason dropped since the last gap record
+        self._gap: list = [0, 0, ""]       # frames, events, reason dropped since the last gap record
         self._overflow = [0, 0]      # frames, events put while the queue was full
         self._next_mark = self.mark_interval
         self._last_fsync = time.monotonic()

@@ -45,9 +45,9 @@ def draw_overlay(app) -> None:
     rows = app.devices.rows()
     imgui.separator()
     if app.transport is not None:
-        from puppeteer.takes.transport import status  # noqa: PLC0415 - the transport only when a take is played
+        from puppeteer.takes.transport import status as transport_status  # noqa: PLC0415 - the transport only when a take is played
         imgui.text_colored(AMBER if app.transport.playing else GREY, f"take {app.take_name}")
-        imgui.text(status(app.transport, app.loop.time))
+        imgui.text(transport_status(app.transport, app.loop.time))
         if rows:
             imgui.separator()
     if rows:
@@ -107,7 +107,7 @@ def control_label(device: str, control: str) -> str:
         except Exception:  # noqa: BLE001 - a profile folder problem must not take the overlay down
             profile = None
     name = profile.name_of(control) if profile is not None else None
-    if name:
+    if name and profile is not None:
         return f"{name}  ({profile.name})"
     return f"{control}  ({short(device)})"
 

@@ -50,7 +50,7 @@ class ImguiRenderer:
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
         self.program = ctx.program(vertex_shader=VERTEX, fragment_shader=FRAGMENT)
-        self.program["u_texture"].value = 0
+        self.program["u_texture"].value = 0  # type: ignore[union-attr]  # moderngl-stubs: a program member is typed as a union
         self.vbo = ctx.buffer(reserve=1 << 18, dynamic=True)
         self.ibo = ctx.buffer(reserve=1 << 17, dynamic=True)
         self.vao = ctx.vertex_array(
@@ -109,10 +109,10 @@ class ImguiRenderer:
         sx, sy = fb_w / width, fb_h / height          # HiDPI: framebuffer pixels per point
         ctx = self.ctx
         fbo.use()
-        self.program["u_scale"].value = (2.0 / width, -2.0 / height)
+        self.program["u_scale"].value = (2.0 / width, -2.0 / height)  # type: ignore[union-attr]  # moderngl-stubs: a program member is typed as a union
         ctx.enable(moderngl.BLEND)
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
-        ctx.blend_func = (moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA,
+        ctx.blend_func = (moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA,  # type: ignore[assignment]  # moderngl-stubs: blend_func also takes four factors
                           moderngl.ONE, moderngl.ONE_MINUS_SRC_ALPHA)
         try:
             for commands in draw_data.cmd_lists:
@@ -130,9 +130,9 @@ class ImguiRenderer:
                     fbo.scissor = (int(x0), int(fb_h - y1), int(x1 - x0), int(y1 - y0))
                     self.vao.render(moderngl.TRIANGLES, vertices=cmd.elem_count, first=cmd.idx_offset)
         finally:
-            fbo.scissor = None
+            fbo.scissor = None  # type: ignore[assignment]  # moderngl-stubs: scissor takes None (the whole framebuffer)
             ctx.disable(moderngl.BLEND)
-            ctx.blend_func = moderngl.DEFAULT_BLENDING
+            ctx.blend_func = moderngl.DEFAULT_BLENDING  # type: ignore[assignment]  # moderngl-stubs: DEFAULT_BLENDING is typed as an int
 
     def _upload(self, commands) -> None:
         vsize = commands.vtx_buffer.size() * imgui.VERTEX_SIZE

@@ -49,7 +49,7 @@ class LandmarkFile:
     a landmark sit between vertices (the default head's landmark file is positions).
     """
 
-    indices: dict[str, int | tuple[float, float, float]]
+    indices: dict[str, int | tuple[float, ...]]     # positions: three floats (the reader checks)
     scale: float | None = None
     up: str | None = None
     out: str | None = None
@@ -102,7 +102,7 @@ def _parse(doc: configfile.Document) -> LandmarkFile:
     if missing:
         raise table.error(None, f"missing landmark{'s' if len(missing) > 1 else ''} {', '.join(missing)}; "
                                 f"every one of these is needed: {', '.join(names)}")
-    indices = {}
+    indices: dict[str, int | tuple[float, ...]] = {}
     for name in names:
         value = table.raw(name)
         if isinstance(value, list):

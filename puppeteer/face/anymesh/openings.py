@@ -120,14 +120,15 @@ def open_up(vertices: np.ndarray, triangles: np.ndarray, marks: dict[str, int],
     openings = []
     for name, names in OPENINGS.items():
         where = f"{name.replace('_', ' ')} contour of {source}"
-        corners = tuple(marks[n] for n in names)
+        c0, c1, c2, c3 = (marks[n] for n in names)
+        corners = (c0, c1, c2, c3)
         rim = boundary_vertices(tris, len(vertices))
         if rim[corners[1]] and rim[corners[3]]:
             openings.append(Opening(name, np.zeros(0, np.int64), np.zeros(0, np.int64), False))
             continue
         upper, lower = trace(vertices, tris, corners, where)
         loop = upper + lower[::-1][1:-1]
-        edges = {tuple(sorted((loop[i], loop[(i + 1) % len(loop)]))) for i in range(len(loop))}
+        edges = {(min(p, q), max(p, q)) for p, q in zip(loop, loop[1:] + loop[:1])}
         inside = _enclosed(tris, edges)
         p = vertices[tris]
         removed = float(area_of(vertices, tris[inside]))

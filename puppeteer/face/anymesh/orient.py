@@ -43,6 +43,7 @@ class Placement(NamedTuple):
 
 
 def _stated_rotation(marks: LandmarkFile) -> np.ndarray:
+    assert marks.up is not None and marks.out is not None      # the reader states both or neither
     up = axis_vector(marks.up, marks.source, "up")
     out = axis_vector(marks.out, marks.source, "out")
     return np.array([np.cross(up, out), up, out])

@@ -27,8 +27,8 @@ class LidConfig:
     follow_lower_down: float
     squeeze_upper: float
     squeeze_lower: float
-    sphincter_centre: tuple[float, float]
-    sphincter_axes: tuple[float, float, float]
+    sphincter_centre: tuple[float, ...]     # the reader checks the count (2)
+    sphincter_axes: tuple[float, ...]       # (3)
     sphincter_inner: float
     sphincter_lid_share: float
     sphincter_k: float

@@ -162,7 +162,7 @@ def eye_lids(mesh: FaceMesh, side: str, falloff_power: float = 1.0, adj: sp.csr_
     margin_idx = np.flatnonzero(up_m | lo_m)
     s_m, rho_m, phi_m = hinge_coordinates(mesh.vertices[margin_idx], centre, side)
     canthi = [int(np.argmin(s_m)), int(np.argmax(s_m))]
-    ends = tuple(a[canthi] for a in (s_m, phi_m, rho_m))
+    ends = np.stack([a[canthi] for a in (s_m, phi_m, rho_m)])
     margins = {}
     for name, mask in (("upper", up_m), ("lower", lo_m)):
         s, rho, phi = hinge_coordinates(mesh.vertices[mask], centre, side)

@@ -95,8 +95,8 @@ class LidPose:
             return
         before, after = self._poses
         if self._key != start[0]:
-            self.pose(*start[1:], before)
-        self.pose(*end[1:], after)
+            self.pose(start[1], start[2], start[3], before)
+        self.pose(end[1], end[2], end[3], after)
         np.subtract(after, before, out=self._m)
         flat[self.flat] += self._m
         self._poses.reverse()                 # the end pose is the next call's start

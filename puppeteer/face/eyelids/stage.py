@@ -76,10 +76,10 @@ class EyelidStage(Stage):
         self.stepped[SQUEEZE:SQUEEZE + 2] = True
         adj = adjacency(mesh.triangles, mesh.n_vertices)
         boundary = boundary_vertices(mesh.triangles, mesh.n_vertices)
-        self.lids = list(symmetrised(*(eye_lids(mesh, side, cfg.falloff_power, adj, boundary) for side in SIDES),
-                                     mesh.vertices))
+        right, left = (eye_lids(mesh, side, cfg.falloff_power, adj, boundary) for side in SIDES)
+        self.lids = list(symmetrised(right, left, mesh.vertices))
         self.zones = [zone(mesh, side, cfg) for side in SIDES]
-        self.widest = tuple(e.widest for e in self.lids)
+        self.widest = (self.lids[0].widest, self.lids[1].widest)
         self.min_radius = self.eyes.radius + cfg.clearance
         self._build(mesh)
         self._memo: tuple | None = None
@@ -124,9 +124,9 @@ class EyelidStage(Stage):
         for e, z in enumerate(self.zones):
             v = z.vertices[on_lid[z.vertices]]
             field[v] = z.displacement(mesh.vertices[v], 1.0, 1.0 - handover[v])
-        lid = np.flatnonzero((turn > 0.0) | (lift != 0.0) | (on_lid & in_zone))
-        self.lid_kernel = LidPose(lid, centres[eye[lid]], mesh.vertices[lid], slot[lid], eye[lid],
-                                  turn[lid], lift[lid], field[lid])
+        moved = np.flatnonzero((turn > 0.0) | (lift != 0.0) | (on_lid & in_zone))
+        self.lid_kernel = LidPose(moved, centres[eye[moved]], mesh.vertices[moved], slot[moved], eye[moved],
+                                  turn[moved], lift[moved], field[moved])
         skin = zone_idx[~on_lid[zone_idx]]
         se = eye[skin]
         zs = [self.zones[e] for e in se]
@@ -137,10 +137,10 @@ class EyelidStage(Stage):
             np.array([z.side for z in zs]) * 0.5 * (inv_lat - inv_med), np.array([1.0 / z.vertical for z in zs]),
             np.array([z.inner for z in zs]), np.array([z.gain for z in zs]), np.array([z.bulge for z in zs]))
         self.zone_kernel.rest(np.ascontiguousarray(mesh.vertices, dtype=np.float64).reshape(-1))
-        self.vertices = np.union1d(lid, zone_idx)
+        self.vertices = np.union1d(moved, zone_idx)
         squeeze_reach = np.zeros(n)                   # how far the sphincter can move each vertex
         squeeze_reach[skin] = max(z.gain * z.longest + z.bulge for z in self.zones)
-        squeeze_reach[lid] = np.linalg.norm(field[lid], axis=1)       # a fixed field, squeeze <= 1
+        squeeze_reach[moved] = np.linalg.norm(field[moved], axis=1)       # a fixed field, squeeze <= 1
         # only the squeeze brings a vertex nearer its eye centre (turns about the hinge keep the
         # distance, the closing changes it by at most |lift|)
         rest = np.linalg.norm(mesh.vertices[zone_idx] - centres[eye[zone_idx]], axis=1)
@@ -208,7 +208,8 @@ class EyelidStage(Stage):
             if len(self._pitches) > 256:
                 self._pitches.clear()
             gaze = self.eyes.gaze_rotations(gaze_x, gaze_y)
-            found = self._pitches[key] = tuple(math.radians(gaze[side].pitch) for side in SIDES)
+            right, left = (math.radians(gaze[side].pitch) for side in SIDES)
+            found = self._pitches[key] = (right, left)
         return found
 
     # -- the step -------------------------------------------------------------------------------

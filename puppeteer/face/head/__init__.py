@@ -12,6 +12,7 @@ import io
 import os
 from functools import cache
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -48,7 +49,7 @@ def _key(lod: int) -> str:
 
 
 def _save(mesh: FaceMesh, path: Path) -> None:
-    arrays = {"vertices": mesh.vertices, "triangles": mesh.triangles, "region": mesh.region,
+    arrays: dict[str, Any] = {"vertices": mesh.vertices, "triangles": mesh.triangles, "region": mesh.region,
               "tint": mesh.tint, "lod": np.array(mesh.lod)}
     arrays.update({f"sub_{k}": v for k, v in mesh.subregions.items()})
     arrays.update({f"lm_{k}": v for k, v in mesh.landmarks.items()})

@@ -47,7 +47,7 @@ def delaunay_flips(vertices: np.ndarray, triangles: np.ndarray, passes: int = 8,
             for x, y in ((a, b), (b, c), (c, a)):
                 edge_tri.setdefault((min(x, y), max(x, y)), []).append(t)
         flipped = 0
-        touched = set()
+        touched: set[int] = set()
         for (a, b), ts in edge_tri.items():
             if len(ts) != 2 or ts[0] in touched or ts[1] in touched:
                 continue

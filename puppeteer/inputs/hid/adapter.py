@@ -155,6 +155,7 @@ class HidSource(WaitableStatus, InputSource):
 
     def _read(self, timeout: float) -> list[ControlEvent]:
         device, model = self._device, self.model
+        assert device is not None and model is not None      # _read runs only after _open
         out: list[ControlEvent] = []
         intake = self.intake
         try:

@@ -17,6 +17,7 @@ cannot make the parser allocate without limit.
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 MAX_REPORT_BITS = 8 * 4096    # a report longer than 4 KiB is not a game pad
 MAX_USAGE_RANGE = 4096        # usages listed by one Usage Minimum/Maximum pair
@@ -249,7 +250,7 @@ def _input_fields(g: _Globals, flags: int, usages: list[tuple[int, int]], bits: 
     constant, variable = bool(flags & 0x01), bool(flags & 0x02)
     if constant or g.report_size == 0 or not usages:
         return []  # padding
-    common = dict(report_id=g.report_id, bit_size=g.report_size, logical_min=g.logical_min,
+    common: dict[str, Any] = dict(report_id=g.report_id, bit_size=g.report_size, logical_min=g.logical_min,
                   logical_max=g.logical_max, relative=bool(flags & 0x04),
                   null_state=bool(flags & 0x40), application=application)
     out = []

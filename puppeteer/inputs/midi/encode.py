@@ -37,10 +37,12 @@ def value_messages(address_text: str, value: float, on: int = 127, off: int = 0,
             return [mido.Message("note_off", channel=ch, note=addr.number, velocity=0)]
         return [mido.Message("note_on", channel=ch, note=addr.number, velocity=vel)]
     if addr.kind == "cc14":
+        assert addr.number is not None      # a cc14, nrpn or rpn address always has its number
         return [mido.Message("control_change", channel=ch, control=addr.number, value=fourteen >> 7),
                 mido.Message("control_change", channel=ch, control=addr.number + 32, value=fourteen & 127)]
     if addr.kind in ("nrpn", "rpn"):
         sel = (99, 98) if addr.kind == "nrpn" else (101, 100)
+        assert addr.number is not None
         cc = [(sel[0], addr.number >> 7), (sel[1], addr.number & 127), (6, fourteen >> 7), (38, fourteen & 127)]
         return [mido.Message("control_change", channel=ch, control=c, value=v) for c, v in cc]
     if addr.kind == "pitchbend":

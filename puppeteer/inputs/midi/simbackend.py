@@ -120,6 +120,8 @@ def get_devices(**_kwargs) -> list[dict]:
 class Input(ports.BaseInput):
     """Input port of a simulated device; delivers to a callback or to ``receive``/``poll``."""
 
+    name: str | None         # mido's port name: the one asked for, then the device's
+
     def _open(self, callback=None, virtual=False, **_kwargs) -> None:
         if virtual:
             raise OSError("the simulated backend has no virtual ports")
@@ -152,6 +154,8 @@ class Input(ports.BaseInput):
 
 class Output(ports.BaseOutput):
     """Output port of a simulated device; sending fails once the device is unplugged."""
+
+    name: str | None
 
     def _open(self, virtual=False, **_kwargs) -> None:
         if virtual:

@@ -7,6 +7,8 @@ MidiSource (on the simulated backend) reading it. The adapter cannot tell it fro
 
 from __future__ import annotations
 
+from typing import Iterable
+
 from puppeteer.inputs.events import EventQueue
 from puppeteer.inputs.midi import simbackend
 from puppeteer.inputs.midi.backend import SIM
@@ -48,7 +50,7 @@ class PlayedMidiSource(MidiSource):
 
 
 class SimulatedMidiSource(PlayedMidiSource):
-    def __init__(self, queue: EventQueue, profile: Profile, steps: list[Step] | object,
+    def __init__(self, queue: EventQueue, profile: Profile, steps: Iterable[Step],
                  feedback: bool = True, speed: float = 1.0, tick: float = 0.0) -> None:
         port = sim_port_name(profile)
         super().__init__(queue, selector=port.replace("[", "[[]"), backend_name=SIM,

@@ -22,6 +22,7 @@ import time
 from collections import Counter, deque
 from dataclasses import dataclass, field
 from functools import partial
+from typing import Any
 
 from puppeteer.inputs import profiles
 from puppeteer.inputs.events import ControlEvent, EventQueue
@@ -37,10 +38,10 @@ log = logging.getLogger(__name__)
 @dataclass
 class _Port:
     name: str
-    input: object
+    input: Any                     # the backend's (mido's) input port
     decoder: MidiDecoder
     profile: profiles.Profile | None
-    output: object | None = None
+    output: Any = None             # its output port, if the device has one
     baseline: Counter = field(default_factory=Counter)  # the input's junk count when opened
 
     def bad(self) -> Counter:

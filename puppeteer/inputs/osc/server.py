@@ -55,6 +55,7 @@ class OscSource(WaitableStatus, InputSource):
 
     def _read(self, timeout: float) -> list[ControlEvent]:
         sock = self._sock
+        assert sock is not None         # _read runs only between _open and _close
         out: list[ControlEvent] = []
         sock.settimeout(timeout)
         for _ in range(DRAIN_LIMIT):
@@ -78,10 +79,10 @@ class OscSource(WaitableStatus, InputSource):
         out = []
         for address, params in messages:
             self.messages += 1
-            values = [numeric(p) for p in params]
-            if not values or any(v is None for v in values):
+            given = [numeric(p) for p in params]
+            values = [v for v in given if v is not None]
+            if not given or len(values) < len(given):
                 self.bad["non_numeric"] += 1
-                values = [v for v in values if v is not None]
                 if not values:
                     continue
             kind = "button" if all(isinstance(p, bool) for p in params) else "osc"

@@ -75,6 +75,7 @@ class SerialSource(WaitableStatus, InputSource):
 
     def _read(self, timeout: float) -> list[ControlEvent]:
         port = self._serial
+        assert port is not None                 # _read runs only after _open
         try:
             if port.timeout != timeout:     # pyserial reconfigures the port (tcsetattr) on every set
                 port.timeout = timeout
@@ -87,7 +88,7 @@ class SerialSource(WaitableStatus, InputSource):
         now = time.monotonic()
         intake = self.intake
         intake["bytes"] += len(data)
-        out = []
+        out: list[ControlEvent] = []
         for frame in self.packetizer.feed(data):
             items = frame.items() if isinstance(frame, dict) else enumerate(frame)
             before = len(out)

@@ -80,6 +80,7 @@ class FirmataPacketizer(Packetizer):
 
     def _complete(self) -> dict[int, float] | None:
         status = self._status
+        assert status is not None      # data bytes are kept only after a status byte
         kind = status & 0xF0 if status < 0xF0 else status
         needed = 2 if kind == ANALOG else _DATA_LENGTH[kind]
         if len(self._data) < needed:

@@ -82,9 +82,15 @@ class SliderBoxSimulator:
         frame_bytes(protocol, [0.0] * channels)  # validates the protocol
         self.protocol, self.channels, self.pattern, self.rate = protocol, channels, pattern, rate
         self.tick = tick          # wake at most once per tick, sending every frame then due
-        self.frames = load_script(script, channels) if pattern == "script" else []
-        self._dir = None if link else tempfile.TemporaryDirectory(prefix="puppeteer-sim-")
-        self.path = str(link) if link else os.path.join(self._dir.name, "sliderbox")
+        if pattern == "script" and script is None:
+            raise UserError("simulator pattern script needs a script file")
+        self.frames = load_script(script, channels) if pattern == "script" and script is not None else []
+        self._dir: tempfile.TemporaryDirectory[str] | None = None
+        if link:
+            self.path = str(link)
+        else:
+            self._dir = tempfile.TemporaryDirectory(prefix="puppeteer-sim-")
+            self.path = os.path.join(self._dir.name, "sliderbox")
         self._rng = random.Random(seed)
         self._values = [0.5] * channels
         self._turn = -1                                   # the "hands" pattern's current pair

@@ -11,6 +11,7 @@
 from __future__ import annotations
 
 import dataclasses
+from typing import Any
 from urllib.parse import parse_qs
 
 from puppeteer.errors import UserError
@@ -28,7 +29,7 @@ def _split(spec: str) -> tuple[str, dict[str, str]]:
 
 
 def _profile(base: SerialProfile, query: dict[str, str]) -> SerialProfile:
-    changes = {}
+    changes: dict[str, Any] = {}
     try:
         if "baud" in query:
             changes["baud"] = int(query["baud"])
