@@ -24,7 +24,7 @@ B = L / (2 * NW)
 
 
 def paper_amplitude(l):
-    """NOTES.md 4, written out: b = L / 2Nw, u = l - floor(l Nw / L) L / Nw, a (1 - (u - b)^2 / b^2)."""
+    """Paper section 4 (docs/paper-map.md), written out: b = L / 2Nw, u = l - floor(l Nw / L) L / Nw, a (1 - (u - b)^2 / b^2)."""
     u = l - np.floor(l * NW / L) * L / NW
     return np.where((l >= 0) & (l <= L), HEIGHT * (1 - (u - B) ** 2 / B ** 2), 0.0)
 

@@ -1,7 +1,7 @@
 """A plain, per-vertex implementation of the Waters muscles and the three schemes, to check against.
 
 Loops, square roots and arc cosines, written straight from the formulas of the paper's 3.1 (in
-the continuous form of NOTES.md) and from the scheme descriptions in ``puppeteer.face.solver``.
+the continuous form of docs/paper-map.md, correction 1) and from the scheme descriptions in ``puppeteer.face.solver``.
 Nothing here is fast or clever on purpose: the vectorised solver must agree with it to 1e-5.
 Also here: small synthetic region-ordered meshes and random muscle sets to run both on.
 """

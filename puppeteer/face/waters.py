@@ -1,6 +1,6 @@
 """Waters' vector muscles (paper 3.1) as a solver stage, with the speed-ups of paper 5.
 
-Formulas (continuous form, NOTES.md), for a vertex p and a muscle v1 -> v2 with zone angle Omega,
+Formulas (continuous form, docs/paper-map.md correction 1), for a vertex p and a muscle v1 -> v2 with zone angle Omega,
 fall-off radii Rs < Rf, elasticity k, contraction increment c:
 
     D = |v1 - p|,  alpha = angle(v1 -> v2, v1 -> p),  in the zone iff D <= Rf and alpha <= Omega

@@ -7,7 +7,7 @@ eye, with c the closing (Orbicularis Oculi pars palpebralis) and q the squeeze (
     else, if the eye closes alone: q = 0.5 c
 
 (the extraction prints max(1.0, 2 q), which would close the eye fully at any squeeze; min is
-what the paper's figures and its intent show, see NOTES.md). Applied to the levels before the
+what the paper's figures and its intent show, see docs/paper-map.md, correction 3). Applied to the levels before the
 solve, so the solver sees the coupled levels and the schedule covers them.
 
 What we decided the paper leaves open:
