@@ -119,3 +119,9 @@ def test_profiles_and_protocol_errors():
         make_packetizer("midi")
     with pytest.raises(UserError, match="unknown serial device profile"):
         get("sliderbox9")
+
+
+def test_the_script_pattern_without_a_script_is_one_line():
+    with pytest.raises(UserError, match="needs a script file") as err:
+        SliderBoxSimulator(pattern="script")
+    assert "\n" not in str(err.value)
