@@ -1,6 +1,5 @@
-"""The contract between the frame loop and what plugs into it: defined in
-``puppeteer.pipeline.types`` (which every layer may import) and named here too, where the app's
-modules and older imports look for it."""
+"""The frame contract (Frame, StateSource, FrameHook): defined in ``puppeteer.pipeline.types``
+with the other seams of the frame loop; this module keeps its import path working."""
 
 from __future__ import annotations
 
