@@ -53,6 +53,15 @@ class DeviceSet:
     def _start(self, device: Device) -> None:
         self.engine.attach(device.source)
         device.source.start()
+        self._tell_unmapped(device)
+
+    def _tell_unmapped(self, device: Device) -> None:
+        """A device nothing maps is told once (the overlay keeps it; the log has it once)."""
+        key = f"unmapped:{device.spec.url}"
+        if device.spec.unmapped:
+            self.messages.say(device.spec.unmapped, "warning", key=key, sticky=True)
+        else:
+            self.messages.clear(key)
 
     def replace(self, specs: tuple[DeviceSpec, ...]) -> None:
         """Make the open devices those of ``specs``: keep unchanged URLs, open new, stop gone."""
@@ -63,6 +72,7 @@ class DeviceSet:
             if spec.url in keep:
                 device = keep.pop(spec.url)
                 device.spec = spec
+                self._tell_unmapped(device)
                 fresh.append(device)
             else:
                 device = Device(spec, open_source(spec.url, self.queue))
@@ -88,7 +98,8 @@ class DeviceSet:
             self._closing.append(thread)
         if device.source in self.engine.sources:
             self.engine.sources.remove(device.source)
-        self.messages.clear(f"device:{device.spec.url}")
+        for key in ("device", "unmapped", "notice"):
+            self.messages.clear(f"{key}:{device.spec.url}")
 
     junk_interval = 1.0          # seconds between two junk reports of one device
 
@@ -113,6 +124,11 @@ class DeviceSet:
                 self.messages.say(f"{label} not found{reason}; still looking", "warning", key=key, sticky=True)
             elif status == "connected":
                 self.messages.clear(key)
+            notice = getattr(source, "notice", None)     # only some sources have one
+            if status == "connected" and notice:
+                # e.g. an OSC port open to the network: said with the bound address, kept on screen
+                self.messages.say(f"{label}: {notice}", "warning", key=f"notice:{device.spec.url}",
+                                  sticky=True)
             device.last_status = status
 
     def _report_junk(self, device: Device, now: float) -> None:
@@ -157,3 +173,4 @@ class DeviceSet:
         for thread in self._closing:
             thread.join(2.0)
         self._closing = []
+
