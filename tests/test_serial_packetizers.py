@@ -17,10 +17,11 @@ def primed(p):
     return p
 
 
-def test_deej_lines_normalise_and_learn_the_width():
+def test_deej_lines_normalise_and_learn_the_width_after_three_frames_agree():
     p = primed(DeejLines())
+    assert p.feed(b"0|512|1023\r\n" * 2) == [] and p.channels is None
     assert p.feed(b"0|512|1023\r\n") == [[0.0, 512 / 1023, 1.0]]
-    assert p.channels == 3 and p.bad["partial_line"] == 1
+    assert p.channels == 3 and p.bad["partial_line"] == 1 and p.bad["unsettled_width"] == 2
 
 
 @pytest.mark.parametrize("line, reason", [
@@ -52,7 +53,7 @@ def test_overlong_lines_are_discarded_up_to_the_next_newline():
 
 
 def test_number_lines_with_a_range_commas_or_spaces():
-    p = primed(NumberLines(-1.0, 1.0))
+    p = primed(NumberLines(-1.0, 1.0, channels=3))
     assert p.feed(b"-1, 0 ,1\n0.5 0.5 -0.5\n") == [[0.0, 0.5, 1.0], [0.75, 0.75, 0.25]]
     for junk, reason in ((b"nan 0 0\n", "not_finite"), (b"inf 0 0\n", "not_finite"),
                          (b"2 0 0\n", "out_of_range"), (b"a b c\n", "not_a_number")):

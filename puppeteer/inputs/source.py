@@ -8,6 +8,10 @@ the connection state and the counters; a subclass implements only
   none); raise DeviceLost when the device went away,
 - ``_close()``: release it (called after a loss too; must not raise).
 
+Any other exception from ``_open`` or ``_read`` (a parser bug, a device nobody foresaw) is
+logged with its traceback, counted in ``bad['reader_error']`` and treated as a loss: the status
+says "lost" with the reason, so the overlay never shows "connected" over a dead reader.
+
 The thread reconnects after a loss every ``reconnect_interval`` seconds, so unplugging and
 replugging a controller mid-show needs nothing from the performer. Junk from a device is the
 subclass's to count in ``self.bad`` (never raise for it). Nothing here blocks the main loop.
@@ -155,16 +159,31 @@ class InputSource:
                     self._set_status("lost" if self.status in ("connected", "lost") else "connecting", str(exc))
                     self._stop.wait(self.reconnect_interval)
                     continue
+                except Exception as exc:  # opening crashed: report it, retry as for an unplug
+                    log.exception("input %s: open failed", self.name)
+                    self.bad["reader_error"] += 1
+                    self._safe_close()
+                    self._set_status("lost", f"open failed: {type(exc).__name__}: {exc}".rstrip(": "))
+                    self._stop.wait(self.reconnect_interval)
+                    continue
             try:
                 for event in self._read(self.read_timeout):
                     self.emit(event)
             except DeviceLost as exc:
-                self._safe_close()
-                opened = False
-                self._set_status("lost", str(exc))
-                self._stop.wait(self.reconnect_interval)
+                opened = self._lose(str(exc))
+            except Exception as exc:  # a parser bug or a device we did not foresee: never die silently
+                log.exception("input %s: reader failed", self.name)
+                self.bad["reader_error"] += 1
+                opened = self._lose(f"reader failed: {type(exc).__name__}: {exc}".rstrip(": "))
         if opened:
             self._safe_close()
+
+    def _lose(self, reason: str) -> bool:
+        """Close after a loss or a reader failure, say why, wait, and retry (as for an unplug)."""
+        self._safe_close()
+        self._set_status("lost", reason)
+        self._stop.wait(self.reconnect_interval)
+        return False
 
     def _safe_close(self) -> None:
         try:

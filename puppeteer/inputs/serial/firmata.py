@@ -19,6 +19,7 @@ ANALOG = 0xE0
 REPORT_ANALOG = 0xC0
 SYSEX_START, SYSEX_END = 0xF0, 0xF7
 MAX_SYSEX = 1024
+MAX_ANALOG_PINS = 16  # the pin is the low nibble of the analog status byte
 # data bytes that follow each status we know but ignore
 _DATA_LENGTH = {0x90: 2, 0xC0: 1, 0xD0: 1, 0xF4: 2, 0xF5: 2, 0xF9: 2, 0xFF: 0}
 

@@ -112,10 +112,7 @@ class FramedPacketizer(Packetizer):
         if crc8(body) != crc:
             self.bad["bad_checksum"] += 1
             return None
-        if self.channels is None:
-            self.channels = n
-        if n != self.channels:
-            self.bad["field_count"] += 1
+        if not self.settled(n):
             return None
         values = [body[1 + 2 * i] | body[2 + 2 * i] << 8 for i in range(n)]
         if any(v > self.maximum for v in values):

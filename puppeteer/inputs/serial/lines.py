@@ -73,12 +73,7 @@ class LinePacketizer(Packetizer):
         values = self.parse(text)
         if values is None:
             return None
-        if self.channels is None:
-            self.channels = len(values)  # learn the box's width from its first good line
-        if len(values) != self.channels:
-            self.bad["field_count"] += 1
-            return None
-        return values
+        return values if self.settled(len(values)) else None
 
     def parse(self, text: str) -> list[float] | None:
         raise NotImplementedError

@@ -17,8 +17,8 @@ from puppeteer import resources
 from puppeteer.inputs import profiles as common
 from puppeteer.inputs.hid.profile import vid_pid
 from puppeteer.errors import UserError, unknown_name
-from puppeteer.inputs.serial.firmata import FirmataPacketizer
-from puppeteer.inputs.serial.framed import FramedPacketizer
+from puppeteer.inputs.serial.firmata import MAX_ANALOG_PINS, FirmataPacketizer
+from puppeteer.inputs.serial.framed import MAX_CHANNELS as MAX_FRAME_CHANNELS, FramedPacketizer
 from puppeteer.inputs.serial.lines import DeejLines, NumberLines
 
 PROTOCOLS = ("deej", "numbers", "framed", "firmata")
@@ -43,7 +43,10 @@ class SerialProfile:
 
 def make_packetizer(protocol: str, channels: int | None = None, low: float = 0.0,
                     high: float = 1023.0):
-    """A fresh reader for ``protocol``; UserError naming the valid ones otherwise."""
+    """A fresh reader for ``protocol``; UserError naming the valid ones otherwise, or naming the
+    limit a channel count or full scale breaks (a zero full scale would divide by zero)."""
+    if channels is not None and channels < 1:
+        raise UserError(f"serial: channels must be at least 1, not {channels}")
     if protocol == "deej":
         return DeejLines(channels)
     if protocol == "numbers":
@@ -51,9 +54,15 @@ def make_packetizer(protocol: str, channels: int | None = None, low: float = 0.0
             return NumberLines(low, high, channels)
         except ValueError as exc:
             raise UserError(str(exc)) from None
+    if protocol in ("framed", "firmata") and not 1 <= high <= 0xFFFF:
+        raise UserError(f"{protocol}: the range's high end is the raw full scale, 1..65535, not {high:g}")
     if protocol == "framed":
+        if channels is not None and not 1 <= channels <= MAX_FRAME_CHANNELS:
+            raise UserError(f"framed: channels must be 1..{MAX_FRAME_CHANNELS}, not {channels}")
         return FramedPacketizer(channels, maximum=int(high))
     if protocol == "firmata":
+        if channels is not None and not 1 <= channels <= MAX_ANALOG_PINS:
+            raise UserError(f"firmata: channels (analog pins) must be 1..{MAX_ANALOG_PINS}, not {channels}")
         return FirmataPacketizer(channels or 6, maximum=int(high))
     raise unknown_name("serial protocol", protocol, PROTOCOLS)
 
