@@ -22,7 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
-from puppeteer.cli import options
+from puppeteer import outputs
+from puppeteer.cli import export_outputs, options
 from puppeteer.cli.cmd_info import LODS
 from puppeteer.errors import UserError
 from puppeteer.face import controls as face_controls
@@ -59,6 +60,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--obj", type=Path, metavar="FILE.obj", help="write the posed mesh as Wavefront OBJ")
     parser.add_argument("--rig", type=Path, metavar="FILE.json", help="write mesh, regions and muscles as JSON")
     parser.add_argument("--lod", type=int, default=0, choices=LODS, help="level of detail (default 0)")
+    export_outputs.add_argument(parser)
     options.add_face_argument(parser)
     options.add_pose_arguments(parser, au_scale=False)
 
@@ -93,14 +95,16 @@ def obj_text(vertices: np.ndarray, normals: np.ndarray, triangles: np.ndarray, r
     return "\n".join(lines) + "\n"
 
 
-def write(path: Path, text: str) -> None:
-    try:
-        path.write_text(text, encoding="utf-8")
-    except OSError as exc:
-        raise UserError(f"cannot write {path}: {exc.strerror or exc}") from None
+def write(path: Path, text: str, overwrite: bool = False, option: str = "output") -> None:
+    with outputs.replacing(path, overwrite, option) as tmp:
+        try:
+            tmp.write_text(text, encoding="utf-8")
+        except OSError as exc:
+            raise UserError(f"cannot write {path}: {exc.strerror or exc}") from None
 
 
 def run(args: argparse.Namespace) -> int:
+    export_outputs.check(args)
     take_outputs = (args.video, args.frames, args.csv, args.midi)
     if args.take is not None or any(o is not None for o in take_outputs):
         export_take(args)
@@ -121,10 +125,10 @@ def run(args: argparse.Namespace) -> int:
                   f"wrinkles {wrinkles}",
                   f"levels: {levels}", "units cm, +y up, +z out of the face, subject's right at -x"]
         write(args.obj, obj_text(posed.vertices, posed.normals, rig.mesh.triangles, rig.mesh.region, header,
-                                 posed.facets))
+                                 posed.facets), args.overwrite, "--obj")
         print(f"wrote {args.obj} ({rig.mesh.n_vertices} vertices, {rig.mesh.n_triangles} triangles)")
     if args.rig is not None:
-        write(args.rig, json.dumps(face_rig.rig_document(rig)))
+        write(args.rig, json.dumps(face_rig.rig_document(rig)), args.overwrite, "--rig")
         print(f"wrote {args.rig} ({rig.mesh.n_vertices} vertices, {len(rig.muscles)} muscles)")
     return 0
 
@@ -151,17 +155,20 @@ def export_take(args: argparse.Namespace) -> None:
         print(f"note: {problem}")
     if args.csv is not None:
         from puppeteer.takes.csvfile import write_csv
-        n = write_csv(take, args.csv)
+        with outputs.replacing(args.csv, args.overwrite, "--csv") as tmp:
+            n = write_csv(take, tmp)
         print(f"wrote {args.csv} ({take.n_frames} rows, {n} controls)")
     if args.midi is not None:
         from puppeteer.takes.midifile import write_midi
-        tracks = write_midi(take, args.midi)
+        with outputs.replacing(args.midi, args.overwrite, "--midi") as tmp:
+            tracks = write_midi(take, tmp)
         print(f"wrote {args.midi} ({len(take.events)} events on {tracks} tracks)")
     if args.video is not None or args.frames is not None:
         from puppeteer.takes.export import export_take as render
-        result = render(take, args.video, args.frames, args.fps, size, preset=args.preset, view=args.view,
-                        start=args.start, end=args.end, progress=not args.quiet,
-                        rig=options.face_rig_from_args(args) if args.face else None, aa=aa)
+        with outputs.replacing(args.video, args.overwrite, "--video") as video:
+            result = render(take, video, args.frames, args.fps, size, preset=args.preset, view=args.view,
+                            start=args.start, end=args.end, progress=not args.quiet,
+                            rig=options.face_rig_from_args(args) if args.face else None, aa=aa)
         where = " and ".join(str(p) for p in (args.video, args.frames) if p is not None)
         print(f"wrote {where} ({result.frames} frames at {args.fps:g} fps, {size[0]}x{size[1]}, {aa}, "
               f"{result.seconds:.1f} s, {result.speed:.2f}x real time)")

@@ -9,6 +9,7 @@ first, as GL reads them, and FFmpeg's ``vflip`` turns them (cheaper than a copy 
 
 from __future__ import annotations
 
+import io
 import queue
 import sys
 import threading
@@ -19,6 +20,7 @@ import numpy as np
 from PIL import Image
 
 from puppeteer.errors import UserError
+from puppeteer.outputs import write_bytes_replacing
 
 PRESETS = ("ultrafast", "superfast", "veryfast", "faster", "fast", "medium")
 
@@ -107,10 +109,9 @@ class PngWriter:
     def write(self, raw: bytes) -> None:
         pixels = np.frombuffer(raw, np.uint8).reshape(self.size[1], self.size[0], 3)[::-1]
         path = self.folder / f"frame_{self.frames:05d}.png"
-        try:
-            Image.fromarray(pixels, "RGB").save(path, compress_level=1)
-        except OSError as exc:
-            raise UserError(f"cannot write {path}: {exc.strerror or exc}") from None
+        png = io.BytesIO()
+        Image.fromarray(pixels, "RGB").save(png, "PNG", compress_level=1)
+        write_bytes_replacing(path, png.getvalue())   # a temp file and a rename: a link there is replaced
         self.frames += 1
 
     def close(self) -> None:

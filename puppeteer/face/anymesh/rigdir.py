@@ -10,7 +10,8 @@ Files, all text:
 
 Writing is atomic: everything goes into a temporary directory beside RIGDIR, which replaces
 RIGDIR by renames only when complete; on any error the temporary directory is removed and an
-existing RIGDIR is left as it was. A non-empty directory that is not a RIGDIR is never replaced.
+existing RIGDIR is left as it was. A non-empty directory that is not a RIGDIR (other files in it,
+or no rig.json of ours) is never replaced, nor a folder holding the mesh or landmarks read.
 """
 
 from __future__ import annotations
@@ -72,13 +73,43 @@ def _document(face: RiggedFace, mesh_source: str, landmark_source: str) -> dict:
     }
 
 
-def write_rigdir(face: RiggedFace, out: Path | str, mesh_source: str, landmark_source: str) -> Path:
-    """Write a RIGDIR atomically (see the module docstring); returns its path."""
+def is_rigdir(folder: Path) -> bool:
+    """True for a folder holding only what ``write_rigdir`` writes, with our rig.json: the only
+    kind of folder a new rig may replace (anything else in it would be deleted with it)."""
+    names = {p.name for p in folder.iterdir()}
+    if not names <= set(FILES) or "rig.json" not in names:
+        return False
+    try:
+        doc = json.loads((folder / "rig.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return False
+    return isinstance(doc, dict) and doc.get("format") == FORMAT
+
+
+def check_out(out: Path | str, overwrite: bool, inputs: tuple[Path | str, ...] = ()) -> None:
+    """UserError unless a rig may be written to ``out``: a new or empty folder, or (with
+    ``overwrite``) a rig of ours; never a link, a file, or a folder holding one of the inputs."""
     out = Path(out)
+    if out.is_symlink():
+        raise UserError(f"{out}: is a symbolic link; --out needs a directory of its own to write the rig to")
     if out.exists() and not out.is_dir():
         raise UserError(f"{out}: exists and is not a directory; --out needs a directory to write the rig to")
-    if out.is_dir() and any(out.iterdir()) and not (out / "rig.json").is_file():
-        raise UserError(f"{out}: is a non-empty directory that is not a rig; choose a new --out directory")
+    for source in inputs:
+        if os.path.abspath(source).startswith(os.path.abspath(out) + os.sep):
+            raise UserError(f"{out}: holds the input {source}; writing the rig there would replace it")
+    if out.is_dir() and any(out.iterdir()):
+        if not is_rigdir(out):
+            raise UserError(f"{out}: is a non-empty directory that is not a rig (files other than "
+                            f"{', '.join(FILES)}); choose a new --out directory")
+        if not overwrite:
+            raise UserError(f"{out}: holds a rig already; choose a new --out directory or add --overwrite")
+
+
+def write_rigdir(face: RiggedFace, out: Path | str, mesh_source: str, landmark_source: str,
+                 overwrite: bool = True) -> Path:
+    """Write a RIGDIR atomically (see the module docstring); returns its path."""
+    out = Path(out)
+    check_out(out, overwrite, (mesh_source, landmark_source))
     parent = out.resolve().parent
     if not parent.is_dir():
         raise UserError(f"{out}: its parent directory {parent} does not exist")

@@ -1,0 +1,37 @@
+"""The output checks of ``puppeteer export``, made before anything is read or rendered.
+
+Kept apart from the command so the rules (puppeteer/outputs.py) are applied in one call: no
+output may be one of the inputs (the take, a mapping, the ``--face`` rig), an existing file is
+replaced only with ``--overwrite``, links are refused, and PNG frames never land on frames of an
+earlier export unless ``--overwrite``.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from puppeteer import outputs
+from puppeteer.errors import UserError
+
+FILE_OPTIONS = ("video", "csv", "midi", "obj", "rig")
+
+
+def add_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--overwrite", action="store_true",
+                        help="replace existing output files (and frames in --frames DIR)")
+
+
+def check(args: argparse.Namespace) -> None:
+    """UserError naming the first output that may not be written."""
+    inputs = [args.take, *args.mappings, getattr(args, "face", None)]
+    files = [(f"--{name}", getattr(args, name)) for name in FILE_OPTIONS if getattr(args, name) is not None]
+    outputs.refuse_inputs(files + [("--frames", args.frames)] if args.frames is not None else files, inputs)
+    seen = {}
+    for option, path in files:
+        key = str(path.resolve())
+        if key in seen:
+            raise UserError(f"{option} and {seen[key]} name the same file {path}; give each output its own name")
+        seen[key] = option
+        outputs.check_new_file(path, args.overwrite, option)
+    if args.frames is not None:
+        outputs.check_frames_folder(args.frames, args.overwrite, inputs)
