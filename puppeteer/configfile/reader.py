@@ -1,8 +1,13 @@
 """Read a TOML file safely: size limit, binary and UTF-8 checks, empty files, syntax errors as
-FILE:LINE:COL (Python 3.11's TOMLDecodeError has no line attribute: its message is parsed)."""
+FILE:LINE:COL (Python 3.11's TOMLDecodeError has no line attribute: its message is parsed).
+
+TOML has ``nan`` and ``inf``; no setting of puppeteer means either (``gamma = nan`` made a
+control dead), so every value of every file is checked here once, whatever reads it next:
+a non-finite number is refused at its key's line."""
 
 from __future__ import annotations
 
+import math
 import re
 import tomllib
 from pathlib import Path
@@ -56,7 +61,28 @@ def parse(source: bytes | str, path: Path | str = "<config>", what: str = "confi
         raise ConfigError(path, "TOML syntax error: values nested too deeply", 1, 1) from None
     if not data and not allow_empty:
         raise ConfigError(path, f"empty {what}: only comments, no settings{hint}", 1, 1)
-    return Document(path, text, data, what)
+    doc = Document(path, text, data, what)
+    where = _non_finite(data)
+    if where is not None:
+        keypath, value = where
+        raise doc.error(keypath, f"expected a finite number, got {value!r} (nan and inf mean no setting)")
+    return doc
+
+
+def _non_finite(data: dict) -> tuple[tuple, float] | None:
+    """The key path and value of the first NaN or infinity in ``data`` (walked without recursion:
+    tomllib's own nesting limit bounds the depth, this walk adds none)."""
+    stack: list[tuple[tuple, object]] = [((), data)]
+    while stack:
+        keypath, value = stack.pop()
+        if isinstance(value, float):
+            if not math.isfinite(value):
+                return keypath, value
+        elif isinstance(value, dict):
+            stack.extend((keypath + (k,), v) for k, v in reversed(list(value.items())))
+        elif isinstance(value, list):
+            stack.extend((keypath + (i,), v) for i, v in reversed(list(enumerate(value))))
+    return None
 
 
 def _decode(raw: bytes, path: Path, what: str) -> str:

@@ -8,6 +8,8 @@ a message that names what was expected.
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass
 from typing import Any, Callable
 
@@ -26,6 +28,8 @@ def _number(low: float | None = None, high: float | None = None, above: float | 
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             raise ValueError(f"expected a number, got {v!r}")
         v = float(v)
+        if not math.isfinite(v):
+            raise ValueError(f"expected a finite number, got {v!r}")
         if (low is not None and v < low) or (high is not None and v > high) or (above is not None and v <= above):
             bounds = f"> {above}" if above is not None else f"in {low}..{high}" if high is not None else f">= {low}"
             raise ValueError(f"expected a number {bounds}, got {v:g}")
@@ -59,6 +63,8 @@ def _pair(unit: bool):
         if not (isinstance(v, list) and len(v) == 2 and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v)):
             raise ValueError(f"expected [low, high], got {v!r}")
         lo, hi = float(v[0]), float(v[1])
+        if not (math.isfinite(lo) and math.isfinite(hi)):
+            raise ValueError(f"expected finite numbers, got {v!r}")
         if lo == hi:
             raise ValueError(f"low and high must differ, got {v!r}")
         if unit and not (0.0 <= lo < hi <= 1.0):
