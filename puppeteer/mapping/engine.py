@@ -14,6 +14,8 @@ and returns the one-line error), so a typo in a hot-reloaded file never takes th
 
 from __future__ import annotations
 
+import math
+
 import logging
 import time
 from collections import Counter, OrderedDict, defaultdict
@@ -113,6 +115,12 @@ class MappingEngine:
 
     def process(self, ev: ControlEvent, now: float) -> None:
         self.stats["events"] += 1
+        if not _finite(ev):
+            # a NaN or infinity (a replayed take's null, a device's junk) reaches no observer,
+            # recorder or filter: one would hold a smoothed binding at NaN for good
+            self.stats["non_finite"] += 1
+            self.by_device[ev.device]["non_finite"] += 1
+            return
         for observer in list(self._observers):
             observer(ev)
         self.activity[(ev.device, ev.control)] = (ev.value, ev.timestamp)
@@ -209,3 +217,11 @@ class MappingEngine:
             b.ease_to_rest(now)
             self._live.add(b)
         self.stats["devices_lost"] += 1
+
+
+def _finite(ev: ControlEvent) -> bool:
+    """True when the event's value, velocity and time are finite numbers."""
+    try:
+        return math.isfinite(ev.value) and math.isfinite(ev.velocity) and math.isfinite(ev.timestamp)
+    except TypeError:                 # None or a string from a hand-edited take
+        return False

@@ -26,6 +26,8 @@ class Hysteresis:
         self.held: float | None = None
 
     def __call__(self, x: float) -> float:
+        if not math.isfinite(x):
+            return self.held if self.held is not None else 0.0   # never hold NaN
         if self.held is None or x <= 0.0 or x >= 1.0 or abs(x - self.held) >= self.band:
             self.held = x
         return self.held
@@ -53,6 +55,8 @@ class OneEuro:
         self._t = 0.0
 
     def __call__(self, x: float, now: float) -> float:
+        if not (math.isfinite(x) and math.isfinite(now)):
+            return self.value if self.value is not None else 0.0   # never hold NaN
         if self.value is None:
             self.value, self._t = x, now
             return x
@@ -79,6 +83,8 @@ class Slew:
         self._t = 0.0
 
     def __call__(self, goal: float, now: float) -> float:
+        if not (math.isfinite(goal) and math.isfinite(now)):
+            return self.value if self.value is not None else 0.0   # never hold NaN
         if self.value is None:
             self.value, self._t = goal, now
             return goal
