@@ -13,8 +13,8 @@ from __future__ import annotations
 from collections import Counter
 from dataclasses import dataclass
 
-from puppeteer.inputs.hid.descriptor import (AXIS_NAMES, HAT_USAGE, PAGE_BUTTON, Descriptor,
-                                             Field)
+from puppeteer.inputs.hid.descriptor import (AXIS_NAMES, HAT_USAGE, MAX_CONTROLS, PAGE_BUTTON, Descriptor,
+                                             DescriptorError, Field)
 
 #: the raw value of a hat switch at rest (its null state) after decoding
 HAT_NEUTRAL = -1
@@ -46,8 +46,11 @@ def pad_controls(descriptor: Descriptor) -> list[PadControl]:
     """The usable controls of a descriptor in report order, with unique generic names."""
     out: list[PadControl] = []
     seen: Counter[str] = Counter()
+    arrays: set[tuple[int, int]] = set()
 
     def add(name: str, kind: str, f: Field, usage: int = 0) -> None:
+        if len(out) >= MAX_CONTROLS:
+            raise DescriptorError(f"more than {MAX_CONTROLS} controls (the limit for a pad)")
         seen[name] += 1
         unique = name if seen[name] == 1 else f"{name}_{seen[name]}"
         out.append(PadControl(unique, kind, f, usage))
@@ -61,10 +64,9 @@ def pad_controls(descriptor: Descriptor) -> list[PadControl]:
                 add("hat", "hat", f)
             elif f.usage_page == PAGE_BUTTON and f.usage > 0:
                 add(f"button_{f.usage}", "button", f)
-        elif f.usage_page == PAGE_BUTTON and not any(
-                c.field.report_id == f.report_id and c.field.usage == f.usage and not c.field.variable
-                for c in out):
+        elif f.usage_page == PAGE_BUTTON and (f.report_id, f.usage) not in arrays:
             # an array of button slots: one control per button it can name
+            arrays.add((f.report_id, f.usage))
             for usage in range(max(f.usage, 1), f.usage_max + 1):
                 add(f"button_{usage}", "button", f, usage)
     return out
@@ -86,9 +88,13 @@ class ReportDecoder:
             self._by_report.setdefault(c.field.report_id, []).append(c)
         # every slot of each button array, keyed by the slot its controls point at
         self._slots: dict[Field, list[Field]] = {}
+        arrays: dict[tuple, list[Field]] = {}
+        for s in descriptor.fields:         # grouped once: linear in the fields
+            if not s.variable:
+                arrays.setdefault(_array_key(s), []).append(s)
         for c in controls:
             if c.button_usage and c.field not in self._slots:
-                self._slots[c.field] = [s for s in descriptor.fields if _same_array(s, c.field)]
+                self._slots[c.field] = arrays.get(_array_key(c.field), [])
         self._needed = {rid: max(f.bit_offset + f.bit_size for c in cs
                                  for f in self._slots.get(c.field, [c.field]))
                         for rid, cs in self._by_report.items()}
@@ -134,9 +140,9 @@ def _extract(bits: int, f: Field) -> int:
     return value
 
 
-def _same_array(a: Field, b: Field) -> bool:
-    return (not a.variable and a.report_id == b.report_id and a.usage_page == b.usage_page
-            and a.usage == b.usage and a.usage_max == b.usage_max)
+def _array_key(f: Field) -> tuple[int, int, int, int]:
+    """Slots with the same key are one button array."""
+    return f.report_id, f.usage_page, f.usage, f.usage_max
 
 
 def _array_usages(slots: list[Field], bits: int) -> set[int]:

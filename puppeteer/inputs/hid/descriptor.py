@@ -19,8 +19,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 
 MAX_REPORT_BITS = 8 * 4096    # a report longer than 4 KiB is not a game pad
-MAX_USAGE_RANGE = 4096        # usages listed by one Usage Minimum/Maximum pair
+MAX_USAGE_RANGE = 4096        # usages one array or one Usage Minimum/Maximum pair can name
 MAX_FIELDS = 8192
+MAX_CONTROLS = 4096           # named controls of a pad (a real one has a few dozen)
 
 PAGE_GENERIC_DESKTOP = 0x01
 PAGE_SIMULATION = 0x02
@@ -175,13 +176,21 @@ def parse(data: bytes) -> Descriptor:
                 if usage_min is not None and usage_max is not None:
                     lo, hi = full(usage_min), full(usage_max)
                     if hi[1] < lo[1] or hi[1] - lo[1] > MAX_USAGE_RANGE:
-                        raise DescriptorError(f"bad usage range {lo[1]}..{hi[1]}")
+                        raise DescriptorError(f"bad usage range {lo[1]}..{hi[1]} (at most {MAX_USAGE_RANGE} "
+                                              "usages, rising)")
                     ranged = [(lo[0], u) for u in range(lo[1], hi[1] + 1)]
                 listed = [full(u) for u in usages] + ranged
+                if listed and not _unsigned(payload) & 0x02:
+                    # an array names usages first..last: bound the span itself, not the list
+                    # (Usage(1) Usage(0xFFFF) is two usages and 65,535 buttons)
+                    span = listed[-1][1] - listed[0][1]
+                    if not 0 <= span <= MAX_USAGE_RANGE:
+                        raise DescriptorError(f"array usages {listed[0][1]}..{listed[-1][1]} span more "
+                                              f"than {MAX_USAGE_RANGE} (the limit) or run backwards")
                 fields.extend(_input_fields(g, _unsigned(payload), listed, bits,
                                             applications[-1] if applications else 0))
                 if len(fields) > MAX_FIELDS:
-                    raise DescriptorError("too many fields")
+                    raise DescriptorError(f"more than {MAX_FIELDS} input fields (the limit)")
             elif tag not in (0x9, 0xB):  # output and feature are not ours to read
                 raise DescriptorError(f"unknown main item tag 0x{tag:x}")
             usages, usage_min, usage_max = [], None, None
