@@ -30,6 +30,12 @@ from puppeteer.inputs.events import ControlEvent
 
 FORMAT = "puppeteer-take"
 VERSION = 1
+#: bounds on what a take (or a clip or MIDI file read as one) may hold: longer than a day, or a
+#: frame rate outside this range, is not a performance but a damaged or hostile file, and
+#: rendering it would mean endless frames or a huge allocation
+MAX_SECONDS = 24 * 3600.0
+FPS_RANGE = (1.0, 1000.0)
+MAX_LINE_DEPTH = 32            # nesting of one record's JSON (a record nests two levels)
 EVENT_DEFAULTS = {"kind": "cc", "relative": False, "velocity": 0.0}
 
 

@@ -18,7 +18,9 @@ that name would have sent. ``midi_steps`` gives the raw bytes per track on their
 
 from __future__ import annotations
 
+import bisect
 import re
+from collections import Counter
 from pathlib import Path
 
 import mido
@@ -33,6 +35,8 @@ TICKS_PER_BEAT = 960
 TEMPO = 500000                      # microseconds per beat: 120 bpm
 FREE_CCS = [*range(20, 32), *range(64, 96), *range(102, 120), *range(0, 6), *range(7, 20)]
 NAME_TEXT = re.compile(r"^puppeteer: (cc:\d+:\d+) = (.*) (\S+)$")
+MAX_TRACKS = 1024                   # a file with more is not a controller's performance
+MAX_SECONDS = 24 * 3600.0           # the limit of a take (takes/format.py): a day
 
 
 def seconds_to_ticks(t: float) -> int:
@@ -137,6 +141,16 @@ def _load(path: Path) -> mido.MidiFile:
         raise UserError(f"{path}: not a Standard MIDI File ({exc})") from None
 
 
+def _checked(mid: mido.MidiFile, path: Path) -> mido.MidiFile:
+    """The file, or UserError naming the limit it breaks (division, track count)."""
+    if not 1 <= mid.ticks_per_beat < 0x8000:
+        raise UserError(f"{path}: MIDI division {mid.ticks_per_beat} is not 1..32767 ticks per beat "
+                        "(0 is undefined; SMPTE time division is not supported)")
+    if len(mid.tracks) > MAX_TRACKS:
+        raise UserError(f"{path}: {len(mid.tracks)} tracks, more than {MAX_TRACKS} (the limit)")
+    return mid
+
+
 def _tempo_map(mid: mido.MidiFile) -> list[tuple[int, int]]:
     changes = []
     for track in mid.tracks:
@@ -148,22 +162,35 @@ def _tempo_map(mid: mido.MidiFile) -> list[tuple[int, int]]:
     return sorted(changes) or [(0, TEMPO)]
 
 
-def _seconds(tick: int, tempos: list[tuple[int, int]], tpb: int) -> float:
-    t, last_tick, tempo = 0.0, 0, TEMPO
-    for at, new in tempos:
-        if at >= tick:
-            break
-        t += (at - last_tick) * tempo / tpb / 1e6
-        last_tick, tempo = at, new
-    return t + (tick - last_tick) * tempo / tpb / 1e6
+class TempoMap:
+    """Ticks to seconds through a file's tempo changes, by bisection: the seconds at each change
+    are summed once, so converting every message is linear in the file (walking the changes for
+    each message was quadratic: 16,000 tempo changes took 39 s)."""
+
+    def __init__(self, tempos: list[tuple[int, int]], tpb: int) -> None:
+        self.tpb = tpb
+        self.ticks, self.tempos, self.seconds = [0], [TEMPO], [0.0]
+        for at, new in tempos:
+            elapsed = self.seconds[-1] + (at - self.ticks[-1]) * self.tempos[-1] / tpb / 1e6
+            if at == self.ticks[-1]:
+                self.tempos[-1] = new          # a later change at the same tick wins
+                continue
+            self.ticks.append(at)
+            self.tempos.append(new)
+            self.seconds.append(elapsed)
+
+    def __call__(self, tick: int) -> float:
+        i = bisect.bisect_left(self.ticks, tick) - 1   # the last change strictly before ``tick``
+        i = max(i, 0)
+        return self.seconds[i] + (tick - self.ticks[i]) * self.tempos[i] / self.tpb / 1e6
 
 
 def tracks(path: Path | str, port: str | None = None) -> list[tuple[str, list[tuple[float, mido.Message]], dict]]:
     """(device name, [(seconds, message)], names of allocated CCs) for each track with channel messages."""
     path = Path(path)
-    mid = _load(path)
-    tempos = _tempo_map(mid)
-    out, used = [], set()
+    mid = _checked(_load(path), path)
+    seconds = TempoMap(_tempo_map(mid), mid.ticks_per_beat)
+    out, used = [], Counter()
     for n, track in enumerate(mid.tracks):
         tick, name, names, msgs = 0, None, {}, []
         for msg in track:
@@ -173,13 +200,19 @@ def tracks(path: Path | str, port: str | None = None) -> list[tuple[str, list[tu
             elif msg.type == "text" and (m := NAME_TEXT.match(msg.text)):
                 names[m.group(1)] = (m.group(2), m.group(3))
             elif not msg.is_meta and msg.type != "sysex":
-                msgs.append((_seconds(tick, tempos, mid.ticks_per_beat), msg))
+                t = seconds(tick)
+                if t > MAX_SECONDS:
+                    raise UserError(f"{path}: track {n} has a message at {t:.0f} s, later than a take may "
+                                    f"last ({MAX_SECONDS:.0f} s, a day)")
+                msgs.append((t, msg))
         if not msgs:
             continue
         device = port or name or f"{path.stem} track {n}"
-        while device in used and not port:
-            device += "'"
-        used.add(device)
+        if not port:
+            used[device] += 1
+            if used[device] > 1:          # the same name again: numbered, in one step
+                device = f"{device} ({used[device]})"
+                used[device] += 1
         out.append((device, msgs, names))
     return out
 
