@@ -52,6 +52,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--end", type=float, default=None, metavar="S", help="export up to S seconds")
     parser.add_argument("--au-scale", default="auto", help="AU scale of an OpenFace TAKE and of --au levels: "
                                                           "auto, 5 (raw 0..5) or 1")
+    parser.add_argument("--min-confidence", type=float, default=0.5, metavar="C",
+                        help="OpenFace rows tracked with confidence below C hold the last good row (default 0.5)")
     parser.add_argument("--head", default="centre", help="OpenFace head pose: centre (from the clip's median) or camera")
     parser.add_argument("--mapping", dest="mappings", action="append", default=[], type=Path, metavar="FILE",
                         help="mapping for a .mid TAKE, or to remap a take's events (repeatable)")

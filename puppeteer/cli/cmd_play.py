@@ -30,6 +30,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--start", type=float, default=0.0, metavar="S", help="start at S seconds")
     parser.add_argument("--view", default="front", help="camera preset (default front)")
     parser.add_argument("--au-scale", default="auto", help="OpenFace AU scale: auto, 5 or 1")
+    parser.add_argument("--min-confidence", type=float, default=0.5, metavar="C",
+                        help="OpenFace rows tracked with confidence below C hold the last good row (default 0.5)")
     parser.add_argument("--head", default="centre", help="OpenFace head pose: centre or camera")
     parser.add_argument("--offscreen", action="store_true", help="no window: play on a fixed clock into EGL")
     parser.add_argument("--frames", type=int, default=None, help="frames to play (offscreen default: the whole take)")
@@ -53,7 +55,7 @@ def load(args: argparse.Namespace):
             raise UserError("a MIDI file plays through a mapping: add --mapping FILE (e.g. nanokontrol2.toml)")
         events = read_midi(args.take, args.port)
         return take_from_events(events, mappings, 60.0, source={"kind": "midi", "file": args.take.name})
-    take = load_any(args.take, args.au_scale, args.head)
+    take = load_any(args.take, args.au_scale, args.head, min_confidence=args.min_confidence)
     recorded_on = take.header.get("rig")
     if recorded_on:
         from puppeteer.face.rig import default_rig

@@ -12,13 +12,14 @@ from puppeteer.errors import UserError
 from puppeteer.takes.take import Take
 
 
-def load_any(path: Path | str, au_scale: str = "auto", head: str = "centre", face: int | None = None) -> Take:
+def load_any(path: Path | str, au_scale: str = "auto", head: str = "centre", face: int | None = None,
+             min_confidence: float = 0.5) -> Take:
     path = Path(path)
     if not path.exists():
         raise UserError(f"no such take or OpenFace file: {path}")
     if path.suffix.lower() == ".csv":
         from puppeteer.takes.openface import load_openface
-        return load_openface(path, au_scale, head, face)
+        return load_openface(path, au_scale, head, face, min_confidence=min_confidence)
     if path.suffix.lower() in (".mid", ".midi"):
         raise UserError(f"{path} is a MIDI file: play it through a mapping with "
                         f"`puppeteer play {path.name} --mapping FILE`")

@@ -19,8 +19,13 @@ OpenFace writes, ``" AU12_r"``; every other column, landmarks included, is ignor
   ``head_roll``, -1..1 for +-45 degrees. ``head="centre"`` (default) measures the pose from the
   clip's median, so a person sitting at an angle to their camera faces the viewer; ``"camera"``
   keeps the angles as OpenFace gives them.
-- ``success`` = 0 (the tracker lost the face): the frame holds the last tracked frame's values
-  (rest before the first one). ``face_id``: one face is imported (``face``; default the first).
+- ``success`` = 0 (the tracker lost the face), ``confidence`` below ``min_confidence`` (default
+  0.5: OpenFace's own visualiser hides tracking below it), or a cell that is empty or not a
+  number: the frame holds the last good frame's values (rest before the first one); each kind
+  is counted in the take's notes. ``face_id``: one face is imported (``face``; default the first).
+
+Bounds: a clip longer than a day (``format.MAX_SECONDS``) is refused, rows without a readable
+timestamp are dropped, and a clip with none is refused with one line.
 """
 
 from __future__ import annotations
@@ -43,6 +48,7 @@ from puppeteer.takes.take import Take
 AU_COLUMN = re.compile(r"^AU(\d+)_r$")
 AU_SCALES = ("auto", "1", "5")
 HEADS = ("centre", "camera")
+MIN_CONFIDENCE = 0.5
 
 
 def au_target(space: ControlSpace, number: int) -> str:
@@ -81,9 +87,11 @@ def _number(text: str) -> float:
 
 
 def load_openface(path: Path | str, au_scale: str = "auto", head: str = "centre", face: int | None = None,
-                  space: ControlSpace | None = None) -> Take:
+                  space: ControlSpace | None = None, min_confidence: float = MIN_CONFIDENCE) -> Take:
     """Read an OpenFace 2 CSV file as a take; UserError naming the file for anything unusable."""
     path = Path(path)
+    if not (isinstance(min_confidence, (int, float)) and 0.0 <= min_confidence <= 1.0):
+        raise UserError(f"bad --min-confidence {min_confidence!r}; expected a number in 0..1 (default {MIN_CONFIDENCE})")
     if str(au_scale) not in AU_SCALES:
         raise UserError(f"bad --au-scale {au_scale!r}; valid: {', '.join(AU_SCALES)}")
     if head not in HEADS:
@@ -108,7 +116,14 @@ def load_openface(path: Path | str, au_scale: str = "auto", head: str = "centre"
     times = data[:, col["timestamp"]]
     ok = ~np.isnan(times)
     data, times = data[ok], times[ok]
-    success = data[:, col["success"]] > 0.5 if "success" in col else np.ones(len(data), bool)
+    if not len(data):
+        raise UserError(f"{path}: no row has a readable timestamp (a number of seconds)")
+    if float(times.max() - times.min()) > fmt.MAX_SECONDS:
+        raise UserError(f"{path}: timestamps span {float(times.max() - times.min()):.0f} s, more than a clip "
+                        f"may ({fmt.MAX_SECONDS:.0f} s, a day)")
+    tracked = data[:, col["success"]] > 0.5 if "success" in col else np.ones(len(data), bool)
+    confident = data[:, col["confidence"]] >= min_confidence if "confidence" in col else np.ones(len(data), bool)
+    success = tracked & confident
 
     au_cols = [c for _, c in aus]
     raw_au = data[:, au_cols] if aus else np.zeros((len(data), 0))
@@ -150,20 +165,29 @@ def load_openface(path: Path | str, au_scale: str = "auto", head: str = "centre"
             targets.append(name)
             columns.append(np.clip(np.degrees(angle) / HEAD_RANGE, -1, 1))
     values = np.stack(columns, axis=1) if columns else np.zeros((len(data), 0))
+    unreadable = success & np.isnan(values).any(axis=1)
     values = _hold_failed(values, success)
     order = np.argsort(times, kind="stable")
     times, values = times[order] - times[order][0], values[order]
     # the frame rate over the whole clip: OpenFace rounds timestamps to milliseconds
     fps = (len(times) - 1) / float(times[-1]) if len(times) > 1 and times[-1] > 0 else 30.0
+    fps = min(max(fps, fmt.FPS_RANGE[0]), fmt.FPS_RANGE[1])
     header = fmt.header(space, round(fps, 3), source={
         "kind": "openface", "file": path.name, "au_scale": scale, "au_scale_reason": why, "head": head,
-        "failed_frames": int((~success).sum()), "face": face})
+        "failed_frames": int((~success).sum() + unreadable.sum()), "face": face,
+        "min_confidence": min_confidence})
     header["targets"], header["rest"] = targets, fmt.rest_of(space, targets)
     take = Take(header, targets, times, values, complete=True, path=path)
     if skipped:
         take.problems.append(f"{', '.join(skipped)} not in configs/action_units.toml: not imported")
-    if not success.all():
-        take.problems.append(f"{int((~success).sum())} frames without a tracked face (success=0): held over")
+    if not tracked.all():
+        take.problems.append(f"{int((~tracked).sum())} frames without a tracked face (success=0): held over")
+    doubtful = tracked & ~confident
+    if doubtful.any():
+        take.problems.append(f"{int(doubtful.sum())} frames with confidence below {min_confidence:g} "
+                             "(--min-confidence): held over")
+    if unreadable.any():
+        take.problems.append(f"{int(unreadable.sum())} frames with an empty or unreadable cell: held over")
     return take
 
 
