@@ -29,6 +29,7 @@ from puppeteer.inputs.midi.address import any_channel
 from puppeteer.inputs.select import selects
 from puppeteer.mapping.binding import Binding, target_range
 from puppeteer.mapping.combine import combine
+from puppeteer.mapping.direct import DirectTargets
 from puppeteer.mapping.feedback import Feedback
 from puppeteer.mapping.loader import Mapping, load_mapping, merge
 
@@ -60,6 +61,7 @@ class MappingEngine:
         self._device_state: dict[str, str] = {}
         self._next_status = 0.0
         self.feedback = Feedback(self)
+        self.direct = DirectTargets(state)     # docs/osc.md's /puppeteer/ space, mapping or not
         if mapping is not None:
             self.use(mapping)
 
@@ -136,6 +138,8 @@ class MappingEngine:
                 continue
             matched = True
             self._feed(b, ev, now)
+        if not matched and self.direct.apply(ev):
+            matched = True          # /puppeteer/... with no binding: the face target itself
         outcome = "matched" if matched else "unmatched"
         self.stats[outcome] += 1
         self.by_device[ev.device][outcome] += 1

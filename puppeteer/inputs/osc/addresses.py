@@ -68,5 +68,7 @@ def direct_target(control: str, raw: float) -> tuple[str, float] | None:
         return f"expression:{name}", level
     if kind == "au":
         number = name.upper().removeprefix("AU")
-        return (f"au:AU{int(number)}", level) if number.isdigit() else None
+        # ASCII digits only, at most 3 ("١٢".isdigit() is true; FACS numbers stay below 100)
+        ok = number.isascii() and number.isdigit() and len(number) <= 3
+        return (f"au:AU{int(number)}", level) if ok else None
     return None
