@@ -63,6 +63,11 @@ def _index(token: str, count: int, where: str) -> int:
     return i - 1 if i > 0 else count + i
 
 
+#: |coordinate| beyond which a vertex is refused: a face is at most a few thousand units across in
+#: any unit (mm, cm, m), and squared distances of 1e308 overflow to infinity in the fit
+MAX_COORDINATE = 1e6
+
+
 def parse_obj(text: str, source: str = "<obj>") -> ObjMesh:
     """Parse OBJ text (see the module docstring); UserError for anything a rig cannot use."""
     vertices: list[tuple[float, float, float]] = []
@@ -80,6 +85,9 @@ def parse_obj(text: str, source: str = "<obj>") -> ObjMesh:
                 raise UserError(f"{where}: bad vertex {line!r}; expected 'v x y z' with numbers") from None
             if len(xyz) != 3 or not all(math.isfinite(c) for c in xyz):
                 raise UserError(f"{where}: bad vertex {line!r}; expected 'v x y z' with finite numbers")
+            if max(abs(c) for c in xyz) > MAX_COORDINATE:
+                raise UserError(f"{where}: vertex {line!r} lies beyond {MAX_COORDINATE:g} units from the "
+                                "origin (the limit: a face mesh in any unit fits well inside it)")
             vertices.append(xyz)
         elif parts[0] == "f":
             corners = [_index(t, len(vertices), where) for t in parts[1:]]

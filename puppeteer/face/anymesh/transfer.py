@@ -28,19 +28,30 @@ from puppeteer.face.anymesh.openings import Opening
 from puppeteer.face.eyelids.geometry import adjacency
 from puppeteer.face.mesh import REGION_NUMBER, SUBREGIONS, FaceMesh
 
-#: |x| (cm) under which a vertex is on the midline; midline vertices go to the subject's right,
-#: whatever the rounding of their x (the default head has no midline vertices to copy from)
-MIDLINE = 1e-7
+#: |x| under which a vertex is on the midline, as a fraction of the mesh's largest extent;
+#: midline vertices go to the subject's right, whatever the rounding of their x (the default head
+#: has no midline vertices to copy from). Scaled to the mesh because an OBJ keeps only so many
+#: digits: written with six significant digits and placed (turned, moved), the canonical face's
+#: midline lands up to ~1e-5 of its size off zero, and a fixed 1e-7 cm put 24 of its midline
+#: vertices on the wrong side (the two sides' faces then differed by up to 0.44 cm).
+MIDLINE = 1e-4
 
 
-def _side(x: np.ndarray, base: str) -> np.ndarray:
-    return np.where(x < MIDLINE, REGION_NUMBER[f"right_{base}"], REGION_NUMBER[f"left_{base}"])
+def midline_tolerance(vertices: np.ndarray) -> float:
+    """|x| (cm) under which a vertex of this mesh counts as on the midline."""
+    span = float(np.ptp(vertices, axis=0).max()) if len(vertices) else 0.0
+    return max(MIDLINE * span, 1e-9)
+
+
+def _side(x: np.ndarray, base: str, tolerance: float) -> np.ndarray:
+    return np.where(x < tolerance, REGION_NUMBER[f"right_{base}"], REGION_NUMBER[f"left_{base}"])
 
 
 def nearest(reference: FaceMesh, warped: np.ndarray, vertices: np.ndarray):
     """Region, sub-region masks and tint of each vertex from its nearest warped reference vertex."""
     query = np.array(vertices, dtype=np.float64)
-    query[np.abs(query[:, 0]) < MIDLINE, 0] = -1e-4          # the right one of two mirror neighbours
+    tolerance = midline_tolerance(query)
+    query[np.abs(query[:, 0]) < tolerance, 0] = -tolerance   # the right one of two mirror neighbours
     _, j = cKDTree(warped).query(query)
     region = np.asarray(reference.region, dtype=np.int64)[j]
     sub = {name: np.asarray(reference.subregions[name])[j].copy() for name in SUBREGIONS}
@@ -51,6 +62,7 @@ def force_margins(vertices: np.ndarray, region: np.ndarray, sub: dict, tint: np.
                   openings: list[Opening]) -> None:
     """Put the margins of cut openings in their lids and lips (in place)."""
     x = vertices[:, 0]
+    tolerance = midline_tolerance(vertices)
     for o in openings:
         if not o.cut:
             continue
@@ -61,8 +73,8 @@ def force_margins(vertices: np.ndarray, region: np.ndarray, sub: dict, tint: np.
             region[lower] = REGION_NUMBER[f"{side}_lower_eyelid"]
         else:
             top, bottom = upper[1:-1], np.r_[lower, upper[[0, -1]]]
-            region[top] = _side(x[top], "middle_face")
-            region[bottom] = _side(x[bottom], "lower_face")
+            region[top] = _side(x[top], "middle_face", tolerance)
+            region[bottom] = _side(x[bottom], "lower_face", tolerance)
             sub["upper_lip"][top], sub["lower_lip"][top] = True, False
             sub["lower_lip"][bottom], sub["upper_lip"][bottom] = True, False
             tint[np.r_[top, bottom], 0] = np.maximum(tint[np.r_[top, bottom], 0], 1.0)
