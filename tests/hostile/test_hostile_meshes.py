@@ -28,3 +28,20 @@ def test_midline_vertices_keep_their_side_whatever_the_rounding(head):
 def test_an_absurd_coordinate_is_refused_naming_the_limit(line):
     with pytest.raises(UserError, match="1e\\+06"):
         parse_obj(f"v 0 0 0\nv 1 0 0\n{line}\nf 1 2 3\n", "m.obj")
+
+
+def test_a_landmark_of_another_mesh_is_named_not_a_crossing_contour():
+    import dataclasses
+
+    from puppeteer.face.anymesh.fit import rig_face
+    from puppeteer.face.anymesh.landmark_file import load_landmarks
+    from puppeteer.face.anymesh.obj import load_obj
+    from tests.anymesh_support import MP_LANDMARKS, MP_OBJ
+    obj, marks = load_obj(MP_OBJ), load_landmarks(MP_LANDMARKS)
+    v = obj.vertices
+    mouth = 0.5 * (v[marks.indices["mouth_corner_right"]] + v[marks.indices["mouth_corner_left"]])
+    used = set(marks.indices.values())
+    near_mouth = next(int(i) for i in np.argsort(np.linalg.norm(v - mouth, axis=1)) if int(i) not in used)
+    moved = dataclasses.replace(marks, indices=dict(marks.indices, forehead_top=near_mouth))
+    with pytest.raises(UserError, match=r"landmarks that do not fit this face: forehead_top \(\d+\.\d cm off\)"):
+        rig_face(obj.vertices, obj.triangles, moved, "m.obj")

@@ -75,4 +75,24 @@ def place(points: dict[str, np.ndarray], marks: LandmarkFile, reference: dict[st
                         "right/left landmark names are swapped, or [mesh] out is wrong")
     if not p["forehead_top"][1] > p["chin"][1]:
         raise UserError(f"{marks.source}: the forehead comes out below the chin: check [mesh] up")
+    check_fit(names, fit(src), dst, marks.source)
     return result
+
+
+#: a landmark further than this fraction of the face's size from where the best similarity puts
+#: it does not mark that place on this mesh (the MediaPipe face's worst, a cheek, is 0.09 off)
+MAX_MISFIT = 0.2
+
+
+def check_fit(names: list[str], fitted: np.ndarray, reference: np.ndarray, source: str) -> None:
+    """UserError naming the landmarks that do not fit (worst first), before they make a contour
+    cross itself or a muscle land off the face: typically a landmark file of another mesh."""
+    span = float(np.ptp(reference, axis=0).max())
+    off = np.linalg.norm(fitted - reference, axis=1) / span
+    bad = [i for i in np.argsort(-off) if off[i] > MAX_MISFIT]
+    if bad:
+        worst = ", ".join(f"{names[i]} ({off[i] * span:.1f} cm off)" for i in bad[:4])
+        more = f" and {len(bad) - 4} more" if len(bad) > 4 else ""
+        raise UserError(f"{source}: landmarks that do not fit this face: {worst}{more} (more than "
+                        f"{MAX_MISFIT:.0%} of the face's size from where the others put them); are the "
+                        "indices of this mesh?")
