@@ -54,6 +54,13 @@ class InputSource:
     #: how the source's state reads in ``status``: connecting, connected, lost, closed
     reconnect_interval = 0.5
     read_timeout = 0.02
+    #: the share of one core's time a reader may spend in ``_read`` on average (a token bucket:
+    #: ``max_duty`` seconds of CPU per second of wall time, up to ``burst`` seconds saved up).
+    #: Past it the thread pauses, releasing the interpreter lock, until its budget is back. A
+    #: device's real traffic costs far less and is never paused; a flood of junk is shed by the
+    #: kernel's buffers instead of starving the frame loop (two busy readers made it 10x slower)
+    max_duty = 0.1
+    burst = 0.02
 
     def __init__(self, name: str, queue: EventQueue) -> None:
         self.name = name
@@ -65,6 +72,7 @@ class InputSource:
         self.intake: Counter[str] = Counter()
         self.bad: Counter[str] = Counter()
         self.losses = 0
+        self.paused = 0.0             # seconds the reader paused to keep within ``max_duty``
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
         self._status_lock = threading.Lock()
@@ -147,8 +155,22 @@ class InputSource:
         with self._changed:
             return self._changed.wait_for(predicate, timeout)
 
+    def _spend(self, budget: tuple[float, float], spent: float) -> tuple[float, float]:
+        """The (tokens, time) of the CPU budget after a read that took ``spent`` seconds of CPU;
+        pauses first when the tokens ran out."""
+        tokens, last = budget
+        now = time.monotonic()
+        tokens = min(self.burst, tokens + (now - last) * self.max_duty) - spent
+        if tokens < 0.0:
+            pause = -tokens / self.max_duty
+            self.paused += pause
+            self._stop.wait(pause)
+            now, tokens = time.monotonic(), 0.0
+        return tokens, now
+
     def _run(self) -> None:
         opened = False
+        budget = (self.burst, time.monotonic())
         while not self._stop.is_set():
             if not opened:
                 try:
@@ -167,8 +189,10 @@ class InputSource:
                     self._stop.wait(self.reconnect_interval)
                     continue
             try:
+                cpu = time.thread_time()
                 for event in self._read(self.read_timeout):
                     self.emit(event)
+                budget = self._spend(budget, time.thread_time() - cpu)
             except DeviceLost as exc:
                 opened = self._lose(str(exc))
             except Exception as exc:  # a parser bug or a device we did not foresee: never die silently

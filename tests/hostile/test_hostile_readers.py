@@ -104,3 +104,36 @@ def test_an_open_that_raises_something_unexpected_is_reported_and_retried(monkey
         assert "ZeroDivisionError" in src.message and src.alive
         breaker.armed = False
         assert src.wait_until(lambda: src.status == "connected", 3.0)
+
+
+class Spinner:
+    """An InputSource whose every read burns ``cpu`` seconds of CPU, as parsing a flood does."""
+
+    @staticmethod
+    def make(cpu):
+        import time as _time
+
+        from puppeteer.inputs.source import InputSource
+
+        class Source(InputSource):
+            reads = 0
+
+            def _open(self):
+                pass
+
+            def _read(self, timeout):
+                end = _time.thread_time() + cpu
+                while _time.thread_time() < end:
+                    pass
+                self.reads += 1
+                self._notify()
+                return []
+        return Source("spin", EventQueue())
+
+
+def test_a_reader_busy_with_a_flood_pauses_and_a_quiet_one_never_does():
+    busy, quiet = Spinner.make(0.004), Spinner.make(0.0)
+    with busy, quiet:
+        assert busy.wait_until(lambda: busy.reads >= 20, 10.0)
+        assert quiet.wait_until(lambda: quiet.reads >= 20, 10.0)
+    assert busy.paused > 0.0 and quiet.paused == 0.0

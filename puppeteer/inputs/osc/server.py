@@ -26,7 +26,7 @@ from puppeteer.inputs.waitable import WaitableStatus
 DEFAULT_PORT = 9000
 DEFAULT_HOST = "127.0.0.1"
 MAX_DATAGRAM = 65535
-DRAIN_LIMIT = 512
+DRAIN_LIMIT = 64    # datagrams per read: a read stays short, so its pause (source.py) is too
 
 
 class OscSource(WaitableStatus, InputSource):

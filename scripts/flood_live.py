@@ -1,0 +1,121 @@
+"""Frame time of the live loop, idle and under a flood of junk on OSC and serial at once.
+
+The real ``LiveApp`` (offscreen, EGL) reads an OSC port on 127.0.0.1 and a serial slider box on
+a pseudo-terminal (framed protocol), both through their real adapters. A separate process (so
+the flood's own Python never competes with the loop for this one's interpreter lock) then
+sends junk as fast as it can for ``--seconds``: random UDP datagrams (half of them
+well-formed-looking OSC headers with garbage after them) to the port and random bytes, with
+a sprinkle of sync bytes, down the pty. It is bounded: ``--seconds`` of traffic, loopback only.
+
+Reported: the median frame time (ms) and fps idle and under the flood, their ratio, and what
+each source counted as junk. The goal (issue 23): flood within 1.5x of idle.
+
+    PYTHONPATH=. python3 scripts/flood_live.py [--frames 300] [--seconds 8] [--size 640x360]
+
+A measurement, not a test: it asserts nothing.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import textwrap
+import time
+import tty
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+FLOODER = textwrap.dedent("""
+    import os, random, socket, sys, time
+    port, fd, seconds = int(sys.argv[1]), int(sys.argv[2]), float(sys.argv[3])
+    sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    rng = random.Random(7)
+    junk = [rng.randbytes(rng.randrange(4, 400)) for _ in range(256)]
+    junk += [b"/puppeteer/jaw\\0\\0,f\\0\\0" + rng.randbytes(rng.randrange(1, 60)) for _ in range(256)]
+    serial = [rng.randbytes(4096).replace(b"\\x00", b"\\xa5") for _ in range(32)]
+    os.set_blocking(fd, False)
+    end, sent, written, i = time.monotonic() + seconds, 0, 0, 0
+    while time.monotonic() < end:
+        i += 1
+        try:
+            sock.sendto(junk[i % len(junk)], ("127.0.0.1", port))
+            sent += 1
+        except OSError:
+            pass
+        if i % 8 == 0:
+            try:
+                written += os.write(fd, serial[i % len(serial)])
+            except (BlockingIOError, OSError):
+                pass
+    print(sent, written, flush=True)
+""")
+
+
+def frame_times(app, frames: int) -> list[float]:
+    out = []
+    for _ in range(frames):
+        t0 = time.perf_counter()
+        app.loop.step()
+        out.append((time.perf_counter() - t0) * 1000.0)
+    return out
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--frames", type=int, default=300)
+    parser.add_argument("--seconds", type=float, default=8.0, help="how long the flood lasts")
+    parser.add_argument("--size", default="640x360")
+    parser.add_argument("--rounds", type=int, default=2, help="idle/flood pairs, interleaved")
+    args = parser.parse_args()
+
+    from puppeteer.app.clock import WallClock
+    from puppeteer.app.live import LiveApp
+    from puppeteer.app.show import DeviceSpec, Show
+    from puppeteer.app.surface import OffscreenSurface
+    from puppeteer.render.offscreen import parse_size
+
+    size = parse_size(args.size)
+    master, slave = os.openpty()
+    tty.setraw(slave)
+    pts = os.ttyname(slave)
+    probe = __import__("socket").socket(__import__("socket").AF_INET, __import__("socket").SOCK_DGRAM)
+    probe.bind(("127.0.0.1", 0))
+    port = probe.getsockname()[1]
+    probe.close()
+    show = Show(path=None, title="flood", size=size, msaa=0, vsync=False, auto_blink=False,
+                devices=(DeviceSpec(f"osc:{port}", None, "osc"),
+                         DeviceSpec(f"serial:{pts}?protocol=framed&channels=8&baud=115200", None, "box")))
+    surface = OffscreenSurface(size)
+    app = LiveApp(show, surface, clock=WallClock(None))
+    idle_all, flood_all = [], []
+    try:
+        app.devices.wait_connected(5.0)
+        frame_times(app, 60)                               # warm-up
+        for _ in range(args.rounds):
+            idle_all += frame_times(app, args.frames)
+            flooder = subprocess.Popen([sys.executable, "-c", FLOODER, str(port), str(master), str(args.seconds)],
+                                       pass_fds=(master,), stdout=subprocess.PIPE, text=True)
+            time.sleep(0.5)                                # the flood is running
+            flood_all += frame_times(app, args.frames)
+            sent, written = flooder.communicate(timeout=args.seconds + 30)[0].split()
+            print(f"flood: {int(sent):,} datagrams, {int(written):,} serial bytes in {args.seconds:g} s")
+        idle, flood = statistics.median(idle_all), statistics.median(flood_all)
+        print(f"idle : median frame {idle:.2f} ms ({1000 / idle:.1f} fps) over {len(idle_all)} frames")
+        print(f"flood: median frame {flood:.2f} ms ({1000 / flood:.1f} fps) over {len(flood_all)} frames")
+        print(f"ratio flood/idle: {flood / idle:.2f} (goal: at most 1.5)")
+        for src in (d.source for d in app.devices.devices):
+            print(f"  {src.name}: status {src.status}, junk {dict(src.bad)}, intake {dict(src.intake)}")
+    finally:
+        app.close()
+        surface.close()
+        os.close(master)
+        os.close(slave)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
