@@ -133,7 +133,8 @@ class Spinner:
 
 def test_a_reader_busy_with_a_flood_pauses_and_a_quiet_one_never_does():
     busy, quiet = Spinner.make(0.004), Spinner.make(0.0)
+    busy.max_duty, busy.burst = 0.05, 0.001      # a budget the first read already overspends
     with busy, quiet:
-        assert busy.wait_until(lambda: busy.reads >= 20, 10.0)
+        assert busy.wait_until(lambda: busy.reads >= 3, 10.0)
         assert quiet.wait_until(lambda: quiet.reads >= 20, 10.0)
     assert busy.paused > 0.0 and quiet.paused == 0.0
