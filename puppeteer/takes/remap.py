@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from puppeteer.errors import UserError
 from puppeteer.face.controls import FaceState
 from puppeteer.face.rig import default_rig
 from puppeteer.inputs.events import ControlEvent
@@ -20,6 +21,10 @@ from puppeteer.mapping.engine import MappingEngine
 from puppeteer.mapping.space import mapping_space
 from puppeteer.takes import format as fmt
 from puppeteer.takes.take import Take, TakeEvent
+
+
+#: frames a remapped take may hold (each a level per target, ~1 KB): 4.6 hours at 60 fps
+MAX_FRAMES = 1_000_000
 
 
 def take_from_events(events: list[ControlEvent], mappings: list[Path], fps: float = 60.0, tail: float = 1.0,
@@ -36,6 +41,9 @@ def take_from_events(events: list[ControlEvent], mappings: list[Path], fps: floa
     events = sorted(events, key=lambda e: e.timestamp)
     end = (events[-1].timestamp if events else 0.0) + tail
     n = int(np.floor(end * fps + 1e-9)) + 1
+    if n > MAX_FRAMES:
+        raise UserError(f"the events last {end:.0f} s: {n} frames at {fps:g} fps, more than {MAX_FRAMES:,} "
+                        "(the limit of a remapped take)")
     targets = fmt.targets_of(space)
     controls = len(space.controls)
     values = np.empty((n, len(targets)))

@@ -150,3 +150,13 @@ def test_tempo_map_by_bisection_agrees_with_the_walk(changes, ticks, tpb):
     seconds = TempoMap(changes, tpb)
     for tick in ticks:
         assert math.isclose(seconds(tick), walk(tick, changes, tpb), rel_tol=1e-9, abs_tol=1e-9)
+
+
+def test_events_too_long_for_a_remapped_take_are_refused_before_allocating(tmp_path):
+    from puppeteer.inputs.events import ControlEvent
+    from puppeteer.takes.remap import MAX_FRAMES, take_from_events
+    mapping = tmp_path / "m.toml"
+    mapping.write_text('[[map]]\ncontrol = "cc:1:0"\ntarget = "jaw_open"\n')
+    far = ControlEvent("d", "cc:1:0", 1, 0.5, MAX_FRAMES / 60.0 + 10.0, "cc")
+    with pytest.raises(UserError, match="more than 1,000,000"):
+        take_from_events([far], [mapping], 60.0)
