@@ -160,3 +160,18 @@ def test_events_too_long_for_a_remapped_take_are_refused_before_allocating(tmp_p
     far = ControlEvent("d", "cc:1:0", 1, 0.5, MAX_FRAMES / 60.0 + 10.0, "cc")
     with pytest.raises(UserError, match="more than 1,000,000"):
         take_from_events([far], [mapping], 60.0)
+
+
+def test_sixteen_thousand_tempo_changes_read_in_one_pass(tmp_path):
+    # the walk per message was quadratic (39 s for 16k changes); by bisection it is one pass
+    mid = mido.MidiFile(type=1, ticks_per_beat=96)
+    conductor = mido.MidiTrack([mido.MetaMessage("set_tempo", tempo=400000 + (k % 7) * 1000, time=1)
+                                for k in range(16000)])
+    notes = mido.MidiTrack([mido.MetaMessage("track_name", name="pad")] +
+                           [mido.Message("control_change", control=1, value=k % 128, time=8) for k in range(2000)])
+    mid.tracks += [conductor, notes]
+    mid.save(tmp_path / "tempo.mid")
+    ((name, msgs, _),) = tracks(tmp_path / "tempo.mid")
+    expected = walk(16000, sorted((k + 1, 400000 + (k % 7) * 1000) for k in range(16000)), 96)
+    assert name == "pad" and len(msgs) == 2000
+    assert msgs[-1][0] == pytest.approx(expected, rel=1e-9)
