@@ -122,6 +122,8 @@ class Spinner:
                 pass
 
             def _read(self, timeout):
+                if not cpu:
+                    self._stop.wait(timeout)       # a quiet device: the read blocks, costing nothing
                 end = _time.thread_time() + cpu
                 while _time.thread_time() < end:
                     pass

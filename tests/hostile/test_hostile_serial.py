@@ -12,20 +12,26 @@ from puppeteer.inputs.serial.profile import make_packetizer
 
 
 @pytest.mark.parametrize("url, limit", [
-    ("serial:/dev/null?protocol=framed&range=0,0", "1..65535"),
-    ("serial:/dev/null?protocol=firmata&range=0,0", "1..65535"),
-    ("serial:/dev/null?protocol=firmata&channels=300", "1..16"),
+    ("serial:/dev/null?protocol=framed&range=0,0", "empty"),          # the URL parser's own check
+    ("serial:/dev/null?protocol=framed&range=0,0.5", "1..65535"),     # a full scale that rounds to 0
+    ("serial:/dev/null?protocol=firmata&range=0,70000", "1..65535"),
+    ("serial:/dev/null?protocol=firmata&channels=300", "1..128"),     # the URL parser's range
+    ("serial:/dev/null?protocol=firmata&channels=20", "1..16"),       # the greeting's pin nibble
     ("serial:/dev/null?protocol=framed&channels=40", "1..32"),
-    ("serial:/dev/null?protocol=deej&channels=0", "at least 1"),
+    ("serial:/dev/null?protocol=deej&channels=0", "1..128"),
 ])
 def test_options_that_would_kill_the_parser_are_refused_naming_the_limit(url, limit):
     with pytest.raises(UserError, match=limit):
         open_source(url, EventQueue())
 
 
-def test_make_packetizer_numbers_with_an_empty_range_is_one_line():
+def test_make_packetizer_refuses_what_a_profile_could_still_give_it():
     with pytest.raises(UserError, match="range"):
         make_packetizer("numbers", None, 0.0, 0.0)
+    with pytest.raises(UserError, match="at least 1"):
+        make_packetizer("deej", 0)
+    with pytest.raises(UserError, match="1..65535"):
+        make_packetizer("framed", 8, 0.0, 0.0)
 
 
 def test_one_noise_line_does_not_fix_the_width_of_a_box_without_channels():
