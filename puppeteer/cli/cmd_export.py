@@ -99,6 +99,7 @@ def obj_text(vertices: np.ndarray, normals: np.ndarray, triangles: np.ndarray, r
 
 def write(path: Path, text: str, overwrite: bool = False, option: str = "output") -> None:
     with outputs.replacing(path, overwrite, option) as tmp:
+        assert tmp is not None                     # a path in, a temporary path out
         try:
             tmp.write_text(text, encoding="utf-8")
         except OSError as exc:
@@ -158,11 +159,13 @@ def export_take(args: argparse.Namespace) -> None:
     if args.csv is not None:
         from puppeteer.takes.csvfile import write_csv
         with outputs.replacing(args.csv, args.overwrite, "--csv") as tmp:
+            assert tmp is not None
             n = write_csv(take, tmp)
         print(f"wrote {args.csv} ({take.n_frames} rows, {n} controls)")
     if args.midi is not None:
         from puppeteer.takes.midifile import write_midi
         with outputs.replacing(args.midi, args.overwrite, "--midi") as tmp:
+            assert tmp is not None
             tracks = write_midi(take, tmp)
         print(f"wrote {args.midi} ({len(take.events)} events on {tracks} tracks)")
     if args.video is not None or args.frames is not None:

@@ -26,7 +26,7 @@ def check(args: argparse.Namespace) -> None:
     inputs = [args.take, *args.mappings, getattr(args, "face", None)]
     files = [(f"--{name}", getattr(args, name)) for name in FILE_OPTIONS if getattr(args, name) is not None]
     outputs.refuse_inputs(files + [("--frames", args.frames)] if args.frames is not None else files, inputs)
-    seen = {}
+    seen: dict[str, str] = {}
     for option, path in files:
         key = str(path.resolve())
         if key in seen:

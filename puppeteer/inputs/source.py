@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import logging
 import threading
+import time
 from collections import Counter
 
 from puppeteer.inputs.events import ControlEvent, EventQueue

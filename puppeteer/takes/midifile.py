@@ -191,7 +191,8 @@ def tracks(path: Path | str, port: str | None = None) -> list[tuple[str, list[tu
     path = Path(path)
     mid = _checked(_load(path), path)
     seconds = TempoMap(_tempo_map(mid), mid.ticks_per_beat)
-    out, used = [], Counter()
+    out: list = []
+    used: Counter[str] = Counter()
     for n, track in enumerate(mid.tracks):
         tick, name, names, msgs = 0, None, {}, []
         for msg in track:

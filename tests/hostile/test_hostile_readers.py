@@ -9,7 +9,6 @@ import logging
 from pathlib import Path
 
 import mido
-import pytest
 from pythonosc.udp_client import SimpleUDPClient
 
 from puppeteer.inputs.events import EventQueue
