@@ -20,7 +20,6 @@ from puppeteer.bridge.vmc import head_quaternion
 from puppeteer.errors import UserError
 from puppeteer.face.arkit import ARKIT_SHAPES, arkit_weights
 from puppeteer.inputs.osc.addresses import direct_target
-from tests.headless import gl_ctx  # noqa: F401
 from tests.live_support import make_app, write_show
 
 

@@ -14,10 +14,14 @@ into the face); ``--mapping`` with a take replays the take's raw events through 
 from __future__ import annotations
 
 import argparse
+from typing import TYPE_CHECKING
 from pathlib import Path
 
 from puppeteer.cli import options as options_mod
 from puppeteer.errors import UserError
+
+if TYPE_CHECKING:
+    from puppeteer.pipeline.types import Surface
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -32,6 +36,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--start", type=float, default=0.0, metavar="S", help="start at S seconds")
     parser.add_argument("--view", default="front", help="camera preset (default front)")
     parser.add_argument("--au-scale", default="auto", help="OpenFace AU scale: auto, 5 or 1")
+    parser.add_argument("--min-confidence", type=float, default=0.5, metavar="C",
+                        help="OpenFace rows tracked with confidence below C hold the last good row (default 0.5)")
     parser.add_argument("--head", default="centre", help="OpenFace head pose: centre or camera")
     parser.add_argument("--offscreen", action="store_true", help="no window: play on a fixed clock into EGL")
     parser.add_argument("--frames", type=int, default=None, help="frames to play (offscreen default: the whole take)")
@@ -69,7 +75,7 @@ def load(args: argparse.Namespace):
             mappings = [_midi_file_mapping(args.take, args.port)]
         events = read_midi(args.take, args.port)
         return take_from_events(events, mappings, 60.0, source={"kind": "midi", "file": args.take.name})
-    take = load_any(args.take, args.au_scale, args.head,
+    take = load_any(args.take, args.au_scale, args.head, min_confidence=args.min_confidence,
                     rig=options_mod.face_rig_from_args(args, lod=0) if getattr(args, "face", None) else None)
     recorded_on = take.header.get("rig")
     if recorded_on:
@@ -120,7 +126,7 @@ def run(args: argparse.Namespace) -> int:
                           outputs=options_mod.outputs_from_args(args))
     if args.offscreen:
         frames = args.frames if args.frames is not None else int(take.duration / abs(args.speed) * args.fps) + 1
-        surface = OffscreenSurface(size)
+        surface: Surface = OffscreenSurface(size)
         try:
             drawn = play(take, surface, options, FixedClock(args.fps), frames, args.screenshot, args.exit_at_end)
         finally:

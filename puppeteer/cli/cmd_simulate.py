@@ -15,6 +15,7 @@ from puppeteer.errors import UserError
 from puppeteer.face.controls import FaceState
 from puppeteer.inputs import profiles
 from puppeteer.inputs.events import EventQueue
+from puppeteer.inputs.source import InputSource
 from puppeteer.inputs.midi.simsource import SimulatedMidiSource
 from puppeteer.inputs.midi.simulate import PATTERNS, pattern
 from puppeteer.mapping.engine import MappingEngine
@@ -79,7 +80,7 @@ def _run_other(args: argparse.Namespace) -> int:
     engine = MappingEngine(FaceState(mapping_space()))
     engine.load(mapping)
     for action in ACTIONS:
-        engine.on_action(action, lambda arg, ev, a=action: print(f"  action {a}  (from {ev.control})"))
+        engine.on_action(action, _print_action(action, with_argument=False))
     queue = EventQueue()
     source = open_source(url, queue)
     engine.attach(source)
@@ -105,8 +106,7 @@ def run(args: argparse.Namespace) -> int:
     engine = MappingEngine(state)
     engine.load(mapping)
     for action in ACTIONS:
-        engine.on_action(action, lambda arg, ev, a=action: print(
-            f"  action {a}{':' + arg if arg else ''}  (from {ev.control})"))
+        engine.on_action(action, _print_action(action, with_argument=True))
     steps = pattern(name, profile, script, args.rate, args.seed)
     queue = EventQueue()
     source = SimulatedMidiSource(queue, profile, steps)
@@ -122,7 +122,14 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _loop(engine: MappingEngine, source: SimulatedMidiSource, queue: EventQueue, seconds: float,
+def _print_action(action: str, with_argument: bool):
+    """The engine's callback for ``action``: one line naming it (and its argument) and the control."""
+    def show(arg, event) -> None:
+        print(f"  action {action}{':' + arg if with_argument and arg else ''}  (from {event.control})")
+    return show
+
+
+def _loop(engine: MappingEngine, source: InputSource, queue: EventQueue, seconds: float,
           frame: float) -> None:
     shown = engine.state.as_dict()
     start = time.monotonic()

@@ -93,6 +93,7 @@ def _value(table: Table, key: str, schema: Field | Section, checks: Mapping[str,
             return [check(t, schema, checks) for t in table.array(key)]
         return check(table.table(key), schema, checks)
     kind = schema.kind
+    value: Any
     if kind == "string":
         value = table.string(key, choices=schema.choices, kind=key)
     elif kind == "boolean":

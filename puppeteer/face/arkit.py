@@ -35,6 +35,7 @@ import numpy as np
 from puppeteer import configfile, resources
 from puppeteer.errors import unknown_name
 from puppeteer.face.controls import ControlSpace, FaceState
+from puppeteer.face.expressions import expression_layer
 
 #: ARKit's 52 blendshape names, in the order of Apple's ARFaceAnchor.BlendShapeLocation docs
 ARKIT_SHAPES = (
@@ -92,6 +93,16 @@ class ArkitTable:
     imported: np.ndarray
     presets: tuple[str, ...] = ()
     preset_gains: np.ndarray = field(default_factory=lambda: np.zeros((0, 52)))
+    # derived once in __post_init__ (see there)
+    _cols: np.ndarray = field(init=False, repr=False, compare=False)
+    _signs: np.ndarray = field(init=False, repr=False, compare=False)
+    _pos: np.ndarray = field(init=False, repr=False, compare=False)
+    _neg: np.ndarray = field(init=False, repr=False, compare=False)
+    _has_neg: bool = field(init=False, repr=False, compare=False)
+    _pinv: np.ndarray = field(init=False, repr=False, compare=False)
+    _head: np.ndarray = field(init=False, repr=False, compare=False)
+    _low: np.ndarray = field(init=False, repr=False, compare=False)
+    _high: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         cols = np.array([f.control for f in self.features], dtype=np.intp)
@@ -145,16 +156,14 @@ class ArkitTable:
         """The expression layer of ``space``, kept for this table's own space: looking it up
         in the layer cache hashes the whole control space, a measurable part of a frame."""
         if space is not self.space:
-            from puppeteer.face.expressions import expression_layer
             return expression_layer(space)
         layer = self.__dict__.get("_own_layer")
         if layer is None:
-            from puppeteer.face.expressions import expression_layer
             layer = expression_layer(space)
             object.__setattr__(self, "_own_layer", layer)
         return layer
 
-    def head_pose(self, levels: np.ndarray, head_range: float) -> np.ndarray:
+    def head_pose(self, levels: np.ndarray, head_range: float) -> tuple[float, ...] | np.ndarray:
         """(yaw, pitch, roll) or (N, 3) head yaw (+ subject's left), pitch (+ up), roll (+ top to the subject's
         left) in radians from the head controls (``head_range`` degrees at a level of 1)."""
         levels = np.asarray(levels, dtype=np.float64)

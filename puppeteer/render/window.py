@@ -174,11 +174,6 @@ class GlfwWindow:
         width, height = glfw.get_window_size(self.handle)
         return int(width), int(height)
 
-    @property
-    def cursor_pos(self) -> tuple[float, float]:
-        x, y = glfw.get_cursor_pos(self.handle)
-        return float(x), float(y)
-
     def set_input_handler(self, handler: Callable[[WindowInput], None]) -> None:
         """Call ``handler(WindowInput)`` for every key, character, mouse and resize happening.
 
@@ -217,10 +212,6 @@ class GlfwWindow:
         glfw.set_framebuffer_size_callback(self.handle, resize)
         glfw.set_window_focus_callback(self.handle, focus)
 
-    @staticmethod
-    def monitor_count() -> int:
-        return len(glfw.get_monitors() or [])
-
     @property
     def fullscreen(self) -> bool:
         return bool(glfw.get_window_monitor(self.handle))
@@ -232,7 +223,7 @@ class GlfwWindow:
             return
         if not on:
             x, y, width, height = self._windowed or (50, 50, 1280, 720)
-            glfw.set_window_monitor(self.handle, None, x, y, width, height, 0)
+            glfw.set_window_monitor(self.handle, None, x, y, width, height, 0)  # type: ignore[arg-type]  # glfw: None leaves fullscreen (glfwSetWindowMonitor docs)
             return
         monitors = glfw.get_monitors() or []
         if not 0 <= monitor < len(monitors):

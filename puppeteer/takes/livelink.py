@@ -47,6 +47,7 @@ import numpy as np
 from puppeteer.errors import UserError
 from puppeteer.face.arkit import ARKIT_SHAPES, arkit_table
 from puppeteer.face.controls import ControlSpace, FaceState
+from puppeteer.face.eyes import default_config
 from puppeteer.mapping.space import mapping_space
 from puppeteer.render.head_pose import HEAD_RANGE
 from puppeteer.takes import format as fmt
@@ -195,7 +196,6 @@ def _number(text: str) -> float:
 
 def livelink_rows(take: Take, rig=None) -> list[list[str]]:
     """The data rows of a take as Live Link Face CSV (``COLUMNS`` order)."""
-    from puppeteer.face.eyes import default_config
     table = arkit_table(take.space, rig)
     eye = default_config().ranges["right"]
     start_day = _start_of_day(take)

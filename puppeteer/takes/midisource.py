@@ -71,7 +71,7 @@ def open_midifile(rest: str, options: dict[str, Any], queue: EventQueue) -> Midi
 
 def identify_midifile(rest: str, options: dict[str, Any]) -> str | None:
     """The controller the file plays: its ``port=`` or first track name, as a port name."""
-    from puppeteer.inputs import profiles
+    from puppeteer.inputs import profiles  # noqa: PLC0415 - profiles only when a MIDI file's controller is identified
     name = options.get("port")
     if name is None:
         try:
