@@ -26,6 +26,7 @@ COMMANDS: dict[str, str] = {
     "record": "record a take (raw events and face states) from devices, headless",
     "play": "play a take, an OpenFace CSV or a MIDI file, in a window with transport or offscreen",
     "rig": "rig any face mesh (OBJ + landmark file) into a RIGDIR for --face",
+    "batch": "render a stimulus set (PNG images and a metadata table) from a spec file",
 }
 
 

@@ -1,0 +1,55 @@
+"""The cluster engine: the same jobs on a dask.distributed cluster (``--engine dask --scheduler``).
+
+dask.distributed rather than Ray: it is pure Python (a few MB of wheels, nothing to compile,
+every Python the project supports), a cluster is two commands anyone can type
+(``dask scheduler`` and ``dask worker ADDR --nthreads 1``) and ``LocalCluster`` gives the tests
+a real two-process cluster in about a second; the batch needs nothing of Ray's object store or
+actors: a job is a few hundred bytes in and a row (or a PNG) out. The scheduler already
+reschedules a task whose worker died (``distributed.scheduler.allowed-failures``) and reports
+``KilledWorker`` when it keeps dying, and ``retries=1`` runs a task that raised once more.
+
+Workers keep their rigs and GL contexts between tasks (``frame.py`` caches them per thread);
+start them with ``--nthreads 1`` so each uses one core, as the process pool does.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+
+from puppeteer.batch import job as jobs
+from puppeteer.batch.job import Job, Outcome
+from puppeteer.batch.pool import describe
+from puppeteer.errors import UserError
+
+CONNECT_TIMEOUT = "10s"
+
+
+def connect(address: str):
+    """A dask Client for the scheduler at ``address``; UserError naming it when unreachable."""
+    try:
+        from distributed import Client
+    except ImportError:
+        raise UserError("--engine dask needs dask.distributed (pip install distributed)") from None
+    try:
+        return Client(address, timeout=CONNECT_TIMEOUT)
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise UserError(f"cannot reach the dask scheduler at {address!r} ({describe(exc)}); start one "
+                        f"with `dask scheduler` and workers with `dask worker ADDR --nthreads 1`") from None
+
+
+def run_dask(todo: list[Job], address: str, work: Callable[[Job], jobs.Done] = jobs.run) -> Iterator[Outcome]:
+    """Run every job on the cluster at ``address``; one Outcome per job, in completion order."""
+    from distributed import as_completed
+    client = connect(address)
+    try:
+        futures = client.map(work, todo, pure=False, retries=1)
+        owner = {f.key: j for f, j in zip(futures, todo)}
+        for future in as_completed(futures):
+            job = owner[future.key]
+            try:
+                yield Outcome(job, future.result())
+            except Exception as exc:            # KilledWorker, or the item's own failure twice
+                yield Outcome(job, error=describe(exc))
+            future.release()
+    finally:
+        client.close()

@@ -1,0 +1,120 @@
+"""One batch item to one picture and its ground truth: the batch's single call into the renderer.
+
+``render_item`` is the only place the batch poses and draws a face (levels -> pose -> draw).
+It goes through the same single-frame path as ``puppeteer render`` (``FaceRig.frame`` and
+``OffscreenRenderer``) with the head pose turning the camera as ``render.head_pose`` does for
+every other view; when the project's one frame composer lands, this function is the one line to
+switch. Everything else in the batch (design, storage, engines) only sees ``Rendered``.
+
+Rigs and renderers are kept per thread, because a GL context belongs to the thread that made
+it: a process-pool worker has one thread, a dask worker may run its tasks on more than one.
+At most ``KEEP`` renderers (one per face, size, anti-aliasing and iris) stay alive per thread.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections import OrderedDict
+from dataclasses import dataclass
+
+import numpy as np
+
+from puppeteer.batch import factors as known
+from puppeteer.batch import landmarks
+
+KEEP = 4
+_local = threading.local()
+
+
+@dataclass
+class Rendered:
+    """The picture (PIL RGB image), the levels the solver got ({control: level}) and the
+    landmarks ({name: (x, y, visible)} in image pixels, top-left origin)."""
+
+    image: object
+    levels: dict[str, float]
+    landmarks: dict[str, tuple[float, float, bool]]
+
+
+def face_state(factors: dict, ramp: float = 1.0):
+    """The FaceState an item's face targets describe, scaled towards rest by a clip's ``ramp``
+    (gaze and head pose are not ramped: a clip is an expression coming and going)."""
+    from puppeteer.face.controls import FaceState
+    space = known.space()
+    state = FaceState(space)
+    intensity = float(factors.get("intensity", 1.0))
+    for name, value in factors.items():
+        if name in known.CATEGORICAL:
+            if value != known.NEUTRAL:
+                state.set(f"{name}:{value}", intensity * ramp)
+        elif not known.is_setting(name):
+            if ":" in name or name in known.POSE_TARGETS:
+                level = value * (1.0 if name in known.POSE_TARGETS else ramp)
+            else:
+                rest = space.control(name).rest
+                level = rest + (value - rest) * ramp
+            state.set(name, level)
+    return state
+
+
+def _cache() -> tuple[dict, OrderedDict]:
+    if not hasattr(_local, "rigs"):
+        _local.rigs, _local.renderers = {}, OrderedDict()
+    return _local.rigs, _local.renderers
+
+
+def _rig(face: str, lod: int):
+    rigs, _ = _cache()
+    key = (face, lod)
+    if key not in rigs:
+        if face == "default":
+            from puppeteer.face.rig import default_rig
+            rig = default_rig(lod)
+        else:
+            from puppeteer.face.anymesh.rigdir import face_rig
+            rig = face_rig(face)
+        rigs[key] = (rig, landmarks.anchors(rig.mesh))
+    return rigs[key]
+
+
+def _renderer(face: str, lod: int, mesh, size: tuple[int, int], antialias: str, iris: str):
+    from puppeteer.render.offscreen import OffscreenRenderer
+    _, renderers = _cache()
+    key = (face, lod, size, antialias, iris)
+    if key in renderers:
+        renderers.move_to_end(key)
+        return renderers[key]
+    while len(renderers) >= KEEP:
+        renderers.popitem(last=False)[1].release()
+    samples = 4 if antialias == "msaa" else 0
+    renderer = OffscreenRenderer(mesh, size, samples, iris, fxaa=antialias == "fxaa")
+    renderers[key] = renderer
+    return renderer
+
+
+def render_item(factors: dict, ramp: float = 1.0, face_path: str | None = None) -> Rendered:
+    """Pose and draw one item. ``face_path`` is the item's ``face`` resolved to a folder (None
+    for the built-in head)."""
+    from puppeteer.render.head_pose import head_camera, head_levels
+    from puppeteer.render.offscreen import parse_size
+    face = face_path or "default"
+    lod = int(factors["lod"])
+    size = parse_size(factors["size"])
+    rig, anchors = _rig(face, lod)
+    state = face_state(factors, ramp)
+    posed = rig.frame(state, factors["combine"], dc=float(factors["dc"]), wrinkles=bool(factors["wrinkles"]))
+    renderer = _renderer(face, lod, rig.mesh, size, factors["antialias"], factors["iris"])
+    camera = head_camera(renderer.camera(factors["view"]), *head_levels(state))
+    image = renderer.render(posed.vertices, posed.normals, camera,
+                            gaze=(state.get("gaze_x"), state.get("gaze_y")),
+                            facets=posed.facets, rigid=rig.rigid(state))
+    levels = dict(zip(rig.controls, np.asarray(rig.levels(state), dtype=float).tolist()))
+    points = landmarks.locate(anchors, posed.vertices, rig.mesh.triangles, camera, size)
+    return Rendered(image, levels, points)
+
+
+def release_all() -> None:
+    """Release this thread's renderers (a worker's last act)."""
+    _, renderers = _cache()
+    while renderers:
+        renderers.popitem()[1].release()

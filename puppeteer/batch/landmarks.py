@@ -1,0 +1,86 @@
+"""Ground-truth 2D positions of the rig's named landmarks on a rendered image, with visibility.
+
+A landmark that lies on the skin (within ``SURFACE`` cm of a rest vertex: eye corners, lid
+tops, mouth corners, nose tip, chin...) is tied to its nearest vertex and follows it as the face
+moves; its ground truth is that posed vertex, so the point is on the drawn surface. Landmarks
+inside the head (the eyeball centres, the jaw pivots) keep their rest position and are never
+visible.
+
+Image coordinates are pixels with the origin at the top-left corner of the image and y down,
+as image files and most detectors use them; pixel (col, row) covers [col, col+1) x [row, row+1).
+A point is visible when it is inside the image, in front of the camera and no skin triangle
+crosses the line of sight between the camera and the point more than ``SIGHT`` in front of it (a Moller-Trumbore ray cast over all
+triangles, exact for the skin; the eyeballs are not occluders: no surface landmark sits behind
+an eyeball).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+SURFACE = 0.5               # cm: a landmark this close to a vertex is on the skin
+SIGHT = 0.25                # cm: skin this close in front of the point is the point's own feature
+                            # (a nose tip's vertex just past the midline, seen in profile)
+
+
+@dataclass(frozen=True)
+class Anchors:
+    """Each landmark's nearest rest vertex (-1 inside the head) and rest position."""
+
+    names: tuple[str, ...]
+    vertex: np.ndarray          # (L,) int, -1 for interior landmarks
+    rest: np.ndarray            # (L, 3)
+
+
+def anchors(mesh) -> Anchors:
+    names = tuple(mesh.landmarks)
+    rest = np.array([mesh.landmarks[n] for n in names], dtype=np.float64).reshape(-1, 3)
+    vertex = np.full(len(names), -1, dtype=np.intp)
+    for i, point in enumerate(rest):
+        d = np.linalg.norm(mesh.vertices - point, axis=1)
+        if d.min() <= SURFACE:
+            vertex[i] = int(d.argmin())
+    return Anchors(names, vertex, rest)
+
+
+def positions(a: Anchors, vertices: np.ndarray) -> np.ndarray:
+    """(L, 3) world positions of the landmarks on posed ``vertices``."""
+    out = a.rest.copy()
+    on = a.vertex >= 0
+    out[on] = vertices[a.vertex[on]]
+    return out
+
+
+def occluded(origin: np.ndarray, points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    """(L,) True where a triangle of ``triangles`` (T, 3, 3) crosses the line of sight from
+    ``origin`` to each point further than ``SIGHT`` cm in front of the point."""
+    d = points - origin                                   # (L, 3), segment t in (0, 1)
+    near = 1.0 - SIGHT / np.linalg.norm(d, axis=1)[:, None]
+    v0, e1, e2 = triangles[:, 0], triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0]
+    p = np.cross(d[:, None, :], e2[None])                 # (L, T, 3)
+    det = np.einsum("tk,ltk->lt", e1, p)
+    ok = np.abs(det) > 1e-12
+    inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
+    s = origin - v0                                       # (T, 3)
+    u = np.einsum("tk,ltk->lt", s, p) * inv
+    q = np.cross(s, e1)                                   # (T, 3)
+    v = np.einsum("lk,tk->lt", d, q) * inv
+    t = np.einsum("tk,tk->t", e2, q)[None] * inv
+    hit = ok & (u >= 0) & (v >= 0) & (u + v <= 1) & (t > 1e-9) & (t < near)
+    return hit.any(axis=1)
+
+
+def locate(a: Anchors, vertices: np.ndarray, triangles: np.ndarray, camera, size: tuple[int, int]
+           ) -> dict[str, tuple[float, float, bool]]:
+    """{name: (x, y, visible)} in image pixels (top-left origin, y down) for ``camera`` at ``size``."""
+    points = positions(a, vertices)
+    projected = camera.project(points, size)
+    x, y = projected[:, 0], size[1] - projected[:, 1]
+    inside = (projected[:, 2] > 0) & (x >= 0) & (x < size[0]) & (y >= 0) & (y < size[1])
+    visible = inside & (a.vertex >= 0)
+    if visible.any():
+        tris = np.asarray(vertices, np.float64)[np.asarray(triangles)]
+        visible[visible] = ~occluded(camera.position, points[visible], tris)
+    return {n: (float(x[i]), float(y[i]), bool(visible[i])) for i, n in enumerate(a.names)}

@@ -1,0 +1,77 @@
+"""The one-machine engine: a pool of worker processes, each with its own EGL context and rig.
+
+Workers are started with ``spawn`` (a fresh interpreter: no GL state or threads inherited from
+the parent) and ignore Ctrl-C, so an interrupted run lets each worker finish the item it is
+writing (atomically) and stops handing out new ones. Only as many items are in flight as there
+are workers, so when a worker dies (killed, out of memory, a crash in the driver) exactly the
+items it and its siblings were drawing are known: each is retried once on a fresh pool and
+reported as failed if it dies again. Rendering on llvmpipe is CPU-bound and single-threaded per
+context, so one worker per core is the default.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import signal
+from collections import deque
+from collections.abc import Callable, Iterator
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+
+from puppeteer.batch import job as jobs
+from puppeteer.batch.job import Job, Outcome
+
+ATTEMPTS = 2            # a job whose worker dies is tried once more
+
+
+def default_workers() -> int:
+    """The cores this process may run on."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:                  # not on Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def _ignore_interrupt() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def describe(exc: BaseException) -> str:
+    text = str(exc).strip().splitlines()
+    return f"{type(exc).__name__}: {text[0]}" if text else type(exc).__name__
+
+
+def run_pool(todo: list[Job], workers: int, work: Callable[[Job], jobs.Done] = jobs.run) -> Iterator[Outcome]:
+    """Run every job on ``workers`` processes; one Outcome per job, in completion order."""
+    pending = deque(todo)
+    attempts: dict[str, int] = {}
+    context = multiprocessing.get_context("spawn")
+    while pending:
+        pool = ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_ignore_interrupt)
+        inflight: dict = {}
+        broken = False
+        try:
+            while (pending or inflight) and not broken:
+                while pending and len(inflight) < workers:
+                    job = pending.popleft()
+                    inflight[pool.submit(work, job)] = job
+                finished, _ = wait(inflight, return_when=FIRST_COMPLETED)
+                for future in finished:
+                    job = inflight.pop(future)
+                    try:
+                        yield Outcome(job, future.result(), retried=attempts.get(job.item.id, 0) > 0)
+                    except BrokenProcessPool:
+                        broken = True
+                        inflight[future] = job          # with the others still in flight
+                    except Exception as exc:            # the item's own failure (disk full, bad rig)
+                        yield Outcome(job, error=describe(exc))
+            if broken:
+                for job in reversed(list(inflight.values())):
+                    attempts[job.item.id] = attempts.get(job.item.id, 0) + 1
+                    if attempts[job.item.id] >= ATTEMPTS:
+                        yield Outcome(job, error="its worker process died twice", retried=True)
+                    else:
+                        pending.appendleft(job)
+        finally:
+            pool.shutdown(wait=not broken, cancel_futures=True)

@@ -1,0 +1,80 @@
+"""The output folder of a batch, written so that an interruption never leaves a half-written file.
+
+Layout::
+
+    DIR/images/<id>.png      one image per item
+    DIR/rows/<id>.json       its metadata row, written after the image: the item is done
+    DIR/metadata.parquet     every row of the run, gathered at the end (and metadata.csv)
+
+Every file is written to a temporary name beside its final one (``.<name>.<pid>.tmp``) and
+renamed over it (``os.replace`` is atomic on one filesystem), so a reader, a killed worker or
+a full disk leaves either the old file, the new one or a temporary that the next run deletes.
+An item counts as done when both its image and its row exist; a rerun skips exactly those.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+from pathlib import Path
+
+from puppeteer.errors import UserError
+
+TMP = ".tmp"
+
+
+def write_atomic(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` through a temporary file and a rename; the temporary is removed
+    on any error (OSError propagates: a full disk is the caller's to report)."""
+    tmp = path.with_name(f".{path.name}.{os.getpid()}{TMP}")
+    try:
+        with open(tmp, "wb") as fh:
+            fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+
+
+def png_bytes(image) -> bytes:
+    buffer = io.BytesIO()
+    image.save(buffer, "PNG")
+    return buffer.getvalue()
+
+
+class Store:
+    """The folders of one output directory (created when missing)."""
+
+    def __init__(self, out: Path | str) -> None:
+        self.out = Path(out)
+        self.images = self.out / "images"
+        self.rows = self.out / "rows"
+
+    def prepare(self) -> int:
+        """Create the folders and delete temporaries an interrupted run left; how many."""
+        try:
+            self.images.mkdir(parents=True, exist_ok=True)
+            self.rows.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise UserError(f"cannot create {self.out}: {exc.strerror or exc}") from None
+        stale = [p for d in (self.images, self.rows, self.out) for p in d.glob(f".*{TMP}")]
+        for path in stale:
+            path.unlink(missing_ok=True)
+        return len(stale)
+
+    def done(self) -> set[str]:
+        """Ids of the items whose image and row are both written."""
+        rows = {p.stem for p in self.rows.glob("*.json")}
+        images = {p.stem for p in self.images.glob("*.png")}
+        return rows & images
+
+    def write_item(self, item_id: str, png: bytes, row: dict) -> None:
+        """The image, then the row that marks the item done."""
+        write_atomic(self.images / f"{item_id}.png", png)
+        write_atomic(self.rows / f"{item_id}.json", json.dumps(row).encode())
+
+    def row(self, item_id: str) -> dict:
+        return json.loads((self.rows / f"{item_id}.json").read_text())

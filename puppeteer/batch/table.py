@@ -1,0 +1,80 @@
+"""The metadata table: one row per image, as Parquet (pyarrow) with a CSV copy beside it.
+
+Columns, in this order:
+
+- ``id``, ``file`` (relative to the output folder), and for clips ``frame`` and ``ramp``;
+- every factor and setting by its own name (``view``, ``size``, ``au:AU12``, ``expression``...);
+- ``level.<control>``: the level of each of the rig's controls exactly as the solver got it
+  (after the expression and action-unit layer resolved the item's targets);
+- ``lm.<landmark>.x``, ``lm.<landmark>.y`` (pixels, top-left origin, y down) and
+  ``lm.<landmark>.visible`` for every named landmark (``landmarks.py``).
+
+``COLUMN_GROUPS`` is the one list of what a row holds besides the item itself: a new group of
+columns (the 52 ARKit weights, once the face has that table) is one more function there.
+pyarrow is the maintained reference implementation of Parquet and writes the CSV as well, with
+the same column types.
+"""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+
+from puppeteer.batch.design import Item
+from puppeteer.batch.store import write_atomic
+
+
+def level_columns(rendered) -> dict:
+    return {f"level.{name}": level for name, level in rendered.levels.items()}
+
+
+def landmark_columns(rendered) -> dict:
+    out = {}
+    for name, (x, y, visible) in rendered.landmarks.items():
+        out[f"lm.{name}.x"], out[f"lm.{name}.y"], out[f"lm.{name}.visible"] = x, y, visible
+    return out
+
+
+COLUMN_GROUPS = (level_columns, landmark_columns)
+
+
+def row(item: Item, rendered) -> dict:
+    """The metadata row of ``item`` drawn as ``rendered`` (plain JSON types)."""
+    out: dict = {"id": item.id, "file": item.file}
+    if item.frame is not None:
+        out["frame"], out["ramp"] = item.frame, item.ramp
+    out.update(item.factors)
+    for group in COLUMN_GROUPS:
+        out.update(group(rendered))
+    return out
+
+
+def _columns(rows: list[dict]) -> list[str]:
+    seen: dict[str, None] = {}
+    for r in rows:
+        for key in r:
+            seen.setdefault(key, None)
+    return list(seen)
+
+
+def write(rows: list[dict], out: Path) -> tuple[Path, Path]:
+    """metadata.parquet and metadata.csv in ``out`` (each replaced atomically)."""
+    import pyarrow as pa
+    import pyarrow.csv as pacsv
+    import pyarrow.parquet as pq
+    columns = _columns(rows)
+    table = pa.Table.from_pylist([{c: r.get(c) for c in columns} for r in rows])
+    paths = out / "metadata.parquet", out / "metadata.csv"
+    buffer = pa.BufferOutputStream()
+    pq.write_table(table, buffer)
+    write_atomic(paths[0], buffer.getvalue().to_pybytes())
+    text = io.BytesIO()
+    pacsv.write_csv(table, text)
+    write_atomic(paths[1], text.getvalue())
+    return paths
+
+
+def read(path: Path) -> list[dict]:
+    """The rows of a metadata.parquet (for tests and tools)."""
+    import pyarrow.parquet as pq
+    return pq.read_table(path).to_pylist()
