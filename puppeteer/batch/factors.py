@@ -74,6 +74,8 @@ def kind_of(name: str) -> Kind:
     }
     if name in fixed:
         return fixed[name]
+    if name.partition(":")[0] in CATEGORICAL:
+        target = space().check_target(name)        # its own message: unknown action unit 'AU99'
     try:
         target = space().check_target(name)
     except UserError:

@@ -42,6 +42,16 @@ def describe(exc: BaseException) -> str:
     return f"{type(exc).__name__}: {text[0]}" if text else type(exc).__name__
 
 
+def run_inline(todo: list[Job], work: Callable[[Job], jobs.Done] = jobs.run) -> Iterator[Outcome]:
+    """Run every job in this process, in order (``--workers 0``: no start-up, for a quick look
+    or a debugger; a crash here ends the run)."""
+    for job in todo:
+        try:
+            yield Outcome(job, work(job))
+        except Exception as exc:
+            yield Outcome(job, error=describe(exc))
+
+
 def run_pool(todo: list[Job], workers: int, work: Callable[[Job], jobs.Done] = jobs.run) -> Iterator[Outcome]:
     """Run every job on ``workers`` processes; one Outcome per job, in completion order."""
     pending = deque(todo)

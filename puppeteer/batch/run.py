@@ -17,7 +17,7 @@ from puppeteer.batch import job as jobs
 from puppeteer.batch import table
 from puppeteer.batch.design import Item, expand
 from puppeteer.batch.job import Job
-from puppeteer.batch.pool import default_workers, run_pool
+from puppeteer.batch.pool import default_workers, run_inline, run_pool
 from puppeteer.batch.spec import BatchSpec, read_spec
 from puppeteer.batch.store import Store, write_atomic
 from puppeteer.errors import UserError
@@ -94,7 +94,8 @@ def run_batch(spec_path: Path | str, out: Path | str, limit: int | None = None, 
               progress: bool = True, work: Callable[[Job], jobs.Done] = jobs.run, stream=None) -> Summary:
     """Render the spec's items into ``out`` and write its metadata table when every item is there.
 
-    ``engine`` "process" runs ``workers`` processes here (default: one per core); "dask" sends
+    ``engine`` "process" runs ``workers`` processes here (default: one per core; 0: this process
+    itself); "dask" sends
     the jobs to the scheduler at ``scheduler``, whose workers write into ``out`` (a shared folder)
     or, with ``gather``, return the images for this process to write. ``work`` is what a worker
     does with a job (``job.run``).
@@ -106,8 +107,8 @@ def run_batch(spec_path: Path | str, out: Path | str, limit: int | None = None, 
         raise UserError("--engine dask needs --scheduler ADDR (e.g. tcp://10.0.0.5:8786)")
     if engine == "process" and (scheduler or gather):
         raise UserError("--scheduler and --gather are for --engine dask")
-    if workers is not None and workers < 1:
-        raise UserError(f"--workers {workers}: give at least 1")
+    if workers is not None and workers < 0:
+        raise UserError(f"--workers {workers}: give 1 or more (0: render in this process)")
     spec = read_spec(spec_path)
     plan = expand(spec)
     items = limited(plan.items, limit)
@@ -130,7 +131,9 @@ def run_batch(spec_path: Path | str, out: Path | str, limit: int | None = None, 
 
 def _execute(todo, engine, workers, scheduler, work, store, summary, progress, stream) -> None:
     from tqdm import tqdm
-    if engine == "process":
+    if engine == "process" and workers == 0:
+        outcomes = run_inline(todo, work)
+    elif engine == "process":
         outcomes = run_pool(todo, min(workers or default_workers(), len(todo)), work)
     else:
         from puppeteer.batch.cluster import run_dask
@@ -145,7 +148,11 @@ def _execute(todo, engine, workers, scheduler, work, store, summary, progress, s
                 summary.failed.append((outcome.job.item.id, outcome.error))
                 continue
             if outcome.done.png is not None:
-                store.write_item(outcome.done.id, outcome.done.png, outcome.done.row)
+                try:
+                    store.write_item(outcome.done.id, outcome.done.png, outcome.done.row)
+                except OSError as exc:
+                    summary.failed.append((outcome.job.item.id, f"cannot write it: {exc.strerror or exc}"))
+                    continue
             summary.written += 1
             bar.update(1)
     except KeyboardInterrupt:

@@ -23,7 +23,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--engine", default="process", metavar="|".join(ENGINES),
                         help="process: a pool on this machine (default); dask: a dask.distributed cluster")
     parser.add_argument("--workers", type=int, default=None, metavar="N",
-                        help="worker processes of the process engine (default: one per core)")
+                        help="worker processes of the process engine (default: one per core; 0: render in "
+                             "this process)")
     parser.add_argument("--scheduler", default=None, metavar="ADDR",
                         help="the dask scheduler's address, e.g. tcp://10.0.0.5:8786")
     parser.add_argument("--gather", action="store_true",

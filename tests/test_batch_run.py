@@ -1,0 +1,111 @@
+"""``puppeteer batch`` end to end (headless GL): the examples at a small --limit, the metadata
+table, the landmark ground truth found on the pictures, and a rerun that skips what is done."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from puppeteer.batch import table
+from puppeteer.batch.run import run_batch
+from puppeteer.cli.main import main
+from tests.batch_support import pixels, rows_by_id, tiny_spec
+from tests.headless import gl_ctx  # noqa: F401
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "batch"
+SMALL = 1
+
+
+@pytest.mark.parametrize("name", ["au12_series.toml", "emotion_grid.toml", "random_aus.toml", "smile_clip.toml"])
+def test_each_example_runs_at_a_small_limit(tmp_path, name, capsys):
+    out = tmp_path / "out"
+    spec = EXAMPLES / name
+    assert main(["batch", str(spec), "--out", str(out), "--limit", str(SMALL), "--workers", "0",
+                 "--no-progress"]) == 0
+    rows = table.read(out / "metadata.parquet")
+    frames = 10 if name == "smile_clip.toml" else 1
+    assert len(rows) == SMALL * frames
+    assert {p.name for p in (out / "images").iterdir()} == {f"{r['id']}.png" for r in rows}
+    with (out / "metadata.csv").open() as fh:
+        assert sum(1 for _ in fh) == len(rows) + 1
+    first = pixels(out / rows[0]["file"])
+    assert first.shape[:2] == tuple(int(s) for s in rows[0]["size"].split("x"))[::-1]
+    assert first.std() > 10                                  # a picture, not a blank
+    assert "images written" in capsys.readouterr().out
+
+
+def test_rows_hold_the_factors_the_solver_levels_and_the_landmarks(tmp_path):
+    spec = tmp_path / "s.toml"
+    spec.write_text('[batch]\ndesign = "list"\n[factors]\nsize = "64x64"\n'
+                    '[[item]]\n"au:AU12" = 0.8\n[[item]]\nexpression = "surprise"\nintensity = 0.5\n')
+    summary = run_batch(spec, tmp_path / "out", workers=0, progress=False)
+    assert summary.complete and summary.written == 2
+    smile, surprise = table.read(tmp_path / "out" / "metadata.parquet")
+    assert smile["au:AU12"] == 0.8 and smile["expression"] is None
+    assert smile["level.zygomatic_major_left"] > 0.5 and smile["level.frontalis_inner_left"] == 0.0
+    assert surprise["expression"] == "surprise" and surprise["intensity"] == 0.5
+    assert surprise["level.frontalis_inner_left"] > 0.0
+    for name in ("nose_tip", "chin", "mouth_corner_left"):
+        assert 0 <= smile[f"lm.{name}.x"] < 64 and 0 <= smile[f"lm.{name}.y"] < 64
+        assert smile[f"lm.{name}.visible"] is True
+    assert smile["lm.eye_left_center.visible"] is False          # inside the head
+
+
+def backdrop(ctx, size):
+    from puppeteer.render.background import Background
+    from puppeteer.render.context import OffscreenTarget
+    with OffscreenTarget(ctx, size, samples=0) as target:
+        background = Background(ctx)
+        background.draw(target.resolved)
+        background.release()
+        return target.read_pixels(resolve=False).astype(int)
+
+
+def test_the_landmarks_are_on_the_face_in_the_pictures(tmp_path, gl_ctx):  # noqa: F811
+    size = 160
+    spec = tmp_path / "s.toml"
+    spec.write_text(f'[factors]\n"au:AU12" = [0.0, 1.0]\nview = ["front", "side"]\nsize = "{size}x{size}"\n')
+    assert run_batch(spec, tmp_path / "out", workers=0, progress=False).complete
+    rows = table.read(tmp_path / "out" / "metadata.parquet")
+    empty = backdrop(gl_ctx, (size, size))
+    names = sorted({k.split(".")[1] for k in rows[0] if k.startswith("lm.")})
+    checked = 0
+    for row in rows:
+        image = pixels(tmp_path / "out" / row["file"]).astype(int)
+        assert np.abs(image - empty).max(axis=2).mean() > 1.0          # the backdrop is the same gradient
+        for name in names:
+            if not row[f"lm.{name}.visible"]:
+                continue
+            x, y = int(row[f"lm.{name}.x"]), int(row[f"lm.{name}.y"])
+            assert np.abs(image[y, x] - empty[y, x]).max() > 12, (row["view"], name)   # the face is there
+            checked += 1
+    assert checked > 50
+    by = {(r["view"], r["au:AU12"]): r for r in rows}
+    front, side = by["front", 0.0], by["side", 0.0]
+    surface = [n for n in names if "center" not in n and "pivot" not in n]
+    assert all(front[f"lm.{n}.visible"] for n in surface)
+    assert front["lm.eye_right_outer.x"] < front["lm.nose_tip.x"] < front["lm.eye_left_outer.x"]
+    assert front["lm.forehead_top.y"] < front["lm.nose_tip.y"] < front["lm.chin.y"]
+    # the side view shows the subject's left: the near eye's corner is seen, the far one hidden
+    assert side["lm.eye_left_outer.visible"] and not side["lm.eye_right_outer.visible"]
+    # the landmarks follow the skin: a smile pulls the mouth corners apart and up
+    smile = by["front", 1.0]
+    width = lambda r: r["lm.mouth_corner_left.x"] - r["lm.mouth_corner_right.x"]  # noqa: E731
+    assert width(smile) > width(front) + 1.0
+    assert smile["lm.mouth_corner_left.y"] < front["lm.mouth_corner_left.y"] - 0.5
+
+
+def test_a_rerun_skips_what_is_done_and_writes_the_rest(tmp_path):
+    spec = tiny_spec(tmp_path)
+    out = tmp_path / "out"
+    first = run_batch(spec, out, limit=2, workers=0, progress=False)
+    assert (first.written, first.already, first.complete) == (2, 0, True)
+    stamps = {p.name: p.stat().st_mtime_ns for p in (out / "images").iterdir()}
+    (out / "images" / ".leftover.png.123.tmp").write_bytes(b"half")      # as a killed run leaves
+    second = run_batch(spec, out, workers=0, progress=False)
+    assert (second.written, second.already, second.complete) == (4, 2, True)
+    assert all((out / "images" / n).stat().st_mtime_ns == t for n, t in stamps.items())
+    assert not list(out.rglob("*.tmp"))
+    assert len(rows_by_id(out)) == 6
