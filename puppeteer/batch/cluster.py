@@ -14,6 +14,7 @@ start them with ``--nthreads 1`` so each uses one core, as the process pool does
 
 from __future__ import annotations
 
+import socket
 from collections.abc import Callable, Iterator
 
 from puppeteer.batch import job as jobs
@@ -21,7 +22,20 @@ from puppeteer.batch.job import Job, Outcome
 from puppeteer.batch.pool import describe
 from puppeteer.errors import UserError
 
-CONNECT_TIMEOUT = "10s"
+CONNECT_TIMEOUT = 10.0         # seconds
+HINT = "start one with `dask scheduler` and workers with `dask worker ADDR --nthreads 1`"
+
+
+def _probe(address: str) -> None:
+    """Fail at once for a TCP address nothing listens on (dask itself retries until its timeout)."""
+    rest = address.removeprefix("tcp://")
+    host, sep, port = rest.rpartition(":")
+    if "://" in rest or not sep or not port.isdigit():
+        return                              # tls://, inproc://...: left to dask
+    try:
+        socket.create_connection((host.strip("[]") or "127.0.0.1", int(port)), timeout=CONNECT_TIMEOUT).close()
+    except OSError as exc:
+        raise UserError(f"cannot reach the dask scheduler at {address!r} ({exc.strerror or exc}); {HINT}") from None
 
 
 def connect(address: str):
@@ -30,11 +44,11 @@ def connect(address: str):
         from distributed import Client
     except ImportError:
         raise UserError("--engine dask needs dask.distributed (pip install distributed)") from None
+    _probe(address)
     try:
-        return Client(address, timeout=CONNECT_TIMEOUT)
+        return Client(address, timeout=f"{CONNECT_TIMEOUT}s")
     except (OSError, TimeoutError, ValueError) as exc:
-        raise UserError(f"cannot reach the dask scheduler at {address!r} ({describe(exc)}); start one "
-                        f"with `dask scheduler` and workers with `dask worker ADDR --nthreads 1`") from None
+        raise UserError(f"cannot reach the dask scheduler at {address!r} ({describe(exc)}); {HINT}") from None
 
 
 def run_dask(todo: list[Job], address: str, work: Callable[[Job], jobs.Done] = jobs.run) -> Iterator[Outcome]:

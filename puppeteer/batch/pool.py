@@ -7,6 +7,11 @@ are workers, so when a worker dies (killed, out of memory, a crash in the driver
 items it and its siblings were drawing are known: each is retried once on a fresh pool and
 reported as failed if it dies again. Rendering on llvmpipe is CPU-bound and single-threaded per
 context, so one worker per core is the default.
+
+Each worker gets one BLAS thread and its share of the cores for llvmpipe's rasteriser
+(``worker_environment``): a worker per core is already all the parallelism there is, and
+OpenBLAS's own threads fighting over the cores made the rig's one least-squares fit take 3.3 s
+instead of 0.34 s per worker on this 2-core machine. Variables the user set are left alone.
 """
 
 from __future__ import annotations
@@ -15,6 +20,7 @@ import multiprocessing
 import os
 import signal
 from collections import deque
+from contextlib import contextmanager
 from collections.abc import Callable, Iterator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -31,6 +37,25 @@ def default_workers() -> int:
         return max(1, len(os.sched_getaffinity(0)))
     except AttributeError:                  # not on Linux
         return max(1, os.cpu_count() or 1)
+
+
+def worker_environment(workers: int, cores: int | None = None) -> dict[str, str]:
+    """The thread counts a pool of ``workers`` processes starts them with."""
+    share = max(1, (cores or default_workers()) // max(workers, 1))
+    return {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
+            "LP_NUM_THREADS": str(share)}
+
+
+@contextmanager
+def environment(values: dict[str, str]):
+    """``values`` in os.environ (where not already set) while the pool starts its workers."""
+    added = {k: v for k, v in values.items() if k not in os.environ}
+    os.environ.update(added)
+    try:
+        yield
+    finally:
+        for key in added:
+            os.environ.pop(key, None)
 
 
 def _ignore_interrupt() -> None:
@@ -57,6 +82,12 @@ def run_pool(todo: list[Job], workers: int, work: Callable[[Job], jobs.Done] = j
     pending = deque(todo)
     attempts: dict[str, int] = {}
     context = multiprocessing.get_context("spawn")
+    with environment(worker_environment(workers)):
+        yield from _rounds(pending, attempts, context, workers, work)
+
+
+def _rounds(pending: deque, attempts: dict, context, workers: int, work) -> Iterator[Outcome]:
+    """Pools one after another: a fresh one after a worker died, until nothing is pending."""
     while pending:
         pool = ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_ignore_interrupt)
         inflight: dict = {}
