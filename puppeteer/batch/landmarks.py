@@ -9,9 +9,10 @@ visible.
 Image coordinates are pixels with the origin at the top-left corner of the image and y down,
 as image files and most detectors use them; pixel (col, row) covers [col, col+1) x [row, row+1).
 A point is visible when it is inside the image, in front of the camera and no skin triangle
-crosses the line of sight between the camera and the point more than ``SIGHT`` in front of it (a Moller-Trumbore ray cast over all
-triangles, exact for the skin; the eyeballs are not occluders: no surface landmark sits behind
-an eyeball).
+crosses the line of sight between the camera and the point more than ``SIGHT`` in front of it:
+a Moller-Trumbore ray cast, exact for the skin, over the triangles whose projected box holds the
+point (a few dozen of thousands). The eyeballs are not occluders: no surface landmark sits
+behind an eyeball.
 """
 
 from __future__ import annotations
@@ -54,8 +55,13 @@ def positions(a: Anchors, vertices: np.ndarray) -> np.ndarray:
 
 
 def occluded(origin: np.ndarray, points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
-    """(L,) True where a triangle of ``triangles`` (T, 3, 3) crosses the line of sight from
-    ``origin`` to each point further than ``SIGHT`` cm in front of the point."""
+    """(L,) True where a triangle of ``triangles`` (T, 3, 3) hides the point (``occluded_by``)."""
+    return occluded_by(origin, points, triangles).any(axis=1)
+
+
+def occluded_by(origin: np.ndarray, points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    """(L, T) True where triangle t crosses the line of sight from ``origin`` to point l further
+    than ``SIGHT`` cm in front of the point (Moller-Trumbore)."""
     d = points - origin                                   # (L, 3), segment t in (0, 1)
     near = 1.0 - SIGHT / np.linalg.norm(d, axis=1)[:, None]
     v0, e1, e2 = triangles[:, 0], triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0]
@@ -68,8 +74,17 @@ def occluded(origin: np.ndarray, points: np.ndarray, triangles: np.ndarray) -> n
     q = np.cross(s, e1)                                   # (T, 3)
     v = np.einsum("lk,tk->lt", d, q) * inv
     t = np.einsum("tk,tk->t", e2, q)[None] * inv
-    hit = ok & (u >= 0) & (v >= 0) & (u + v <= 1) & (t > 1e-9) & (t < near)
-    return hit.any(axis=1)
+    return ok & (u >= 0) & (v >= 0) & (u + v <= 1) & (t > 1e-9) & (t < near)
+
+
+def candidates(screen: np.ndarray, triangles: np.ndarray, xy: np.ndarray) -> list[np.ndarray]:
+    """For each of the (L, 2) screen points, the triangles whose projected bounding box holds it
+    (only those can cross its line of sight; ``screen`` is (N, 3) projected vertices, x, y, w).
+    Triangles with a corner behind the camera are always candidates."""
+    x, y, w = (screen[:, k][triangles] for k in range(3))   # (T, 3) each
+    lox, hix, loy, hiy = x.min(axis=1), x.max(axis=1), y.min(axis=1), y.max(axis=1)
+    behind = (w <= 0).any(axis=1)
+    return [np.flatnonzero(((lox <= px) & (px <= hix) & (loy <= py) & (py <= hiy)) | behind) for px, py in xy]
 
 
 def locate(a: Anchors, vertices: np.ndarray, triangles: np.ndarray, camera, size: tuple[int, int]
@@ -81,6 +96,13 @@ def locate(a: Anchors, vertices: np.ndarray, triangles: np.ndarray, camera, size
     inside = (projected[:, 2] > 0) & (x >= 0) & (x < size[0]) & (y >= 0) & (y < size[1])
     visible = inside & (a.vertex >= 0)
     if visible.any():
-        tris = np.asarray(vertices, np.float64)[np.asarray(triangles)]
-        visible[visible] = ~occluded(camera.position, points[visible], tris)
+        vertices, triangles = np.asarray(vertices, np.float64), np.asarray(triangles)
+        screen = camera.project(vertices, size)
+        index = np.flatnonzero(visible)
+        near = candidates(screen, triangles, projected[index, :2])
+        tested = np.unique(np.concatenate(near))             # all landmarks' candidates at once
+        if len(tested):
+            hits = occluded_by(camera.position, points[index], vertices[triangles[tested]])
+            for row, (i, mine) in enumerate(zip(index, near)):
+                visible[i] = not hits[row, np.searchsorted(tested, mine)].any()
     return {n: (float(x[i]), float(y[i]), bool(visible[i])) for i, n in enumerate(a.names)}

@@ -22,6 +22,8 @@ from pathlib import Path
 from puppeteer.errors import UserError
 
 TMP = ".tmp"
+PNG_LEVEL = 3       # zlib level: 2.5x faster to write than PIL's 6 for files ~15 % larger (a
+                    # 512x512 face: 0.10 s and 121 kB against 0.24 s and 103 kB, loaded machine)
 
 
 def write_atomic(path: Path, data: bytes) -> None:
@@ -41,7 +43,7 @@ def write_atomic(path: Path, data: bytes) -> None:
 
 def png_bytes(image) -> bytes:
     buffer = io.BytesIO()
-    image.save(buffer, "PNG")
+    image.save(buffer, "PNG", compress_level=PNG_LEVEL)
     return buffer.getvalue()
 
 
