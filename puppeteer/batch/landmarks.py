@@ -1,8 +1,9 @@
 """Ground-truth 2D positions of the rig's named landmarks on a rendered image, with visibility.
 
-A landmark that lies on the skin (within ``SURFACE`` cm of a rest vertex: eye corners, lid
-tops, mouth corners, nose tip, chin...) is tied to its nearest vertex and follows it as the face
-moves; its ground truth is that posed vertex, so the point is on the drawn surface. Landmarks
+A landmark that lies on the skin (within ``SURFACE`` cm of it at rest: eye corners, lid tops,
+mouth corners, nose tip, chin...) is tied to the nearest point of the skin, a triangle and
+barycentric weights, and follows that triangle as the face moves: its ground truth is on the
+drawn surface, and a midline point (the nose tip) stays on the midline. Landmarks
 inside the head (the eyeball centres, the jaw pivots) keep their rest position and are never
 visible.
 
@@ -21,36 +22,79 @@ from dataclasses import dataclass
 
 import numpy as np
 
-SURFACE = 0.5               # cm: a landmark this close to a vertex is on the skin
+SURFACE = 0.6               # cm: a landmark this close to the skin at rest is on it (the closed
+                            # lips' inner points are 0.45 from their lip; eyeball centres 1.4)
+LIP_PARTS = ("upper_lip", "lower_lip")
 SIGHT = 0.25                # cm: skin this close in front of the point is the point's own feature
-                            # (a nose tip's vertex just past the midline, seen in profile)
+                            # (a point on a silhouette, seen at a grazing angle)
 
 
 @dataclass(frozen=True)
 class Anchors:
-    """Each landmark's nearest rest vertex (-1 inside the head) and rest position."""
+    """Where each landmark sits on the skin: a triangle (-1 inside the head) and barycentric
+    weights of its corners, and the rest position (what interior landmarks keep)."""
 
     names: tuple[str, ...]
-    vertex: np.ndarray          # (L,) int, -1 for interior landmarks
+    triangle: np.ndarray        # (L,) int, -1 for interior landmarks
+    weights: np.ndarray         # (L, 3) barycentric weights in that triangle
     rest: np.ndarray            # (L, 3)
+
+
+def closest_on_triangles(point: np.ndarray, corners: np.ndarray) -> tuple[int, np.ndarray, float]:
+    """(triangle, barycentric weights, distance) of the point of the triangles (T, 3, 3) nearest
+    ``point``: its projection on a triangle's plane where that falls inside, else a corner."""
+    a, b, c = corners[:, 0], corners[:, 1], corners[:, 2]
+    n = np.cross(b - a, c - a)
+    area2 = np.einsum("tk,tk->t", n, n)
+    ok = area2 > 1e-18
+    n_unit = n / np.sqrt(np.where(ok, area2, 1.0))[:, None]
+    height = np.einsum("tk,tk->t", point - a, n_unit)
+    q = point - height[:, None] * n_unit                  # the projection on each plane
+    wa = np.einsum("tk,tk->t", np.cross(c - b, q - b), n) / np.where(ok, area2, 1.0)
+    wb = np.einsum("tk,tk->t", np.cross(a - c, q - c), n) / np.where(ok, area2, 1.0)
+    wc = 1.0 - wa - wb
+    inside = ok & (wa >= 0) & (wb >= 0) & (wc >= 0)
+    plane = np.where(inside, np.abs(height), np.inf)
+    corner = np.linalg.norm(corners - point, axis=2)      # (T, 3)
+    best_plane = int(plane.argmin())
+    best_corner = np.unravel_index(int(corner.argmin()), corner.shape)
+    if plane[best_plane] <= corner[best_corner]:
+        return best_plane, np.array([wa[best_plane], wb[best_plane], wc[best_plane]]), float(plane[best_plane])
+    weights = np.zeros(3)
+    weights[best_corner[1]] = 1.0
+    return int(best_corner[0]), weights, float(corner[best_corner])
+
+
+def _own_part(mesh, name: str) -> np.ndarray:
+    """The triangles a landmark may sit on: a lip's own (the closed lips' inner landmarks lie
+    between both lips, and must follow theirs as the mouth opens), else all of them."""
+    part = next((p for p in LIP_PARTS if name.startswith(p)), None)
+    mask = mesh.subregions.get(part) if part else None
+    if mask is None or not mask.any():
+        return np.arange(len(mesh.triangles))
+    return np.flatnonzero(np.asarray(mask)[np.asarray(mesh.triangles)].any(axis=1))
 
 
 def anchors(mesh) -> Anchors:
     names = tuple(mesh.landmarks)
     rest = np.array([mesh.landmarks[n] for n in names], dtype=np.float64).reshape(-1, 3)
-    vertex = np.full(len(names), -1, dtype=np.intp)
-    for i, point in enumerate(rest):
-        d = np.linalg.norm(mesh.vertices - point, axis=1)
-        if d.min() <= SURFACE:
-            vertex[i] = int(d.argmin())
-    return Anchors(names, vertex, rest)
+    corners = np.asarray(mesh.vertices, np.float64)[np.asarray(mesh.triangles)]
+    triangle = np.full(len(names), -1, dtype=np.intp)
+    weights = np.zeros((len(names), 3))
+    for i, (name, point) in enumerate(zip(names, rest)):
+        allowed = _own_part(mesh, name)
+        t, w, distance = closest_on_triangles(point, corners[allowed])
+        if distance <= SURFACE:
+            triangle[i], weights[i] = allowed[t], w
+    return Anchors(names, triangle, weights, rest)
 
 
-def positions(a: Anchors, vertices: np.ndarray) -> np.ndarray:
+def positions(a: Anchors, vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
     """(L, 3) world positions of the landmarks on posed ``vertices``."""
     out = a.rest.copy()
-    on = a.vertex >= 0
-    out[on] = vertices[a.vertex[on]]
+    on = a.triangle >= 0
+    corners = np.asarray(vertices, np.float64)[np.asarray(triangles)[a.triangle[on]]]   # (l, 3, 3)
+    out[on] = np.einsum("lc,lck->lk", a.weights[on], corners)
     return out
 
 
@@ -90,11 +134,11 @@ def candidates(screen: np.ndarray, triangles: np.ndarray, xy: np.ndarray) -> lis
 def locate(a: Anchors, vertices: np.ndarray, triangles: np.ndarray, camera, size: tuple[int, int]
            ) -> dict[str, tuple[float, float, bool]]:
     """{name: (x, y, visible)} in image pixels (top-left origin, y down) for ``camera`` at ``size``."""
-    points = positions(a, vertices)
+    points = positions(a, vertices, triangles)
     projected = camera.project(points, size)
     x, y = projected[:, 0], size[1] - projected[:, 1]
     inside = (projected[:, 2] > 0) & (x >= 0) & (x < size[0]) & (y >= 0) & (y < size[1])
-    visible = inside & (a.vertex >= 0)
+    visible = inside & (a.triangle >= 0)
     if visible.any():
         vertices, triangles = np.asarray(vertices, np.float64), np.asarray(triangles)
         screen = camera.project(vertices, size)
