@@ -34,6 +34,11 @@ def test_each_example_runs_at_a_small_limit(tmp_path, name, capsys):
     assert first.shape[:2] == tuple(int(s) for s in rows[0]["size"].split("x"))[::-1]
     assert first.std() > 10                                  # a picture, not a blank
     assert "images written" in capsys.readouterr().out
+    if frames > 1:                                           # the clip's video, made from its frames
+        import imageio_ffmpeg
+        videos = list((out / "videos").iterdir())
+        assert [v.name for v in videos] == [f"{rows[0]['id'].rsplit('-', 1)[0]}.mp4"]
+        assert imageio_ffmpeg.count_frames_and_secs(str(videos[0]))[0] == frames
 
 
 def test_rows_hold_the_factors_the_solver_levels_and_the_landmarks(tmp_path):

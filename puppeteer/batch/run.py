@@ -36,6 +36,7 @@ class Summary:
     interrupted: bool = False
     skipped: int = 0
     repeated: int = 0
+    videos: int = 0
 
     @property
     def complete(self) -> bool:
@@ -54,6 +55,8 @@ class Summary:
             notes.append(f"interrupted: run the same command again to finish ({out} keeps what is done)")
         elif self.complete:
             notes.append(f"metadata: {out / 'metadata.parquet'} and {out / 'metadata.csv'}")
+            if self.videos:
+                notes.append(f"{self.videos} clip videos written to {out / 'videos'}")
         return notes
 
 
@@ -126,6 +129,9 @@ def run_batch(spec_path: Path | str, out: Path | str, limit: int | None = None, 
     summary.seconds = time.perf_counter() - start
     if summary.complete:
         table.write([store.row(i.id) for i in items], store.out)
+        if spec.clip is not None and spec.clip.video:
+            from puppeteer.batch.clips import write_videos
+            summary.videos = write_videos(items, store, spec.clip.fps)
     return summary
 
 

@@ -23,6 +23,7 @@
     onset = 4
     apex = 2
     offset = 4
+    video = true                 # and one H.264 video per item, made from them (fps = 30)
 
 Every mistake is one ``FILE:LINE:COL: key: problem`` line (``ConfigError``).
 """
@@ -71,6 +72,8 @@ class Clip:
     onset: int
     apex: int
     offset: int
+    video: bool = False         # also one H.264 video per item, made from its frames
+    fps: float = 30.0
 
     @property
     def frames(self) -> int:
@@ -132,7 +135,7 @@ def read_spec(path: Path | str) -> BatchSpec:
                 raise table.error(f.name, "in a list design [factors] holds one value shared by every "
                                           "item; give the items their own values in [[item]]")
     skips = tuple(_skip(t) for t in root.array("skip"))
-    clip = _clip(root.table("clip")) if "clip" in root else None
+    clip = _clip(root.table("clip"), factors) if "clip" in root else None
     return BatchSpec(doc.path, design, seed, samples, lhs, factors, items, skips, clip)
 
 
@@ -243,7 +246,14 @@ def _skip(table: Table) -> tuple[Condition, ...]:
     return tuple(conditions)
 
 
-def _clip(table: Table) -> Clip:
-    table.check_keys(("onset", "apex", "offset"), required=("onset", "apex", "offset"))
-    clip = Clip(table.integer("onset", 1, 1000), table.integer("apex", 0, 1000), table.integer("offset", 1, 1000))
+def _clip(table: Table, factors: tuple[Factor, ...]) -> Clip:
+    table.check_keys(("onset", "apex", "offset", "video", "fps"), required=("onset", "apex", "offset"))
+    clip = Clip(table.integer("onset", 1, 1000), table.integer("apex", 0, 1000), table.integer("offset", 1, 1000),
+                table.boolean("video", False), table.number("fps", 1.0, 240.0, default=30.0))
+    if clip.video:
+        sizes = next((f.values for f in factors if f.name == "size"), (known.DEFAULTS["size"],))
+        for size in sizes:
+            width, height = (int(v) for v in size.lower().split("x"))
+            if width % 2 or height % 2:
+                raise table.error("video", f"H.264 needs even image sides; size {size!r} has an odd one")
     return clip

@@ -5,6 +5,7 @@ Layout::
     DIR/images/<id>.png      one image per item
     DIR/rows/<id>.json       its metadata row, written after the image: the item is done
     DIR/metadata.parquet     every row of the run, gathered at the end (and metadata.csv)
+    DIR/videos/<id>.mp4      clips with ``video = true``: one per item, made from its frames
 
 Every file is written to a temporary name beside its final one (``.<name>.<pid>.tmp``) and
 renamed over it (``os.replace`` is atomic on one filesystem), so a reader, a killed worker or
@@ -62,7 +63,8 @@ class Store:
             self.rows.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
             raise UserError(f"cannot create {self.out}: {exc.strerror or exc}") from None
-        stale = [p for d in (self.images, self.rows, self.out) for p in d.glob(f".*{TMP}")]
+        folders = (self.images, self.rows, self.out, self.out / "videos")
+        stale = [p for d in folders for pattern in (f".*{TMP}", ".*.part.mp4") for p in d.glob(pattern)]
         for path in stale:
             path.unlink(missing_ok=True)
         return len(stale)
