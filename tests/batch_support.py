@@ -2,12 +2,13 @@
 
 ``dying_work`` is what a pool worker runs in the worker-death tests: it dies (``os._exit``, as a
 crash or the OOM killer would end it) on the items named by marker files in the output folder,
-``die-once-<id>`` (removed as it dies, so the retry succeeds) and ``die-always-<id>``; any other
-item goes through the real ``job.run``.
+``die-once-<id>`` (removed as it dies, so the retry succeeds) and ``die-always-<id>``, or finds
+the disk full on ``disk-full-<id>``; any other item goes through the real ``job.run``.
 """
 
 from __future__ import annotations
 
+import errno
 import os
 from pathlib import Path
 
@@ -42,6 +43,8 @@ def dying_work(job: jobs.Job) -> jobs.Done:
         os._exit(3)
     if (out / f"die-always-{job.item.id}").exists():
         os._exit(3)
+    if (out / f"disk-full-{job.item.id}").exists():
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
     return jobs.run(job)
 
 

@@ -11,7 +11,7 @@ import pytest
 from puppeteer.batch import table
 from puppeteer.batch.run import run_batch
 from puppeteer.cli.main import main
-from tests.batch_support import pixels, rows_by_id, tiny_spec
+from tests.batch_support import dying_work, pixels, rows_by_id, tiny_spec
 from tests.headless import gl_ctx  # noqa: F401
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "batch"
@@ -114,3 +114,20 @@ def test_a_rerun_skips_what_is_done_and_writes_the_rest(tmp_path):
     assert all((out / "images" / n).stat().st_mtime_ns == t for n, t in stamps.items())
     assert not list(out.rglob("*.tmp"))
     assert len(rows_by_id(out)) == 6
+
+
+def test_an_item_that_cannot_be_written_is_reported_and_the_rest_are_written(tmp_path):
+    from puppeteer.batch.design import expand
+    from puppeteer.batch.spec import read_spec
+    spec = tiny_spec(tmp_path)
+    items = [i.id for i in expand(read_spec(spec)).items]
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / f"disk-full-{items[2]}").touch()
+    summary = run_batch(spec, out, workers=0, progress=False, work=dying_work)
+    assert summary.failed == [(items[2], "OSError: [Errno 28] No space left on device")]
+    assert summary.written == 5 and not summary.complete
+    assert not (out / "metadata.parquet").exists()
+    (out / f"disk-full-{items[2]}").unlink()                    # space again: the rerun finishes
+    again = run_batch(spec, out, workers=0, progress=False)
+    assert (again.written, again.already, again.complete) == (1, 5, True)

@@ -118,7 +118,7 @@ def run_batch(spec_path: Path | str, out: Path | str, limit: int | None = None, 
     faces = face_paths(spec, items)
     store = Store(out)
     store.prepare()
-    write_atomic(store.out / "spec.toml", Path(spec_path).read_bytes())
+    _writing(store.out / "spec.toml", lambda: write_atomic(store.out / "spec.toml", Path(spec_path).read_bytes()))
     done = store.done()
     summary = Summary(planned=len(items), skipped=plan.skipped, repeated=plan.repeated)
     summary.already = sum(1 for i in items if i.id in done)
@@ -128,11 +128,19 @@ def run_batch(spec_path: Path | str, out: Path | str, limit: int | None = None, 
         _execute(todo, engine, workers, scheduler, work, store, summary, progress, stream)
     summary.seconds = time.perf_counter() - start
     if summary.complete:
-        table.write([store.row(i.id) for i in items], store.out)
+        _writing(store.out / "metadata.parquet", lambda: table.write([store.row(i.id) for i in items], store.out))
         if spec.clip is not None and spec.clip.video:
             from puppeteer.batch.clips import write_videos
-            summary.videos = write_videos(items, store, spec.clip.fps)
+            summary.videos = _writing(store.out / "videos", lambda: write_videos(items, store, spec.clip.fps))
     return summary
+
+
+def _writing(path: Path, write: Callable):
+    """``write()``, with a full disk or a read-only folder as one line naming ``path``."""
+    try:
+        return write()
+    except OSError as exc:
+        raise UserError(f"cannot write {path}: {exc.strerror or exc}") from None
 
 
 def _execute(todo, engine, workers, scheduler, work, store, summary, progress, stream) -> None:
