@@ -21,10 +21,10 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from puppeteer.batch.design import expand  # noqa: E402
-from puppeteer.batch.job import Job  # noqa: E402
-from puppeteer.batch.pool import run_pool  # noqa: E402
-from puppeteer.batch.spec import read_spec  # noqa: E402
+from puppeteer.batch.design import expand
+from puppeteer.batch.job import Job
+from puppeteer.batch.pool import run_pool
+from puppeteer.batch.spec import read_spec
 
 SPEC = """\
 [batch]

@@ -47,7 +47,7 @@ def test_interrupted_and_run_again_every_image_is_there_exactly_once(tmp_path):
     done_before = {p.stem for p in (out / "rows").glob("*.json")}
     assert 4 <= len(done_before) < len(planned)
     assert not (out / "metadata.parquet").exists()               # only a complete run has a table
-    second = subprocess.run(command + ["1"], cwd=ROOT, env=env, capture_output=True, timeout=300)
+    second = subprocess.run(command + ["1"], check=False, cwd=ROOT, env=env, capture_output=True, timeout=300)
     assert second.returncode == 0, second.stderr.decode()
     assert f"{len(done_before)} already there".encode() in second.stdout
     images = sorted(p.stem for p in (out / "images").iterdir())

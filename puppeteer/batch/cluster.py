@@ -62,7 +62,7 @@ def run_dask(todo: list[Job], address: str, work: Callable[[Job], jobs.Done] = j
             job = owner[future.key]
             try:
                 yield Outcome(job, future.result())
-            except Exception as exc:            # KilledWorker, or the item's own failure twice
+            except Exception as exc:  # noqa: BLE001 - KilledWorker, or the item's own failure twice: reported
                 yield Outcome(job, error=describe(exc))
             future.release()
     finally:

@@ -20,10 +20,10 @@ import multiprocessing
 import os
 import signal
 from collections import deque
-from contextlib import contextmanager
 from collections.abc import Callable, Iterator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
+from contextlib import contextmanager
 
 from puppeteer.batch import job as jobs
 from puppeteer.batch.job import Job, Outcome
@@ -73,7 +73,7 @@ def run_inline(todo: list[Job], work: Callable[[Job], jobs.Done] = jobs.run) -> 
     for job in todo:
         try:
             yield Outcome(job, work(job))
-        except Exception as exc:
+        except Exception as exc:  # noqa: BLE001 - any failure of one item is that item's, reported
             yield Outcome(job, error=describe(exc))
 
 
@@ -105,7 +105,7 @@ def _rounds(pending: deque, attempts: dict, context, workers: int, work) -> Iter
                     except BrokenProcessPool:
                         broken = True
                         inflight[future] = job          # with the others still in flight
-                    except Exception as exc:            # the item's own failure (disk full, bad rig)
+                    except Exception as exc:  # noqa: BLE001 - the item's own failure (disk full, bad rig): reported
                         yield Outcome(job, error=describe(exc))
             if broken:
                 for job in reversed(list(inflight.values())):

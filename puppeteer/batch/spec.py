@@ -184,7 +184,7 @@ def _factor(table: Table, name: str, design: str) -> Factor:
         step = sub.number("step", above=0.0)
         if high < low:
             raise sub.error("range", f"range [{low:g}, {high:g}] runs backwards")
-        count = int(math.floor((high - low) / step + 1e-9)) + 1     # high when a step lands on it
+        count = math.floor((high - low) / step + 1e-9) + 1     # high when a step lands on it
         if count > MAX_VALUES:
             raise sub.error("step", f"{count} values; at most {MAX_VALUES}")
         values = tuple(round(min(low + i * step, high), 12) for i in range(count))
