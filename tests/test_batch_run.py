@@ -131,3 +131,28 @@ def test_an_item_that_cannot_be_written_is_reported_and_the_rest_are_written(tmp
     (out / f"disk-full-{items[2]}").unlink()                    # space again: the rerun finishes
     again = run_batch(spec, out, workers=0, progress=False)
     assert (again.written, again.already, again.complete) == (1, 5, True)
+
+
+def test_a_face_rigged_from_the_mediapipe_mesh_has_its_468_points(tmp_path, gl_ctx):  # noqa: F811
+    from puppeteer.face.anymesh.rigdir import write_rigdir
+    from tests.anymesh_support import MP_LANDMARKS, MP_OBJ, mediapipe_face
+    face, _ = mediapipe_face()
+    write_rigdir(face, tmp_path / "mp-face", str(MP_OBJ), str(MP_LANDMARKS))
+    spec = tmp_path / "s.toml"
+    spec.write_text('[factors]\nface = "mp-face"\nsize = "96x96"\nview = ["front", "side"]\n')
+    assert run_batch(spec, tmp_path / "out", workers=0, progress=False).complete
+    front, side = table.read(tmp_path / "out" / "metadata.parquet")
+    points = [k[:-2] for k in front if k.startswith("mp.") and k.endswith(".x")]
+    assert points == [f"mp.{k}" for k in range(468)]
+    lost = [p for p in points if front[f"{p}.x"] != front[f"{p}.x"]]     # NaN: cut for the openings
+    assert len(lost) == 8 and not any(front[f"{p}.visible"] for p in lost)
+    image, empty = pixels(tmp_path / "out" / front["file"]).astype(int), backdrop(gl_ctx, (96, 96))
+    seen = [p for p in points if front[f"{p}.visible"]]
+    assert len(seen) > 400                                      # a face mesh seen from the front
+    face = np.abs(image - empty).max(axis=2) > 12
+    own = [face[int(front[f"{p}.y"]), int(front[f"{p}.x"])] for p in seen]
+    near = [face[max(int(front[f"{p}.y"]) - 1, 0):int(front[f"{p}.y"]) + 2,
+                 max(int(front[f"{p}.x"]) - 1, 0):int(front[f"{p}.x"]) + 2].any() for p in seen]
+    assert all(near)                       # the mask's open edge can fall between two pixels
+    assert sum(own) >= 0.99 * len(seen)
+    assert sum(side[f"{p}.visible"] for p in points) < len(seen)      # a profile hides the far side

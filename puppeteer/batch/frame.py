@@ -28,12 +28,14 @@ _local = threading.local()
 
 @dataclass
 class Rendered:
-    """The picture (PIL RGB image), the levels the solver got ({control: level}) and the
-    landmarks ({name: (x, y, visible)} in image pixels, top-left origin)."""
+    """The picture (PIL RGB image), the levels the solver got ({control: level}), the named
+    landmarks ({name: (x, y, visible)} in image pixels, top-left origin) and, for a face rigged
+    from the MediaPipe mesh, its 468 points ({"mp.<k>": (x, y, visible)}; else empty)."""
 
     image: object
     levels: dict[str, float]
     landmarks: dict[str, tuple[float, float, bool]]
+    mediapipe: dict[str, tuple[float, float, bool]]
 
 
 def face_state(factors: dict, ramp: float = 1.0):
@@ -73,7 +75,9 @@ def _rig(face: str, lod: int):
         else:
             from puppeteer.face.anymesh.rigdir import face_rig
             rig = face_rig(face)
-        rigs[key] = (rig, landmarks.anchors(rig.mesh))
+        points = landmarks.anchors(rig.mesh)
+        mesh_points = None if face == "default" else landmarks.mediapipe(face, rig.mesh)
+        rigs[key] = (rig, points, mesh_points)
     return rigs[key]
 
 
@@ -100,7 +104,7 @@ def render_item(factors: dict, ramp: float = 1.0, face_path: str | None = None) 
     face = face_path or "default"
     lod = int(factors["lod"])
     size = parse_size(factors["size"])
-    rig, anchors = _rig(face, lod)
+    rig, anchors, mesh_points = _rig(face, lod)
     state = face_state(factors, ramp)
     posed = rig.frame(state, factors["combine"], dc=float(factors["dc"]), wrinkles=bool(factors["wrinkles"]))
     renderer = _renderer(face, lod, rig.mesh, size, factors["antialias"], factors["iris"])
@@ -110,7 +114,9 @@ def render_item(factors: dict, ramp: float = 1.0, face_path: str | None = None) 
                             facets=posed.facets, rigid=rig.rigid(state))
     levels = dict(zip(rig.controls, np.asarray(rig.levels(state), dtype=float).tolist()))
     points = landmarks.locate(anchors, posed.vertices, rig.mesh.triangles, camera, size)
-    return Rendered(image, levels, points)
+    mediapipe = {} if mesh_points is None else \
+        landmarks.locate(mesh_points, posed.vertices, rig.mesh.triangles, camera, size)
+    return Rendered(image, levels, points, mediapipe)
 
 
 def release_all() -> None:

@@ -7,6 +7,9 @@ drawn surface, and a midline point (the nose tip) stays on the midline. Landmark
 inside the head (the eyeball centres, the jaw pivots) keep their rest position and are never
 visible.
 
+Faces rigged from the MediaPipe canonical face mesh also get its 468 points (``mediapipe``),
+each exactly at its rigged vertex, visible by the same test.
+
 Image coordinates are pixels with the origin at the top-left corner of the image and y down,
 as image files and most detectors use them; pixel (col, row) covers [col, col+1) x [row, row+1).
 A point is visible when it is inside the image, in front of the camera and no skin triangle
@@ -87,6 +90,48 @@ def anchors(mesh) -> Anchors:
         if distance <= SURFACE:
             triangle[i], weights[i] = allowed[t], w
     return Anchors(names, triangle, weights, rest)
+
+
+def at_vertices(names: tuple[str, ...], vertices: np.ndarray, mesh) -> Anchors:
+    """Anchors exactly at the given vertices (-1: a point the mesh lost), named ``names``."""
+    triangles = np.asarray(mesh.triangles)
+    first = np.full(mesh.n_vertices, -1, dtype=np.intp)
+    corner = np.zeros(mesh.n_vertices, dtype=np.intp)
+    for c in (2, 1, 0):                               # the first triangle using each vertex
+        first[triangles[::-1, c]] = np.arange(len(triangles))[::-1]
+        corner[triangles[::-1, c]] = c
+    vertices = np.asarray(vertices, dtype=np.intp)
+    have = vertices >= 0
+    triangle = np.where(have, first[np.where(have, vertices, 0)], -1)
+    weights = np.zeros((len(names), 3))
+    weights[np.flatnonzero(triangle >= 0), corner[vertices[triangle >= 0]]] = 1.0
+    rest = np.full((len(names), 3), np.nan)                # a lost point is nowhere (NaN)
+    rest[have] = mesh.vertices[vertices[have]]
+    return Anchors(tuple(names), triangle, weights, rest)
+
+
+MEDIAPIPE_POINTS = 468
+
+
+def mediapipe(face_dir: str, mesh) -> Anchors | None:
+    """The 468 MediaPipe face-mesh points of a face rigged from that mesh (its rig.json maps
+    each rigged vertex to the source's, numbered up to 467), named ``mp.<k>``; the few the
+    rigging cut away (inside the eye and mouth openings) at NaN, never visible. None for any
+    other face."""
+    import json
+    from pathlib import Path
+    try:
+        original = json.loads((Path(face_dir) / "rig.json").read_text()).get("original_index")
+    except (OSError, ValueError, AttributeError):
+        return None
+    if not isinstance(original, list) or len(original) != mesh.n_vertices:
+        return None
+    original = np.asarray(original, dtype=np.intp)
+    if not len(original) or original.min() < 0 or original.max() != MEDIAPIPE_POINTS - 1:
+        return None
+    vertex = np.full(MEDIAPIPE_POINTS, -1, dtype=np.intp)
+    vertex[original[::-1]] = np.arange(len(original))[::-1]    # the first rigged copy of each point
+    return at_vertices(tuple(f"mp.{k}" for k in range(MEDIAPIPE_POINTS)), vertex, mesh)
 
 
 def positions(a: Anchors, vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:

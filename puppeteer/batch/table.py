@@ -7,7 +7,9 @@ Columns, in this order:
 - ``level.<control>``: the level of each of the rig's controls exactly as the solver got it
   (after the expression and action-unit layer resolved the item's targets);
 - ``lm.<landmark>.x``, ``lm.<landmark>.y`` (pixels, top-left origin, y down) and
-  ``lm.<landmark>.visible`` for every named landmark (``landmarks.py``).
+  ``lm.<landmark>.visible`` for every named landmark (``landmarks.py``);
+- for a face rigged from the MediaPipe canonical mesh, ``mp.<k>.x``, ``mp.<k>.y``,
+  ``mp.<k>.visible`` for its 468 points (k = 0..467, MediaPipe's numbering).
 
 ``COLUMN_GROUPS`` is the one list of what a row holds besides the item itself: a new group of
 columns (the 52 ARKit weights, once the face has that table) is one more function there.
@@ -28,14 +30,22 @@ def level_columns(rendered) -> dict:
     return {f"level.{name}": level for name, level in rendered.levels.items()}
 
 
-def landmark_columns(rendered) -> dict:
+def _points(points: dict, prefix: str) -> dict:
     out = {}
-    for name, (x, y, visible) in rendered.landmarks.items():
-        out[f"lm.{name}.x"], out[f"lm.{name}.y"], out[f"lm.{name}.visible"] = x, y, visible
+    for name, (x, y, visible) in points.items():
+        out[f"{prefix}{name}.x"], out[f"{prefix}{name}.y"], out[f"{prefix}{name}.visible"] = x, y, visible
     return out
 
 
-COLUMN_GROUPS = (level_columns, landmark_columns)
+def landmark_columns(rendered) -> dict:
+    return _points(rendered.landmarks, "lm.")
+
+
+def mediapipe_columns(rendered) -> dict:
+    return _points(rendered.mediapipe, "")
+
+
+COLUMN_GROUPS = (level_columns, landmark_columns, mediapipe_columns)
 
 
 def row(item: Item, rendered) -> dict:
