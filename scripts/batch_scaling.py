@@ -6,7 +6,10 @@ For each size, rounds alternate 1 worker, 2 workers, 1, 2, ... on the same items
 output folder each time) so a change in the machine's load hits both alike. A round's rate is
 the steady state: images after each worker's first two (start-up, rig, GL context and shaders
 are paid once per worker, not per image) over the time they took; the total rate with
-start-up is shown beside it. Prints the medians and the ratio of each pair, and the load.
+start-up is shown beside it, with the CPU time the workers spent per image and how many cores
+they kept busy (psutil): on a machine shared with other work, the CPU cost per image says
+whether a second worker adds overhead even when the load hides its speed-up. Prints the
+medians and the ratio of each pair, and the load.
 """
 
 from __future__ import annotations
@@ -40,21 +43,38 @@ size = "{size}"
 """
 
 
-def one_round(items, workers: int) -> tuple[float, float]:
-    """(steady images/s, total images/s with start-up) of one pool run."""
+def worker_cpu() -> float:
+    """CPU seconds (user + system) the live child processes (the pool's workers) have used."""
+    import psutil
+    total = 0.0
+    for child in psutil.Process().children(recursive=True):
+        try:
+            times = child.cpu_times()
+            total += times.user + times.system
+        except psutil.Error:
+            pass
+    return total
+
+
+def one_round(items, workers: int) -> tuple[float, float, float, float]:
+    """(steady images/s, total images/s with start-up, the workers' CPU ms per image and the
+    cores they kept busy in the steady state) of one pool run."""
     with tempfile.TemporaryDirectory() as out:
         for sub in ("images", "rows"):
             (Path(out) / sub).mkdir()
         jobs = [Job(i, None, out) for i in items]
         start = time.perf_counter()
-        stamps = []
+        stamps, cpu = [], []
         for outcome in run_pool(jobs, workers):
             if outcome.error:
                 raise SystemExit(f"failed: {outcome.error}")
             stamps.append(time.perf_counter())
+            cpu.append(worker_cpu())
         skip = 2 * workers
-        steady = (len(stamps) - skip) / (stamps[-1] - stamps[skip - 1])
-        return steady, len(stamps) / (stamps[-1] - start)
+        wall = stamps[-1] - stamps[skip - 1]
+        used = cpu[-1] - cpu[skip - 1]
+        steady = (len(stamps) - skip) / wall
+        return steady, len(stamps) / (stamps[-1] - start), 1000 * used / (len(stamps) - skip), used / wall
 
 
 def main() -> None:
@@ -72,13 +92,17 @@ def main() -> None:
             rates: dict[int, list] = {1: [], 2: []}
             for r in range(args.rounds):
                 for workers in (1, 2):
-                    steady, total = one_round(items, workers)
-                    rates[workers].append((steady, total))
+                    steady, total, cpu_ms, busy = one_round(items, workers)
+                    rates[workers].append((steady, total, cpu_ms, busy))
                     print(f"{size} round {r + 1} workers {workers}: {steady:.2f} images/s steady, "
-                          f"{total:.2f} with start-up", flush=True)
+                          f"{total:.2f} with start-up, {cpu_ms:.0f} CPU ms per image, "
+                          f"{busy:.2f} cores busy", flush=True)
             ratios = [b[0] / a[0] for a, b in zip(rates[1], rates[2])]
-            one = statistics.median(s for s, _ in rates[1])
-            two = statistics.median(s for s, _ in rates[2])
+            one = statistics.median(r[0] for r in rates[1])
+            two = statistics.median(r[0] for r in rates[2])
+            for workers in (1, 2):
+                print(f"{size}: {workers} worker(s): median {statistics.median(r[2] for r in rates[workers]):.0f} "
+                      f"CPU ms per image, {statistics.median(r[3] for r in rates[workers]):.2f} cores busy")
             print(f"{size}: median 1 worker {one:.2f} images/s, 2 workers {two:.2f} images/s, "
                   f"pair ratios {', '.join(f'{x:.2f}' for x in ratios)}, median ratio "
                   f"{statistics.median(ratios):.2f}", flush=True)

@@ -23,7 +23,7 @@ def cluster():
 
 def test_the_cluster_makes_what_the_process_pool_makes(tmp_path, cluster):
     spec = tiny_spec(tmp_path, step=0.25)                         # 10 items
-    pool = run_batch(spec, tmp_path / "pool", workers=2, progress=False)
+    pool = run_batch(spec, tmp_path / "pool", workers=1, progress=False)    # one rig to build, not two
     shared = run_batch(spec, tmp_path / "dask", engine="dask", scheduler=cluster.scheduler_address,
                        progress=False)
     gathered = run_batch(spec, tmp_path / "gather", engine="dask", scheduler=cluster.scheduler_address,
