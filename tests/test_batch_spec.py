@@ -157,3 +157,18 @@ def test_the_command_prints_one_line_and_exits_2_for_a_bad_spec(tmp_path, capsys
     err = capsys.readouterr().err.strip()
     assert err.count("\n") == 0 and f"{path}:3:" in err and "expected a number" in err
     assert not out.exists()
+
+
+@pytest.mark.parametrize("options, words", [
+    (["--engine", "ray"], "unknown --engine 'ray'; valid: process, dask"),
+    (["--engine", "dask"], "--engine dask needs --scheduler ADDR"),
+    (["--scheduler", "tcp://127.0.0.1:8786"], "--scheduler and --gather are for --engine dask"),
+    (["--workers", "-1"], "--workers -1: give 1 or more"),
+    (["--limit", "0"], "--limit 0: give at least 1"),
+])
+def test_bad_options_are_one_line_and_exit_2(tmp_path, capsys, options, words):
+    path = spec_file(tmp_path, '[factors]\nview = "front"\n')
+    assert main(["batch", str(path), "--out", str(tmp_path / "out"), *options]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and words in err
+    assert not (tmp_path / "out").exists()
