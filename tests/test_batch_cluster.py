@@ -4,14 +4,13 @@ and with ``--gather`` (the images sent back to the client)."""
 
 from __future__ import annotations
 
+import distributed
 import pytest
 
 from puppeteer.batch.run import run_batch
 from puppeteer.errors import UserError
 from tests.batch_support import tiny_spec
 from tests.test_batch_pool import same_run
-
-distributed = pytest.importorskip("distributed")
 
 
 @pytest.fixture(scope="module")
