@@ -156,3 +156,16 @@ def test_a_face_rigged_from_the_mediapipe_mesh_has_its_468_points(tmp_path, gl_c
     assert all(near)                       # the mask's open edge can fall between two pixels
     assert sum(own) >= 0.99 * len(seen)
     assert sum(side[f"{p}.visible"] for p in points) < len(seen)      # a profile hides the far side
+
+
+def test_items_of_different_renderers_in_one_worker_keep_their_own_iris(tmp_path):
+    # two sizes, two irises (changing fastest): four renderers in one thread, used in turn
+    spec = tmp_path / "s.toml"
+    spec.write_text('[factors]\nsize = ["200x200", "160x160"]\n"au:AU12" = [0.0, 0.5]\n'
+                    'iris = ["blue", "brown"]\n')
+    assert run_batch(spec, tmp_path / "out", workers=0, progress=False).complete
+    for row in table.read(tmp_path / "out" / "metadata.parquet"):
+        image = pixels(tmp_path / "out" / row["file"]).astype(int)
+        x, y = int(row["lm.eye_left_center.x"]), int(row["lm.eye_left_center.y"])
+        r, g, b = image[y - 3:y + 4, x - 3:x + 4].reshape(-1, 3).mean(axis=0)
+        assert (b > r) if row["iris"] == "blue" else (r > b + 10), (row["iris"], row["size"], (r, g, b))

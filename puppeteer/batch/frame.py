@@ -8,7 +8,10 @@ switch. Everything else in the batch (design, storage, engines) only sees ``Rend
 
 Rigs and renderers are kept per thread, because a GL context belongs to the thread that made
 it: a process-pool worker has one thread, a dask worker may run its tasks on more than one.
-At most ``KEEP`` renderers (one per face, size, anti-aliasing and iris) stay alive per thread.
+At most ``KEEP`` renderers (one per face, size, anti-aliasing and iris) stay alive per thread,
+all in the thread's ONE context: moderngl does not make a context current before each call, so
+a renderer in a second context would draw with the objects of whichever context was made last
+(a blue-eyed item drawn with the brown iris of the renderer made after it).
 """
 
 from __future__ import annotations
@@ -61,8 +64,17 @@ def face_state(factors: dict, ramp: float = 1.0):
 
 def _cache() -> tuple[dict, OrderedDict]:
     if not hasattr(_local, "rigs"):
-        _local.rigs, _local.renderers = {}, OrderedDict()
+        _local.rigs, _local.renderers, _local.ctx = {}, OrderedDict(), None
     return _local.rigs, _local.renderers
+
+
+def _context():
+    """This thread's GL context (made on first use)."""
+    from puppeteer.render.context import headless_context
+    _cache()
+    if _local.ctx is None:
+        _local.ctx = headless_context()
+    return _local.ctx
 
 
 def _rig(face: str, lod: int):
@@ -91,7 +103,7 @@ def _renderer(face: str, lod: int, mesh, size: tuple[int, int], antialias: str, 
     while len(renderers) >= KEEP:
         renderers.popitem(last=False)[1].release()
     samples = 4 if antialias == "msaa" else 0
-    renderer = OffscreenRenderer(mesh, size, samples, iris, fxaa=antialias == "fxaa")
+    renderer = OffscreenRenderer(mesh, size, samples, iris, ctx=_context(), fxaa=antialias == "fxaa")
     renderers[key] = renderer
     return renderer
 
@@ -118,9 +130,3 @@ def render_item(factors: dict, ramp: float = 1.0, face_path: str | None = None) 
         landmarks.locate(mesh_points, posed.vertices, rig.mesh.triangles, camera, size)
     return Rendered(image, levels, points, mediapipe)
 
-
-def release_all() -> None:
-    """Release this thread's renderers (a worker's last act)."""
-    _, renderers = _cache()
-    while renderers:
-        renderers.popitem()[1].release()
