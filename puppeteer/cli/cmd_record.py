@@ -34,24 +34,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_face_argument(parser)
 
 
-def default_mappings(urls: list[str]) -> list[Path]:
-    """The default mapping of each input's device profile (``sim:nanokontrol2`` -> nanokontrol2.toml)."""
-    from puppeteer.inputs import profiles
-    from puppeteer.inputs.open import parse_url
-    found = []
-    aliases = {"gamepad": "dualshock4", "sliders": "sliderbox8"}
+def input_mappings(urls: list[str]) -> tuple[list[Path], list[str]]:
+    """Each ``--input``'s default mapping (its resolved profile's, ``puppeteer.inputs.resolve``)
+    and the one line for each input that nothing maps."""
+    from puppeteer.inputs.resolve import no_mapping_line, resolve
+    found, unmapped = [], []
     for url in urls:
-        _, rest, _ = parse_url(url)
-        name = aliases.get(rest.lower(), rest)
-        try:
-            path = profiles.get(name).mapping_path()
-        except UserError:
-            path = None
-        if path is None:
-            raise UserError(f"no default mapping for input {url!r}; give one with --mapping FILE")
-        if path not in found:
-            found.append(path)
-    return found
+        device = resolve(url)
+        if device.mapping is not None:
+            found.append(device.mapping)
+        else:
+            unmapped.append(no_mapping_line(device, "run with --mapping FILE"))
+    return found, unmapped
 
 
 def run(args: argparse.Namespace) -> int:
@@ -70,9 +64,11 @@ def run(args: argparse.Namespace) -> int:
     if not urls:
         raise UserError("nothing to record from; give --config SHOW.toml or --input URL")
     mappings = [find_mapping(m) for m in args.mappings]
-    if not mappings and show is not None:
-        mappings = list(show.mappings) + [m for m in default_mappings(list(show.defaults)) if m not in show.mappings]
-    mappings = mappings or default_mappings(urls)
+    unmapped: list[str] = []
+    if not mappings:                 # the show's (its devices' and extras), then each --input's default
+        defaults, unmapped = input_mappings(args.inputs)
+        mappings = list(dict.fromkeys(list(show.mappings if show else ()) + defaults))
+        unmapped = list(show.unmapped if show else ()) + unmapped
     fps = args.fps or (show.fps if show else 60.0)
     if not 1 <= fps <= 1000 or (args.duration is not None and args.duration <= 0):
         raise UserError("--fps must be 1..1000 and --duration positive")
@@ -82,7 +78,7 @@ def run(args: argparse.Namespace) -> int:
     rig = face_rig_from_args(args, lod=0)  # the take's header names the face it was made for
     state = FaceState(mapping_space())
     engine = MappingEngine(state)
-    mapping = engine.load(*mappings)
+    mapping = engine.load(*mappings) if mappings else None   # raw events are recorded all the same
     queue = EventQueue()
     sources = [open_source(url, queue) for url in urls]
     recorder = TakeRecorder(state.space, args.out, fps, fmt.rig_identity(rig), mapping,
@@ -90,6 +86,8 @@ def run(args: argparse.Namespace) -> int:
     if not recorder.start():
         raise UserError(recorder.message)
     print(recorder.message, file=sys.stderr, flush=True)
+    for line in unmapped:            # raw events are still recorded: a mapping can be applied later
+        print(f"puppeteer record: {line}", file=sys.stderr, flush=True)
     recorder.on_message = lambda line: print(line, file=sys.stderr, flush=True)
 
     def progress(frames: int, t: float) -> None:
