@@ -14,6 +14,8 @@ and returns the one-line error), so a typo in a hot-reloaded file never takes th
 
 from __future__ import annotations
 
+import math
+
 import logging
 import time
 from collections import Counter, OrderedDict, defaultdict
@@ -27,6 +29,7 @@ from puppeteer.inputs.midi.address import any_channel
 from puppeteer.inputs.select import selects
 from puppeteer.mapping.binding import Binding, target_range
 from puppeteer.mapping.combine import combine
+from puppeteer.mapping.direct import DirectTargets
 from puppeteer.mapping.feedback import Feedback
 from puppeteer.mapping.loader import Mapping, load_mapping, merge
 
@@ -58,6 +61,7 @@ class MappingEngine:
         self._device_state: dict[str, str] = {}
         self._next_status = 0.0
         self.feedback = Feedback(self)
+        self.direct = DirectTargets(state)     # docs/osc.md's /puppeteer/ space, mapping or not
         if mapping is not None:
             self.use(mapping)
 
@@ -113,6 +117,12 @@ class MappingEngine:
 
     def process(self, ev: ControlEvent, now: float) -> None:
         self.stats["events"] += 1
+        if not _finite(ev):
+            # a NaN or infinity (a replayed take's null, a device's junk) reaches no observer,
+            # recorder or filter: one would hold a smoothed binding at NaN for good
+            self.stats["non_finite"] += 1
+            self.by_device[ev.device]["non_finite"] += 1
+            return
         for observer in list(self._observers):
             observer(ev)
         self.activity[(ev.device, ev.control)] = (ev.value, ev.timestamp)
@@ -128,6 +138,8 @@ class MappingEngine:
                 continue
             matched = True
             self._feed(b, ev, now)
+        if not matched and self.direct.apply(ev):
+            matched = True          # /puppeteer/... with no binding: the face target itself
         outcome = "matched" if matched else "unmatched"
         self.stats[outcome] += 1
         self.by_device[ev.device][outcome] += 1
@@ -153,6 +165,7 @@ class MappingEngine:
 
     def _fire(self, b: Binding, ev: ControlEvent) -> None:
         name = b.spec.action
+        assert name is not None                 # fired only for an action binding
         self.stats["actions"] += 1
         callbacks = self._actions.get(name)
         if not callbacks:
@@ -209,3 +222,11 @@ class MappingEngine:
             b.ease_to_rest(now)
             self._live.add(b)
         self.stats["devices_lost"] += 1
+
+
+def _finite(ev: ControlEvent) -> bool:
+    """True when the event's value, velocity and time are finite numbers."""
+    try:
+        return math.isfinite(ev.value) and math.isfinite(ev.velocity) and math.isfinite(ev.timestamp)
+    except TypeError:                 # None or a string from a hand-edited take
+        return False
