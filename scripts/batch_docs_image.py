@@ -18,10 +18,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from PIL import Image, ImageDraw
+from PIL import Image, ImageDraw  # noqa: E402
 
-from puppeteer.batch import table
-from puppeteer.batch.run import run_batch
+from puppeteer.batch import table  # noqa: E402
+from puppeteer.batch.run import run_batch  # noqa: E402
 
 SPEC = """\
 [batch]

@@ -97,7 +97,10 @@ def test_the_landmarks_are_on_the_face_in_the_pictures(tmp_path, gl_ctx):  # noq
     assert side["lm.eye_left_outer.visible"] and not side["lm.eye_right_outer.visible"]
     # the landmarks follow the skin: a smile pulls the mouth corners apart and up
     smile = by["front", 1.0]
-    width = lambda r: r["lm.mouth_corner_left.x"] - r["lm.mouth_corner_right.x"]
+
+    def width(r):
+        return r["lm.mouth_corner_left.x"] - r["lm.mouth_corner_right.x"]
+
     assert width(smile) > width(front) + 1.0
     assert smile["lm.mouth_corner_left.y"] < front["lm.mouth_corner_left.y"] - 0.5
 
