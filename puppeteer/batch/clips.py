@@ -44,7 +44,7 @@ def write_videos(items: list[Item], store: Store, fps: float) -> int:
         first = Image.open(store.out / frames[0].file)
         writer = VideoWriter(tmp, first.size, fps)
         try:
-            for frame in sorted(frames, key=lambda i: i.frame):
+            for frame in sorted(frames, key=lambda i: i.frame or 0):
                 with Image.open(store.out / frame.file) as image:
                     writer.write(np.ascontiguousarray(np.asarray(image.convert("RGB"))[::-1]).tobytes())
             writer.close()

@@ -15,7 +15,7 @@ start them with ``--nthreads 1`` so each uses one core, as the process pool does
 from __future__ import annotations
 
 import socket
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Generator
 
 from puppeteer.batch import job as jobs
 from puppeteer.batch.job import Job, Outcome
@@ -51,7 +51,7 @@ def connect(address: str):
         raise UserError(f"cannot reach the dask scheduler at {address!r} ({describe(exc)}); {HINT}") from None
 
 
-def run_dask(todo: list[Job], address: str, work: Callable[[Job], jobs.Done] = jobs.run) -> Iterator[Outcome]:
+def run_dask(todo: list[Job], address: str, work: Callable[[Job], jobs.Done] = jobs.run) -> Generator[Outcome, None, None]:
     """Run every job on the cluster at ``address``; one Outcome per job, in completion order."""
     from distributed import as_completed
     client = connect(address)

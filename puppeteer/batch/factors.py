@@ -101,8 +101,9 @@ def check_value(name: str, value: object) -> object:
             raise UserError(f"expected true or false for {name}, got {value!r}")
         return value
     if kind.kind == "integer":
-        if isinstance(value, bool) or not isinstance(value, int) or value not in kind.choices:
-            raise UserError(f"bad {name} {value!r}; valid: {', '.join(map(str, kind.choices))}")
+        choices = kind.choices or ()
+        if isinstance(value, bool) or not isinstance(value, int) or value not in choices:
+            raise UserError(f"bad {name} {value!r}; valid: {', '.join(map(str, choices))}")
         return value
     if not isinstance(value, str):
         raise UserError(f"expected a string for {name}, got {value!r}")

@@ -145,7 +145,7 @@ def positions(a: Anchors, vertices: np.ndarray, triangles: np.ndarray) -> np.nda
 
 def occluded(origin: np.ndarray, points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
     """(L,) True where a triangle of ``triangles`` (T, 3, 3) hides the point (``occluded_by``)."""
-    return occluded_by(origin, points, triangles).any(axis=1)
+    return np.asarray(occluded_by(origin, points, triangles).any(axis=1))
 
 
 def occluded_by(origin: np.ndarray, points: np.ndarray, triangles: np.ndarray) -> np.ndarray:

@@ -20,7 +20,7 @@ import multiprocessing
 import os
 import signal
 from collections import deque
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Generator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from contextlib import contextmanager
@@ -67,7 +67,7 @@ def describe(exc: BaseException) -> str:
     return f"{type(exc).__name__}: {text[0]}" if text else type(exc).__name__
 
 
-def run_inline(todo: list[Job], work: Callable[[Job], jobs.Done] = jobs.run) -> Iterator[Outcome]:
+def run_inline(todo: list[Job], work: Callable[[Job], jobs.Done] = jobs.run) -> Generator[Outcome, None, None]:
     """Run every job in this process, in order (``--workers 0``: no start-up, for a quick look
     or a debugger; a crash here ends the run)."""
     for job in todo:
@@ -77,7 +77,7 @@ def run_inline(todo: list[Job], work: Callable[[Job], jobs.Done] = jobs.run) -> 
             yield Outcome(job, error=describe(exc))
 
 
-def run_pool(todo: list[Job], workers: int, work: Callable[[Job], jobs.Done] = jobs.run) -> Iterator[Outcome]:
+def run_pool(todo: list[Job], workers: int, work: Callable[[Job], jobs.Done] = jobs.run) -> Generator[Outcome, None, None]:
     """Run every job on ``workers`` processes; one Outcome per job, in completion order."""
     pending = deque(todo)
     attempts: dict[str, int] = {}
@@ -86,7 +86,7 @@ def run_pool(todo: list[Job], workers: int, work: Callable[[Job], jobs.Done] = j
         yield from _rounds(pending, attempts, context, workers, work)
 
 
-def _rounds(pending: deque, attempts: dict, context, workers: int, work) -> Iterator[Outcome]:
+def _rounds(pending: deque, attempts: dict, context, workers: int, work) -> Generator[Outcome, None, None]:
     """Pools one after another: a fresh one after a worker died, until nothing is pending."""
     while pending:
         pool = ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_ignore_interrupt)

@@ -9,14 +9,14 @@ from __future__ import annotations
 
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Generator
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from puppeteer.batch import job as jobs
 from puppeteer.batch import table
 from puppeteer.batch.design import Item, expand
-from puppeteer.batch.job import Job
+from puppeteer.batch.job import Job, Outcome
 from puppeteer.batch.pool import default_workers, run_inline, run_pool
 from puppeteer.batch.spec import BatchSpec, read_spec
 from puppeteer.batch.store import Store, write_atomic
@@ -64,7 +64,8 @@ def limited(items: tuple[Item, ...], limit: int | None) -> list[Item]:
     """The first ``limit`` items of the plan (a clip's frames count as one item)."""
     if limit is None:
         return list(items)
-    keep, bases = [], []
+    keep: list[Item] = []
+    bases: list[str] = []
     for item in items:
         base = item.id.split("-")[0]
         if not bases or bases[-1] != base:
@@ -129,9 +130,10 @@ def run_batch(spec_path: Path | str, out: Path | str, limit: int | None = None, 
     summary.seconds = time.perf_counter() - start
     if summary.complete:
         _writing(store.out / "metadata.parquet", lambda: table.write([store.row(i.id) for i in items], store.out))
-        if spec.clip is not None and spec.clip.video:
+        clip = spec.clip
+        if clip is not None and clip.video:
             from puppeteer.batch.clips import write_videos
-            summary.videos = _writing(store.out / "videos", lambda: write_videos(items, store, spec.clip.fps))
+            summary.videos = _writing(store.out / "videos", lambda: write_videos(items, store, clip.fps))
     return summary
 
 
@@ -145,6 +147,7 @@ def _writing(path: Path, write: Callable):
 
 def _execute(todo, engine, workers, scheduler, work, store, summary, progress, stream) -> None:
     from tqdm import tqdm
+    outcomes: Generator[Outcome, None, None]
     if engine == "process" and workers == 0:
         outcomes = run_inline(todo, work)
     elif engine == "process":
@@ -158,12 +161,13 @@ def _execute(todo, engine, workers, scheduler, work, store, summary, progress, s
         for outcome in outcomes:
             if outcome.retried:
                 summary.retried.append(outcome.job.item.id)
-            if outcome.error is not None:
-                summary.failed.append((outcome.job.item.id, outcome.error))
+            done = outcome.done
+            if outcome.error is not None or done is None:
+                summary.failed.append((outcome.job.item.id, outcome.error or "no result"))
                 continue
-            if outcome.done.png is not None:
+            if done.png is not None:
                 try:
-                    store.write_item(outcome.done.id, outcome.done.png, outcome.done.row)
+                    store.write_item(done.id, done.png, done.row)
                 except OSError as exc:
                     summary.failed.append((outcome.job.item.id, f"cannot write it: {exc.strerror or exc}"))
                     continue
