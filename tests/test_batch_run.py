@@ -12,7 +12,6 @@ from puppeteer.batch import table
 from puppeteer.batch.run import run_batch
 from puppeteer.cli.main import main
 from tests.batch_support import dying_work, pixels, rows_by_id, tiny_spec
-from tests.headless import gl_ctx  # noqa: F401
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "batch"
 SMALL = 1
@@ -68,7 +67,7 @@ def backdrop(ctx, size):
         return target.read_pixels(resolve=False).astype(int)
 
 
-def test_the_landmarks_are_on_the_face_in_the_pictures(tmp_path, gl_ctx):  # noqa: F811
+def test_the_landmarks_are_on_the_face_in_the_pictures(tmp_path, gl_ctx):
     size = 160
     spec = tmp_path / "s.toml"
     spec.write_text(f'[factors]\n"au:AU12" = [0.0, 1.0]\nview = ["front", "side"]\nsize = "{size}x{size}"\n')
@@ -136,7 +135,7 @@ def test_an_item_that_cannot_be_written_is_reported_and_the_rest_are_written(tmp
     assert (again.written, again.already, again.complete) == (1, 5, True)
 
 
-def test_a_face_rigged_from_the_mediapipe_mesh_has_its_468_points(tmp_path, gl_ctx):  # noqa: F811
+def test_a_face_rigged_from_the_mediapipe_mesh_has_its_468_points(tmp_path, gl_ctx):
     from puppeteer.face.anymesh.rigdir import write_rigdir
     from tests.anymesh_support import MP_LANDMARKS, MP_OBJ, mediapipe_face
     face, _ = mediapipe_face()
