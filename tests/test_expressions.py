@@ -85,8 +85,10 @@ def test_low_intensity_recruits_fewer_muscles(emotion):
 def test_mild_versus_full_anger():
     mild, full = resolve(anger=0.3), resolve(anger=1.0)
     assert level(mild, "corrugator_supercilii") > 0.3                # the brows already lower
-    for later in ("levator_palpebrae_superioris", "orbicularis_oris", "mentalis", "levator_labii_superioris"):
-        assert level(mild, later) == 0.0 < level(full, later)        # glare, pressed lips, snarl only later
+    for later in ("orbicularis_oris", "mentalis", "levator_labii_superioris"):
+        assert level(mild, later) == 0.0 < level(full, later)        # pressed lips, snarl only later
+    # the glare (AU5) is part of anger from early on: at 0.5 it reads as well as at 1 (issue 19)
+    assert level(resolve(anger=0.5), "levator_palpebrae_superioris") > 0.5 * level(full, "levator_palpebrae_superioris")
     assert level(full, "corrugator_supercilii") > level(mild, "corrugator_supercilii")
 
 

@@ -93,7 +93,7 @@ def test_a_mesh_without_eye_openings_is_a_user_error():
     (("closing", "lower_share = 0.25", "lower_share = 1.5"), "closing.lower_share: 1.5 is outside [0, 1]"),
     (("squeeze", "axes = [4.6, 1.7, 3.0]", "axes = [4.6, -1.0, 3.0]"), "squeeze.axes: -1 must be greater than 0"),
     (("coupling", "wink_fade = 0.3", "wink_fade = 0.05"), "need wink_other < wink_fade"),
-    (("levator", "raise = 14.0", 'raise = "high"'), "levator.raise: expected a number"),
+    (("levator", "raise = 19.0", 'raise = "high"'), "levator.raise: expected a number"),
 ])
 def test_bad_config_values_are_one_line_user_errors(tmp_path, edit, words):
     from puppeteer import resources

@@ -39,6 +39,7 @@ EXPECTED = [
     ("frontalis_outer_right", "brow_right_outer", lambda d: d[1] > 0.15),
     ("corrugator_supercilii_right", None, lambda d: d[0] > 0.1 and d[1] < 0),
     ("procerus", None, lambda d: d[1] < -0.1),
+    ("depressor_supercilii_right", "brow_right_inner", lambda d: d[1] < -0.3 and abs(d[0]) < abs(d[1])),
     ("levator_labii_superioris_alaeque_nasi_right", None, lambda d: d[1] > 0.1),
     ("levator_labii_superioris_right", "upper_lip_outer", lambda d: d[1] > 0.0),
     ("zygomatic_minor_right", None, lambda d: d[1] > 0.1 and d[0] < 0),
