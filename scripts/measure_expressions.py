@@ -69,7 +69,7 @@ TARGETS = (
     Target("expression:fear=0.5", "brow_gap", high=-0.3, versus="expression:surprise=0.5",
            why="fear at 0.5: brows drawn together, unlike surprise"),
     Target("expression:anger=0.5", "brow_inner_lowered", 0.5, why="anger at 0.5: the lowered brow"),
-    Target("expression:anger=0.5", "upper_lid_cover", high=0.3, why="the lids not dropped: a glare"),
+    Target("expression:anger=0.5", "upper_lid_cover", high=0.2, why="the lids not dropped: a glare"),
     Target("expression:anger=0.5", "lower_lid_raise", 0.1, why="the tensed lower lid"),
     Target("expression:anger=1", "brow_inner_lowered", 0.5, why="anger at 1"),
     Target("expression:anger=1", "upper_lid_cover", high=0.15, why="the glare: less lid over the iris than at rest"),
