@@ -90,12 +90,10 @@ def mouth(rig) -> None:
     pose_sheet(rig, [("smile, jaw_open 0.15", smile)], DOCS / "mouth-smile.png")
 
 
-# The contact sheet of docs/expressions.png: (label, {emotion: intensity}).
-EXPRESSIONS = [("neutral", {}), ("happiness", {"happiness": 1.0}), ("sadness", {"sadness": 1.0}),
-               ("surprise", {"surprise": 1.0}), ("fear", {"fear": 1.0}), ("anger", {"anger": 1.0}),
-               ("disgust", {"disgust": 1.0}), ("surprise 1.0 + happiness 0.8", {"surprise": 1.0, "happiness": 0.8}),
-               ("mild anger 0.35", {"anger": 0.35}), ("mild happiness 0.3", {"happiness": 0.3}),
-               ("sadness 0.5", {"sadness": 0.5}), ("fear 0.5 + surprise 0.5", {"fear": 0.5, "surprise": 0.5})]
+# The contact sheet of docs/expressions.png: each row one view at one intensity, neutral first and
+# then the six emotions (issue 19: the six at 0.5 and 1.0, front and three-quarter).
+EMOTION_ORDER = ("happiness", "sadness", "surprise", "fear", "anger", "disgust")
+EXPRESSION_ROWS = [(view, level) for view in ("front", "three-quarter") for level in (0.5, 1.0)]
 
 
 def expression_state(intensities: dict[str, float]) -> FaceState:
@@ -113,9 +111,13 @@ def render_state(r: OffscreenRenderer, rig, state, view="front", wrinkles=True):
 
 
 def expressions(rig) -> None:
-    with OffscreenRenderer(rig.mesh, (400, 400)) as r:
-        frames = [(label, render_state(r, rig, expression_state(e))) for label, e in EXPRESSIONS]
-    sheet(frames, DOCS / "expressions.png", columns=4)
+    frames = []
+    with OffscreenRenderer(rig.mesh, (300, 300)) as r:
+        for view, level in EXPRESSION_ROWS:
+            frames.append((f"neutral, {view}", render_state(r, rig, expression_state({}), view)))
+            frames += [(f"{name} {level:g}", render_state(r, rig, expression_state({name: level}), view))
+                       for name in EMOTION_ORDER]
+    sheet(frames, DOCS / "expressions.png", columns=1 + len(EMOTION_ORDER))
 
 
 def close_up(r: OffscreenRenderer, lo, hi, azimuth=0.0, elevation=0.0) -> Camera:
