@@ -8,6 +8,8 @@ both alike, and reports the medians, their ratio and the spread of the ratio ove
 each part of the frame (the stages' methods wrapped with perf_counter) side by side. Before
 timing it checks that both compute the same face: random poses, all three schemes, with and
 without wrinkles, three step sizes; the largest difference must stay within ``--tolerance``.
+``--poses 0`` skips that check, to compare trees whose faces differ on purpose (other muscles or
+a denser head): each tree is timed at every one of its own controls at 0.5.
 
     git archive main puppeteer configs shaders devices | (mkdir -p /tmp/main && tar -x -C /tmp/main)
     PYTHONPATH=. python3 scripts/bench_solver_ab.py /tmp/main [--rounds 10] [--frames 200] [--poses 30]
@@ -102,13 +104,13 @@ def main() -> int:
             print(f"the trees compute different faces (over {args.tolerance:g} cm)")
             return 1
     spent = [instrument(rig) for rig in rigs]
-    levels = np.full(len(rigs[0].controls), 0.5)
+    levels = [np.full(len(rig.controls), 0.5) for rig in rigs]   # the trees may differ in muscles
     outs = [np.empty_like(rig.mesh.vertices) for rig in rigs]
     parts = [collections.defaultdict(list) for _ in rigs]
     clock = time.perf_counter
-    for rig, out in zip(rigs, outs):
+    for rig, out, pose in zip(rigs, outs, levels):
         for _ in range(30):
-            rig.normals(rig.solve(levels, out=out))
+            rig.normals(rig.solve(pose, out=out))
     ratios = []
     gc.disable()
     try:
@@ -119,7 +121,7 @@ def main() -> int:
                     rig, out, table = rigs[j], outs[j], spent[j]
                     table.clear()
                     t0 = clock()
-                    vertices = rig.solve(levels, out=out)
+                    vertices = rig.solve(levels[j], out=out)
                     t1 = clock()
                     rig.normals(vertices)
                     t2 = clock()

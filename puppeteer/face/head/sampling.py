@@ -40,6 +40,10 @@ def spacing(points: np.ndarray, params: dict) -> np.ndarray:
     back = _smooth((-z - 4.0) / 4.0)
     s = d["sides"] * (1 - back) + d["back"] * back
     s = s * (1 - front) + d["face"] * front
+    # the cranium above and behind the face: fine enough that its outline shows no polygon edges
+    # (issue 19), while the face's own regions at the sides keep their density (and their cost)
+    cranium = np.maximum(_smooth((y - 8.5) / 1.5), _smooth((-z - 2.0) / 1.5)) * (1 - front)
+    s = s * (1 - cranium) + d["cranium"] * cranium
     neck = _smooth((-y - 12.0) / 3.0)
     s = s * (1 - neck) + d["back"] * neck
     # forehead
