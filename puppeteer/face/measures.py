@@ -117,7 +117,7 @@ def features(mesh: FaceMesh, normals: np.ndarray, iris_radius: float, ala=(1.25,
         mouth_corner=out["corner"], lip=lip,
         glabella=_box(v, inner, brow_y - 0.9, brow_y + 0.3),
         nose_root=_box(v, 0.7, brow_y - 1.6, brow_y - 0.5),
-        nose_bridge=_box(v, 0.6, brow_y - 2.5, brow_y - 1.2))
+        nose_bridge=_box(v, 0.6, brow_y - 2.2, brow_y - 1.1))
 
 
 def _box(v: np.ndarray, half_width: float, y_lo: float, y_hi: float) -> np.ndarray:

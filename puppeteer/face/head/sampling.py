@@ -49,8 +49,9 @@ def spacing(points: np.ndarray, params: dict) -> np.ndarray:
     # forehead
     fh = front * _smooth((y - 4.0) / 1.0)
     s = s * (1 - fh) + d["forehead"] * fh
-    # the glabella, where the corrugator raises vertical wrinkles between the brows
-    glabella = front * _smooth((y - 3.4) / 0.4) * _smooth((5.6 - y) / 0.4) * _smooth((2.0 - ax) / 0.5)
+    # the glabella, where the corrugator raises vertical wrinkles between the brows, and the top
+    # of the nose bridge, where the procerus creases it (AU4, AU9)
+    glabella = front * _smooth((y - 2.5) / 0.4) * _smooth((5.6 - y) / 0.4) * _smooth((2.0 - ax) / 0.5)
     s = s * (1 - glabella) + d["wrinkles"] * glabella
     # features: eyes, nose, mouth
     e = params["eyes"]
