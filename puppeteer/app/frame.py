@@ -26,6 +26,9 @@ class Frame:
             what they keep, the loop reuses it.
         events: the raw control events drained for this frame, in arrival order.
         swap_time: time.monotonic() when the frame was shown (None offscreen before readback).
+        drain_time: time.monotonic() when the events were taken off the queue (None: unknown);
+            an event waited ``drain_time - timestamp`` for its frame to start.
+        present_time: time.monotonic() when the frame was handed to present (swap or finish).
     """
 
     index: int
@@ -33,6 +36,8 @@ class Frame:
     state: FaceState
     events: list[ControlEvent] = field(default_factory=list)
     swap_time: float | None = None
+    drain_time: float | None = None
+    present_time: float | None = None
 
 
 class StateSource(Protocol):

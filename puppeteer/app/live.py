@@ -49,6 +49,8 @@ from puppeteer.inputs.events import EventQueue
 from puppeteer.mapping.engine import MappingEngine
 from puppeteer.mapping.loader import holds_anything
 from puppeteer.mapping.space import mapping_space
+from puppeteer.render.antialias import from_samples
+from puppeteer.render.scale import AUTO, DynamicScale
 
 log = logging.getLogger(__name__)
 
@@ -79,6 +81,15 @@ def freeze_startup_objects() -> None:
         gc.freeze()
 
 
+def render_scale(scale: float | str, fps: float | None):
+    """The loop's render scale for a show's ``scale``: a number as is; "auto": a DynamicScale
+    holding 60 fps, or the show's ``fps`` when that is lower (an unpaced ``--fps 1000``
+    measurement must not drive the scale to its floor)."""
+    if scale == AUTO:
+        return DynamicScale(min(fps or 60.0, 60.0))
+    return float(scale)
+
+
 class LiveApp:
     """A running show. ``run(frames)`` performs; ``close()`` releases everything.
 
@@ -87,7 +98,7 @@ class LiveApp:
         surface: WindowSurface or OffscreenSurface.
         clock: defaults to a WallClock paced to ``show.fps`` offscreen (vsync paces windows).
         rig: defaults to the default head's rig.
-        samples: MSAA samples (default the show's).
+        samples: MSAA samples (default: the show's antialiasing mode, ``Show.antialias``).
     """
 
     def __init__(self, show: Show, surface, clock=None, rig=None, samples: int | None = None,
@@ -106,8 +117,10 @@ class LiveApp:
             self.engine.load(*files)          # at start a bad mapping is the user's error: exit 2
         self.clock = clock or WallClock(None if surface.is_window else show.fps)
         self.stats = LatencyStats()
+        aa = show.antialias if samples is None else from_samples(samples)
         self.loop = FrameLoop(surface, self.rig, self.state, self.engine, self.queue, self.clock,
-                              show.msaa if samples is None else samples, show.view, self.stats)
+                              aa.samples, show.view, self.stats, fxaa=aa.fxaa,
+                              scale=render_scale(show.scale, show.fps))
         self.loop.on_error = lambda where, exc: self.messages.say(f"{where}: {exc}", "error", key=where)
         self.devices = DeviceSet(self.queue, self.engine, self.messages)
         self.presets = PresetPlayer(show.presets, show.preset_ease)

@@ -55,12 +55,16 @@ class FrameLoop:
         queue: the EventQueue the input sources fill.
         clock: WallClock (live) or FixedClock (export, deterministic playback).
         samples: MSAA samples for the face (0: none).
+        fxaa: FXAA over the face after drawing (``render/fxaa.py``; the live default with 0 samples).
+        scale: the face's render scale (``render/scale.py``): a number in 0.25..1, or a
+            DynamicScale that picks it from the frame times (the overlay and panel stay sharp).
         view: the starting camera view.
         stats: a LatencyStats to receive per-phase times (it is also added as a hook).
     """
 
     def __init__(self, surface, rig, state: FaceState, engine, queue: EventQueue, clock,
-                 samples: int = 4, view: str = "front", stats=None) -> None:
+                 samples: int = 4, view: str = "front", stats=None, fxaa: bool = False,
+                 scale=1.0) -> None:
         self.surface = surface
         self.rig = rig
         self.state = state
@@ -69,6 +73,9 @@ class FrameLoop:
         self.clock = clock
         self.view = view
         self.samples = samples
+        self.fxaa = fxaa
+        self.resolution = None if isinstance(scale, (int, float)) else scale   # a DynamicScale
+        scale = scale.scale if self.resolution is not None else float(scale)
         self.sources: list[StateSource] = []
         self.hooks: list[FrameHook] = []
         self.layers: list[Layer] = []
@@ -80,7 +87,7 @@ class FrameLoop:
             self.hooks.append(stats)
         self.scene = FaceScene(surface.ctx, rig.mesh)
         self.eyes = self.scene.eyes
-        self.frames = FrameRenderer(surface.ctx, surface.size, samples)
+        self.frames = FrameRenderer(surface.ctx, surface.size, samples, fxaa=fxaa, scale=scale)
         self.camera = default_camera(rig.mesh, surface.size, view)
         self.index = 0
         self.time = 0.0
@@ -109,8 +116,9 @@ class FrameLoop:
         size = self.surface.size
         if size == self.frames.size or size[0] < 1 or size[1] < 1:
             return
+        scale = self.frames.scale
         self.frames.release()
-        self.frames = FrameRenderer(self.surface.ctx, size, self.samples)
+        self.frames = FrameRenderer(self.surface.ctx, size, self.samples, fxaa=self.fxaa, scale=scale)
         self.camera.aspect = size[0] / size[1]
 
     def _guard(self, where: str, fn, *args) -> None:
@@ -142,6 +150,7 @@ class FrameLoop:
             self._guard("frame callback", fn)
         t0 = phase()
         events = self.queue.drain()
+        drained = time.monotonic()
         if self.engine is not None:
             self.engine.step(events, self.clock.now)
         for source in self.sources:
@@ -156,10 +165,13 @@ class FrameLoop:
         t4 = phase()
         if self._screenshot:
             self._write_screenshots()
+        presenting = time.monotonic()
         self.surface.present()
         swap = time.monotonic()
         t5 = phase()
-        frame = Frame(self.index, t, self.state, events, swap)
+        frame = Frame(self.index, t, self.state, events, swap, drained, presenting)
+        if self.resolution is not None:
+            self.frames.set_scale(self.resolution.observe(swap))
         for hook in self.hooks:
             self._guard(f"frame hook {type(hook).__name__}", hook.on_frame, frame)
         if stats is not None:

@@ -21,7 +21,7 @@ from puppeteer.render.offscreen import parse_size
 
 TOP = ("title", "doc", "mappings", "window", "device", "presets", "keys", "overlay", "gaze",
        "blink", "learn", "record", "screenshot", "preset_ease", "take")
-WINDOW = ("size", "fullscreen", "monitor", "msaa", "vsync", "fps", "title", "view")
+WINDOW = ("size", "fullscreen", "monitor", "aa", "msaa", "scale", "vsync", "fps", "title", "view")
 DEVICE = ("url", "mapping", "label")
 OVERLAY = ("visible", "panel", "help")
 GAZE = ("follow_cursor",)
@@ -66,7 +66,9 @@ class Show:
     size: tuple[int, int] = (1280, 720)
     fullscreen: bool = False
     monitor: int = 0
-    msaa: int = 4
+    msaa: int | None = None       # MSAA samples by count (``msaa = 4``): the mode ``msaaN``, over ``aa``
+    aa: str = "fxaa"              # antialiasing mode (render/antialias.py): FXAA unless the show says
+    scale: float | str = 1.0      # the face's render scale (0.25..1), or "auto": dynamic resolution
     vsync: bool = True
     fps: float | None = None
     view: str = "front"
@@ -85,6 +87,12 @@ class Show:
     record_folder: Path = Path("takes")
     screenshot_folder: Path = Path(".")
     take: TakeSpec | None = None
+
+    @property
+    def antialias(self):
+        """The antialiasing mode drawn with: ``msaa = N`` when given, else ``aa``."""
+        from puppeteer.render.antialias import antialias, from_samples
+        return from_samples(self.msaa) if self.msaa is not None else antialias(self.aa)
 
     def mapping_files(self) -> tuple[Path, ...]:
         """Every mapping file the show plays, each once, devices' first."""
@@ -231,6 +239,22 @@ def load_show(path: Path | str, space: ControlSpace | None = None) -> Show:
         if msaa not in (0, 1, 2, 4, 8, 16):
             raise where.error(f"msaa {msaa} is not a sample count; valid: 0, 2, 4, 8, 16", "msaa", "window")
         out["msaa"] = msaa
+    if "aa" in window:
+        from puppeteer.render.antialias import antialias
+        if "msaa" in window:
+            raise where.error("give aa or msaa, not both (msaa = N is aa = \"msaaN\")", "aa", "window")
+        aa = _typed(window["aa"], str, "aa", where, "aa", "window")
+        try:
+            out["aa"] = antialias(aa).name
+        except UserError as exc:
+            raise where.error(str(exc), "aa", "window") from None
+    if "scale" in window:
+        from puppeteer.render.scale import parse_scale
+        scale = _typed(window["scale"], (int, float, str), "scale", where, "scale", "window")
+        try:
+            out["scale"] = parse_scale(scale)
+        except UserError as exc:
+            raise where.error(str(exc), "scale", "window") from None
     if "fps" in window:
         fps = _typed(window["fps"], (int, float), "fps", where, "fps", "window")
         if not 1 <= fps <= 1000:

@@ -4,7 +4,10 @@ Latency is measured from an event's timestamp (``time.monotonic()`` when the inp
 received it) to the swap of the first frame that shows it: the loop drains the queue at the
 start of a frame, so every event drained for frame k is in frame k, and ``Frame.swap_time`` is
 taken right after the buffer swap (offscreen: after ``glFinish``). Frame time is the interval
-between consecutive swaps. Samples go into preallocated rings, so the hook allocates nothing per
+between consecutive swaps. Where an event's latency goes is split three ways: *queue*, from its
+timestamp until the loop drains it at the start of a frame (waiting for the frame to start);
+*frame*, from the drain until the frame is handed to present (mappings, solve, draw, GUI); and
+*present*, the swap itself (offscreen: ``glFinish``, the rasteriser finishing the frame). Samples go into preallocated rings, so the hook allocates nothing per
 frame; medians and percentiles are computed only when asked.
 """
 
@@ -56,6 +59,26 @@ class Summary:
     latency_median_ms: float
     latency_p99_ms: float
     phases_ms: dict[str, float]
+    queue_median_ms: float = 0.0       # event timestamp -> drained at the frame's start
+    queue_p99_ms: float = 0.0
+    frame_work_median_ms: float = 0.0  # drained -> handed to present, per frame
+    present_median_ms: float = 0.0     # the swap (or glFinish) itself, per frame
+    scale: float = 1.0                 # the render scale of the last frame (the caller knows it)
+
+    def as_dict(self) -> dict:
+        """The summary as plain numbers (``--stats --json``), the same keys on every machine."""
+        return {
+            "frames": self.frames, "seconds": round(self.seconds, 4), "fps": round(self.fps, 2),
+            "frame_ms": {"median": round(self.frame_median_ms, 3), "p99": round(self.frame_p99_ms, 3)},
+            "latency_ms": {"events": self.latency_events, "median": round(self.latency_median_ms, 3),
+                           "p99": round(self.latency_p99_ms, 3)},
+            "latency_parts_ms": {"queue_median": round(self.queue_median_ms, 3),
+                                 "queue_p99": round(self.queue_p99_ms, 3),
+                                 "frame_median": round(self.frame_work_median_ms, 3),
+                                 "present_median": round(self.present_median_ms, 3)},
+            "phases_ms": {k: round(v, 3) for k, v in self.phases_ms.items()},
+            "scale": self.scale,
+        }
 
     def lines(self) -> list[str]:
         out = [f"frames {self.frames} in {self.seconds:.2f} s: {self.fps:.1f} fps; frame time "
@@ -65,6 +88,10 @@ class Summary:
                        f"{self.latency_median_ms:.2f} ms, p99 {self.latency_p99_ms:.2f} ms")
         else:
             out.append("event-to-swap latency: no input events")
+        if self.latency_events:
+            out.append(f"where an event waits: queue (until its frame starts) median {self.queue_median_ms:.2f} ms, "
+                       f"p99 {self.queue_p99_ms:.2f} ms; frame (drain to present) {self.frame_work_median_ms:.2f} ms; "
+                       f"present {self.present_median_ms:.2f} ms")
         if self.phases_ms:
             out.append("median per frame: " + ", ".join(f"{k} {v:.2f} ms" for k, v in self.phases_ms.items()))
         return out
@@ -76,6 +103,9 @@ class LatencyStats:
     def __init__(self, frames: int = 1 << 16, events: int = 1 << 20, warmup: int = 0) -> None:
         self.frame_times = Ring(frames)
         self.latencies = Ring(events)
+        self.queue_waits = Ring(events)
+        self.frame_work = Ring(frames)
+        self.presents = Ring(frames)
         self.phases: dict[str, Ring] = {}
         self.warmup = warmup
         self._frames = frames
@@ -98,6 +128,12 @@ class LatencyStats:
         self._last_swap = swap
         for ev in frame.events:
             self.latencies.add(swap - ev.timestamp)
+        drained, presenting = frame.drain_time, frame.present_time
+        if drained is not None and presenting is not None:
+            for ev in frame.events:
+                self.queue_waits.add(drained - ev.timestamp)
+            self.frame_work.add(presenting - drained)
+            self.presents.add(swap - presenting)
 
     def add_phase(self, name: str, seconds: float) -> None:
         ring = self.phases.get(name)
@@ -128,7 +164,10 @@ class LatencyStats:
             frames=self.frames, seconds=seconds, fps=counted / seconds if seconds > 0 else 0.0,
             frame_median_ms=pct(ft, 50), frame_p99_ms=pct(ft, 99),
             latency_events=len(lat), latency_median_ms=pct(lat, 50), latency_p99_ms=pct(lat, 99),
-            phases_ms={k: pct(r.values(), 50) for k, r in self.phases.items() if len(r)})
+            phases_ms={k: pct(r.values(), 50) for k, r in self.phases.items() if len(r)},
+            queue_median_ms=pct(self.queue_waits.values(), 50), queue_p99_ms=pct(self.queue_waits.values(), 99),
+            frame_work_median_ms=pct(self.frame_work.values(), 50),
+            present_median_ms=pct(self.presents.values(), 50))
 
     def close(self) -> None:
         pass

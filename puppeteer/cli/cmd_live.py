@@ -1,14 +1,16 @@
 """``puppeteer live``: perform the face with controllers in a window (or offscreen).
 
     puppeteer live [--config SHOW.toml] [--size WxH] [--fullscreen] [--monitor N]
-                   [--offscreen] [--frames N --screenshot FILE] [--stats] [--msaa N] [--no-vsync]
+                   [--offscreen] [--frames N --screenshot FILE] [--stats [--json]] [--aa MODE | --msaa N]
+                   [--scale S|auto] [--no-vsync]
 
 Without ``--config`` the devices plugged in are found and mapped with their profiles' default
 mappings; each input subsystem that cannot work here gets one line. Without a display the
 command says so in one line and suggests ``--offscreen``, which runs the same loop into a
 headless EGL context (servers, tests, streaming pipelines). ``--frames N --screenshot FILE``
 draws N frames and writes the last one, overlay included; ``--stats`` prints frame time and
-event-to-swap latency (median and p99) on exit. The show file format is in docs/live.md.
+event-to-swap latency (median and p99) on exit, with ``--json`` as one JSON object (the same
+keys on any machine, for comparing a GPU run with a software one). The show file format is in docs/live.md.
 """
 
 from __future__ import annotations
@@ -34,7 +36,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--frames", type=int, default=None, metavar="N", help="draw N frames, then exit")
     parser.add_argument("--screenshot", metavar="FILE.png", help="with --frames: write the last frame here")
     parser.add_argument("--stats", action="store_true", help="print frame time and input latency on exit")
-    parser.add_argument("--msaa", type=int, default=None, metavar="N", help="MSAA samples (0, 2, 4, 8; default the show's, 4)")
+    parser.add_argument("--json", action="store_true", help="with --stats: print the statistics as one JSON object")
+    parser.add_argument("--aa", metavar="MODE", help="antialiasing: fxaa (default), msaa4, msaa2, msaa2-fxaa, msaa8, none")
+    parser.add_argument("--msaa", type=int, default=None, metavar="N", help="MSAA samples (0, 2, 4, 8, 16), the same as --aa msaaN")
+    parser.add_argument("--scale", metavar="S", help="the face's render scale, 0.25..1, or auto (dynamic resolution); "
+                        "the overlay and panel stay sharp")
     parser.add_argument("--no-vsync", action="store_true", help="do not wait for the display (measure raw speed)")
     parser.add_argument("--fps", type=float, default=None, help="pace an --offscreen run to this frame rate")
     parser.add_argument("--no-overlay", action="store_true", help="start with the overlay hidden")
@@ -64,10 +70,18 @@ def _show(args: argparse.Namespace):
         if args.monitor < 0:
             raise UserError(f"--monitor must be 0 or more, got {args.monitor}")
         changes["monitor"] = args.monitor
+    if args.aa is not None and args.msaa is not None:
+        raise UserError(f"give --aa {args.aa} or --msaa {args.msaa}, not both (--msaa N is --aa msaaN)")
     if args.msaa is not None:
         if args.msaa not in (0, 1, 2, 4, 8, 16):
             raise UserError(f"--msaa {args.msaa} is not a sample count; valid: 0, 2, 4, 8, 16")
         changes["msaa"] = args.msaa
+    if args.aa is not None:
+        from puppeteer.render.antialias import antialias
+        changes["aa"], changes["msaa"] = antialias(args.aa).name, None
+    if args.scale is not None:
+        from puppeteer.render.scale import parse_scale
+        changes["scale"] = parse_scale(args.scale)
     if args.no_vsync:
         changes["vsync"] = False
     if args.fps is not None:
@@ -106,6 +120,8 @@ class _LiveLines(logging.Handler):
 def run(args: argparse.Namespace) -> int:
     if args.frames is not None and args.frames < 1:
         raise UserError(f"--frames must be at least 1, got {args.frames}")
+    if args.json and not args.stats:
+        raise UserError("--json needs --stats (it is the form the statistics are printed in)")
     if args.screenshot and args.frames is None:
         raise UserError("--screenshot needs --frames N (the last of N frames is written)")
     screenshot = Path(args.screenshot) if args.screenshot else None
@@ -143,10 +159,16 @@ def _perform(args: argparse.Namespace, screenshot: Path | None) -> int:
         pass
     finally:
         if app is not None:
-            summary = app.stats.summary()
+            summary = dataclasses.replace(app.stats.summary(), scale=app.loop.frames.scale)
+            renderer = str(surface.ctx.info.get("GL_RENDERER", ""))
             app.close()
         surface.close()
     if args.stats and app is not None:
-        for line in summary.lines():
-            print(line)
+        if args.json:
+            import json
+            print(json.dumps(dict(summary.as_dict(), aa=app.show.antialias.name, size=list(app.surface.size),
+                                  renderer=renderer)))
+        else:
+            for line in summary.lines():
+                print(line)
     return 0

@@ -20,6 +20,12 @@ antialiased against the real backdrop without drawing it into the multisampled b
 Without multisampling the face is drawn straight over the copied backdrop inside the same
 rectangle. With ``fxaa`` the frame is composed that way into a texture and FXAA (``fxaa.py``)
 antialiases it into the destination: the export's default, half the CPU time of 4x MSAA.
+
+At a render ``scale`` below 1 (``scale.py``) all of that happens at the scaled size into a
+texture, and the face's rectangle is brought up to the destination's size with a Catmull-Rom
+filter (shaders/upscale.frag) over the full-size backdrop; layers drawn after ``render`` (the
+overlay, the panel) stay at the destination's own resolution. ``set_scale`` switches scale
+between frames; each scale's buffers are made once and kept.
 """
 
 from __future__ import annotations
@@ -34,6 +40,7 @@ from puppeteer.render.camera import Camera, box_corners
 from puppeteer.render.context import OffscreenTarget, Rect, clear_depth
 from puppeteer.render.fxaa import Fxaa
 from puppeteer.render.programs import load_program, set_uniforms
+from puppeteer.render.scale import quantise, scaled_size
 from puppeteer.render.scene import FaceScene
 
 PAD = 2  # pixels around the projected box: covers the MSAA edge filter and rounding
@@ -59,14 +66,23 @@ def screen_rect(camera: Camera, lo: np.ndarray, hi: np.ndarray, size: tuple[int,
 
 
 class FrameRenderer:
-    """Composes frames of a scene into a destination framebuffer of a fixed size."""
+    """Composes frames of a scene into a destination framebuffer of a fixed size.
+
+    ``scale`` (0.25..1, see ``scale.py``) draws the face at that fraction of ``size`` and
+    upscales it; ``set_scale`` changes it between frames.
+    """
 
     def __init__(self, ctx: moderngl.Context, size: tuple[int, int], samples: int = 4,
-                 fxaa: bool = False) -> None:
+                 fxaa: bool = False, scale: float = 1.0) -> None:
         self.ctx = ctx
         self.target = OffscreenTarget(ctx, size, samples, sampleable=True)
         self.size = self.target.size
+        self.samples = samples
         self.fxaa = Fxaa(ctx, self.size) if fxaa else None
+        self.scale = 1.0
+        self._scaled: dict[float, _Scaled] = {}
+        self._upscale = None
+        self.set_scale(scale)
         self._backdrop: OffscreenTarget | None = None
         self._backdrop_of = None
         self._composite = load_program(ctx, "background.vert", "composite.frag")
@@ -89,10 +105,50 @@ class FrameRenderer:
         is off screen). With FXAA, ``dst`` needs a depth buffer (the pass marks edges in it).
         """
         dst = self.target.resolved if dst is None else dst
+        if self.scale < 1.0:
+            return self._render_scaled(scene, camera, pose, dst)
         if self.fxaa is None:
             return self._compose(scene, camera, pose, dst)
         rect = self._compose(scene, camera, pose, self.fxaa.source)
         self.fxaa.apply(dst, rect)
+        return rect
+
+    def set_scale(self, scale: float) -> None:
+        """Draw the next frames at ``scale`` (quantised; 1: at the full size, no upscale)."""
+        scale = quantise(scale)
+        self.scale = scale
+        if scale < 1.0 and scale not in self._scaled:
+            size = scaled_size(self.size, scale)
+            self._scaled[scale] = _Scaled(self.ctx, size, self.samples, self.fxaa is not None)
+        if scale < 1.0 and self._upscale is None:
+            self._upscale = load_program(self.ctx, "background.vert", "upscale.frag")
+            set_uniforms(self._upscale, u_image=0, u_dst_size=self.size)
+            self._upscale_vao = self.ctx.vertex_array(self._upscale, [])
+
+    def _render_scaled(self, scene: FaceScene, camera: Camera, pose: GazePose | None,
+                       dst: moderngl.Framebuffer) -> Rect | None:
+        """The frame at ``scale`` into its texture, then its face rectangle upscaled into ``dst``
+        over the full-size backdrop."""
+        low = self._scaled[self.scale]
+        drawn = low.frames.render(scene, camera, pose, dst=low.fbo)
+        # The blit honours the scissor box, which is the state of the framebuffer bound last
+        # (the scaled one, smaller): bind dst first so the whole backdrop is copied.
+        backdrop = self._backdrop_for(scene)
+        dst.use()
+        self.ctx.copy_framebuffer(dst, backdrop)
+        rect = screen_rect(camera, *scene.bounds(), self.size, pad=PAD + int(math.ceil(2 / self.scale)))
+        if drawn is None or rect is None:
+            return None
+        dst.use()
+        old = dst.scissor
+        dst.scissor = rect
+        low.texture.use(0)
+        self.ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)
+        self._upscale["u_src_size"].value = low.size
+        try:
+            self._upscale_vao.render(moderngl.TRIANGLES, vertices=3)
+        finally:
+            dst.scissor = old
         return rect
 
     def _compose(self, scene: FaceScene, camera: Camera, pose: GazePose | None,
@@ -144,10 +200,34 @@ class FrameRenderer:
         return self.target.read_image(resolve=False)
 
     def release(self) -> None:
+        for low in self._scaled.values():
+            low.release()
+        self._scaled.clear()
+        if self._upscale is not None:
+            self._upscale_vao.release()
+            self._upscale.release()
         self.target.release()
         if self.fxaa is not None:
             self.fxaa.release()
         if self._backdrop is not None:
             self._backdrop.release()
         for obj in (self._composite_vao, self._composite):
+            obj.release()
+
+
+class _Scaled:
+    """One render scale's buffers: a frame renderer at the scaled size and the texture it fills."""
+
+    def __init__(self, ctx: moderngl.Context, size: tuple[int, int], samples: int, fxaa: bool) -> None:
+        self.size = size
+        self.frames = FrameRenderer(ctx, size, samples, fxaa=fxaa)
+        self.texture = ctx.texture(size, 4)
+        self.texture.filter = moderngl.LINEAR, moderngl.LINEAR
+        self.texture.repeat_x = self.texture.repeat_y = False
+        self.depth = ctx.depth_renderbuffer(size)
+        self.fbo = ctx.framebuffer(self.texture, self.depth)
+
+    def release(self) -> None:
+        self.frames.release()
+        for obj in (self.fbo, self.depth, self.texture):
             obj.release()
