@@ -38,7 +38,7 @@ def test_demo_show_loads_with_its_devices_and_mappings():
     assert show.devices[0].mapping.parent == DEMO.parent                 # beside the show
     assert show.devices[1].mapping == resources.config_path("mappings", "sliderbox8.toml")
     assert list(show.presets) == ["smile", "surprise", "frown"]
-    assert show.size == (1280, 720) and show.msaa == 4
+    assert show.size == (1280, 720) and show.antialias.name == "fxaa" and show.scale == 1.0
     assert len(show.mapping_files()) == 2
 
 
@@ -56,6 +56,9 @@ BAD = [
     ('titel = "x"\n', 1, "did you mean title"),
     ('[window]\nsize = "big"\n', 2, "bad image size"),
     ('[window]\n\nmsaa = 3\n', 3, "valid: 0, 2, 4"),
+    ('[window]\naa = "smaa"\n', 2, "fxaa"),
+    ('[window]\nmsaa = 4\naa = "fxaa"\n', 3, "not both"),
+    ('[window]\nscale = 2\n', 2, "0.25..1"),
     ('[window]\nfullscreen = "yes"\n', 2, "true or false"),
     ('[[device]]\nurl = "nosuch:thing"\n', 2, "unknown input scheme"),
     ('[[device]]\nlabel = "x"\n', 1, "needs url"),
@@ -103,3 +106,11 @@ def test_truncated_or_corrupted_show_never_raises_anything_else(tmp_path, cut, j
         assert isinstance(load_show(path), Show)
     except UserError as exc:
         assert "\n" not in str(exc) and str(exc).startswith(str(path))
+
+
+def test_antialiasing_and_scale_of_a_show(tmp_path):
+    assert load_show(write(tmp_path, GOOD)).antialias.name == "fxaa"           # the default
+    msaa = load_show(write(tmp_path, GOOD.replace("[window]", "[window]\nmsaa = 4"), "m.toml"))
+    assert (msaa.antialias.samples, msaa.antialias.fxaa) == (4, False)
+    both = load_show(write(tmp_path, GOOD.replace("[window]", "[window]\naa = \"msaa2-fxaa\"\nscale = \"auto\""), "a.toml"))
+    assert (both.antialias.samples, both.antialias.fxaa, both.scale) == (2, True, "auto")

@@ -60,3 +60,32 @@ def test_phases_and_recent_frame_time():
         stats.add_phase("solve", v)
     assert stats.summary().phases_ms["solve"] == pytest.approx(2.0)
     assert stats.recent_frame_ms() == 0.0
+
+
+def test_latency_splits_into_queue_frame_and_present(space):
+    state = FaceState(space)
+    stats = LatencyStats()
+    for i in range(20):
+        start = 1.0 + i * 0.02
+        events = [ev(start - 0.004), ev(start - 0.010)]       # waited 4 and 10 ms for the frame
+        stats.on_frame(Frame(i, start, state, events, start + 0.015, drain_time=start,
+                             present_time=start + 0.012))
+    s = stats.summary()
+    assert s.queue_median_ms == pytest.approx(7.0)
+    assert s.frame_work_median_ms == pytest.approx(12.0)
+    assert s.present_median_ms == pytest.approx(3.0)
+    assert s.latency_median_ms == pytest.approx(s.queue_median_ms + 15.0)
+    assert "queue" in "\n".join(s.lines())
+
+
+def test_summary_as_json_has_the_same_keys_everywhere(space):
+    import json
+    stats = LatencyStats()
+    stats.add_phase("solve", 0.002)
+    stats.on_frame(Frame(0, 0.0, FaceState(space), [ev(0.0)], 0.02, 0.005, 0.015))
+    stats.on_frame(Frame(1, 0.0, FaceState(space), [], 0.04, 0.025, 0.035))
+    d = json.loads(json.dumps(stats.summary().as_dict()))
+    assert set(d) == {"frames", "seconds", "fps", "frame_ms", "latency_ms", "latency_parts_ms",
+                      "phases_ms", "scale"}
+    assert set(d["latency_parts_ms"]) == {"queue_median", "queue_p99", "frame_median", "present_median"}
+    assert d["phases_ms"]["solve"] == 2.0 and d["frame_ms"]["median"] == pytest.approx(20.0)

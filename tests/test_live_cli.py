@@ -26,6 +26,14 @@ def test_options_override_the_show(tmp_path):
     assert show.fullscreen and show.monitor == 1 and notes == []
 
 
+def test_aa_and_scale_options_override_the_show(tmp_path):
+    config = str(write_show(tmp_path))
+    show, _ = cmd_live._show(args(config=config, aa="msaa4", scale="auto"))
+    assert (show.antialias.samples, show.antialias.fxaa, show.scale) == (4, False, "auto")
+    show, _ = cmd_live._show(args(config=config, msaa=2, scale="0.5"))
+    assert (show.antialias.name, show.scale) == ("msaa2", 0.5)
+
+
 def test_endless_offscreen_runs_are_paced_and_counted_ones_are_not(tmp_path):
     config = str(write_show(tmp_path))
     assert cmd_live._show(args(config=config, offscreen=True))[0].fps == 60.0
@@ -34,7 +42,9 @@ def test_endless_offscreen_runs_are_paced_and_counted_ones_are_not(tmp_path):
 
 
 @pytest.mark.parametrize("kw, words", [({"monitor": -1}, "--monitor"), ({"fps": 0.5}, "--fps"),
-                                       ({"msaa": 5}, "sample count"), ({"size": "0x10"}, "image size")])
+                                       ({"msaa": 5}, "sample count"), ({"size": "0x10"}, "image size"),
+                                       ({"aa": "smaa"}, "msaa4"), ({"aa": "fxaa", "msaa": 4}, "not both"),
+                                       ({"scale": "0.1"}, "0.25..1")])
 def test_bad_options_are_user_errors(tmp_path, kw, words):
     with pytest.raises(UserError, match=words):
         cmd_live._show(args(config=str(write_show(tmp_path)), **kw))

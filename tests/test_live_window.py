@@ -125,11 +125,25 @@ def test_offscreen_run_without_display_writes_the_frame_and_stats(tmp_path):
     assert "fps" in result.stdout and "latency" in result.stdout
 
 
+def test_offscreen_stats_as_json_at_a_render_scale(tmp_path):
+    import json
+    show = fader_show(tmp_path / "s", 1.0)
+    png = tmp_path / "scaled.png"
+    result = live(["--config", str(show), "--offscreen", "--frames", "4", "--stats", "--json",
+                   "--scale", "0.5", "--screenshot", str(png), "--size", "320x200"], display=False)
+    assert result.returncode == 0, result.stderr[-2000:]
+    stats = json.loads(result.stdout.strip().splitlines()[-1])
+    assert stats["frames"] == 4 and stats["scale"] == 0.5 and stats["aa"] == "fxaa"
+    assert stats["size"] == [320, 200] and "solve" in stats["phases_ms"] and stats["renderer"]
+    assert Image.open(png).size == (320, 200)                 # the frame at its own size
+
+
 @pytest.mark.parametrize("args, words", [
     (["--screenshot", "x.png"], "needs --frames"), (["--frames", "0"], "at least 1"),
     (["--offscreen", "--frames", "1", "--size", "big"], "bad image size"),
     (["--offscreen", "--frames", "1", "--config", "nosuch.toml"], "cannot read show file"),
     (["--offscreen", "--frames", "1", "--msaa", "3"], "not a sample count"),
+    (["--offscreen", "--frames", "1", "--json"], "needs --stats"),
     (["--frames", "1", "--screenshot", "/nonexistent/dir/x.png"], "no folder")])
 def test_command_line_mistakes_are_one_line(args, words):
     result = live(args, display=False)
