@@ -25,21 +25,74 @@ class RenderUnavailable(UserError):
     """OpenGL could not be set up on this machine (no EGL, no Mesa, no display)."""
 
 
+SOFTWARE = ("llvmpipe", "softpipe", "swrast", "swiftshader", "software rasterizer")
+MAX_DEVICES = 8
+DEVICE_ENV = "PUPPETEER_EGL_DEVICE"
+
+
+def is_software(renderer: str) -> bool:
+    """Whether a GL_RENDERER string names a software rasteriser (Mesa llvmpipe and the like)."""
+    name = renderer.lower()
+    return any(word in name for word in SOFTWARE)
+
+
+def pick_device(create, devices: int = MAX_DEVICES):
+    """The context of the first EGL device with a hardware renderer, else of the first device.
+
+    ``create(index)`` makes a context on EGL device ``index`` (raising when there is none). EGL
+    lists every device the drivers offer, in an order of their choosing: on a machine with an
+    NVIDIA GPU and Mesa both installed, device 0 may well be Mesa's software rasteriser, which
+    would quietly draw every frame on the CPU. A software context is kept only until a hardware
+    one is found; the first error ends the search (devices are numbered without gaps).
+    """
+    fallback, error = None, None
+    for index in range(devices):
+        try:
+            ctx = create(index)
+        except Exception as exc:   # moderngl raises bare Exception for every loader failure
+            error = exc
+            break
+        if not is_software(str(ctx.info.get("GL_RENDERER", ""))):
+            if fallback is not None:
+                fallback.release()
+            return ctx
+        if fallback is None:
+            fallback = ctx
+        else:
+            ctx.release()
+    if fallback is None:
+        raise error if error is not None else RuntimeError("no EGL device")
+    return fallback
+
+
 def headless_context(require: tuple[int, int] = (3, 3)) -> moderngl.Context:
     """A standalone OpenGL core context through EGL: no window, no display needed.
 
-    Mesa's llvmpipe provides this on machines without a GPU. Raises RenderUnavailable with one
-    line (what failed and which packages provide it) when EGL or GL is missing.
+    On a machine with a GPU the context is on the GPU (``pick_device``); Mesa's llvmpipe
+    provides one on machines without. ``PUPPETEER_EGL_DEVICE=N`` picks EGL device N instead.
+    Raises RenderUnavailable with one line (what failed and which packages provide it) when EGL
+    or GL is missing.
     """
+    import os
     version = require[0] * 100 + require[1] * 10
+
+    def create(index: int) -> moderngl.Context:
+        return moderngl.create_standalone_context(require=version, backend="egl", device_index=index)
+
+    chosen = os.environ.get(DEVICE_ENV, "").strip()
     try:
-        ctx = moderngl.create_standalone_context(require=version, backend="egl")
+        if chosen:
+            if not chosen.isdigit():
+                raise UserError(f"{DEVICE_ENV}={chosen!r} is not an EGL device number (0, 1, ...)")
+            return create(int(chosen))
+        return pick_device(create)
+    except UserError:
+        raise
     except Exception as exc:  # moderngl raises bare Exception for every loader failure
         reason = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
         raise RenderUnavailable(
             f"headless OpenGL {require[0]}.{require[1]} unavailable through EGL ({reason}); "
             "install Mesa's EGL and GL drivers (Debian: libegl1 libgl1-mesa-dri)") from None
-    return ctx
 
 
 def check_samples(ctx: moderngl.Context, samples: int) -> int:
