@@ -8,7 +8,13 @@ import pytest
 from puppeteer.errors import UserError
 from puppeteer.render.camera import Camera
 from puppeteer.render.frame import FrameRenderer
-from puppeteer.render.scale import AUTO, DynamicScale, parse_scale, quantise, scaled_size
+from puppeteer.render.scale import (
+    AUTO,
+    DynamicScale,
+    parse_scale,
+    quantise,
+    scaled_size,
+)
 from puppeteer.render.scene import FaceScene
 from tests.headless import backdrop, egg, foreground, gl_ctx  # noqa: F401
 

@@ -136,7 +136,7 @@ class FrameRenderer:
         backdrop = self._backdrop_for(scene)
         dst.use()
         self.ctx.copy_framebuffer(dst, backdrop)
-        rect = screen_rect(camera, *scene.bounds(), self.size, pad=PAD + int(math.ceil(2 / self.scale)))
+        rect = screen_rect(camera, *scene.bounds(), self.size, pad=PAD + math.ceil(2 / self.scale))
         if drawn is None or rect is None:
             return None
         dst.use()
