@@ -56,12 +56,12 @@ VARIANTS = {
         {"samples": 0, "fxaa": True}),
     "no fxaa pass (aa none)": (None, {"samples": 0, "fxaa": False}),
     "msaa4 (the live default before)": (None, {"samples": 4, "fxaa": False}),
-    "fxaa at render scale 0.75": (None, {"samples": 0, "fxaa": True, "scale": 0.75}),
-    "fxaa at render scale 0.5": (None, {"samples": 0, "fxaa": True, "scale": 0.5}),
+    "fxaa at render scale 0.75, Catmull-Rom upscale (9 fetches)": (
+        None, {"samples": 0, "fxaa": True, "scale": 0.75, "upscale": "catmull-rom"}),
     "fxaa at render scale 0.75, bilinear upscale (1 fetch)": (
-        lambda s: s[:s.index("void main()")] + "void main() { f_colour = vec4(texture(u_image, "
-        "gl_FragCoord.xy / u_dst_size + 1e-9 * u_src_size.x).rgb, 1.0); }\n",
-        {"samples": 0, "fxaa": True, "scale": 0.75, "shader": "upscale.frag"}),
+        None, {"samples": 0, "fxaa": True, "scale": 0.75, "upscale": "bilinear"}),
+    "fxaa at render scale 0.5, bilinear upscale": (
+        None, {"samples": 0, "fxaa": True, "scale": 0.5, "upscale": "bilinear"}),
 }
 
 
@@ -71,8 +71,10 @@ def build(ctx, rig, size, change, kwargs):
     if change is not None:
         resources.shader = lambda name: change(original(name)) if name == target else original(name)
     try:
-        scale = kwargs.pop("scale", 1.0)
+        scale, upscale = kwargs.pop("scale", 1.0), kwargs.pop("upscale", None)
         renderer = OffscreenRenderer(rig.mesh, size, ctx=ctx, **kwargs)
+        if upscale is not None:
+            renderer.frames.upscale = upscale
         renderer.frames.set_scale(scale)
         return renderer
     finally:

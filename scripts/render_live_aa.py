@@ -2,8 +2,8 @@
 
 One frame of the shared OpenFace clip at 1280x720, drawn the way ``puppeteer live`` draws the
 face: ``--aa msaa4`` (the live default before), ``--aa fxaa`` (the live default now), and
-``--aa fxaa`` at render scales 0.75 and 0.5 (what ``--scale auto`` goes down to on a loaded
-machine). Three crops (the cheek's silhouette against the backdrop, the eyes, the lips and
+``--aa fxaa`` at render scale 0.75 upscaled with Catmull-Rom (what a GPU gets) and bilinear
+(what a software rasteriser gets), and at 0.5 (the floor of ``--scale auto``), bilinear. Three crops (the cheek's silhouette against the backdrop, the eyes, the lips and
 teeth) at 100 % (one pixel a pixel) in the top half, and the same crops magnified 3x without
 smoothing below, one row per crop, one column per setting.
 
@@ -26,8 +26,9 @@ from puppeteer.takes.render import TakeRenderer
 
 CLIP = next((p for p in (ROOT.parent / "shared", ROOT.parent.parent / "shared")
              if (p / "data" / "openface").is_dir()), ROOT.parent / "shared") / "data" / "openface" / "2people_60fps_p0.csv"
-SETTINGS = (("msaa4", 1.0, "msaa4 (before)"), ("fxaa", 1.0, "fxaa (default)"),
-            ("fxaa", 0.75, "fxaa, scale 0.75"), ("fxaa", 0.5, "fxaa, scale 0.5"))
+SETTINGS = (("msaa4", 1.0, None, "msaa4 (before)"), ("fxaa", 1.0, None, "fxaa (default)"),
+            ("fxaa", 0.75, "catmull-rom", "scale 0.75 (GPU)"), ("fxaa", 0.75, "bilinear", "0.75 (software)"),
+            ("fxaa", 0.5, "bilinear", "0.5 (software)"))
 # (label, box in the 1280x720 frame: left, top, right, bottom)
 CROPS = (("silhouette", (415, 300, 505, 450)), ("eyes", (505, 225, 780, 300)), ("lips", (580, 395, 715, 480)))
 ZOOM_CROPS = (("silhouette", (425, 335, 495, 435)), ("eyelids", (515, 240, 610, 285)), ("lips", (595, 405, 700, 470)))
@@ -36,8 +37,10 @@ LABEL = 18
 GAP = 4
 
 
-def frame(take, aa: str, scale: float, at: float) -> Image.Image:
+def frame(take, aa: str, scale: float, upscale: str | None, at: float) -> Image.Image:
     with TakeRenderer((1280, 720), aa=aa) as renderer:
+        if upscale is not None:
+            renderer.renderer.frames.upscale = upscale
         renderer.renderer.frames.set_scale(scale)
         for _, _, pixels in renderer.frames(take, 30, at, at):
             return Image.fromarray(pixels.copy(), "RGB")
@@ -65,7 +68,7 @@ def main() -> int:
     parser.add_argument("--out", type=Path, default=ROOT / "docs" / "live-antialiasing.png")
     args = parser.parse_args()
     take = load_openface(CLIP)
-    frames = [frame(take, aa, scale, args.time) for aa, scale, _ in SETTINGS]
+    frames = [frame(take, aa, scale, upscale, args.time) for aa, scale, upscale, _ in SETTINGS]
     actual = block(frames, CROPS, 1)
     zoomed = block(frames, ZOOM_CROPS, ZOOM)
     width = max(actual.width, zoomed.width)
@@ -73,7 +76,7 @@ def main() -> int:
     draw = ImageDraw.Draw(sheet)
     for blockimage, top, what in ((actual, 0, "100 %"), (zoomed, LABEL + actual.height + GAP, f"{ZOOM}x")):
         column = (blockimage.width + GAP) // len(SETTINGS)
-        for col, (_, _, label) in enumerate(SETTINGS):
+        for col, (_, _, _, label) in enumerate(SETTINGS):
             draw.text((col * column + 4, top + 3), f"{label}, {what}", fill=(0, 0, 0))
         sheet.paste(blockimage, (0, top + LABEL))
     sheet.save(args.out, optimize=True)

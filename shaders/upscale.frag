@@ -6,6 +6,8 @@
 // at the ratio of their weights returns their weighted sum (the usual trick, e.g. in TAA
 // resolves). The destination pixel's centre maps to the source by the size ratio, so the
 // filter needs no vertex data and the scissor box limits it to the face's rectangle.
+// BILINEAR: one fetch instead of nine, for software rasterisers, where each texture read over
+// the face's rectangle costs about as much as drawing the face (scripts/profile_skin.py).
 
 uniform sampler2D u_image;
 uniform vec2 u_src_size;    // the scaled texture, texels
@@ -14,6 +16,10 @@ uniform vec2 u_dst_size;    // the destination, pixels
 out vec4 f_colour;
 
 void main() {
+#ifdef BILINEAR
+    f_colour = vec4(texture(u_image, gl_FragCoord.xy / u_dst_size).rgb, 1.0);
+    return;
+#endif
     vec2 pos = gl_FragCoord.xy / u_dst_size * u_src_size;
     vec2 tc1 = floor(pos - 0.5) + 0.5;
     vec2 f = pos - tc1;

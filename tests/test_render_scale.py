@@ -80,11 +80,12 @@ def test_one_outlier_does_not_move_the_scale():
     assert clock.frames(control, 8, 0.9 / 60) == 1.0 and control.changes == 0
 
 
-def test_scaled_frame_has_the_full_size_and_the_same_face(gl_ctx, egg):
+@pytest.mark.parametrize("upscale", ["catmull-rom", "bilinear"])
+def test_scaled_frame_has_the_full_size_and_the_same_face(gl_ctx, egg, upscale):
     scene = FaceScene(gl_ctx, egg)
     cam = Camera.preset("front", egg.vertices, aspect=SIZE[0] / SIZE[1], margin=1.3)
     full = FrameRenderer(gl_ctx, SIZE, samples=0, fxaa=True)
-    half = FrameRenderer(gl_ctx, SIZE, samples=0, fxaa=True, scale=0.5)
+    half = FrameRenderer(gl_ctx, SIZE, samples=0, fxaa=True, scale=0.5, upscale=upscale)
     full.render(scene, cam)
     rect = half.render(scene, cam)
     a, b = full.read_image(), half.read_image()
@@ -99,3 +100,13 @@ def test_scaled_frame_has_the_full_size_and_the_same_face(gl_ctx, egg):
     assert np.array_equal(np.asarray(half.read_image()), np.asarray(a))   # full size: as drawn
     for obj in (full, half, scene):
         obj.release()
+
+
+def test_a_software_rasteriser_gets_the_bilinear_upscale_and_bad_filters_are_refused(gl_ctx):
+    from puppeteer.render.context import is_software
+    frames = FrameRenderer(gl_ctx, SIZE, samples=0)
+    soft = is_software(gl_ctx.info["GL_RENDERER"])
+    assert frames.upscale == ("bilinear" if soft else "catmull-rom")
+    frames.release()
+    with pytest.raises(ValueError, match="catmull-rom, bilinear"):
+        FrameRenderer(gl_ctx, SIZE, samples=0, upscale="lanczos")

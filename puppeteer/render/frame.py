@@ -24,7 +24,9 @@ antialiases it into the destination: the export's default, half the CPU time of 
 At a render ``scale`` below 1 (``scale.py``) all of that happens at the scaled size into a
 texture, and the face's rectangle is brought up to the destination's size with a Catmull-Rom
 filter (shaders/upscale.frag) over the full-size backdrop; layers drawn after ``render`` (the
-overlay, the panel) stay at the destination's own resolution. ``set_scale`` switches scale
+overlay, the panel) stay at the destination's own resolution. On a software rasteriser the
+upscale is bilinear instead: there each of Catmull-Rom's nine texture reads over the face's
+rectangle costs about 3 ms of CPU at 1280x720, more than the smaller face saves. ``set_scale`` switches scale
 between frames; each scale's buffers are made once and kept.
 """
 
@@ -37,12 +39,13 @@ import numpy as np
 
 from puppeteer.face.eyes import GazePose
 from puppeteer.render.camera import Camera, box_corners
-from puppeteer.render.context import OffscreenTarget, Rect, clear_depth
+from puppeteer.render.context import OffscreenTarget, Rect, clear_depth, is_software
 from puppeteer.render.fxaa import Fxaa
 from puppeteer.render.programs import load_program, set_uniforms
 from puppeteer.render.scale import quantise, scaled_size
 from puppeteer.render.scene import FaceScene
 
+UPSCALES = ("catmull-rom", "bilinear")
 PAD = 2  # pixels around the projected box: covers the MSAA edge filter and rounding
 
 
@@ -69,11 +72,17 @@ class FrameRenderer:
     """Composes frames of a scene into a destination framebuffer of a fixed size.
 
     ``scale`` (0.25..1, see ``scale.py``) draws the face at that fraction of ``size`` and
-    upscales it; ``set_scale`` changes it between frames.
+    upscales it with ``upscale`` ("catmull-rom" or "bilinear"; None: bilinear on a software
+    rasteriser, else Catmull-Rom); ``set_scale`` changes it between frames.
     """
 
     def __init__(self, ctx: moderngl.Context, size: tuple[int, int], samples: int = 4,
-                 fxaa: bool = False, scale: float = 1.0) -> None:
+                 fxaa: bool = False, scale: float = 1.0, upscale: str | None = None) -> None:
+        if upscale is None:
+            upscale = "bilinear" if is_software(str(ctx.info.get("GL_RENDERER", ""))) else "catmull-rom"
+        if upscale not in UPSCALES:
+            raise ValueError(f"unknown upscale filter {upscale!r}; valid: {', '.join(UPSCALES)}")
+        self.upscale = upscale
         self.ctx = ctx
         self.target = OffscreenTarget(ctx, size, samples, sampleable=True)
         self.size = self.target.size
@@ -121,7 +130,8 @@ class FrameRenderer:
             size = scaled_size(self.size, scale)
             self._scaled[scale] = _Scaled(self.ctx, size, self.samples, self.fxaa is not None)
         if scale < 1.0 and self._upscale is None:
-            self._upscale = load_program(self.ctx, "background.vert", "upscale.frag")
+            defines = ("BILINEAR",) if self.upscale == "bilinear" else ()
+            self._upscale = load_program(self.ctx, "background.vert", "upscale.frag", defines=defines)
             set_uniforms(self._upscale, u_image=0, u_dst_size=self.size)
             self._upscale_vao = self.ctx.vertex_array(self._upscale, [])
 
@@ -144,7 +154,9 @@ class FrameRenderer:
         dst.scissor = rect
         low.texture.use(0)
         self.ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)
-        self._upscale["u_src_size"].value = low.size
+        src_size = self._upscale.get("u_src_size", None)      # absent from the bilinear variant
+        if src_size is not None:
+            src_size.value = low.size
         try:
             self._upscale_vao.render(moderngl.TRIANGLES, vertices=3)
         finally:
