@@ -90,7 +90,8 @@ class FrameRenderer:
         self.fxaa = Fxaa(ctx, self.size) if fxaa else None
         self.scale = 1.0
         self._scaled: dict[float, _Scaled] = {}
-        self._upscale = None
+        self._upscale: moderngl.Program | None = None
+        self._upscale_vao: moderngl.VertexArray | None = None
         self.set_scale(scale)
         self._backdrop: OffscreenTarget | None = None
         self._backdrop_of = None
@@ -131,15 +132,16 @@ class FrameRenderer:
             self._scaled[scale] = _Scaled(self.ctx, size, self.samples, self.fxaa is not None)
         if scale < 1.0 and self._upscale is None:
             defines = ("BILINEAR",) if self.upscale == "bilinear" else ()
-            self._upscale = load_program(self.ctx, "background.vert", "upscale.frag", defines=defines)
-            set_uniforms(self._upscale, u_image=0, u_dst_size=self.size)
-            self._upscale_vao = self.ctx.vertex_array(self._upscale, [])
+            program = load_program(self.ctx, "background.vert", "upscale.frag", defines=defines)
+            set_uniforms(program, u_image=0, u_dst_size=self.size)
+            self._upscale, self._upscale_vao = program, self.ctx.vertex_array(program, [])
 
     def _render_scaled(self, scene: FaceScene, camera: Camera, pose: GazePose | None,
                        dst: moderngl.Framebuffer) -> Rect | None:
         """The frame at ``scale`` into its texture, then its face rectangle upscaled into ``dst``
         over the full-size backdrop."""
         low = self._scaled[self.scale]
+        assert self._upscale is not None and self._upscale_vao is not None   # made by set_scale
         drawn = low.frames.render(scene, camera, pose, dst=low.fbo)
         # The blit honours the scissor box, which is the state of the framebuffer bound last
         # (the scaled one, smaller): bind dst first so the whole backdrop is copied.
@@ -154,9 +156,7 @@ class FrameRenderer:
         dst.scissor = rect
         low.texture.use(0)
         self.ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)
-        src_size = self._upscale.get("u_src_size", None)      # absent from the bilinear variant
-        if src_size is not None:
-            src_size.value = low.size
+        set_uniforms(self._upscale, u_src_size=low.size)      # absent from the bilinear variant
         try:
             self._upscale_vao.render(moderngl.TRIANGLES, vertices=3)
         finally:
@@ -215,7 +215,7 @@ class FrameRenderer:
         for low in self._scaled.values():
             low.release()
         self._scaled.clear()
-        if self._upscale is not None:
+        if self._upscale is not None and self._upscale_vao is not None:
             self._upscale_vao.release()
             self._upscale.release()
         self.target.release()
