@@ -7,7 +7,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from puppeteer import resources
-from puppeteer.app.show import Show, default_mapping_for, load_show
+from puppeteer.app.show import Show, load_show
+from puppeteer.inputs.resolve import resolve
 from puppeteer.errors import UserError
 
 DEMO = resources.config_path("shows", "demo.toml")
@@ -48,19 +49,20 @@ def test_device_without_mapping_gets_the_profile_default(tmp_path):
     assert show.size == (640, 360) and show.auto_blink and show.blink_seed == 0
     blinky = load_show(write(tmp_path, GOOD + "\n[blink]\nauto = false\nseed = 7\n", "b.toml"))
     assert not blinky.auto_blink and blinky.blink_seed == 7
-    assert default_mapping_for("sim:gamepad") == resources.config_path("mappings", "dualshock4.toml")
-    assert default_mapping_for("osc:9000") is None
+    assert resolve("sim:gamepad").mapping == resources.config_path("mappings", "dualshock4.toml")
+    assert resolve("osc:9000").mapping is None
 
 
 BAD = [
     ('titel = "x"\n', 1, "did you mean title"),
     ('[window]\nsize = "big"\n', 2, "bad image size"),
-    ('[window]\n\nmsaa = 3\n', 3, "valid: 0, 2, 4"),
+    ('[window]\n\nmsaa = 3\n', 3, "valid: 0, 1, 2, 4"),
     ('[window]\naa = "smaa"\n', 2, "fxaa"),
-    ('[window]\nmsaa = 4\naa = "fxaa"\n', 3, "not both"),
-    ('[window]\nscale = 2\n', 2, "0.25..1"),
+    ('[window]\nscale = 2\n', 2, "scale"),
     ('[window]\nfullscreen = "yes"\n', 2, "true or false"),
     ('[[device]]\nurl = "nosuch:thing"\n', 2, "unknown input scheme"),
+    ('[[device]]\n\nurl = "hid:054c:09cc?deadzone=0.1"\n', 3, "unknown option 'deadzone' in 'hid:054c:09cc?deadzone=0.1'"),
+    ('[[device]]\nurl = "osc:9000?host=0"\n', 2, "ambiguous"),
     ('[[device]]\nlabel = "x"\n', 1, "needs url"),
     ('[[device]]\nurl = "sim:nanokontrol2"\nmapping = "missing.toml"\n', 3, "does not exist"),
     ('[[device]]\nurl = "sim:nanokontrol2"\n[presets.a]\nzygomatic_majr_left = 1\n', 4, "did you mean"),
@@ -112,5 +114,9 @@ def test_antialiasing_and_scale_of_a_show(tmp_path):
     assert load_show(write(tmp_path, GOOD)).antialias.name == "fxaa"           # the default
     msaa = load_show(write(tmp_path, GOOD.replace("[window]", "[window]\nmsaa = 4"), "m.toml"))
     assert (msaa.antialias.samples, msaa.antialias.fxaa) == (4, False)
-    both = load_show(write(tmp_path, GOOD.replace("[window]", "[window]\naa = \"msaa2-fxaa\"\nscale = \"auto\""), "a.toml"))
-    assert (both.antialias.samples, both.antialias.fxaa, both.scale) == (2, True, "auto")
+    both = load_show(write(tmp_path, GOOD.replace("[window]", "[window]\naa = \"msaa2-fxaa\"\nscale = 0.75"), "a.toml"))
+    assert (both.antialias.samples, both.antialias.fxaa, both.scale) == (2, True, 0.75)
+    auto = load_show(write(tmp_path, GOOD.replace("[window]", "[window]\ndynamic_scale = true"), "d.toml"))
+    assert auto.scale == "auto"
+    with pytest.raises(UserError, match=r"d2.toml:5:1: .*aa or msaa, not both"):
+        load_show(write(tmp_path, GOOD.replace("[window]", "[window]\nmsaa = 4\naa = \"fxaa\""), "d2.toml"))
