@@ -21,6 +21,7 @@ from typing import Any
 from puppeteer.configfile.show import read_show, section
 from puppeteer.errors import UserError
 from puppeteer.face.controls import ControlSpace
+from puppeteer.render.scale import AUTO
 from puppeteer.inputs.resolve import no_mapping_line
 from puppeteer.takes.show import show_checks, show_mapping
 
@@ -60,7 +61,9 @@ class Show:
     size: tuple[int, int] = (1280, 720)
     fullscreen: bool = False
     monitor: int = 0
-    msaa: int = 4
+    msaa: int | None = None       # MSAA samples by count (``msaa = 4``): the mode ``msaaN``, over ``aa``
+    aa: str = "fxaa"              # antialiasing mode (render/antialias.py): FXAA unless the show says
+    scale: float | str = 1.0      # the face's render scale (0.25..1), or "auto": dynamic resolution
     vsync: bool = True
     fps: float | None = None
     view: str = "front"
@@ -79,6 +82,12 @@ class Show:
     record_folder: Path = Path("takes")
     screenshot_folder: Path = Path(".")
     take: TakeSpec | None = None
+
+    @property
+    def antialias(self):
+        """The antialiasing mode drawn with: ``msaa = N`` when given, else ``aa``."""
+        from puppeteer.render.antialias import antialias, from_samples
+        return from_samples(self.msaa) if self.msaa is not None else antialias(self.aa)
 
     def mapping_files(self) -> tuple[Path, ...]:
         """Every mapping file the show plays, each once, devices' first."""
@@ -133,11 +142,18 @@ def load_show(path: Path | str, space: ControlSpace | None = None) -> Show:
     from puppeteer.mapping.space import mapping_space
     path = Path(path)
     space = space or mapping_space()
-    shown = read_show(path, show_checks())
+    from puppeteer.render.antialias import antialias
+    shown = read_show(path, {**show_checks(), "aa": lambda name: antialias(name).name})
     base = path.parent
     window, blink = section(shown, "window"), section(shown, "blink")
-    out: dict[str, Any] = {key: window[key] for key in ("size", "fullscreen", "monitor", "msaa", "vsync", "view")
-                           if key in window}
+    out: dict[str, Any] = {key: window[key] for key in ("size", "fullscreen", "monitor", "msaa", "aa", "vsync",
+                                                        "view") if key in window}
+    if "aa" in window and "msaa" in window:
+        raise window.error("aa", 'give aa or msaa, not both (msaa = N is aa = "msaaN")')
+    if "scale" in window:
+        out["scale"] = float(window["scale"])
+    if window.get("dynamic_scale"):
+        out["scale"] = AUTO
     for key, value in (("title", shown.get("title")), ("title", window.get("title")),
                        ("fps", window.get("fps")), ("preset_ease", shown.get("preset_ease")),
                        ("auto_blink", blink.get("auto")), ("blink_seed", blink.get("seed"))):

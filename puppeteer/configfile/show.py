@@ -33,6 +33,9 @@ SHOW = Section({
         "fullscreen": Field("boolean"),
         "monitor": Field("integer", 0, 64),
         "msaa": Field("integer", 0, 16, choices=MSAA),
+        "aa": Field("string", check="aa"),           # an antialiasing mode (render/antialias.py)
+        "scale": Field("number", 0.25, 1.0),         # the face's render scale
+        "dynamic_scale": Field("boolean"),           # the render scale chosen frame by frame
         "vsync": Field("boolean"),
         "fps": Field("number", 1.0, 1000.0),
         "title": Field("string"),
