@@ -1,0 +1,118 @@
+"""The one-machine engine: a pool of worker processes, each with its own EGL context and rig.
+
+Workers are started with ``spawn`` (a fresh interpreter: no GL state or threads inherited from
+the parent) and ignore Ctrl-C, so an interrupted run lets each worker finish the item it is
+writing (atomically) and stops handing out new ones. Only as many items are in flight as there
+are workers, so when a worker dies (killed, out of memory, a crash in the driver) exactly the
+items it and its siblings were drawing are known: each is retried once on a fresh pool and
+reported as failed if it dies again. Rendering on llvmpipe is CPU-bound and single-threaded per
+context, so one worker per core is the default.
+
+Each worker gets one BLAS thread and its share of the cores for llvmpipe's rasteriser
+(``worker_environment``): a worker per core is already all the parallelism there is, and
+OpenBLAS's own threads fighting over the cores made the rig's one least-squares fit take 3.3 s
+instead of 0.34 s per worker on this 2-core machine. Variables the user set are left alone.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import signal
+from collections import deque
+from collections.abc import Callable, Generator
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from contextlib import contextmanager
+
+from puppeteer.batch import job as jobs
+from puppeteer.batch.job import Job, Outcome
+
+ATTEMPTS = 2            # a job whose worker dies is tried once more
+
+
+def default_workers() -> int:
+    """The cores this process may run on."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:                  # not on Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def worker_environment(workers: int, cores: int | None = None) -> dict[str, str]:
+    """The thread counts a pool of ``workers`` processes starts them with."""
+    share = max(1, (cores or default_workers()) // max(workers, 1))
+    return {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
+            "LP_NUM_THREADS": str(share)}
+
+
+@contextmanager
+def environment(values: dict[str, str]):
+    """``values`` in os.environ (where not already set) while the pool starts its workers."""
+    added = {k: v for k, v in values.items() if k not in os.environ}
+    os.environ.update(added)
+    try:
+        yield
+    finally:
+        for key in added:
+            os.environ.pop(key, None)
+
+
+def _ignore_interrupt() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def describe(exc: BaseException) -> str:
+    text = str(exc).strip().splitlines()
+    return f"{type(exc).__name__}: {text[0]}" if text else type(exc).__name__
+
+
+def run_inline(todo: list[Job], work: Callable[[Job], jobs.Done] = jobs.run) -> Generator[Outcome, None, None]:
+    """Run every job in this process, in order (``--workers 0``: no start-up, for a quick look
+    or a debugger; a crash here ends the run)."""
+    for job in todo:
+        try:
+            yield Outcome(job, work(job))
+        except Exception as exc:  # noqa: BLE001 - any failure of one item is that item's, reported
+            yield Outcome(job, error=describe(exc))
+
+
+def run_pool(todo: list[Job], workers: int, work: Callable[[Job], jobs.Done] = jobs.run) -> Generator[Outcome, None, None]:
+    """Run every job on ``workers`` processes; one Outcome per job, in completion order."""
+    pending = deque(todo)
+    attempts: dict[str, int] = {}
+    context = multiprocessing.get_context("spawn")
+    with environment(worker_environment(workers)):
+        yield from _rounds(pending, attempts, context, workers, work)
+
+
+def _rounds(pending: deque, attempts: dict, context, workers: int, work) -> Generator[Outcome, None, None]:
+    """Pools one after another: a fresh one after a worker died, until nothing is pending."""
+    while pending:
+        pool = ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_ignore_interrupt)
+        inflight: dict = {}
+        broken = False
+        try:
+            while (pending or inflight) and not broken:
+                while pending and len(inflight) < workers:
+                    job = pending.popleft()
+                    inflight[pool.submit(work, job)] = job
+                finished, _ = wait(inflight, return_when=FIRST_COMPLETED)
+                for future in finished:
+                    job = inflight.pop(future)
+                    try:
+                        yield Outcome(job, future.result(), retried=attempts.get(job.item.id, 0) > 0)
+                    except BrokenProcessPool:
+                        broken = True
+                        inflight[future] = job          # with the others still in flight
+                    except Exception as exc:  # noqa: BLE001 - the item's own failure (disk full, bad rig): reported
+                        yield Outcome(job, error=describe(exc))
+            if broken:
+                for job in reversed(list(inflight.values())):
+                    attempts[job.item.id] = attempts.get(job.item.id, 0) + 1
+                    if attempts[job.item.id] >= ATTEMPTS:
+                        yield Outcome(job, error="its worker process died twice", retried=True)
+                    else:
+                        pending.appendleft(job)
+        finally:
+            pool.shutdown(wait=not broken, cancel_futures=True)
