@@ -36,7 +36,7 @@ class DeviceSpec:
 
 @dataclass(frozen=True)
 class TakeSpec:
-    """The show's ``[take]``: a take (or OpenFace .csv) playing underneath live input.
+    """The show's ``[take]``: a take (or an OpenFace or Live Link Face .csv) playing underneath live input.
 
     ``mode`` says who wins per control (``puppeteer.takes.player``): ``override`` (a control
     the performer moves is live until it rests for ``release`` seconds), ``add`` (the take's
@@ -82,6 +82,7 @@ class Show:
     record_folder: Path = Path("takes")
     screenshot_folder: Path = Path(".")
     take: TakeSpec | None = None
+    outputs: tuple = ()                       # OutputSpecs (puppeteer.bridge.urls): [[output]], --output
 
     @property
     def antialias(self):
@@ -142,8 +143,9 @@ def load_show(path: Path | str, space: ControlSpace | None = None) -> Show:
     from puppeteer.mapping.space import mapping_space
     path = Path(path)
     space = space or mapping_space()
+    from puppeteer.bridge.urls import parse_output
     from puppeteer.render.antialias import antialias
-    shown = read_show(path, {**show_checks(), "aa": lambda name: antialias(name).name})
+    shown = read_show(path, {**show_checks(), "aa": lambda name: antialias(name).name, "output_url": parse_output})
     base = path.parent
     window, blink = section(shown, "window"), section(shown, "blink")
     out: dict[str, Any] = {key: window[key] for key in ("size", "fullscreen", "monitor", "msaa", "aa", "vsync",
@@ -187,7 +189,20 @@ def load_show(path: Path | str, space: ControlSpace | None = None) -> Show:
             out[attr] = base / Path(folder).expanduser()
     if "take" in shown:
         out["take"] = _take(shown["take"], base)
+    if "output" in shown:
+        out["outputs"] = _outputs(shown["output"])
     return Show(path=path, **out)
+
+
+def _outputs(tables) -> tuple:
+    """The [[output]] specs (each URL already parsed by the schema's ``output_url`` check)."""
+    specs: list = []
+    for table in tables:
+        spec = table["url"]
+        if spec in specs:
+            raise table.error("url", f"output {spec.url} is listed twice")
+        specs.append(spec)
+    return tuple(specs)
 
 
 def unmapped_told(devices, others: bool, fix: str) -> tuple[DeviceSpec, ...]:

@@ -13,7 +13,7 @@ import argparse
 from puppeteer import outputs
 from puppeteer.errors import UserError
 
-FILE_OPTIONS = ("video", "csv", "midi", "obj", "rig")
+FILE_OPTIONS = ("video", "csv", "midi", "livelink", "obj", "rig")
 
 
 def add_argument(parser: argparse.ArgumentParser) -> None:

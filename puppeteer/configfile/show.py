@@ -62,7 +62,10 @@ SHOW = Section({
         "start": Field("number", 0.0, 1e7),
         "play": Field("boolean"),
         "release": Field("number", 0.0, 60.0),
-    }, required=("path",), hint='path = "..." (a take file or an OpenFace .csv)'),
+    }, required=("path",), hint='path = "..." (a take file, an OpenFace or a Live Link Face .csv)'),
+    "output": Section({
+        "url": Field("string", check="output_url"),   # vmc:..., osc-out:... (puppeteer.bridge.urls)
+    }, many=True, required=("url",), hint='url = "..." e.g. "vmc:127.0.0.1:39539", "osc-out:127.0.0.1:9001"'),
 })
 
 
@@ -70,7 +73,7 @@ def read_show(path: Path | str, checks: Mapping[str, Check] | None = None) -> Ch
     """Read and check a show file against ``SHOW``; ConfigError (one line) for the first problem.
 
     ``checks`` are the upper layers' checks by name (``url``, ``size``, ``view``, ``take_mode``,
-    ``take_speed``); each gets the value and returns it (converted) or raises UserError."""
+    ``take_speed``, ``output_url``); each gets the value and returns it (converted) or raises UserError."""
     doc = read(Path(path), "show file", EMPTY_HINT)
     shown = check(doc.root, SHOW, checks)
     presets = shown.get("presets")
