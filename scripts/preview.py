@@ -19,8 +19,10 @@ from PIL import Image, ImageDraw
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
+from puppeteer.face.controls import FaceState  # noqa: E402
 from puppeteer.face.rig import default_rig  # noqa: E402
-from puppeteer.render import VIEWS, Camera, OffscreenRenderer  # noqa: E402
+from puppeteer.pipeline.headless import HeadlessFace  # noqa: E402
+from puppeteer.render import VIEWS, Camera  # noqa: E402
 
 GAZES = (("ahead", (0.0, 0.0), None), ("gaze left (+x)", (1.0, 0.0), None),
          ("gaze right (-x)", (-1.0, 0.0), None), ("gaze up", (0.0, 1.0), None),
@@ -40,20 +42,24 @@ def main() -> int:
     parser.add_argument("--iris", default=None, help="iris colour from configs/face/eyes.toml")
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
-    mesh = default_rig(0).mesh
-    with OffscreenRenderer(mesh, (args.size, args.size), iris=args.iris) as renderer:
+    rig = default_rig(0)
+    mesh = rig.mesh
+    with HeadlessFace(rig, (args.size, args.size), iris=args.iris) as renderer:
         for view in VIEWS:
             path = args.out / f"render-{view}.png"
-            renderer.render(view=view).save(path)
+            renderer.image(FaceState(), renderer.preset(view)).save(path)
             print(f"wrote {path}")
     tile = (args.size // 2, args.size // 4)
     centre = (mesh.landmarks["eye_right_center"] + mesh.landmarks["eye_left_center"]) / 2
     near = centre + [0.0, 0.0, 20.0]
     sheet = Image.new("RGB", (tile[0] * 2, tile[1] * 3))
-    with OffscreenRenderer(mesh, tile, iris=args.iris) as renderer:
+    with HeadlessFace(rig, tile, iris=args.iris) as renderer:
         camera = eyes_camera(mesh, tile[0] / tile[1])
         for i, (label, gaze, target) in enumerate(GAZES):
-            image = renderer.render(view=camera, gaze=gaze, look_at=near if target else None)
+            state = FaceState()
+            state.set("gaze_x", gaze[0])
+            state.set("gaze_y", gaze[1])
+            image = renderer.image(state, camera, look_at=near if target else None)
             ImageDraw.Draw(image).text((8, 6), label, fill=(235, 235, 235))
             sheet.paste(image, ((i % 2) * tile[0], (i // 2) * tile[1]))
     path = args.out / "render-gaze.png"

@@ -6,14 +6,17 @@
     python scripts/render_docs.py expressions wrinkles   # docs/expressions.png, docs/wrinkles.png
     python scripts/render_docs.py eyelids    # docs/eyelids*.png: closing, wink, wide, squeeze, gaze
 
+    python scripts/render_docs.py --out DIR  # into DIR instead of docs/ (to compare two versions)
+
 Each sheet is a row of labelled frames; run it after changing the face, its muscles or the
-shaders, then look at the images.
+shaders, then look at the images. Every frame is posed and drawn by the frame composer
+(``puppeteer/pipeline``), the path ``render``, ``export`` and the live loop take.
 """
 
 from __future__ import annotations
 
+import argparse
 import dataclasses
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -21,8 +24,9 @@ from PIL import Image, ImageDraw
 
 from puppeteer.face.controls import FaceState
 from puppeteer.face.rig import default_rig
+from puppeteer.pipeline.compose import pose_face
+from puppeteer.pipeline.headless import HeadlessFace
 from puppeteer.render.camera import Camera, box_corners
-from puppeteer.render.offscreen import OffscreenRenderer
 
 DOCS = Path(__file__).resolve().parent.parent / "docs"
 
@@ -40,11 +44,19 @@ def sheet(frames: list[tuple[str, Image.Image]], path: Path, columns: int | None
     print(f"wrote {path}")
 
 
+def state_of(levels: dict[str, float]) -> FaceState:
+    """A face state holding ``levels`` (control, ``expression:<name>`` or ``au:<AUn>`` -> level)."""
+    state = FaceState()
+    for name, value in levels.items():
+        state.set(name, value)
+    return state
+
+
 def views(rig) -> None:
-    with OffscreenRenderer(rig.mesh, (640, 640)) as r:
+    with HeadlessFace(rig, (640, 640)) as r:
         frames = []
         for view in ("front", "three-quarter", "side"):
-            image = r.render(view=view)
+            image = r.image(FaceState(), r.preset(view))
             image.save(DOCS / f"head-{view}.png")
             frames.append((view, image.copy()))
     sheet(frames, DOCS / "head-views.png")
@@ -52,10 +64,10 @@ def views(rig) -> None:
 
 def muscles(rig) -> None:
     names = [n for n in rig.muscles.names if not n.endswith("_left")]
-    with OffscreenRenderer(rig.mesh, (360, 360)) as r:
-        frames = [("neutral", r.render(view="front"))]
+    with HeadlessFace(rig, (360, 360)) as r:
+        frames = [("neutral", r.image(FaceState()))]
         for name in names:
-            frames.append((name.replace("_right", " (right)"), render_state(r, rig, {name: 1.0})))
+            frames.append((name.replace("_right", " (right)"), r.image(state_of({name: 1.0}))))
     sheet(frames, DOCS / "muscles.png", columns=4)
 
 
@@ -71,13 +83,12 @@ def mouth_close_up(rig, view: str, aspect: float) -> Camera:
 def pose_sheet(rig, poses: list[tuple[str, dict]], path: Path) -> None:
     """Per pose: the head in front and three-quarter view and a close-up of the mouth."""
     frames = []
-    with OffscreenRenderer(rig.mesh, (420, 420)) as r:
+    with HeadlessFace(rig, (420, 420)) as r:
         for label, levels in poses:
-            v, n, facets = rig.frame(levels)
-            rigid = rig.rigid(levels)
-            for name, view in (("front", "front"), ("three-quarter", "three-quarter"), ("side", "side"),
-                               ("mouth", mouth_close_up(rig, "front", 1.0))):
-                frames.append((f"{label}: {name}", r.render(v, n, view=view, facets=facets, rigid=rigid)))
+            posed = r.pose(state_of(levels))
+            for name, view in (("front", r.preset("front")), ("three-quarter", r.preset("three-quarter")),
+                               ("side", r.preset("side")), ("mouth", mouth_close_up(rig, "front", 1.0))):
+                frames.append((f"{label}: {name}", r.image(posed, view)))
     sheet(frames, path, columns=4)
 
 
@@ -99,26 +110,16 @@ EXPRESSIONS = [("neutral", {}), ("happiness", {"happiness": 1.0}), ("sadness", {
 
 
 def expression_state(intensities: dict[str, float]) -> FaceState:
-    state = FaceState()
-    for name, value in intensities.items():
-        state.set(f"expression:{name}", value)
-    return state
-
-
-def render_state(r: OffscreenRenderer, rig, state, view="front", wrinkles=True):
-    posed = rig.frame(state, wrinkles=wrinkles)
-    gaze = (state.get("gaze_x"), state.get("gaze_y")) if isinstance(state, FaceState) else (0.0, 0.0)
-    return r.render(posed.vertices, posed.normals, view=view, gaze=gaze, facets=posed.facets,
-                    rigid=rig.rigid(state))
+    return state_of({f"expression:{name}": value for name, value in intensities.items()})
 
 
 def expressions(rig) -> None:
-    with OffscreenRenderer(rig.mesh, (400, 400)) as r:
-        frames = [(label, render_state(r, rig, expression_state(e))) for label, e in EXPRESSIONS]
+    with HeadlessFace(rig, (400, 400)) as r:
+        frames = [(label, r.image(expression_state(e))) for label, e in EXPRESSIONS]
     sheet(frames, DOCS / "expressions.png", columns=4)
 
 
-def close_up(r: OffscreenRenderer, lo, hi, azimuth=0.0, elevation=0.0) -> Camera:
+def close_up(r: HeadlessFace, lo, hi, azimuth=0.0, elevation=0.0) -> Camera:
     lo, hi = np.asarray(lo, float), np.asarray(hi, float)
     cam = Camera(target=(lo + hi) / 2, azimuth=azimuth, elevation=elevation,
                  aspect=r.size[0] / r.size[1], radius=float(np.linalg.norm(hi - lo) / 2))
@@ -131,12 +132,13 @@ def wrinkles(rig) -> None:
              ("between the brows, anger", {"anger": 1.0}, ([-3.2, 2.2, 4.5], [3.2, 6.0, 6.5]), 0.0, 5.0),
              ("cheek, happiness", {"happiness": 1.0}, ([-7.0, -8.0, 1.0], [2.0, 2.0, 7.0]), -35.0, 5.0)]
     frames = []
-    with OffscreenRenderer(rig.mesh, (420, 420)) as r:
+    with HeadlessFace(rig, (420, 420)) as r:
         for label, e, (lo, hi), azimuth, elevation in shots:
             cam = close_up(r, lo, hi, azimuth, elevation)
             state = expression_state(e)
             for on in (False, True):
-                frames.append((f"{label}, wrinkles {'on' if on else 'off'}", render_state(r, rig, state, cam, on)))
+                frames.append((f"{label}, wrinkles {'on' if on else 'off'}",
+                               r.image(pose_face(rig, state, wrinkles=on), cam)))
     sheet(frames, DOCS / "wrinkles.png", columns=2)
 
 
@@ -165,20 +167,18 @@ def eye_camera(rig, aspect: float, side: str | None = None, azimuth: float = 0.0
 
 
 def posed(rig, renderer, levels, view):
-    v = rig.solve(levels)
-    gaze = (levels.get("gaze_x", 0.0), levels.get("gaze_y", 0.0))
-    return renderer.render(v, rig.normals(v), view=view, gaze=gaze)
+    return renderer.image(state_of(levels), view if isinstance(view, Camera) else renderer.preset(view))
 
 
 def eyelids(rig) -> None:
     size = (640, 300)
-    with OffscreenRenderer(rig.mesh, size) as r:
+    with HeadlessFace(rig, size) as r:
         close = eye_camera(rig, size[0] / size[1])
         sheet([(label, posed(rig, r, levels, close)) for label, levels in EYELID_POSES],
               DOCS / "eyelids.png", columns=2)
         sheet([(label, posed(rig, r, levels, close)) for label, levels in GAZE_POSES],
               DOCS / "eyelids-gaze.png", columns=2)
-    with OffscreenRenderer(rig.mesh, (400, 400)) as r:
+    with HeadlessFace(rig, (400, 400)) as r:
         side = eye_camera(rig, 1.0, "right", azimuth=-70.0)
         sheet([(label, posed(rig, r, levels, side)) for label, levels in
                [("neutral, from the side", {})] + GAZE_POSES[2:] + [EYELID_POSES[1], EYELID_POSES[4]]],
@@ -191,7 +191,15 @@ JOBS = {"views": views, "muscles": muscles, "mouth": mouth, "eyelids": eyelids, 
         "wrinkles": wrinkles}
 
 if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("jobs", nargs="*", metavar="JOB", help=", ".join(JOBS) + " (default: all)")
+    parser.add_argument("--out", type=Path, default=DOCS, help="folder for the images (default docs/)")
+    args = parser.parse_args()
+    for job in args.jobs:
+        if job not in JOBS:
+            parser.error(f"unknown job {job!r}; valid: {', '.join(JOBS)}")
+    DOCS = args.out
     rig = default_rig(0)
-    DOCS.mkdir(exist_ok=True)
-    for job in (sys.argv[1:] or JOBS):
+    DOCS.mkdir(parents=True, exist_ok=True)
+    for job in (args.jobs or JOBS):
         JOBS[job](rig)

@@ -7,7 +7,7 @@ import pytest
 from puppeteer.mapping.space import mapping_space
 from puppeteer.takes import format as fmt
 from puppeteer.takes.player import INTERPOLATIONS, MODES
-from puppeteer.takes.playback import TRANSPORT_KEYS
+from puppeteer.app.playback import TRANSPORT_KEYS
 
 DOC = (Path(__file__).resolve().parent.parent / "docs" / "takes.md").read_text()
 

@@ -130,7 +130,7 @@ def test_play_is_the_live_app_on_a_fixed_clock(gl_ctx, tmp_path):
     two runs give the same pixels (overlay hidden: it shows frame times)."""
     from puppeteer.pipeline.surface import OffscreenSurface
     from puppeteer.takes.load import load_any
-    from puppeteer.takes.playback import PlayOptions, play
+    from puppeteer.app.playback import PlayOptions, play
     ramp = np.linspace(0.0, 1.0, 31)
     take = load_any(write_take(tmp_path / "ramp.jsonl", {"jaw_open": list(ramp)}, FPS))
     shots = []
@@ -152,7 +152,7 @@ def test_play_state_follows_the_transport(gl_ctx, tmp_path):
     from puppeteer.pipeline.surface import OffscreenSurface
     from puppeteer.takes.load import load_any
     from puppeteer.takes.overdub import take_player
-    from puppeteer.takes.playback import PlayOptions, play_show
+    from puppeteer.app.playback import PlayOptions, play_show
     take = load_any(write_take(tmp_path / "ramp.jsonl", {"jaw_open": list(np.linspace(0, 1, 31))}, FPS))
     surface = OffscreenSurface(SIZE, ctx=gl_ctx)
     app = LiveApp(play_show(PlayOptions(SIZE, 0), "t"), surface, clock=FixedClock(FPS))

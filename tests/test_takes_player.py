@@ -15,7 +15,7 @@ from puppeteer.face.controls import FaceState
 from puppeteer.inputs.events import ControlEvent
 from puppeteer.mapping.space import mapping_space
 from puppeteer.takes.player import TakePlayer
-from puppeteer.takes.playback import TRANSPORT_KEYS
+from puppeteer.app.playback import TRANSPORT_KEYS
 from puppeteer.takes.recorder import TakeRecorder
 from puppeteer.takes.take import Take
 from puppeteer.takes.transport import Transport, command, stepped

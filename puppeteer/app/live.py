@@ -18,7 +18,7 @@ decisions that span them:
   reload): its ``TakePlayer`` is the first state source, its ``Transport`` (``app.transport``)
   runs on the loop's clock ``app.loop.time`` and the keys, the panel and controller actions drive it.
 
-``puppeteer play`` is this app with a take and no devices (``puppeteer.takes.playback``), on a
+``puppeteer play`` is this app with a take and no devices (``puppeteer.app.playback``), on a
 ``FixedClock`` offscreen; the take recorder plugs in through ``puppeteer.app.recording``.
 """
 

@@ -1,7 +1,7 @@
 """``puppeteer play TAKE``: play a take, an OpenFace CSV or a MIDI file in the live app's window.
 
 The window, overlay, control panel, keys and offscreen mode are the live app's
-(``puppeteer.takes.playback``); the take plays as its state source with a transport: space
+(``puppeteer.app.playback``); the take plays as its state source with a transport: space
 play/pause, left/right seek 5 s (shift: 1 s), home/end, l loop, -/= slower/faster, backspace
 normal speed, comma reverse; the panel has a transport bar, H lists every key. ``--offscreen
 --frames N [--screenshot FILE]`` plays headless on a fixed clock (tests, servers, bug reports).
@@ -75,7 +75,7 @@ def run(args: argparse.Namespace) -> int:
     from puppeteer.pipeline.clock import FixedClock
     from puppeteer.pipeline.surface import OffscreenSurface, display_available
     from puppeteer.render.offscreen import parse_size
-    from puppeteer.takes.playback import PlayOptions, key_lines, play
+    from puppeteer.app.playback import PlayOptions, key_lines, play
     from puppeteer.takes.transport import Transport
 
     size = parse_size(args.size)

@@ -41,7 +41,7 @@ class FrameLoop:
     Args:
         surface: WindowSurface or OffscreenSurface (``ctx``, ``fbo``, ``size``, ``present``), or
             None: no picture (``record``), the loop runs input, mappings, sources and hooks.
-        rig: the FaceRig posed each frame.
+        rig: the FaceRig posed each frame (None without a surface: nothing is posed).
         state: the FaceState mappings, sources and the panel write.
         engine: the MappingEngine (``step(events, now)``), or None for no live input.
         queue: the EventQueue the input sources fill.
@@ -77,13 +77,14 @@ class FrameLoop:
         self.stats = stats
         if stats is not None:
             self.hooks.append(stats)
-        self.poser = poser or Poser(rig)
-        self._own_drawer = drawer is None and surface is not None
-        if surface is not None and drawer is None:
+        drawing = surface is not None
+        self.poser = poser or (Poser(rig) if drawing else None)
+        self._own_drawer = drawer is None and drawing
+        if drawing and drawer is None:
             drawer = FaceDrawer(surface.ctx, rig.mesh, surface.size, samples, fxaa=fxaa, iris=iris)
         self.drawer = drawer
         self.eyes = drawer.eyes if drawer is not None else None
-        self.camera = default_camera(rig.mesh, surface.size if surface is not None else (1, 1), view)
+        self.camera = default_camera(rig.mesh, surface.size, view) if drawing else None
         self.posed: PosedFace | None = None
         self.index = 0
         self.time = 0.0
@@ -95,7 +96,7 @@ class FrameLoop:
     @property
     def solves(self) -> int:
         """How many frames were solved (the others repeated the last frame's levels)."""
-        return self.poser.solves
+        return self.poser.solves if self.poser is not None else 0
 
     @property
     def frames(self):
@@ -108,8 +109,8 @@ class FrameLoop:
         self._screenshot.append((path, done))
 
     def reset_camera(self) -> None:
-        size = self.surface.size if self.surface is not None else (1, 1)
-        self.camera = default_camera(self.rig.mesh, size, self.view)
+        if self.surface is not None:
+            self.camera = default_camera(self.rig.mesh, self.surface.size, self.view)
 
     def _resize(self) -> None:
         size = self.surface.size

@@ -19,6 +19,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from puppeteer.app.keys import DEFAULT_KEYS, DESCRIPTIONS
+from puppeteer.app.live import LiveApp
+from puppeteer.app.show import Show
 from puppeteer.takes.overdub import take_player
 from puppeteer.takes.take import Take
 from puppeteer.takes.transport import COMMANDS
@@ -53,7 +55,7 @@ def key_lines() -> list[str]:
 
 def play_show(options: PlayOptions, title: str):
     """The show ``puppeteer play`` performs: no devices, the take's window, no automatic blinks."""
-    from puppeteer.app.show import Show
+
     return Show(path=None, title=title, size=options.size, msaa=options.samples, view=options.view,
                 overlay=options.overlay, panel=options.panel, auto_blink=False)
 
@@ -63,7 +65,7 @@ def play(take: Take, surface, options: PlayOptions | None = None, clock=None, fr
     """Play ``take`` on ``surface`` (a WindowSurface or OffscreenSurface) until quit, closed,
     ``frames`` frames ran (the last written to ``screenshot``) or, with ``exit_at_end``, the take
     ended; returns the frames drawn. ``clock``: a FixedClock for deterministic frames."""
-    from puppeteer.app.live import LiveApp
+
     options = options or PlayOptions()
     name = take.path.name if take.path is not None else "take"
     app = LiveApp(play_show(options, title or f"puppeteer play {name}"), surface, clock=clock, rig=options.rig)
