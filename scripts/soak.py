@@ -38,12 +38,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--json", metavar="FILE", help="also write the result as JSON")
     parser.add_argument("--write-docs", action="store_true", help="regenerate the table in docs/reliability.md")
     args = parser.parse_args(argv)
-    from puppeteer.soak.disk import private_mounts
+    from tools.soak.disk import private_mounts
     namespaced = args.disk != "hook" and private_mounts()     # before any thread starts
     from puppeteer.errors import UserError
     from puppeteer.render.offscreen import parse_size
-    from puppeteer.soak import report
-    from puppeteer.soak.run import SoakOptions, run_soak
+    from tools.soak import report
+    from tools.soak.run import SoakOptions, run_soak
     try:
         size = parse_size(args.size)
         if not 0 <= args.realtime <= 99:
@@ -70,7 +70,7 @@ def main(argv: list[str] | None = None) -> int:
 
 def _fault(text: str) -> str:
     from puppeteer.errors import UserError
-    from puppeteer.soak.faults import fault_name, fault_names
+    from tools.soak.faults import fault_name, fault_names
     name = fault_name(text)
     if name is None:
         raise UserError(f"--only: no fault named {text.strip()!r}; the faults are: "

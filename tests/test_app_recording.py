@@ -1,13 +1,12 @@
-"""The record key's seam: unavailable says so, a registered recorder starts, records frames and
+"""The record key's seam: unavailable says so, a given recorder starts, records frames and
 stops, and a failing one is a message, never a crash."""
 
 import pytest
 
-from puppeteer.app import recording
-from puppeteer.pipeline.frame import Frame
 from puppeteer.app.messages import Messages
-from puppeteer.app.recording import RecordControl, register_recorder, unregister_recorder
+from puppeteer.app.recording import RecordControl
 from puppeteer.face.controls import FaceState
+from puppeteer.pipeline.frame import Frame
 
 
 class FakeRecorder:
@@ -36,54 +35,45 @@ class FakeRecorder:
         self.closed = True
 
 
-@pytest.fixture(autouse=True)
-def no_takes_module(monkeypatch):
-    monkeypatch.setattr(recording, "RECORDER_MODULES", ())
-    monkeypatch.setattr(recording, "_factories", [])
-
-
 def frame(i, space):
     return Frame(i, i / 60, FaceState(space), [], 1.0 + i)
 
 
 def test_without_a_recorder_the_overlay_says_unavailable():
     messages = Messages()
-    control = RecordControl(object(), messages)
+    control = RecordControl(None, messages)
     assert not control.available
     assert control.toggle() is False
     assert "recording unavailable" in messages.get("record").text
 
 
-def test_registered_recorder_records_between_start_and_stop(space):
+def test_a_given_recorder_records_between_start_and_stop(space):
     made = []
 
-    def factory(app):
-        made.append(FakeRecorder(app))
+    def factory():
+        made.append(FakeRecorder("the parts"))
         return made[-1]
 
-    register_recorder(factory)
-    try:
-        messages = Messages()
-        control = RecordControl("the app", messages)
-        control.on_frame(frame(0, space))
-        assert control.toggle() is True
-        assert "recording take-1.jsonl" in messages.get("record").text
-        for i in (1, 2):
-            control.on_frame(frame(i, space))
-        assert control.toggle() is False
-        control.on_frame(frame(3, space))
-        assert made[0].frames == [1, 2] and made[0].app == "the app"
-        assert "take saved" in messages.get("record").text
-        control.close()
-        assert made[0].closed
-    finally:
-        unregister_recorder(factory)
+    messages = Messages()
+    control = RecordControl(factory, messages)
+    control.on_frame(frame(0, space))
+    assert not made                                       # made at the first start, not before
+    assert control.toggle() is True
+    assert "recording take-1.jsonl" in messages.get("record").text
+    for i in (1, 2):
+        control.on_frame(frame(i, space))
+    assert control.toggle() is False
+    control.on_frame(frame(3, space))
+    assert made[0].frames == [1, 2] and len(made) == 1
+    assert "take saved" in messages.get("record").text
+    control.close()
+    assert made[0].closed
 
 
 @pytest.mark.parametrize("fail_on", ["start", "frame"])
 def test_failing_recorder_is_reported_and_the_show_goes_on(space, fail_on):
     messages = Messages()
-    control = RecordControl(None, messages, factory=lambda app: FakeRecorder(app, fail_on))
+    control = RecordControl(lambda: FakeRecorder(None, fail_on), messages)
     control.start()
     control.on_frame(frame(0, space))
     assert not control.recording

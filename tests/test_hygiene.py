@@ -114,7 +114,7 @@ class GlObjects:
 
 def show_file(folder, frames_fps: int = 30) -> "os.PathLike":
     """A show with one device of each kind and the overlay on (so the GUI's objects count)."""
-    from puppeteer.soak.rig import without_record_action
+    from tools.soak.rig import without_record_action
     for name, shipped in (("midi.toml", resources.config_path("shows", "demo-nanokontrol2.toml")),
                           ("serial.toml", resources.config_path("mappings", "sliderbox8.toml")),
                           ("hid.toml", resources.config_path("mappings", "dualshock4.toml"))):

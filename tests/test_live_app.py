@@ -57,16 +57,14 @@ def test_keys_fire_actions_and_quit_needs_two_presses(app_factory):
     app.loop.step()
     assert app.state.as_dict() == {}
     inject(key("r"))
-    if app.record.available:                             # the takes package records
-        assert app.record.recording and "recording" in app.messages.get("record").text
-        for _ in range(3):
-            app.loop.step()
-        inject(key("r"))
-        assert not app.record.recording and "take saved" in app.messages.get("record").text
-        takes = list((app.show.record_folder).glob("*"))
-        assert takes and takes[0].stat().st_size > 0 and app.show.record_folder.parent == app.show.path.parent
-    else:
-        assert "recording unavailable" in app.messages.get("record").text
+    assert app.record.available                          # the live app is given the take recorder
+    assert app.record.recording and "recording" in app.messages.get("record").text
+    for _ in range(3):
+        app.loop.step()
+    inject(key("r"))
+    assert not app.record.recording and "take saved" in app.messages.get("record").text
+    takes = list((app.show.record_folder).glob("*"))
+    assert takes and takes[0].stat().st_size > 0 and app.show.record_folder.parent == app.show.path.parent
     inject(key("b"))
     app.loop.step()
     assert app.blink.count == 1

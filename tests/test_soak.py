@@ -21,7 +21,7 @@ from pathlib import Path
 import pytest
 
 from puppeteer import resources
-from puppeteer.soak.report import host_caused
+from tools.soak.report import host_caused
 
 ROOT = resources.folder("configs").parent
 DURATION = 60

@@ -14,10 +14,10 @@ import pytest
 
 from puppeteer import resources
 from puppeteer.inputs.events import ControlEvent, EventQueue
-from puppeteer.soak import faults
-from puppeteer.soak.disk import HookDisk
-from puppeteer.soak.ledger import hid_ledger
-from puppeteer.soak.rig import without_record_action
+from tools.soak import faults
+from tools.soak.disk import HookDisk
+from tools.soak.ledger import hid_ledger
+from tools.soak.rig import without_record_action
 
 ROOT = resources.folder("configs").parent
 
@@ -182,7 +182,7 @@ def test_junk_and_sysex_floods_are_said_on_screen_at_most_once_a_second():
 TMPFS_PROBE = """
 import errno, os, sys
 from pathlib import Path
-from puppeteer.soak.disk import TmpfsDisk, private_mounts
+from tools.soak.disk import TmpfsDisk, private_mounts
 assert private_mounts()
 disk = TmpfsDisk(Path(sys.argv[1]), size=1 << 20)
 take = open(disk.folder / "take.jsonl", "wb", buffering=0)

@@ -4,8 +4,8 @@ import os
 import signal
 import time
 
-from puppeteer.soak.pauses import PauseWatcher
-from puppeteer.soak.report import host_caused
+from tools.soak.pauses import PauseWatcher
+from tools.soak.report import host_caused
 
 
 def test_a_stopped_watcher_reports_the_time_it_was_kept_from_running():

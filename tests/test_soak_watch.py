@@ -10,7 +10,7 @@ import textwrap
 import threading
 
 from puppeteer import resources
-from puppeteer.soak.watch import FrameLog, StealSampler
+from tools.soak.watch import FrameLog, StealSampler
 
 ROOT = resources.folder("configs").parent
 
@@ -44,7 +44,7 @@ def test_the_render_thread_and_the_rasterisers_are_ranked_above_every_other_thre
     # in a process of its own: it changes its scheduling (SCHED_RR needs root, as the soak)
     script = textwrap.dedent("""
         import os, threading
-        from puppeteer.soak.priority import rank_render_threads
+        from tools.soak.priority import rank_render_threads
         assert rank_render_threads(5) == []            # not real-time: nothing changes
         os.sched_setscheduler(0, os.SCHED_RR, os.sched_param(5))
         ready, done = threading.Barrier(3), threading.Event()

@@ -17,7 +17,8 @@ from puppeteer.inputs.open import open_source
 from puppeteer.mapping.engine import MappingEngine
 from puppeteer.mapping.space import mapping_space
 from puppeteer.takes.capture import Capture
-from puppeteer.takes.midifile import TICKS_PER_BEAT, TEMPO, read_midi, seconds_to_ticks, write_midi
+from puppeteer.inputs.midi.file import TEMPO, TICKS_PER_BEAT, read_midi
+from puppeteer.takes.midifile import seconds_to_ticks, write_midi
 from puppeteer.takes.reader import load_take
 from puppeteer.takes.recorder import TakeRecorder
 from puppeteer.takes.remap import remap, take_from_events

@@ -195,10 +195,9 @@ def test_the_live_apps_recorder_writes_takes_into_the_show_folder(tmp_path):
     from puppeteer.takes.reader import load_take
     said = []
     state = FaceState(mapping_space())
-    app = SimpleNamespace(show=SimpleNamespace(record_folder=tmp_path / "takes", fps=30, path=None), state=state,
-                          rig=default_rig(0), engine=SimpleNamespace(mapping=None),
-                          messages=SimpleNamespace(say=lambda line, level, key=None: said.append(line)))
-    recorder = LiveRecorder(app)
+    show = SimpleNamespace(record_folder=tmp_path / "takes", fps=30, path=None)
+    messages = SimpleNamespace(say=lambda line, level, key=None: said.append(line))
+    recorder = LiveRecorder(state.space, default_rig(0), show, None, messages)
     path = recorder.start()
     assert recorder.recording and path.startswith(str(tmp_path / "takes"))
     for i in range(5):
@@ -208,6 +207,6 @@ def test_the_live_apps_recorder_writes_takes_into_the_show_folder(tmp_path):
     assert line == path and not recorder.recording
     take = load_take(path)
     assert take.complete and take.column("jaw_open").tolist() == [0.0, 0.1, 0.2, 0.3, 0.4]
-    app.show.record_folder = "/sys/takes"
+    show.record_folder = "/sys/takes"
     with pytest.raises(UserError, match="cannot create the take folder"):
-        LiveRecorder(app).start()
+        LiveRecorder(state.space, default_rig(0), show, None, messages).start()

@@ -19,7 +19,8 @@ decisions that span them:
   runs on the loop's clock ``app.loop.time`` and the keys, the panel and controller actions drive it.
 
 ``puppeteer play`` is this app with a take and no devices (``puppeteer.app.playback``), on a
-``FixedClock`` offscreen; the take recorder plugs in through ``puppeteer.app.recording``.
+``FixedClock`` offscreen; the take recorder (``puppeteer.takes.live``) is given to it, and
+plugs into the loop through ``puppeteer.app.recording``.
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ from __future__ import annotations
 import gc
 import logging
 from pathlib import Path
+from typing import Callable
 
 from puppeteer import resources
 from puppeteer.app.actions import Actions
@@ -49,6 +51,7 @@ from puppeteer.inputs.events import EventQueue
 from puppeteer.mapping.engine import MappingEngine
 from puppeteer.mapping.loader import holds_anything
 from puppeteer.mapping.space import mapping_space
+from puppeteer.takes.live import LiveRecorder
 
 log = logging.getLogger(__name__)
 
@@ -88,10 +91,13 @@ class LiveApp:
         clock: defaults to a WallClock paced to ``show.fps`` offscreen (vsync paces windows).
         rig: defaults to the default head's rig.
         samples: MSAA samples (default the show's).
+        messages: the overlay's messages (default: new ones).
+        recorder: the take recorder's factory, ``recorder(space, rig, show, mapping, messages)``
+            (default ``LiveRecorder``; None: the record key says recording is unavailable).
     """
 
     def __init__(self, show: Show, surface, clock=None, rig=None, samples: int | None = None,
-                 messages: Messages | None = None) -> None:
+                 messages: Messages | None = None, recorder: Callable | None = LiveRecorder) -> None:
         from puppeteer.face.rig import default_rig
         self.show = show
         self.surface = surface
@@ -114,7 +120,8 @@ class LiveApp:
         self.blink = BlinkSource(face_blinker(show.blink_seed, show.auto_blink, self.clock.now), self.clock)
         self.gaze = CursorGaze(self.loop.eyes, show.follow_cursor)
         self.loop.sources += [self.presets, self.blink, self.gaze]
-        self.record = RecordControl(self, self.messages)
+        self.record = RecordControl(None if recorder is None else lambda: recorder(
+            self.state.space, self.rig, self.show, self.engine.mapping, self.messages), self.messages)
         self.loop.hooks.append(self.record)
         self.transport = None            # of the take playing underneath (play_take)
         self.player = None

@@ -1,28 +1,22 @@
 """The record key's side of recording: start/stop a take recorder plugged into the live loop.
 
-The take recorder itself (issue 8) lives with the takes code; this module is the seam. A
-recorder is a FrameHook with ``start() -> str`` and ``stop() -> str`` (each returns the line the
-overlay shows, e.g. the take's path) and a ``recording`` flag; it sees every frame through
-``on_frame`` (``Frame.events`` are the raw events, ``Frame.state`` the face state, copy what you
-keep). The takes package makes one available with ``register_recorder(factory)``, where
-``factory(app)`` gets the running ``LiveApp`` (its ``show``, ``engine``, ``state``, ``rig``,
-``clock`` and ``show.record_folder``) and returns the recorder. The live app imports the modules
-named in ``RECORDER_MODULES`` (so the registration runs) and, when none registers, the record
-key says "recording unavailable" on screen instead of failing.
+The take recorder itself lives with the takes code (``puppeteer.takes.live.LiveRecorder``);
+this module is the seam. A recorder is a FrameHook with ``start() -> str`` and ``stop() -> str``
+(each returns the line the overlay shows, e.g. the take's path) and a ``recording`` flag; it sees
+every frame through ``on_frame`` (``Frame.events`` are the raw events, ``Frame.state`` the face
+state, copy what you keep). ``RecordControl`` is given a factory ``() -> Recorder`` by the live
+app (which makes it from the parts a recorder uses); with none, the record key says "recording
+unavailable" on screen instead of failing. The recorder is made at the first start.
 
 A recorder that raises (disk full, no permission) is reported in one line and the show goes on.
 """
 
 from __future__ import annotations
 
-import importlib
 import logging
 from typing import Callable, Protocol
 
 log = logging.getLogger(__name__)
-
-RECORDER_MODULES = ("puppeteer.takes.live",)
-_factories: list[Callable] = []
 
 
 class Recorder(Protocol):
@@ -37,50 +31,25 @@ class Recorder(Protocol):
     def close(self) -> None: ...
 
 
-def register_recorder(factory: Callable) -> None:
-    """Make ``factory(app) -> Recorder`` the live app's recorder (the last one registered wins)."""
-    if factory not in _factories:
-        _factories.append(factory)
-
-
-def unregister_recorder(factory: Callable) -> None:
-    if factory in _factories:
-        _factories.remove(factory)
-
-
-def find_factory() -> Callable | None:
-    for name in RECORDER_MODULES:
-        try:
-            importlib.import_module(name)
-        except ModuleNotFoundError as exc:
-            if exc.name is None or not name.startswith(exc.name):
-                raise           # the module exists but something it imports is missing: a bug
-    return _factories[-1] if _factories else None
-
-
 class RecordControl:
     """A FrameHook wrapping the recorder: ``toggle()`` from the record key or a controller."""
 
-    def __init__(self, app, messages, factory: Callable | None = None) -> None:
-        self.app = app
+    def __init__(self, factory: Callable[[], Recorder] | None, messages) -> None:
         self.messages = messages
         self._factory = factory
-        self.recorder = None
+        self.recorder: Recorder | None = None
 
     @property
     def available(self) -> bool:
-        return (self._factory or find_factory()) is not None
+        return self._factory is not None
 
     @property
     def recording(self) -> bool:
         return bool(self.recorder is not None and self.recorder.recording)
 
     def _ensure(self):
-        if self.recorder is None:
-            factory = self._factory or find_factory()
-            if factory is None:
-                return None
-            self.recorder = factory(self.app)
+        if self.recorder is None and self._factory is not None:
+            self.recorder = self._factory()
         return self.recorder
 
     def start(self) -> bool:

@@ -47,7 +47,7 @@ def load(args: argparse.Namespace):
     from puppeteer.takes.show import find_mapping
     mappings = [find_mapping(m) for m in args.mappings]
     if args.take.suffix.lower() in (".mid", ".midi"):
-        from puppeteer.takes.midifile import read_midi
+        from puppeteer.inputs.midi.file import read_midi
         from puppeteer.takes.remap import take_from_events
         if not mappings:
             raise UserError("a MIDI file plays through a mapping: add --mapping FILE (e.g. nanokontrol2.toml)")

@@ -136,7 +136,7 @@ def _register_other_kinds() -> None:
     from puppeteer.inputs.hid import urls as hid_urls
     from puppeteer.inputs.osc import urls as osc_urls
     from puppeteer.inputs.serial import urls as serial_urls
-    from puppeteer.takes import midisource
+    from puppeteer.inputs.midi import filesource as midisource
 
     def wrap(opener):
         return lambda rest, options, queue: opener(rest + ("?" + urlencode(options) if options else ""), queue)

@@ -23,7 +23,6 @@ from typing import Callable
 from puppeteer.errors import UserError
 from puppeteer.face.controls import FaceState
 from puppeteer.inputs.events import ControlEvent
-from puppeteer.inputs.midi.address import any_channel
 from puppeteer.inputs.select import selects
 from puppeteer.mapping.binding import Binding, target_range
 from puppeteer.mapping.combine import combine
@@ -32,6 +31,14 @@ from puppeteer.mapping.loader import Mapping, load_mapping, merge
 
 log = logging.getLogger(__name__)
 ActionCallback = Callable[[str | None, ControlEvent], None]
+
+
+def any_channel(control: str) -> str:
+    """The wildcard form of a channelled control address, as a binding names it when it listens
+    on every channel: ``cc:3:7`` -> ``cc:*:7`` (the engine knows the address form, not the device)."""
+    kind, _, rest = control.partition(":")
+    _, sep, number = rest.partition(":")
+    return f"{kind}:*{sep}{number}"
 
 
 class MappingEngine:

@@ -1,13 +1,10 @@
 """The take recorder of the live app: the record key (and a mapping's ``record`` action) makes takes.
 
-The live app (``puppeteer.app.recording``) asks for a recorder through ``register_recorder``;
-``LiveRecorder(app)`` is that recorder: a TakeRecorder writing into the show's record folder
-(``[record] folder``), with the app's rig identity and mappings in the header. The writer's
-one-line reports (disk full, writing again) arrive on the writer thread; they are queued and
-handed to the overlay's messages from the frame thread, in ``on_frame``.
-
-Importing this module registers the recorder when the live app is installed; without it there
-is nothing to register with and the module is still usable on its own.
+The live app (``puppeteer.app.live``) makes its recorder from the parts it uses:
+``LiveRecorder(space, rig, show, mapping, messages)`` is a TakeRecorder writing into the show's
+record folder (``[record] folder``), with the rig's identity and the mapping in the header. The
+writer's one-line reports (disk full, writing again) arrive on the writer thread; they are
+queued and handed to the overlay's messages from the frame thread, in ``on_frame``.
 """
 
 from __future__ import annotations
@@ -24,17 +21,23 @@ from puppeteer.takes.writer import reason
 class LiveRecorder:
     """The live app's Recorder: ``start() -> str``, ``stop() -> str``, ``recording``, a FrameHook.
 
-    ``writer_options`` go to the TakeWriter (``opener``, ``max_backlog``): a soak registers
-    ``lambda app: LiveRecorder(app, opener=...)`` to put the take on a disk it can fill.
+    Args:
+        space: the face state's ControlSpace.
+        rig: the FaceRig performed (its identity goes in the take's header).
+        show: the show (``record_folder``, ``fps``, ``path``).
+        mapping: the mapping in use (written in the header), or None.
+        messages: the overlay's Messages (``say(line, level, key=...)``), or None.
+        writer_options: go to the TakeWriter (``opener``, ``max_backlog``): a soak passes
+            ``opener=...`` to put the take on a disk it can fill.
     """
 
-    def __init__(self, app, **writer_options) -> None:
-        self.app = app
-        self.folder = Path(getattr(app.show, "record_folder", None) or "takes")
+    def __init__(self, space, rig, show, mapping=None, messages=None, **writer_options) -> None:
+        self.messages = messages
+        self.folder = Path(getattr(show, "record_folder", None) or "takes")
         self._lines: deque[str] = deque(maxlen=64)
-        self.recorder = TakeRecorder(app.state.space, self.folder, float(getattr(app.show, "fps", None) or 60.0),
-                                     fmt.rig_identity(app.rig), getattr(app.engine, "mapping", None),
-                                     {"kind": "live", "show": str(getattr(app.show, "path", None) or "")},
+        self.recorder = TakeRecorder(space, self.folder, float(getattr(show, "fps", None) or 60.0),
+                                     fmt.rig_identity(rig), mapping,
+                                     {"kind": "live", "show": str(getattr(show, "path", None) or "")},
                                      on_message=self._lines.append, **writer_options)
 
     @property
@@ -64,17 +67,9 @@ class LiveRecorder:
             self._say(self._lines.popleft())
 
     def _say(self, line: str) -> None:
-        messages = getattr(self.app, "messages", None)
-        if messages is not None:
-            messages.say(line, "warning", key="record")
+        if self.messages is not None:
+            self.messages.say(line, "warning", key="record")
 
     def close(self) -> None:
         self.recorder.close()
 
-
-try:
-    from puppeteer.app.recording import register_recorder
-except ModuleNotFoundError:   # the live app is not installed: nothing to register with
-    register_recorder = None
-if register_recorder is not None:
-    register_recorder(LiveRecorder)

@@ -11,9 +11,8 @@ The show file format is the live app's (docs/live.md)::
     [record]
     folder = "takes"
 
-When the live app's own loader (``puppeteer.app.show``) is installed it reads the file, with its
-full validation; otherwise this reader takes the keys above and leaves the live app's other
-tables (presets, keys, overlay, ...) alone. Relative paths are relative to the show file; a
+This reader takes the keys above and leaves the live app's other tables (presets, keys,
+overlay, ...) alone (the takes package does not import the live app). Relative paths are relative to the show file; a
 mapping name that is not a file there is taken from configs/mappings/. Mistakes are one line.
 """
 
@@ -50,14 +49,7 @@ def find_mapping(name: str | Path, near: Path | None = None) -> Path:
 
 
 def load_show(path: Path | str) -> ShowInputs:
-    path = Path(path)
-    try:
-        from puppeteer.app.show import load_show as live_load_show
-    except ModuleNotFoundError:
-        return _read(path)
-    show = live_load_show(path)
-    return ShowInputs(path, tuple(d.url for d in show.devices), tuple(show.mapping_files()),
-                      float(show.fps or 60.0), Path(show.record_folder))
+    return _read(Path(path))
 
 
 def _find(table: configfile.Table, key: str, name: str, near: Path) -> Path:

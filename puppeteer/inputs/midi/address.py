@@ -66,13 +66,6 @@ def is_address(text: str) -> bool:
     return True
 
 
-def any_channel(address_text: str) -> str:
-    """The wildcard form of an address: ``cc:3:7`` -> ``cc:*:7``."""
-    kind, _, rest = address_text.partition(":")
-    _, sep, number = rest.partition(":")
-    return f"{kind}:*{sep}{number}"
-
-
 def _number(text: str, low: int, high: int, whole: str, wildcard: bool = False) -> int | None:
     if wildcard and text == "*":
         return None

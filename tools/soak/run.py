@@ -23,15 +23,15 @@ from pathlib import Path
 
 import numpy as np
 
-from puppeteer.soak import faults as fault_kinds
-from puppeteer.soak import ledger as ledgers
-from puppeteer.soak.disk import take_disk
-from puppeteer.soak.injector import FaultRecord, during, judge, run_faults
-from puppeteer.soak.pauses import PauseWatcher
-from puppeteer.soak.priority import rank_render_threads
-from puppeteer.soak.rig import devices as soak_devices
-from puppeteer.soak.rig import write_show
-from puppeteer.soak.watch import FrameLog, GcPauses, MessageLog, open_fds, rss_bytes, shared_bytes, thread_cpu
+from tools.soak import faults as fault_kinds
+from tools.soak import ledger as ledgers
+from tools.soak.disk import take_disk
+from tools.soak.injector import FaultRecord, during, judge, run_faults
+from tools.soak.pauses import PauseWatcher
+from tools.soak.priority import rank_render_threads
+from tools.soak.rig import devices as soak_devices
+from tools.soak.rig import write_show
+from tools.soak.watch import FrameLog, GcPauses, MessageLog, open_fds, rss_bytes, shared_bytes, thread_cpu
 
 log = logging.getLogger(__name__)
 
@@ -179,7 +179,6 @@ def _check_take(ctx: SoakContext, frames_recorded: int, events_recorded: int, re
 def run_soak(options: SoakOptions) -> SoakResult:
     from puppeteer.app.live import LiveApp, freeze_startup_objects
     from puppeteer.app.messages import Messages
-    from puppeteer.app.recording import register_recorder, unregister_recorder
     from puppeteer.app.show import load_show
     from puppeteer.pipeline.surface import OffscreenSurface
     from puppeteer.takes.live import LiveRecorder
@@ -198,8 +197,8 @@ def run_soak(options: SoakOptions) -> SoakResult:
     folder = Path(own_tmp.name) if own_tmp else Path(options.folder)
     disk = take_disk(folder / "takes", options.disk, options.namespaced)
     result.disk_kind = disk.kind
-    factory = lambda app: LiveRecorder(app, **disk.recorder_options())  # noqa: E731
-    register_recorder(factory)
+    def recorder(*parts):
+        return LiveRecorder(*parts, **disk.recorder_options())
     surface = None
     try:
         show = load_show(write_show(folder / "show", disk.folder, options.size, options.msaa, options.fps,
@@ -208,7 +207,7 @@ def run_soak(options: SoakOptions) -> SoakResult:
         threads_before = set(threading.enumerate())
         result.fds_before = open_fds()
         messages = Messages()
-        app = LiveApp(show, surface, messages=messages)
+        app = LiveApp(show, surface, messages=messages, recorder=recorder)
         capacity = int((options.duration + 60) * options.fps * 1.5) + 1000
         frames, shown = FrameLog(capacity, steal_capacity=int((options.duration + 60) * 20)), MessageLog(messages)
         app.loop.hooks += [frames, shown]
@@ -311,7 +310,6 @@ def run_soak(options: SoakOptions) -> SoakResult:
         return result
     finally:
         gc.callbacks[:] = [c for c in gc.callbacks if not isinstance(c, GcPauses)]
-        unregister_recorder(factory)
         if surface is not None:
             surface.close()
         disk.close()

@@ -15,8 +15,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from puppeteer.soak import faults as fault_kinds
-from puppeteer.soak.watch import MessageLog
+from tools.soak import faults as fault_kinds
+from tools.soak.watch import MessageLog
 
 log = logging.getLogger(__name__)
 

@@ -22,7 +22,7 @@ from puppeteer.inputs.midi import simbackend
 from puppeteer.inputs.midi.backend import SIM
 from puppeteer.inputs.midi.simulate import Player
 from puppeteer.inputs.midi.simsource import PlayedMidiSource
-from puppeteer.takes.midifile import midi_steps, tracks
+from puppeteer.inputs.midi.file import midi_steps, tracks
 
 FORM = "midifile:PATH[?port=NAME&speed=1&loop=0]"
 
