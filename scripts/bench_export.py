@@ -2,9 +2,10 @@
 
 For each configuration (frame rate, antialiasing mode: ``fxaa`` the default, no MSAA then FXAA
 3.11, against ``msaa4`` as the live window draws and export did before, x264 preset, and the
-render loop: ``serial`` solves, draws and reads one frame after the other; ``pipelined`` solves the
-next frame while llvmpipe draws this one and reads into reused buffers, the default) it renders
-``--seconds`` of the clip with ``export_take`` exactly as ``puppeteer export --video`` does,
+render loop: ``serial`` solves, draws and reads one frame after the other, written here as the
+comparison; ``pipelined`` solves the next frame while llvmpipe draws this one and reads into
+reused buffers, what ``puppeteer export`` does) it renders ``--seconds`` of the clip (pipelined:
+with ``export_take`` exactly as ``puppeteer export --video`` does),
 ``--repeat`` times with the configurations interleaved (so a change in the machine's load hits
 all of them alike), and reports medians of
 
@@ -26,14 +27,18 @@ import resource
 import statistics
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from puppeteer.render.offscreen import parse_size  # noqa: E402
-from puppeteer.takes.export import export_take  # noqa: E402
+from puppeteer.takes.export import ExportResult, export_take  # noqa: E402
 from puppeteer.takes.openface import load_openface  # noqa: E402
+from puppeteer.takes.player import TakePlayer  # noqa: E402
+from puppeteer.takes.render import TakeRenderer, frame_count  # noqa: E402
+from puppeteer.takes.video import VideoWriter  # noqa: E402
 
 CLIP = next((p for p in (ROOT.parent / "shared", ROOT.parent.parent / "shared")
              if (p / "data" / "openface").is_dir()), ROOT.parent / "shared") / "data" / "openface" / "2people_60fps_p0.csv"
@@ -46,6 +51,22 @@ def cpu_seconds() -> float:
     own = resource.getrusage(resource.RUSAGE_SELF)
     children = resource.getrusage(resource.RUSAGE_CHILDREN)   # FFmpeg, once it has exited
     return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+
+def serial_export(take, video: Path, fps: float, size, aa: str, preset: str, start: float,
+                  end: float) -> ExportResult:
+    """The export without pipelining: each frame posed, drawn, read back and written in turn."""
+    player, origin = TakePlayer(take), float(take.times[0])
+    n = frame_count(end - start, fps)
+    with TakeRenderer(size, aa=aa) as renderer:
+        writer = VideoWriter(video, renderer.size, fps, preset=preset)
+        began = time.perf_counter()
+        try:
+            for i in range(n):
+                writer.write(renderer.render_raw(player.state_at(origin + start + i / fps)))
+        finally:
+            writer.close()
+        return ExportResult(n, time.perf_counter() - began, n / fps)
 
 
 def main() -> int:
@@ -71,9 +92,12 @@ def main() -> int:
                 fps, aa, preset, pipelined = config
                 load = os.getloadavg()[0]
                 cpu0 = cpu_seconds()
-                result = export_take(take, video=Path(tmp) / "out.mp4", fps=fps, size=size, aa=aa,
-                                     preset=preset, start=5.0, end=5.0 + args.seconds, progress=False,
-                                     pipelined=pipelined)
+                if pipelined:
+                    result = export_take(take, video=Path(tmp) / "out.mp4", fps=fps, size=size, aa=aa,
+                                         preset=preset, start=5.0, end=5.0 + args.seconds, progress=False)
+                else:
+                    result = serial_export(take, Path(tmp) / "out.mp4", fps, size, aa, preset, 5.0,
+                                           5.0 + args.seconds)
                 cpu = (cpu_seconds() - cpu0) / result.video_seconds
                 runs[config].append({"frames": result.frames, "wall_s": result.seconds, "speed": result.speed,
                                      "cpu": cpu, "load": load, "mb": (Path(tmp) / "out.mp4").stat().st_size / 1e6})

@@ -39,12 +39,12 @@ def test_rendering_a_take_twice_gives_identical_frames(clip, aa):
 
 @pytest.mark.parametrize("aa", [None, "msaa4"])
 def test_the_pipelined_render_and_reused_buffers_give_the_same_frames_as_one_at_a_time(clip, aa):
-    one_at_a_time = hashes(clip, 7.0, 7.6, aa=aa, pipelined=False)
-    assert hashes(clip, 7.0, 7.6, aa=aa, pipelined=True, buffers=3) == one_at_a_time
+    pipelined = hashes(clip, 7.0, 7.6, aa=aa, buffers=3)
+    assert hashes(clip, 7.0, 7.6, aa=aa) == pipelined
     with TakeRenderer(SIZE, aa=aa) as renderer:
-        singles = [hashlib.sha256(renderer.render_raw(state)).hexdigest()
-                   for state in (renderer_state(clip, 7.0 + i / 30) for i in range(3))]
-    assert singles == one_at_a_time[:3]
+        one_at_a_time = [hashlib.sha256(renderer.render_raw(state)).hexdigest()
+                         for state in (renderer_state(clip, 7.0 + i / 30) for i in range(len(pipelined)))]
+    assert one_at_a_time == pipelined
 
 
 def renderer_state(take, t):

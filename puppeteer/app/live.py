@@ -142,7 +142,8 @@ class LiveApp:
             self.engine.on_action(name, lambda arg, ev, n=name: self.act(f"{n}:{arg}" if arg else n, "device"))
         self.loop.before.append(self._between_frames)
         self.loop.layers.append(self._draw_gui)
-        self.input = InputRouter(self)
+        self.input = InputRouter(lambda: self.keys, self.act, self.gaze, self.loop,
+                                 lambda: (self.gui, self.gui_visible))
         surface.set_input_handler(self.input)
         if show.take is not None:
             self._play_show_take(show.take)     # a bad take at start is the user's error: exit 2

@@ -1,8 +1,11 @@
 """Clocks for the frame loop: what time a frame shows, and whether the loop waits for it.
 
-Live performance, playback and export differ in their clock only (moderngl-window's timers):
+Live performance, playback, export and record run the one frame loop (``loop.py``), which poses
+and draws every frame through the one frame composer (``compose.py``); what tells them apart is
+what is plugged in: the surface (window, offscreen, none for record), the sources and hooks, and
+the clock (moderngl-window's timers):
 
-- ``WallClock``: live. A frame shows the moment it is drawn (``time.monotonic``, the clock the
+- ``WallClock``: live and record. A frame shows the moment it is drawn (``time.monotonic``, the clock the
   input adapters stamp events with, so mapping envelopes and smoothing line up with events).
   With ``fps`` set it paces the loop (offscreen streaming, a server without vsync): it sleeps
   until the next frame is due *before* the frame drains its events, so events are read as late

@@ -4,9 +4,8 @@ On llvmpipe the draw calls of a frame run on the rasterizer's threads after they
 reading the pixels waits for them. Read at once, the frame's solve and its draw take turns on
 the two cores. ``Readback`` instead reads frame i in frame i+1, after the loop posed frame i+1
 (``FrameLoop.before_draw``) and before it draws it: the numpy solve of frame i+1 runs while the
-rasterizer still draws frame i, and the read then finds it (nearly) done. The pixels are the
-same either way (the same states reach the same draw calls); ``pipelined=False`` reads each
-frame at the end of its own step instead (the benchmark's before/after).
+rasterizer still draws frame i, and the read then finds it (nearly) done. The pixels are those
+of reading each frame at once (the same states reach the same draw calls).
 
 Frames go to ``consumer(index, raw)`` as packed RGB bytes, bottom row first (as GL reads them);
 with ``buffers`` > 0 they are read into that many reused bytearrays in turn, so a consumer must
@@ -40,15 +39,12 @@ class Readback:
     Args:
         fbo: the framebuffer the loop draws into (``surface.fbo``).
         consumer: ``consumer(index, raw)`` for every frame, in order.
-        pipelined: read frame i while frame i+1 is being posed (see the module docstring).
         buffers: reused read buffers (0: a new bytes object per frame).
     """
 
-    def __init__(self, fbo, consumer: Callable[[int, object], None], pipelined: bool = True,
-                 buffers: int = 0) -> None:
+    def __init__(self, fbo, consumer: Callable[[int, object], None], buffers: int = 0) -> None:
         self.fbo = fbo
         self.consumer = consumer
-        self.pipelined = pipelined
         width, height = fbo.size
         self._ring = [bytearray(width * height * 3) for _ in range(buffers)]
         self._pending: int | None = None
@@ -62,8 +58,6 @@ class Readback:
     def drawn(self, index: int) -> None:
         """Frame ``index`` was drawn (and flushed: ``OffscreenSurface(wait=False).present``)."""
         self._pending = index
-        if not self.pipelined:
-            self.collect()
 
     def collect(self) -> None:
         """Read the frame drawn last (if not read yet) and hand it to the consumer."""

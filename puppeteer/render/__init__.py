@@ -2,7 +2,8 @@
 
 Context creation (``context.py`` headless EGL, ``window.py`` GLFW) is kept apart from drawing
 (``scene.py`` and the renderers it composes), which takes a context and a framebuffer from its
-caller. ``render_image`` / ``OffscreenRenderer`` are the headless entry points.
+caller. ``render_image`` / ``OffscreenRenderer`` draw a given mesh headless; face states are posed
+and drawn by the frame composer above this package (``puppeteer.pipeline``).
 """
 
 from puppeteer.render.camera import VIEWS, Camera

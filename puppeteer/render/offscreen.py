@@ -1,7 +1,11 @@
-"""Headless rendering for the command line and for batches: mesh in, PIL image out.
+"""Headless drawing of a mesh in a given pose: vertices in, PIL image out.
 
-``OffscreenRenderer`` keeps one EGL context, scene and target alive across frames (exports,
-docs renders, tests); ``render_image`` is the one-call form for ``puppeteer render``.
+``OffscreenRenderer`` keeps one EGL context, scene and target alive across frames;
+``render_image`` is its one-call form. They draw what they are given (the renderer's tests and
+tools use them); a *face state* is posed and drawn by the frame composer instead
+(``puppeteer.pipeline.headless.HeadlessFace``: ``render``, export, docs), which turns the head
+and aims the eyes from the state's controls as the live loop does. ``parse_size`` and
+``portrait_points`` (what a preset camera frames) are shared by both.
 """
 
 from __future__ import annotations

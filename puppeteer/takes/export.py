@@ -32,10 +32,10 @@ class ExportResult:
 def export_take(take: Take, video: Path | None = None, frames: Path | None = None, fps: float = 30.0,
                 size: tuple[int, int] = (1280, 720), samples: int | None = None, preset: str = "ultrafast",
                 view: str = "front", start: float = 0.0, end: float | None = None, progress: bool = True,
-                stream=None, pipelined: bool = True, rig=None, aa: str | None = None) -> ExportResult:
+                stream=None, rig=None, aa: str | None = None) -> ExportResult:
     """Render ``take`` at ``fps`` from ``start`` to ``end`` into an MP4 and/or a PNG folder.
 
-    ``pipelined`` (the default; False only for the benchmark's before/after): the next frame is
+    The frames are the frame loop's on a fixed clock (``TakeRenderer.frames``): the next frame is
     solved while the GPU threads draw this one, and frames are read into reused buffers. ``rig``:
     a FaceRig to draw instead of the default head (``--face RIGDIR``). ``aa``: antialiasing mode
     (``render/antialias.py``; default ``fxaa``), or ``samples`` for an MSAA mode by its count.
@@ -55,8 +55,8 @@ def export_take(take: Take, video: Path | None = None, frames: Path | None = Non
             began = time.perf_counter()
             done = 0
             # the video writer holds a frame until its feeder has piped it: reuse buffers only after that
-            buffers = VideoWriter.queue_frames + 3 if pipelined else 0
-            for i, _, raw in renderer.frames(take, fps, start, end, raw=True, pipelined=pipelined, buffers=buffers):
+            buffers = VideoWriter.queue_frames + 3
+            for i, _, raw in renderer.frames(take, fps, start, end, raw=True, buffers=buffers):
                 for w in writers:
                     w.write(raw)
                 done = i + 1

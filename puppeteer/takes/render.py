@@ -83,15 +83,15 @@ class TakeRenderer(HeadlessFace):
         return flip(self.render_raw(state), self.size)
 
     def frames(self, take: Take, fps: float, start: float = 0.0, end: float | None = None,
-               player: TakePlayer | None = None, raw: bool = False, pipelined: bool = True,
-               buffers: int = 0) -> Iterator[tuple[int, float, np.ndarray]]:
+               player: TakePlayer | None = None, raw: bool = False, buffers: int = 0) -> Iterator[tuple[int, float, np.ndarray]]:
         """(index, take time, pixels) for every export frame of ``take`` from ``start`` to ``end``
         (``raw``: the bottom-up bytes of ``render_raw`` instead of an array).
 
         The frames are a frame loop's (``pipeline/loop.py``) on a fixed clock: frame i shows take
-        time ``start + i / fps``. ``pipelined``: frame i is read back after frame i+1 was sampled
-        and solved, so the solver's numpy work and llvmpipe's drawing overlap on two cores
-        (``pipeline/readback.py``); the pixels are the same either way. ``buffers`` > 0: raw
+        time ``start + i / fps``. Frame i is read back after frame i+1 was sampled and solved, so
+        the solver's numpy work and llvmpipe's drawing overlap on two cores
+        (``pipeline/readback.py``); the pixels are those of ``render`` one state at a time
+        (the export tests compare them). ``buffers`` > 0: raw
         frames are read into that many reused bytearrays in turn, so a consumer must be done
         with a frame ``buffers`` frames later (the video writer's queue is sized for it); 0: a
         new bytes object per frame.
@@ -103,8 +103,7 @@ class TakeRenderer(HeadlessFace):
         loop = self.loop(FaceState(take.space), FixedClock(fps))
         loop.sources.append(TakeSource(player, origin + start))
         ready: deque = deque()
-        readback = Readback(self.surface.fbo, lambda i, pixels: ready.append((i, pixels)),
-                            pipelined, buffers).attach(loop)
+        readback = Readback(self.surface.fbo, lambda i, pixels: ready.append((i, pixels)), buffers).attach(loop)
 
         def handed():
             while ready:
