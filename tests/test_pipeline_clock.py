@@ -43,6 +43,17 @@ def test_late_frame_does_not_cause_a_burst():
     assert after - late == pytest.approx(0.01)   # the next frame is a full interval later
 
 
+def test_a_catching_up_clock_keeps_the_frame_rate_after_a_late_frame():
+    ft = FakeTime()
+    clock = WallClock(fps=100, sleep=ft.sleep, monotonic=ft.monotonic, catch_up=True)
+    clock.start()
+    times = [clock.tick()]
+    ft.t += 0.05                          # a frame five intervals late: the next ones come at once
+    times += [clock.tick() for _ in range(6)]
+    assert times[1] == pytest.approx(0.05) and times[5] == pytest.approx(0.05)
+    assert times[6] == pytest.approx(0.06)    # then on the grid again: frame i at i / fps
+
+
 def test_unpaced_wall_clock_never_sleeps():
     ft = FakeTime()
     clock = WallClock(None, sleep=ft.sleep, monotonic=ft.monotonic)

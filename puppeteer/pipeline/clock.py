@@ -37,12 +37,19 @@ class Clock(Protocol):
 
 
 class WallClock:
-    """Real time; optionally paced to ``fps`` frames per second (None: as fast as drawn)."""
+    """Real time; optionally paced to ``fps`` frames per second (None: as fast as drawn).
 
-    def __init__(self, fps: float | None = None, sleep=time.sleep, monotonic=time.monotonic) -> None:
+    ``catch_up``: frame i is due at ``i / fps`` after ``start()`` however late the frames before
+    it were, so a run has ``fps`` frames a second on average (``record``: a take's frame count is
+    its length); by default a late frame makes the next ones late too (live: no bursts)."""
+
+    def __init__(self, fps: float | None = None, sleep=time.sleep, monotonic=time.monotonic,
+                 catch_up: bool = False) -> None:
         if fps is not None and not fps > 0:
             raise ValueError(f"fps must be positive, got {fps!r}")
         self.fps = fps
+        self.catch_up = catch_up
+        self._frames = 0
         self._sleep, self._monotonic = sleep, monotonic
         self.origin = monotonic()
         self._now = self.origin
@@ -50,15 +57,20 @@ class WallClock:
 
     def start(self) -> None:
         self.origin = self._now = self._due = self._monotonic()
+        self._frames = 0
 
     def tick(self) -> float:
         if self.fps:
             wait = self._due - self._monotonic()
             if wait > 0:
                 self._sleep(wait)
-            # The next frame is due one interval after this one starts: a late frame does not
-            # make the next ones early (no catch-up bursts).
-            self._due = max(self._due, self._monotonic()) + 1.0 / self.fps
+            self._frames += 1
+            if self.catch_up:
+                self._due = self.origin + self._frames / self.fps
+            else:
+                # The next frame is due one interval after this one starts: a late frame does
+                # not make the next ones early (no catch-up bursts).
+                self._due = max(self._due, self._monotonic()) + 1.0 / self.fps
         self._now = self._monotonic()
         return self._now - self.origin
 

@@ -3,7 +3,8 @@
 ``puppeteer record`` is the frame loop (``pipeline/loop.py``) without a surface: it drains the
 input sources' queue once a frame, lets the mapping engine write the face state and hands each
 frame to the hooks (the take recorder); nothing is posed or drawn. The clock is the live one
-(``WallClock`` paced to ``fps``), waiting on an Event so that ``stop()`` from a signal handler or
+(``WallClock`` paced to ``fps``, catching up after a late frame so that a take has ``fps``
+frames a second), waiting on an Event so that ``stop()`` from a signal handler or
 a test ends the wait at once. The loop never waits on a device.
 """
 
@@ -30,7 +31,8 @@ class Capture:
         self._stop = threading.Event()
         self.fps, self.duration, self.on_second = fps, duration, on_second
         self.loop = FrameLoop(None, None, engine.state, engine, queue,
-                              WallClock(fps, sleep=self._stop.wait, monotonic=monotonic))
+                              WallClock(fps, sleep=self._stop.wait, monotonic=monotonic,
+                                                        catch_up=True))
         self.loop.hooks.extend(hooks)
         self.loop.on_error = self._fail
 
