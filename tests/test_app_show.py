@@ -7,7 +7,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from puppeteer import resources
-from puppeteer.app.show import Show, default_mapping_for, load_show
+from puppeteer.app.show import Show, load_show
+from puppeteer.inputs.resolve import resolve
 from puppeteer.errors import UserError
 
 DEMO = resources.config_path("shows", "demo.toml")
@@ -48,16 +49,18 @@ def test_device_without_mapping_gets_the_profile_default(tmp_path):
     assert show.size == (640, 360) and show.auto_blink and show.blink_seed == 0
     blinky = load_show(write(tmp_path, GOOD + "\n[blink]\nauto = false\nseed = 7\n", "b.toml"))
     assert not blinky.auto_blink and blinky.blink_seed == 7
-    assert default_mapping_for("sim:gamepad") == resources.config_path("mappings", "dualshock4.toml")
-    assert default_mapping_for("osc:9000") is None
+    assert resolve("sim:gamepad").mapping == resources.config_path("mappings", "dualshock4.toml")
+    assert resolve("osc:9000").mapping is None
 
 
 BAD = [
     ('titel = "x"\n', 1, "did you mean title"),
     ('[window]\nsize = "big"\n', 2, "bad image size"),
-    ('[window]\n\nmsaa = 3\n', 3, "valid: 0, 2, 4"),
+    ('[window]\n\nmsaa = 3\n', 3, "valid: 0, 1, 2, 4"),
     ('[window]\nfullscreen = "yes"\n', 2, "true or false"),
     ('[[device]]\nurl = "nosuch:thing"\n', 2, "unknown input scheme"),
+    ('[[device]]\n\nurl = "hid:054c:09cc?deadzone=0.1"\n', 3, "unknown option 'deadzone' in 'hid:054c:09cc?deadzone=0.1'"),
+    ('[[device]]\nurl = "osc:9000?host=0"\n', 2, "ambiguous"),
     ('[[device]]\nlabel = "x"\n', 1, "needs url"),
     ('[[device]]\nurl = "sim:nanokontrol2"\nmapping = "missing.toml"\n', 3, "does not exist"),
     ('[[device]]\nurl = "sim:nanokontrol2"\n[presets.a]\nzygomatic_majr_left = 1\n', 4, "did you mean"),
