@@ -171,7 +171,8 @@ class FrameLoop:
             self._write_screenshots()
         if surface is not None:
             surface.present()
-        swap = time.monotonic()
+        # shown now; without a surface nothing is shown: the frame's moment is its clock's
+        swap = time.monotonic() if surface is not None else self.clock.now
         t5 = phase()
         frame = Frame(self.index, t, self.state, events, swap)
         for hook in self.hooks:
