@@ -101,12 +101,10 @@ def mouth(rig) -> None:
     pose_sheet(rig, [("smile, jaw_open 0.15", smile)], DOCS / "mouth-smile.png")
 
 
-# The contact sheet of docs/expressions.png: (label, {emotion: intensity}).
-EXPRESSIONS = [("neutral", {}), ("happiness", {"happiness": 1.0}), ("sadness", {"sadness": 1.0}),
-               ("surprise", {"surprise": 1.0}), ("fear", {"fear": 1.0}), ("anger", {"anger": 1.0}),
-               ("disgust", {"disgust": 1.0}), ("surprise 1.0 + happiness 0.8", {"surprise": 1.0, "happiness": 0.8}),
-               ("mild anger 0.35", {"anger": 0.35}), ("mild happiness 0.3", {"happiness": 0.3}),
-               ("sadness 0.5", {"sadness": 0.5}), ("fear 0.5 + surprise 0.5", {"fear": 0.5, "surprise": 0.5})]
+# The contact sheet of docs/expressions.png: each row one view at one intensity, neutral first and
+# then the six emotions (issue 19: the six at 0.5 and 1.0, front and three-quarter).
+EMOTION_ORDER = ("happiness", "sadness", "surprise", "fear", "anger", "disgust")
+EXPRESSION_ROWS = [(view, level) for view in ("front", "three-quarter") for level in (0.5, 1.0)]
 
 
 def expression_state(intensities: dict[str, float]) -> FaceState:
@@ -114,9 +112,14 @@ def expression_state(intensities: dict[str, float]) -> FaceState:
 
 
 def expressions(rig) -> None:
-    with HeadlessFace(rig, (400, 400)) as r:
-        frames = [(label, r.image(expression_state(e))) for label, e in EXPRESSIONS]
-    sheet(frames, DOCS / "expressions.png", columns=4)
+    frames = []
+    with HeadlessFace(rig, (300, 300)) as r:
+        for view, level in EXPRESSION_ROWS:
+            camera = r.preset(view)
+            frames.append((f"neutral, {view}", r.image(expression_state({}), camera)))
+            frames += [(f"{name} {level:g}", r.image(expression_state({name: level}), camera))
+                       for name in EMOTION_ORDER]
+    sheet(frames, DOCS / "expressions.png", columns=1 + len(EMOTION_ORDER))
 
 
 def close_up(r: HeadlessFace, lo, hi, azimuth=0.0, elevation=0.0) -> Camera:

@@ -18,12 +18,13 @@ PACKAGE = Path(__file__).resolve().parents[1] / "puppeteer"
 #: do not import each other)
 LAYERS = (
     ("__init__", "errors", "resources"),   # the version; the one exception type; the data folders
-    ("configfile",),                  # the one reader of TOML files
+    ("configfile", "outputs"),        # the one reader of TOML files; output files that never touch inputs
     ("face", "inputs"),               # the face model and solver; devices -> ControlEvents
     ("mapping",),                     # control events -> face state changes
     ("render",),                      # drawing a posed mesh with moderngl
     ("pipeline",),                    # the frame composer and the frame loop around it
     ("takes", "bench"),               # recording, playback, export; `puppeteer bench` (solver speed)
+    ("batch",),                       # stimulus sets: many states rendered with their ground truth
     ("app",),                         # the live app (window, overlay, show, devices)
     ("cli",),                         # one module per command
     ("__main__",),

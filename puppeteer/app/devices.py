@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from puppeteer.app.show import DeviceSpec
 from puppeteer.inputs.events import EventQueue
 from puppeteer.inputs.open import open_source
+from puppeteer.inputs.source import InputSource
 
 log = logging.getLogger(__name__)
 NOT_JUNK = ("partial_line", "open_failed")   # counted, but expected: a line cut by opening the port
@@ -27,7 +28,7 @@ NOT_JUNK = ("partial_line", "open_failed")   # counted, but expected: a line cut
 @dataclass
 class Device:
     spec: DeviceSpec
-    source: object
+    source: InputSource
     last_status: str = "connecting"
     junk_seen: int = 0          # junk (bad) and ignored SysEx counts already reported
     sysex_seen: int = 0
@@ -123,9 +124,10 @@ class DeviceSet:
                 self.messages.say(f"{label} not found{reason}; still looking", "warning", key=key, sticky=True)
             elif status == "connected":
                 self.messages.clear(key)
-            if status == "connected" and getattr(source, "notice", None):
+            notice = getattr(source, "notice", None)     # only some sources have one
+            if status == "connected" and notice:
                 # e.g. an OSC port open to the network: said with the bound address, kept on screen
-                self.messages.say(f"{label}: {source.notice}", "warning", key=f"notice:{device.spec.url}",
+                self.messages.say(f"{label}: {notice}", "warning", key=f"notice:{device.spec.url}",
                                   sticky=True)
             device.last_status = status
 

@@ -28,7 +28,7 @@ from __future__ import annotations
 import gc
 import logging
 from pathlib import Path
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 from puppeteer import resources
 from puppeteer.app.actions import Actions
@@ -51,7 +51,13 @@ from puppeteer.inputs.events import EventQueue
 from puppeteer.mapping.engine import MappingEngine
 from puppeteer.mapping.loader import holds_anything
 from puppeteer.mapping.space import mapping_space
+from puppeteer.render.antialias import from_samples
+from puppeteer.render.scale import AUTO, DynamicScale
 from puppeteer.takes.live import LiveRecorder
+
+if TYPE_CHECKING:
+    from puppeteer.app.gui.context import Gui
+    from puppeteer.mapping.learn import Learner
 
 log = logging.getLogger(__name__)
 
@@ -82,6 +88,15 @@ def freeze_startup_objects() -> None:
         gc.freeze()
 
 
+def render_scale(scale: float | str, fps: float | None):
+    """The loop's render scale for a show's ``scale``: a number as is; "auto": a DynamicScale
+    holding 60 fps, or the show's ``fps`` when that is lower (an unpaced ``--fps 1000``
+    measurement must not drive the scale to its floor)."""
+    if scale == AUTO:
+        return DynamicScale(min(fps or 60.0, 60.0))
+    return float(scale)
+
+
 class LiveApp:
     """A running show. ``run(frames)`` performs; ``close()`` releases everything.
 
@@ -90,7 +105,7 @@ class LiveApp:
         surface: WindowSurface or OffscreenSurface.
         clock: defaults to a WallClock paced to ``show.fps`` offscreen (vsync paces windows).
         rig: defaults to the default head's rig.
-        samples: MSAA samples (default the show's).
+        samples: MSAA samples (default: the show's antialiasing mode, ``Show.antialias``).
         messages: the overlay's messages (default: new ones).
         recorder: the take recorder's factory, ``recorder(space, rig, show, mapping, messages)``
             (default ``LiveRecorder``; None: the record key says recording is unavailable).
@@ -112,8 +127,10 @@ class LiveApp:
             self.engine.load(*files)          # at start a bad mapping is the user's error: exit 2
         self.clock = clock or WallClock(None if surface.is_window else show.fps)
         self.stats = LatencyStats()
+        aa = show.antialias if samples is None else from_samples(samples)
         self.loop = FrameLoop(surface, self.rig, self.state, self.engine, self.queue, self.clock,
-                              show.msaa if samples is None else samples, show.view, self.stats)
+                              aa.samples, show.view, self.stats, fxaa=aa.fxaa,
+                              scale=render_scale(show.scale, show.fps))
         self.loop.on_error = lambda where, exc: self.messages.say(f"{where}: {exc}", "error", key=where)
         self.devices = DeviceSet(self.queue, self.engine, self.messages)
         self.presets = PresetPlayer(show.presets, show.preset_ease)
@@ -130,16 +147,16 @@ class LiveApp:
         self.act = Actions(self)
         self.selected: str | None = None
         self.overlay_visible, self.panel_visible, self.help_visible = show.overlay, show.panel, show.help
-        self.gui = None
+        self.gui: Gui | None = None
         self._shown = (False, False, False)
-        self.learner = None
+        self.learner: Learner | None = None
         self._quit = False
         self.watcher = FileWatcher(self.watched(show))
         self.loader = BackgroundLoader()
         self.reload_in_background = True    # False: load edited files on the frame thread (tests)
         from puppeteer.mapping.spec import ACTIONS
         for name in ACTIONS:
-            self.engine.on_action(name, lambda arg, ev, n=name: self.act(f"{n}:{arg}" if arg else n, "device"))
+            self.engine.on_action(name, self._device_action(name))
         self.loop.before.append(self._between_frames)
         self.loop.layers.append(self._draw_gui)
         self.input = InputRouter(lambda: self.keys, self.act, self.gaze, self.loop,
@@ -148,6 +165,12 @@ class LiveApp:
         if show.take is not None:
             self._play_show_take(show.take)     # a bad take at start is the user's error: exit 2
         self.devices.open(show.devices)
+
+    def _device_action(self, name: str):
+        """The engine's callback for action ``name`` fired by a control: the app acts on it."""
+        def fire(arg, event) -> None:
+            self.act(f"{name}:{arg}" if arg else name, "device")
+        return fire
 
     # -- configuration ---------------------------------------------------------------------
     def mapping_files(self, show: Show) -> tuple[Path, ...]:
@@ -180,6 +203,7 @@ class LiveApp:
     # -- hot reload: load (any thread), then apply (between two frames) ----------------------
     def _load_show(self):
         """Read and validate the show file and the mappings it names (no side effects)."""
+        assert self.show.path is not None, "only a show read from a file is reloaded"
         new = load_show(self.show.path, self.state.space)
         files = self.mapping_files(new)
         return new, (self._load_mappings(files) if files else None)
@@ -232,8 +256,9 @@ class LiveApp:
         self.messages.clear("show")
         self.messages.clear("mapping")
         if new.take != old.take:
-            if take is not None:
-                self.play_take(*take, new.take.path.name)
+            if take is not None and new.take is not None:
+                player, transport = take
+                self.play_take(player, transport, new.take.path.name)
             else:
                 self.stop_take()
         self.presets.presets, self.presets.ease = dict(new.presets), new.preset_ease
@@ -294,7 +319,8 @@ class LiveApp:
         return show_take(spec)
 
     def _play_show_take(self, spec) -> None:
-        self.play_take(*self._open_show_take(spec), spec.path.name)
+        player, transport = self._open_show_take(spec)
+        self.play_take(player, transport, spec.path.name)
 
     # -- the panel's side ------------------------------------------------------------------
     def set_from_panel(self, target: str, value: float) -> None:

@@ -69,10 +69,11 @@ class RecordControl:
         return True
 
     def stop(self) -> bool:
-        if not self.recording:
+        recorder = self.recorder
+        if recorder is None or not self.recording:
             return False
         try:
-            line = self.recorder.stop()
+            line = recorder.stop()
         except Exception as exc:
             log.exception("recorder failed to stop")
             self.messages.say(f"recording failed while stopping: {exc}", "error", key="record")

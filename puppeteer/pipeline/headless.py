@@ -9,6 +9,8 @@ export at the same size and antialiasing.
 
 from __future__ import annotations
 
+from typing import Self
+
 import numpy as np
 from PIL import Image
 
@@ -96,7 +98,7 @@ class HeadlessFace:
         self.drawer.release()
         self.surface.close()
 
-    def __enter__(self) -> "HeadlessFace":
+    def __enter__(self) -> Self:
         return self
 
     def __exit__(self, *exc) -> None:

@@ -29,6 +29,8 @@ from puppeteer.inputs.events import EventQueue
 from puppeteer.pipeline.camera import default_camera
 from puppeteer.pipeline.compose import FaceDrawer, Poser, PosedFace
 from puppeteer.pipeline.frame import Frame, FrameHook, StateSource
+from puppeteer.pipeline.types import Clock, Engine, Surface
+from puppeteer.render.camera import Camera
 
 log = logging.getLogger(__name__)
 
@@ -47,18 +49,20 @@ class FrameLoop:
         queue: the EventQueue the input sources fill.
         clock: WallClock (live, record) or FixedClock (export, deterministic playback).
         samples: MSAA samples for the face (0: none).
+        fxaa: FXAA over the face after drawing (``render/fxaa.py``; the live default with 0 samples).
+        scale: the face's render scale (``render/scale.py``): a number in 0.25..1, or a
+            DynamicScale that picks it from the frame times (the overlay and panel stay sharp).
         view: the starting camera view.
         stats: a LatencyStats to receive per-phase times (it is also added as a hook).
-        fxaa: antialias the face with FXAA (export's default; ``render/antialias.py``).
         iris: iris colour name (configs/face/eyes.toml).
         poser, drawer: a composer's halves to share (a renderer that also draws single states);
             by default the loop makes its own on ``surface.ctx`` and releases them on close.
     """
 
-    def __init__(self, surface, rig, state: FaceState, engine, queue: EventQueue, clock,
-                 samples: int = 4, view: str = "front", stats=None, fxaa: bool = False,
+    def __init__(self, surface: Surface | None, rig, state: FaceState, engine: Engine | None, queue: EventQueue,
+                 clock: Clock, samples: int = 4, view: str = "front", stats=None, fxaa: bool = False,
                  iris: str | None = None, poser: Poser | None = None,
-                 drawer: FaceDrawer | None = None) -> None:
+                 drawer: FaceDrawer | None = None, scale=1.0) -> None:
         self.surface = surface
         self.rig = rig
         self.state = state
@@ -67,6 +71,9 @@ class FrameLoop:
         self.clock = clock
         self.view = view
         self.samples = samples
+        self.fxaa = fxaa
+        self.resolution = None if isinstance(scale, (int, float)) else scale   # a DynamicScale
+        scale = scale.scale if self.resolution is not None else float(scale)
         self.sources: list[StateSource] = []
         self.hooks: list[FrameHook] = []
         self.layers: list[Layer] = []
@@ -77,20 +84,22 @@ class FrameLoop:
         self.stats = stats
         if stats is not None:
             self.hooks.append(stats)
+        self.resolution = None if isinstance(scale, (int, float)) else scale   # a DynamicScale
+        scale = scale.scale if self.resolution is not None else float(scale)
         drawing = surface is not None
         self.poser = poser or (Poser(rig) if drawing else None)
         self._own_drawer = drawer is None and drawing
-        if drawing and drawer is None:
-            drawer = FaceDrawer(surface.ctx, rig.mesh, surface.size, samples, fxaa=fxaa, iris=iris)
+        if surface is not None and drawer is None:
+            drawer = FaceDrawer(surface.ctx, rig.mesh, surface.size, samples, fxaa=fxaa, iris=iris, scale=scale)
         self.drawer = drawer
         self.eyes = drawer.eyes if drawer is not None else None
-        self.camera = default_camera(rig.mesh, surface.size, view) if drawing else None
+        self.camera: Camera | None = default_camera(rig.mesh, surface.size, view) if surface is not None else None
         self.posed: PosedFace | None = None
         self.index = 0
         self.time = 0.0
         self._screenshot: list = []
         self._phase = time.perf_counter
-        self.last_rect = None          # the multisampled rectangle of the last frame
+        self.last_rect: tuple[int, int, int, int] | None = None     # the multisampled rectangle of the last frame
         self.started = False
 
     @property
@@ -113,11 +122,14 @@ class FrameLoop:
             self.camera = default_camera(self.rig.mesh, self.surface.size, self.view)
 
     def _resize(self) -> None:
-        size = self.surface.size
-        if size == self.drawer.size or size[0] < 1 or size[1] < 1:
+        surface, drawer, camera = self.surface, self.drawer, self.camera
+        if surface is None or drawer is None or camera is None:
             return
-        self.drawer.resize(size)
-        self.camera.aspect = size[0] / size[1]
+        size = surface.size
+        if size == drawer.size or size[0] < 1 or size[1] < 1:
+            return
+        drawer.resize(size)
+        camera.aspect = size[0] / size[1]
 
     def _guard(self, where: str, fn, *args) -> None:
         try:
@@ -150,31 +162,37 @@ class FrameLoop:
             self._guard("frame callback", fn)
         t0 = phase()
         events = self.queue.drain()
+        drained = time.monotonic()
         if self.engine is not None:
             self.engine.step(events, self.clock.now)
         for source in self.sources:
             self._guard(f"state source {type(source).__name__}", source.apply, t, self.state)
         t1 = phase()
         rect = None
-        if surface is not None:
-            self.posed = self.poser.pose(self.state)
+        poser, drawer, camera = self.poser, self.drawer, self.camera
+        posed = None
+        if surface is not None and poser is not None:
+            posed = self.posed = poser.pose(self.state)
             for fn in self.before_draw:
                 fn()
         t2 = phase()
-        if surface is not None:
-            rect = self.drawer.draw(self.posed, self.camera, dst=surface.fbo)
+        if surface is not None and drawer is not None and posed is not None and camera is not None:
+            rect = drawer.draw(posed, camera, dst=surface.fbo)
         t3 = phase()
         for layer in self.layers:
             self._guard(f"layer {getattr(layer, '__name__', type(layer).__name__)}", layer, self, dt)
         t4 = phase()
         if self._screenshot:
             self._write_screenshots()
+        presenting = time.monotonic()
         if surface is not None:
             surface.present()
         # shown now; without a surface nothing is shown: the frame's moment is its clock's
         swap = time.monotonic() if surface is not None else self.clock.now
         t5 = phase()
-        frame = Frame(self.index, t, self.state, events, swap)
+        frame = Frame(self.index, t, self.state, events, swap, drained, presenting)
+        if self.resolution is not None and self.drawer is not None:
+            self.drawer.set_scale(self.resolution.observe(swap))
         for hook in self.hooks:
             self._guard(f"frame hook {type(hook).__name__}", hook.on_frame, frame)
         if stats is not None:
@@ -190,7 +208,10 @@ class FrameLoop:
         return frame
 
     def _write_screenshots(self) -> None:
-        from puppeteer.pipeline.surface import read_image
+        from puppeteer.pipeline.surface import read_image  # noqa: PLC0415 - image writing only when a screenshot is asked for
+        if self.surface is None:       # no picture to write (record): the requests are dropped
+            self._screenshot = []
+            return
         image = read_image(self.surface.fbo)
         requests, self._screenshot = self._screenshot, []
         for path, done in requests:
@@ -220,5 +241,5 @@ class FrameLoop:
                 obj.close()
             except Exception:
                 log.exception("closing %s failed", type(obj).__name__)
-        if self._own_drawer:
+        if self._own_drawer and self.drawer is not None:
             self.drawer.release()

@@ -18,6 +18,8 @@ gives the float32 column-major bytes that GL uniforms expect.
 
 from __future__ import annotations
 
+from typing import Self
+
 import math
 from dataclasses import dataclass, field, replace
 
@@ -96,7 +98,7 @@ class Camera:
 
     @classmethod
     def preset(cls, view: str, points: np.ndarray, aspect: float = 1.0, fov_y: float = 20.0,
-               margin: float = 1.12, elevation: float = 0.0) -> "Camera":
+               margin: float = 1.12, elevation: float = 0.0) -> Self:
         """The named view (see VIEWS) of the points (e.g. mesh vertices), framed with a margin.
 
         The camera looks at the centre of the points' bounding box and stands back just far
@@ -109,7 +111,7 @@ class Camera:
                   fov_y=fov_y, aspect=aspect, radius=float(np.linalg.norm(hi - lo) / 2.0))
         return cam.framed(points, margin)
 
-    def framed(self, points: np.ndarray, margin: float = 1.12) -> "Camera":
+    def framed(self, points: np.ndarray, margin: float = 1.12) -> Self:
         """A copy at the distance where all points fit the image, ``margin`` >= 1 to spare.
 
         For a point r (relative to the target) with camera axes right u, up v and the direction
@@ -169,7 +171,7 @@ class Camera:
     def view_projection(self) -> np.ndarray:
         return self.projection_matrix() @ self.view_matrix()
 
-    def to_view(self, direction: np.ndarray) -> np.ndarray:
+    def to_view(self, direction: np.ndarray | tuple[float, float, float]) -> np.ndarray:
         """A direction given in camera space (x right, y up, z towards the viewer) in world space."""
         right, up, back = self.axes()
         d = np.asarray(direction, float)

@@ -45,7 +45,7 @@ def export_take(take: Take, video: Path | None = None, frames: Path | None = Non
     end = take.duration if end is None else min(end, take.duration)
     total = frame_count(max(0.0, end - start), fps)
     with TakeRenderer(size, view, samples, rig=rig, aa=aa) as renderer:
-        writers = []
+        writers: list[VideoWriter | PngWriter] = []
         try:
             if video is not None:
                 writers.append(VideoWriter(video, renderer.size, fps, preset=preset))
@@ -70,6 +70,6 @@ def export_take(take: Take, video: Path | None = None, frames: Path | None = Non
             for w in writers:  # an error midway: stop the encoder, keep the message of the first error
                 try:
                     w.close()
-                except Exception:
+                except Exception:  # noqa: BLE001 - closing after an error: the first error is the one to report
                     pass
     return ExportResult(done, seconds, done / fps)

@@ -9,6 +9,7 @@ first, as GL reads them, and FFmpeg's ``vflip`` turns them (cheaper than a copy 
 
 from __future__ import annotations
 
+import io
 import queue
 import sys
 import threading
@@ -19,6 +20,7 @@ import numpy as np
 from PIL import Image
 
 from puppeteer.errors import UserError
+from puppeteer.outputs import write_bytes_replacing
 
 PRESETS = ("ultrafast", "superfast", "veryfast", "faster", "fast", "medium")
 
@@ -46,7 +48,7 @@ class VideoWriter:
 
     def __init__(self, path: Path | str, size: tuple[int, int], fps: float, crf: int = 20,
                  preset: str = "ultrafast") -> None:
-        import imageio_ffmpeg
+        import imageio_ffmpeg  # noqa: PLC0415 - the FFmpeg wrapper only when a video is written
         if preset not in PRESETS:
             raise UserError(f"unknown x264 preset {preset!r}; valid: {', '.join(PRESETS)}")
         self.path = Path(path)
@@ -71,7 +73,7 @@ class VideoWriter:
                 except (OSError, RuntimeError, StopIteration) as exc:  # FFmpeg died (disk full ...)
                     self._error = exc
 
-    def write(self, raw: bytes) -> None:
+    def write(self, raw: bytes | np.ndarray) -> None:
         if self._error is not None:
             self._fail()
         self._queue.put(raw)
@@ -104,13 +106,12 @@ class PngWriter:
             raise UserError(f"cannot create {self.folder}: {exc.strerror or exc}") from None
         self.frames = 0
 
-    def write(self, raw: bytes) -> None:
+    def write(self, raw: bytes | np.ndarray) -> None:
         pixels = np.frombuffer(raw, np.uint8).reshape(self.size[1], self.size[0], 3)[::-1]
         path = self.folder / f"frame_{self.frames:05d}.png"
-        try:
-            Image.fromarray(pixels, "RGB").save(path, compress_level=1)
-        except OSError as exc:
-            raise UserError(f"cannot write {path}: {exc.strerror or exc}") from None
+        png = io.BytesIO()
+        Image.fromarray(pixels, "RGB").save(png, "PNG", compress_level=1)
+        write_bytes_replacing(path, png.getvalue())   # a temp file and a rename: a link there is replaced
         self.frames += 1
 
     def close(self) -> None:

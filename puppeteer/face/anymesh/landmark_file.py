@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from puppeteer import configfile, resources
-from puppeteer.errors import UserError, unknown_name
+from puppeteer.errors import UserError
 
 UNITS = {"mm": 0.1, "cm": 1.0, "m": 100.0, "in": 2.54}
 MESH_KEYS = ("units", "scale", "up", "out")
@@ -49,7 +49,7 @@ class LandmarkFile:
     a landmark sit between vertices (the default head's landmark file is positions).
     """
 
-    indices: dict[str, int | tuple[float, float, float]]
+    indices: dict[str, int | tuple[float, ...]]     # positions: three floats (the reader checks)
     scale: float | None = None
     up: str | None = None
     out: str | None = None
@@ -102,7 +102,7 @@ def _parse(doc: configfile.Document) -> LandmarkFile:
     if missing:
         raise table.error(None, f"missing landmark{'s' if len(missing) > 1 else ''} {', '.join(missing)}; "
                                 f"every one of these is needed: {', '.join(names)}")
-    indices = {}
+    indices: dict[str, int | tuple[float, ...]] = {}
     for name in names:
         value = table.raw(name)
         if isinstance(value, list):

@@ -29,7 +29,7 @@ log = logging.getLogger(__name__)
 DEFAULT_PORT = 9000
 DEFAULT_HOST = "127.0.0.1"
 MAX_DATAGRAM = 65535
-DRAIN_LIMIT = 512
+DRAIN_LIMIT = 64    # datagrams per read: a read stays short, so its pause (source.py) is too
 
 
 class OscSource(WaitableStatus, InputSource):
@@ -71,6 +71,7 @@ class OscSource(WaitableStatus, InputSource):
 
     def _read(self, timeout: float) -> list[ControlEvent]:
         sock = self._sock
+        assert sock is not None         # _read runs only between _open and _close
         out: list[ControlEvent] = []
         sock.settimeout(timeout)
         for _ in range(DRAIN_LIMIT):
@@ -94,10 +95,10 @@ class OscSource(WaitableStatus, InputSource):
         out = []
         for address, params in messages:
             self.messages += 1
-            values = [numeric(p) for p in params]
-            if not values or any(v is None for v in values):
+            given = [numeric(p) for p in params]
+            values = [v for v in given if v is not None]
+            if not given or len(values) < len(given):
                 self.bad["non_numeric"] += 1
-                values = [v for v in values if v is not None]
                 if not values:
                     continue
             kind = "button" if all(isinstance(p, bool) for p in params) else "osc"
