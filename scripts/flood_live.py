@@ -72,10 +72,10 @@ def main() -> int:
     parser.add_argument("--rounds", type=int, default=2, help="idle/flood pairs, interleaved")
     args = parser.parse_args()
 
-    from puppeteer.app.clock import WallClock
+    from puppeteer.pipeline.clock import WallClock
     from puppeteer.app.live import LiveApp
     from puppeteer.app.show import DeviceSpec, Show
-    from puppeteer.app.surface import OffscreenSurface
+    from puppeteer.pipeline.surface import OffscreenSurface
     from puppeteer.render.offscreen import parse_size
 
     size = parse_size(args.size)

@@ -55,16 +55,14 @@ def test_keys_fire_actions_and_quit_needs_two_presses(app_factory):
     app.loop.step()
     assert app.state.as_dict() == {}
     inject(key("r"))
-    if app.record.available:                             # the takes package records
-        assert app.record.recording and "recording" in app.messages.get("record").text
-        for _ in range(3):
-            app.loop.step()
-        inject(key("r"))
-        assert not app.record.recording and "take saved" in app.messages.get("record").text
-        takes = list((app.show.record_folder).glob("*"))
-        assert takes and takes[0].stat().st_size > 0 and app.show.record_folder.parent == app.show.path.parent
-    else:
-        assert "recording unavailable" in app.messages.get("record").text
+    assert app.record.available                          # the live app is given the take recorder
+    assert app.record.recording and "recording" in app.messages.get("record").text
+    for _ in range(3):
+        app.loop.step()
+    inject(key("r"))
+    assert not app.record.recording and "take saved" in app.messages.get("record").text
+    takes = list((app.show.record_folder).glob("*"))
+    assert takes and takes[0].stat().st_size > 0 and app.show.record_folder.parent == app.show.path.parent
     inject(key("b"))
     app.loop.step()
     assert app.blink.count == 1
@@ -236,7 +234,7 @@ def test_help_and_transport_draw_and_keys_drive_the_transport(app_factory):
 def test_without_presets_the_digits_recall_expressions(gl_ctx, tmp_path, sim):
     from puppeteer.app.live import LiveApp
     from puppeteer.app.show import Show
-    from puppeteer.app.surface import OffscreenSurface
+    from puppeteer.pipeline.surface import OffscreenSurface
     show = Show(path=None, size=SIZE, msaa=0, learn_mapping=tmp_path / "learned.toml")
     surface = OffscreenSurface(SIZE, ctx=gl_ctx)
     app = LiveApp(show, surface)
@@ -279,7 +277,7 @@ def test_a_learn_file_with_only_comments_is_nothing_learned_yet(gl_ctx, tmp_path
     # mistake in the learn file must still stop it with one line
     from puppeteer.app.live import LiveApp
     from puppeteer.app.show import Show
-    from puppeteer.app.surface import OffscreenSurface
+    from puppeteer.pipeline.surface import OffscreenSurface
     from puppeteer.errors import UserError
     learned = tmp_path / "learned.toml"
     learned.write_text("# bindings learned with the panel's Learn button\n\n")

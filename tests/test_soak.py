@@ -24,7 +24,7 @@ from pathlib import Path
 import pytest
 
 from puppeteer import resources
-from puppeteer.soak.report import host_caused
+from tools.soak.report import host_caused
 
 pytestmark = pytest.mark.soak
 

@@ -15,7 +15,7 @@ from puppeteer.face.controls import FaceState
 from puppeteer.inputs.events import ControlEvent
 from puppeteer.mapping.space import mapping_space
 from puppeteer.takes.player import TakePlayer
-from puppeteer.takes.playback import TRANSPORT_KEYS
+from puppeteer.app.playback import TRANSPORT_KEYS
 from puppeteer.takes.recorder import TakeRecorder
 from puppeteer.takes.take import Take
 from puppeteer.takes.transport import Transport, command, stepped
@@ -146,7 +146,7 @@ def test_bad_modes_and_targets_are_one_line():
 
 def test_the_record_action_of_a_mapping_starts_and_stops_takes(tmp_path):
     from puppeteer import resources
-    from puppeteer.app.frame import Frame
+    from puppeteer.pipeline.frame import Frame
     from puppeteer.mapping.engine import MappingEngine
     state = FaceState(mapping_space())
     engine = MappingEngine(state)
@@ -189,16 +189,15 @@ def test_play_opens_a_window_with_the_transport(xvfb_display, openface_csv):
 def test_the_live_apps_recorder_writes_takes_into_the_show_folder(tmp_path):
     from types import SimpleNamespace
 
-    from puppeteer.app.frame import Frame
+    from puppeteer.pipeline.frame import Frame
     from puppeteer.face.rig import default_rig
     from puppeteer.takes.live import LiveRecorder
     from puppeteer.takes.reader import load_take
     said = []
     state = FaceState(mapping_space())
-    app = SimpleNamespace(show=SimpleNamespace(record_folder=tmp_path / "takes", fps=30, path=None), state=state,
-                          rig=default_rig(0), engine=SimpleNamespace(mapping=None),
-                          messages=SimpleNamespace(say=lambda line, level, key=None: said.append(line)))
-    recorder = LiveRecorder(app)
+    show = SimpleNamespace(record_folder=tmp_path / "takes", fps=30, path=None)
+    messages = SimpleNamespace(say=lambda line, level, key=None: said.append(line))
+    recorder = LiveRecorder(state.space, default_rig(0), show, None, messages)
     path = recorder.start()
     assert recorder.recording and path.startswith(str(tmp_path / "takes"))
     for i in range(5):
@@ -208,6 +207,6 @@ def test_the_live_apps_recorder_writes_takes_into_the_show_folder(tmp_path):
     assert line == path and not recorder.recording
     take = load_take(path)
     assert take.complete and take.column("jaw_open").tolist() == [0.0, 0.1, 0.2, 0.3, 0.4]
-    app.show.record_folder = "/sys/takes"
+    show.record_folder = "/sys/takes"
     with pytest.raises(UserError, match="cannot create the take folder"):
-        LiveRecorder(app).start()
+        LiveRecorder(state.space, default_rig(0), show, None, messages).start()

@@ -18,8 +18,9 @@ decisions that span them:
   reload): its ``TakePlayer`` is the first state source, its ``Transport`` (``app.transport``)
   runs on the loop's clock ``app.loop.time`` and the keys, the panel and controller actions drive it.
 
-``puppeteer play`` is this app with a take and no devices (``puppeteer.takes.playback``), on a
-``FixedClock`` offscreen; the take recorder plugs in through ``puppeteer.app.recording``.
+``puppeteer play`` is this app with a take and no devices (``puppeteer.app.playback``), on a
+``FixedClock`` offscreen; the take recorder (``puppeteer.takes.live``) is given to it, and
+plugs into the loop through ``puppeteer.app.recording``.
 """
 
 from __future__ import annotations
@@ -27,17 +28,17 @@ from __future__ import annotations
 import gc
 import logging
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Callable
 
 from puppeteer import resources
 from puppeteer.app.actions import Actions
 from puppeteer.app.blinker import BlinkSource, face_blinker
-from puppeteer.app.clock import WallClock
+from puppeteer.pipeline.clock import WallClock
 from puppeteer.app.devices import DeviceSet
 from puppeteer.app.gaze import CursorGaze
 from puppeteer.app.input import InputRouter
 from puppeteer.app.keys import KeyMap
-from puppeteer.app.loop import FrameLoop
+from puppeteer.pipeline.loop import FrameLoop
 from puppeteer.app.messages import Messages
 from puppeteer.app.presets import PresetPlayer
 from puppeteer.app.recording import RecordControl
@@ -52,6 +53,7 @@ from puppeteer.mapping.loader import holds_anything
 from puppeteer.mapping.space import mapping_space
 from puppeteer.render.antialias import from_samples
 from puppeteer.render.scale import AUTO, DynamicScale
+from puppeteer.takes.live import LiveRecorder
 
 if TYPE_CHECKING:
     from puppeteer.app.gui.context import Gui
@@ -104,10 +106,13 @@ class LiveApp:
         clock: defaults to a WallClock paced to ``show.fps`` offscreen (vsync paces windows).
         rig: defaults to the default head's rig.
         samples: MSAA samples (default: the show's antialiasing mode, ``Show.antialias``).
+        messages: the overlay's messages (default: new ones).
+        recorder: the take recorder's factory, ``recorder(space, rig, show, mapping, messages)``
+            (default ``LiveRecorder``; None: the record key says recording is unavailable).
     """
 
     def __init__(self, show: Show, surface, clock=None, rig=None, samples: int | None = None,
-                 messages: Messages | None = None) -> None:
+                 messages: Messages | None = None, recorder: Callable | None = LiveRecorder) -> None:
         from puppeteer.face.rig import default_rig
         self.show = show
         self.surface = surface
@@ -132,7 +137,8 @@ class LiveApp:
         self.blink = BlinkSource(face_blinker(show.blink_seed, show.auto_blink, self.clock.now), self.clock)
         self.gaze = CursorGaze(self.loop.eyes, show.follow_cursor)
         self.loop.sources += [self.presets, self.blink, self.gaze]
-        self.record = RecordControl(self, self.messages)
+        self.record = RecordControl(None if recorder is None else lambda: recorder(
+            self.state.space, self.rig, self.show, self.engine.mapping, self.messages), self.messages)
         self.loop.hooks.append(self.record)
         self.transport = None            # of the take playing underneath (play_take)
         self.player = None
@@ -153,7 +159,8 @@ class LiveApp:
             self.engine.on_action(name, self._device_action(name))
         self.loop.before.append(self._between_frames)
         self.loop.layers.append(self._draw_gui)
-        self.input = InputRouter(self)
+        self.input = InputRouter(lambda: self.keys, self.act, self.gaze, self.loop,
+                                 lambda: (self.gui, self.gui_visible))
         surface.set_input_handler(self.input)
         self.outputs: list = []
         self._use_outputs(self._open_outputs(show.outputs))   # a bad output at start: exit 2

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from puppeteer.app.frame import Frame
+from puppeteer.pipeline.frame import Frame
 
 
 class Ring:

@@ -1,7 +1,7 @@
 """``puppeteer play TAKE``: play a take, an OpenFace CSV or a MIDI file in the live app's window.
 
 The window, overlay, control panel, keys and offscreen mode are the live app's
-(``puppeteer.takes.playback``); the take plays as its state source with a transport: space
+(``puppeteer.app.playback``); the take plays as its state source with a transport: space
 play/pause, left/right seek 5 s (shift: 1 s), home/end, l loop, -/= slower/faster, backspace
 normal speed, comma reverse; the panel has a transport bar, H lists every key. ``--offscreen
 --frames N [--screenshot FILE]`` plays headless on a fixed clock (tests, servers, bug reports).
@@ -69,7 +69,7 @@ def load(args: argparse.Namespace):
     from puppeteer.takes.show import find_mapping
     mappings = [find_mapping(m) for m in args.mappings]
     if args.take.suffix.lower() in (".mid", ".midi"):
-        from puppeteer.takes.midifile import read_midi
+        from puppeteer.inputs.midi.file import read_midi
         from puppeteer.takes.remap import take_from_events
         if not mappings:
             mappings = [_midi_file_mapping(args.take, args.port)]
@@ -95,10 +95,10 @@ def load(args: argparse.Namespace):
 
 
 def run(args: argparse.Namespace) -> int:
-    from puppeteer.app.clock import FixedClock
-    from puppeteer.app.surface import OffscreenSurface, display_available
+    from puppeteer.pipeline.clock import FixedClock
+    from puppeteer.pipeline.surface import OffscreenSurface, display_available
     from puppeteer.render.offscreen import parse_size
-    from puppeteer.takes.playback import PlayOptions, key_lines, play
+    from puppeteer.app.playback import PlayOptions, key_lines, play
     from puppeteer.takes.transport import Transport
 
     size = parse_size(args.size)
@@ -133,7 +133,7 @@ def run(args: argparse.Namespace) -> int:
             surface.close()
         print(f"played {drawn} frames offscreen" + (f", last frame in {args.screenshot}" if args.screenshot else ""))
         return 0
-    from puppeteer.app.surface import WindowSurface
+    from puppeteer.pipeline.surface import WindowSurface
     from puppeteer.render.context import RenderUnavailable
     try:
         surface = WindowSurface(size, title=f"puppeteer play {args.take.name}")

@@ -131,7 +131,7 @@ def _register_other_kinds() -> None:
     from puppeteer.inputs.hid import urls as hid_urls
     from puppeteer.inputs.osc import urls as osc_urls
     from puppeteer.inputs.serial import urls as serial_urls
-    from puppeteer.takes import midisource
+    from puppeteer.inputs.midi import filesource as midisource
 
     for module in (hid_urls, serial_urls, osc_urls, midisource):
         for name, scheme in module.SCHEMES.items():

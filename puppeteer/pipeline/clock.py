@@ -1,8 +1,11 @@
 """Clocks for the frame loop: what time a frame shows, and whether the loop waits for it.
 
-Live performance, playback and export differ in their clock only (moderngl-window's timers):
+Live performance, playback, export and record run the one frame loop (``loop.py``), which poses
+and draws every frame through the one frame composer (``compose.py``); what tells them apart is
+what is plugged in: the surface (window, offscreen, none for record), the sources and hooks, and
+the clock (moderngl-window's timers):
 
-- ``WallClock``: live. A frame shows the moment it is drawn (``time.monotonic``, the clock the
+- ``WallClock``: live and record. A frame shows the moment it is drawn (``time.monotonic``, the clock the
   input adapters stamp events with, so mapping envelopes and smoothing line up with events).
   With ``fps`` set it paces the loop (offscreen streaming, a server without vsync): it sleeps
   until the next frame is due *before* the frame drains its events, so events are read as late
@@ -24,12 +27,19 @@ __all__ = ["Clock", "FixedClock", "WallClock"]
 
 
 class WallClock:
-    """Real time; optionally paced to ``fps`` frames per second (None: as fast as drawn)."""
+    """Real time; optionally paced to ``fps`` frames per second (None: as fast as drawn).
 
-    def __init__(self, fps: float | None = None, sleep=time.sleep, monotonic=time.monotonic) -> None:
+    ``catch_up``: frame i is due at ``i / fps`` after ``start()`` however late the frames before
+    it were, so a run has ``fps`` frames a second on average (``record``: a take's frame count is
+    its length); by default a late frame makes the next ones late too (live: no bursts)."""
+
+    def __init__(self, fps: float | None = None, sleep=time.sleep, monotonic=time.monotonic,
+                 catch_up: bool = False) -> None:
         if fps is not None and not fps > 0:
             raise ValueError(f"fps must be positive, got {fps!r}")
         self.fps = fps
+        self.catch_up = catch_up
+        self._frames = 0
         self._sleep, self._monotonic = sleep, monotonic
         self.origin = monotonic()
         self._now = self.origin
@@ -37,15 +47,20 @@ class WallClock:
 
     def start(self) -> None:
         self.origin = self._now = self._due = self._monotonic()
+        self._frames = 0
 
     def tick(self) -> float:
         if self.fps:
             wait = self._due - self._monotonic()
             if wait > 0:
                 self._sleep(wait)
-            # The next frame is due one interval after this one starts: a late frame does not
-            # make the next ones early (no catch-up bursts).
-            self._due = max(self._due, self._monotonic()) + 1.0 / self.fps
+            self._frames += 1
+            if self.catch_up:
+                self._due = self.origin + self._frames / self.fps
+            else:
+                # The next frame is due one interval after this one starts: a late frame does
+                # not make the next ones early (no catch-up bursts).
+                self._due = max(self._due, self._monotonic()) + 1.0 / self.fps
         self._now = self._monotonic()
         return self._now - self.origin
 

@@ -21,9 +21,9 @@ from puppeteer.inputs.events import EventQueue
 from puppeteer.inputs.midi import simbackend
 from puppeteer.inputs.midi.backend import SIM
 from puppeteer.inputs.midi.simsource import PlayedMidiSource
+from puppeteer.inputs.midi.file import midi_steps, tracks
 from puppeteer.inputs.midi.simulate import Player
 from puppeteer.inputs.url import Option, Scheme
-from puppeteer.takes.midifile import midi_steps, tracks
 
 FORM = "midifile:PATH[?port=NAME&speed=1&loop=0]"
 
