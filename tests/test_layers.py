@@ -23,6 +23,7 @@ LAYERS = (
     ("mapping",),                     # control events -> face state changes
     ("render",),                      # drawing a posed mesh with moderngl
     ("pipeline",),                    # the frame composer and the frame loop around it
+    ("bridge",),                      # the face state out to avatar apps (VMC, OSC)
     ("takes", "bench"),               # recording, playback, export; `puppeteer bench` (solver speed)
     ("batch",),                       # stimulus sets: many states rendered with their ground truth
     ("app",),                         # the live app (window, overlay, show, devices)
