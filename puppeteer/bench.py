@@ -33,7 +33,7 @@ import math
 import os
 import platform
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 
 import numpy as np
 import scipy.sparse as sp
@@ -47,7 +47,7 @@ PAPER_FPS = {"before": 20.5, "cut-off": 30.5, "all-5": 35.0}
 LEVEL = 0.5
 
 
-def time_interleaved(variants: dict[str, Callable[[], object]], repeat: int, warmup: int = 2) -> dict[str, np.ndarray]:
+def time_interleaved(variants: Mapping[str, Callable[[], object]], repeat: int, warmup: int = 2) -> dict[str, np.ndarray]:
     """Seconds per call of each variant, ``repeat`` rounds, one call of each per round."""
     for _ in range(warmup):
         for fn in variants.values():
@@ -233,7 +233,7 @@ def table1_rows(rig: FaceRig, repeat: int) -> dict:
         mesh.subregions.get("lower_lip", np.zeros(mesh.n_vertices, bool))
     away = np.ones(mesh.n_vertices, bool)
     if lips.any():
-        from scipy.spatial import cKDTree
+        from scipy.spatial import cKDTree  # noqa: PLC0415 - scipy.spatial only for the bench's projection
         away = cKDTree(mesh.vertices[lips]).query(mesh.vertices)[0] > 0.8
     agreement = max(float(np.abs(results["cut-off"][0] - reference_corners).max()),
                     float(np.abs(results["project"][0] - results["all-5"][0])[away].max()))

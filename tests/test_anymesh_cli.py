@@ -9,7 +9,6 @@ import pytest
 
 from anymesh_support import MP_LANDMARKS, MP_OBJ
 from puppeteer.cli.main import main
-from takes_support import OPENFACE
 
 
 def _pixels(path) -> bytes:
@@ -46,11 +45,11 @@ def test_live_offscreen_performs_the_imported_face(rigdir, tmp_path, capsys):
     assert _pixels(shots["imported"]) != _pixels(shots["default"])
 
 
-def test_play_an_openface_take_on_the_imported_face(rigdir, tmp_path, capsys):
+def test_play_an_openface_take_on_the_imported_face(rigdir, tmp_path, capsys, openface_csv):
     shots = {}
     for name, face in (("imported", ["--face", str(rigdir)]), ("default", [])):
         shots[name] = tmp_path / f"{name}.png"
-        assert main(["play", str(OPENFACE), *face, "--offscreen", "--frames", "2", "--size", "96x96",
+        assert main(["play", str(openface_csv), *face, "--offscreen", "--frames", "2", "--size", "96x96",
                      "--screenshot", str(shots[name])]) == 0
     assert _pixels(shots["imported"]) != _pixels(shots["default"])
 
@@ -80,3 +79,23 @@ def test_record_names_the_imported_face_in_the_take_header(rigdir, tmp_path, cap
                  "--duration", "0.3", "--quiet"]) == 0
     rig_id = load_take(out).header["rig"]
     assert rig_id == fmt.rig_identity(face_rig(rigdir)) != fmt.rig_identity(default_rig(0))
+
+
+def test_arkit_out_of_the_imported_face(rigdir, tmp_path, capsys):
+    """A rigged --face exports Live Link Face CSV and sends VMC like the default head."""
+    import csv
+    from pathlib import Path
+
+    from puppeteer.face.arkit import arkit_table
+    from puppeteer.face.anymesh.rigdir import face_rig
+    from puppeteer.mapping.space import mapping_space
+    from puppeteer.takes.livelink import COLUMNS
+    clip = Path(__file__).parent / "data" / "livelink" / "S07-001-head.csv"
+    out = tmp_path / "face.csv"
+    assert main(["export", str(clip), "--face", str(rigdir), "--livelink", str(out)]) == 0
+    with out.open(newline="") as fh:
+        rows = list(csv.reader(fh))
+    assert tuple(rows[0]) == COLUMNS and len(rows) == 11
+    table = arkit_table(mapping_space(), face_rig(rigdir))
+    driven = table.gains.any(axis=1)
+    assert driven[table.names.index("jawOpen")] and driven[table.names.index("mouthSmileLeft")]

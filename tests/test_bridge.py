@@ -13,14 +13,13 @@ from pythonosc.dispatcher import Dispatcher
 from pythonosc.osc_bundle import OscBundle
 from pythonosc.osc_server import BlockingOSCUDPServer
 
-from puppeteer.errors import UserError
-from puppeteer.face.arkit import ARKIT_SHAPES, arkit_weights
-from puppeteer.inputs.osc.addresses import direct_target
 from puppeteer.bridge.open import open_output
 from puppeteer.bridge.sender import UdpSender
 from puppeteer.bridge.urls import parse_output
 from puppeteer.bridge.vmc import head_quaternion
-from tests.headless import gl_ctx  # noqa: F401
+from puppeteer.errors import UserError
+from puppeteer.face.arkit import ARKIT_SHAPES, arkit_weights
+from puppeteer.inputs.osc.addresses import direct_target
 from tests.live_support import make_app, write_show
 
 
@@ -103,11 +102,12 @@ def test_output_urls_default_to_loopback(url, host, port):
 
 @pytest.mark.parametrize("url, words", [
     ("vmx:1", "unknown output kind 'vmx'; valid: vmc:"),
-    ("vmc:1?colour=2", "unknown option 'colour'; valid: presets, rate"),
+    ("vmc:1?colour=2", "unknown option 'colour' in 'vmc:1?colour=2'; valid: presets, rate"),
     ("vmc:1?rate=2&rate=3", "option 'rate' given twice"),
     ("vmc:host:port", "port 'port' is not a number in 1..65535"),
     ("vmc:70000", "not a number in 1..65535"),
-    ("vmc:?rate=0", "rate '0' must be a number"),
+    ("vmc:?rate=0", "bad value '0' for option 'rate'"),
+    ("vmc:?presets=maybe", "expected 1 or 0"),
     ("osc-out:?presets=1", "unknown option 'presets'"),
     ("vmc:::1", "IPv6 host in brackets"),
 ])
@@ -270,3 +270,44 @@ def test_a_bad_output_in_a_show_names_the_line(tmp_path):
     show = write_show(tmp_path, [], '\n[[output]]\nurl = "vmc:1?sped=3"\n')
     with pytest.raises(UserError, match=r"show.toml:\d+.*unknown option 'sped'"):
         load_show(show)
+
+
+def test_play_sends_the_take_as_it_plays(receiver, capsys):
+    """Playback goes through the same frame hooks: each played frame's 52 weights are the take's."""
+    from pathlib import Path
+
+    from puppeteer.cli.main import main
+    from puppeteer.takes.load import load_any
+    clip = Path(__file__).parent / "data" / "livelink" / "S07-001-head.csv"
+    assert main(["play", str(clip), "--offscreen", "--size", "160x120", "--samples", "0", "--fps", "30",
+                 "--frames", "6", "--no-overlay", "--no-panel", "--output", f"vmc:127.0.0.1:{receiver.port}"]) == 0
+    receiver.wait_for(6 * 56)
+    bundles = receiver.bundles()
+    assert len(bundles) == 6
+    take = load_any(clip)
+    for i, b in enumerate(bundles):          # 30 fps playback of a 30 fps take: frame i is row i
+        expected = arkit_weights(take.state(i))
+        got = blend(b)
+        assert [got[n] for n in ARKIT_SHAPES] == pytest.approx(list(expected), abs=1e-4)
+
+
+def test_editing_the_shows_outputs_replaces_them_between_frames(gl_ctx, tmp_path, sim, receiver):
+    show = write_show(tmp_path, [], f'\n[[output]]\nurl = "osc-out:127.0.0.1:{free_port()}"\n')
+    app = make_app(show, gl_ctx)
+    try:
+        app.loop.step()
+        first = app.outputs[0]
+        show.write_text(show.read_text().replace(f"osc-out:127.0.0.1:{first.spec.port}",
+                                                 f"vmc:127.0.0.1:{receiver.port}"))
+        assert app.reload_show()
+        assert first not in app.loop.hooks and len(app.outputs) == 1
+        assert app.outputs[0].spec.scheme == "vmc" and app.outputs[0] in app.loop.hooks
+        app.loop.step()
+        receiver.wait_for(56)
+        assert len(receiver.bundles()) == 1
+        show.write_text(show.read_text().replace(f"vmc:127.0.0.1:{receiver.port}", "vmc:1?bad=1"))
+        assert not app.reload_show()                         # a bad output keeps the running one
+        assert app.outputs[0].spec.port == receiver.port and app.messages.has("show")
+    finally:
+        app.close()
+        app.surface.close()

@@ -43,6 +43,12 @@ def _action_units(path: Path):
     return action_units.load(path, default_space())
 
 
+def _arkit(path: Path):
+    from puppeteer.face import arkit
+    from puppeteer.face.controls import default_space
+    return arkit.load(path, default_space())
+
+
 def _learn(path: Path):
     from puppeteer.face.controls import FaceState
     from puppeteer.inputs.events import ControlEvent
@@ -59,7 +65,7 @@ def _show(path: Path):
 
 def _record_show(path: Path):
     from puppeteer.takes import show
-    return show._read(path)       # the reader used when the live app is not installed
+    return show.load_show(path)   # record's reading of a show (the same reader as live's)
 
 
 def _call(module: str, name: str) -> Callable[[Path], object]:
@@ -99,6 +105,7 @@ LOADERS = {
                        _config("face", "controls.toml"), "kind"),
     "expressions": Loader("puppeteer.face.emotions", _emotions, _config("expressions.toml"), "emfacs"),
     "action_units": Loader("puppeteer.face.action_units", _action_units, _config("action_units.toml"), "name"),
+    "arkit": Loader("puppeteer.face.arkit", _arkit, _config("arkit.toml"), "facs"),
     "mapping": Loader("puppeteer.mapping.loader", _call("puppeteer.mapping.loader", "load_mapping"),
                       _config("mappings", "nanokontrol2.toml"), "control"),
     "learn": Loader("puppeteer.mapping.learn", _learn, _config("mappings", "nanokontrol2.toml"), "control",
@@ -211,7 +218,7 @@ def test_the_registry_covers_every_module_that_reads_toml():
             readers.add(module)
     assert readers, "the scan found no loader at all"
     assert readers <= {loader.module for loader in LOADERS.values()}, (
-        f"modules read TOML without a LOADERS entry: {sorted(readers - {l.module for l in LOADERS.values()})}")
+        f"modules read TOML without a LOADERS entry: {sorted(readers - {loader.module for loader in LOADERS.values()})}")
 
 
 def test_only_configfile_parses_toml():

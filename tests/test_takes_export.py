@@ -13,14 +13,14 @@ from puppeteer.takes.csvfile import write_csv
 from puppeteer.takes.export import export_take
 from puppeteer.takes.openface import load_openface
 from puppeteer.takes.render import TakeRenderer, frame_count
-from tests.takes_support import OPENFACE, run_cli
+from tests.takes_support import run_cli
 
 SIZE = (160, 120)
 
 
 @pytest.fixture(scope="module")
-def clip():
-    return load_openface(OPENFACE)
+def clip(openface_csv):
+    return load_openface(openface_csv)
 
 
 def hashes(take, start, end, fps=30, aa=None, **options):
@@ -39,12 +39,12 @@ def test_rendering_a_take_twice_gives_identical_frames(clip, aa):
 
 @pytest.mark.parametrize("aa", [None, "msaa4"])
 def test_the_pipelined_render_and_reused_buffers_give_the_same_frames_as_one_at_a_time(clip, aa):
-    one_at_a_time = hashes(clip, 7.0, 7.6, aa=aa, pipelined=False)
-    assert hashes(clip, 7.0, 7.6, aa=aa, pipelined=True, buffers=3) == one_at_a_time
+    pipelined = hashes(clip, 7.0, 7.6, aa=aa, buffers=3)
+    assert hashes(clip, 7.0, 7.6, aa=aa) == pipelined
     with TakeRenderer(SIZE, aa=aa) as renderer:
-        singles = [hashlib.sha256(renderer.render_raw(state)).hexdigest()
-                   for state in (renderer_state(clip, 7.0 + i / 30) for i in range(3))]
-    assert singles == one_at_a_time[:3]
+        one_at_a_time = [hashlib.sha256(renderer.render_raw(state)).hexdigest()
+                         for state in (renderer_state(clip, 7.0 + i / 30) for i in range(len(pipelined)))]
+    assert one_at_a_time == pipelined
 
 
 def renderer_state(take, t):
@@ -83,13 +83,13 @@ def test_video_export_has_every_frame_at_the_size(tmp_path, clip):
     assert np.abs(first - frames[0].astype(int)).mean() < 4   # the video is the PNG, lossy
 
 
-def test_export_command_writes_video_frames_and_csv_from_an_openface_file(tmp_path):
-    done = run_cli("export", str(OPENFACE), "--video", str(tmp_path / "o.mp4"), "--frames", str(tmp_path / "f"),
+def test_export_command_writes_video_frames_and_csv_from_an_openface_file(tmp_path, openface_csv):
+    done = run_cli("export", str(openface_csv), "--video", str(tmp_path / "o.mp4"), "--frames", str(tmp_path / "f"),
                    "--csv", str(tmp_path / "o.csv"), "--size", "160x120", "--start", "1", "--end", "1.5")
     assert done.returncode == 0, done.stderr
     assert "x real time" in done.stdout and "100%" in done.stderr   # progress bar to the end
     assert (tmp_path / "o.mp4").stat().st_size > 1000 and len(list((tmp_path / "f").glob("*.png"))) == 16
-    again = run_cli("export", str(OPENFACE), "--frames", str(tmp_path / "g"), "--size", "160x120",
+    again = run_cli("export", str(openface_csv), "--frames", str(tmp_path / "g"), "--size", "160x120",
                     "--start", "1", "--end", "1.5", "--quiet")
     assert again.returncode == 0
     digest = lambda d: [hashlib.sha256(p.read_bytes()).hexdigest() for p in sorted(d.glob("*.png"))]  # noqa: E731
@@ -106,8 +106,8 @@ def test_export_command_writes_video_frames_and_csv_from_an_openface_file(tmp_pa
     (["--video", "x.mp4", "--samples", "4", "--aa", "fxaa"], "not both"),
     ([], "nothing to export"),
 ])
-def test_export_mistakes_are_one_line(tmp_path, extra, words):
-    done = run_cli("export", str(OPENFACE), *[e if not e.startswith("x.") else str(tmp_path / e) for e in extra])
+def test_export_mistakes_are_one_line(tmp_path, openface_csv, extra, words):
+    done = run_cli("export", str(openface_csv), *[e if not e.startswith("x.") else str(tmp_path / e) for e in extra])
     assert done.returncode == 2 and words in done.stderr and done.stderr.count("\n") == 1, done.stderr
 
 

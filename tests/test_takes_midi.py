@@ -17,7 +17,8 @@ from puppeteer.inputs.open import open_source
 from puppeteer.mapping.engine import MappingEngine
 from puppeteer.mapping.space import mapping_space
 from puppeteer.takes.capture import Capture
-from puppeteer.takes.midifile import TICKS_PER_BEAT, TEMPO, read_midi, seconds_to_ticks, write_midi
+from puppeteer.inputs.midi.file import TEMPO, TICKS_PER_BEAT, read_midi
+from puppeteer.takes.midifile import seconds_to_ticks, write_midi
 from puppeteer.takes.reader import load_take
 from puppeteer.takes.recorder import TakeRecorder
 from puppeteer.takes.remap import remap, take_from_events
@@ -131,7 +132,7 @@ def test_a_mid_plays_down_the_simulated_wire_into_the_real_adapter(tmp_path, rec
 
 @pytest.mark.parametrize("url, words", [
     ("midifile:nope.mid", "no MIDI file"),
-    ("midifile:{mid}?speed=0", "bad speed"),
+    ("midifile:{mid}?speed=0", "bad value '0' for option 'speed'"),
     ("midifile:{mid}?colour=red", "unknown option 'colour'"),
 ])
 def test_bad_midifile_urls_are_one_line(tmp_path, recorded, url, words):

@@ -4,7 +4,6 @@ played out and chased."""
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
 from puppeteer.errors import UserError
@@ -173,7 +172,7 @@ def test_play_sends_mtc_a_daw_can_follow(tmp_path, sim, monkeypatch):
     from puppeteer.pipeline.clock import FixedClock
     from puppeteer.pipeline.surface import OffscreenSurface
     from puppeteer.takes.load import load_any
-    from puppeteer.takes.playback import PlayOptions, play
+    from puppeteer.app.playback import PlayOptions, play
     monkeypatch.setenv("MIDO_BACKEND", SIM)
     device = sim.plug("DAW in")
     take = load_any(stamped_take(tmp_path / "t.take", "02:00:00:00", "25", frames=50))

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
-from puppeteer.face.arkit import arkit_table
-from puppeteer.face.controls import ControlSpace
+from puppeteer.bridge.osc_out import OscOutput
 from puppeteer.bridge.sender import Say
 from puppeteer.bridge.urls import OutputSpec, parse_output
+from puppeteer.bridge.vmc import VmcOutput
+from puppeteer.face.arkit import arkit_table
+from puppeteer.face.controls import ControlSpace
+from puppeteer.render.head_pose import HEAD_RANGE
 
 
 def open_output(url: str | OutputSpec, space: ControlSpace, rig=None, say: Say | None = None):
@@ -13,11 +16,8 @@ def open_output(url: str | OutputSpec, space: ControlSpace, rig=None, say: Say |
 
     ``say(text, level)`` hears the sender's one-time notes (nothing listening, buffer full).
     """
-    from puppeteer.render.head_pose import HEAD_RANGE
     spec = url if isinstance(url, OutputSpec) else parse_output(url)
     table = arkit_table(space, rig)
     if spec.scheme == "vmc":
-        from puppeteer.bridge.vmc import VmcOutput
         return VmcOutput(spec, table, HEAD_RANGE, say)
-    from puppeteer.bridge.osc_out import OscOutput
     return OscOutput(spec, table, say)

@@ -20,12 +20,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from puppeteer.face.arkit import ArkitTable
 from puppeteer.bridge import osc_encode as osc
 from puppeteer.bridge.pacing import Pacing
 from puppeteer.bridge.sender import Say, UdpSender
 from puppeteer.bridge.urls import OutputSpec
-
+from puppeteer.face.arkit import ArkitTable
 
 SIGNED = {"gaze_x": "/puppeteer/gaze/x", "gaze_y": "/puppeteer/gaze/y"}   # the input's -1..1 addresses
 
@@ -53,8 +52,7 @@ class OscOutput:
         self.bundles = 0
 
     def encode(self, state) -> bytes:
-        from puppeteer.face.expressions import expression_layer
-        levels = expression_layer(state.space).resolve(state) \
+        levels = self.table._layer(state.space).resolve(state) \
             if state.expressions or state.action_units else state.levels
         weights = self.table.weights_of_levels(levels) if state.space is self.table.space \
             else self.table.weights(state)

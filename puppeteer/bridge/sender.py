@@ -16,7 +16,9 @@ from __future__ import annotations
 import errno
 import logging
 import socket
-from typing import Callable
+from collections.abc import Callable
+
+from puppeteer.errors import UserError
 
 log = logging.getLogger(__name__)
 
@@ -42,7 +44,6 @@ class UdpSender:
         try:
             info = socket.getaddrinfo(host, port, type=socket.SOCK_DGRAM)[0]
         except socket.gaierror as exc:
-            from puppeteer.errors import UserError
             raise UserError(f"{name}: cannot resolve host {host!r}: {exc.strerror or exc}") from None
         self._sock = socket.socket(info[0], socket.SOCK_DGRAM)
         self._sock.setblocking(False)
@@ -50,7 +51,6 @@ class UdpSender:
             self._sock.connect(info[4])
         except OSError as exc:
             self._sock.close()
-            from puppeteer.errors import UserError
             raise UserError(f"{name}: cannot send to {host}:{port}: {exc.strerror or exc}") from None
 
     def send(self, data: bytes) -> bool:

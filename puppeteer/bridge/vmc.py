@@ -26,11 +26,11 @@ import math
 
 import numpy as np
 
-from puppeteer.face.arkit import ArkitTable
 from puppeteer.bridge import osc_encode as osc
 from puppeteer.bridge.pacing import Pacing
 from puppeteer.bridge.sender import Say, UdpSender
 from puppeteer.bridge.urls import OutputSpec
+from puppeteer.face.arkit import ArkitTable
 
 HEAD_OFFSET = (0.0, 0.1, 0.0)     # metres above the neck bone: a typical VRM humanoid's
 
@@ -57,7 +57,7 @@ class VmcOutput:
         self.spec = spec
         self.table = table
         self.head_range = head_range
-        self.presets = spec.flag("presets") and bool(table.presets)
+        self.presets = spec.presets and bool(table.presets)
         self.sender = sender or UdpSender(spec.host, spec.port, f"output {spec.url}", say)
         self.pacing = Pacing(spec.rate)
         names = list(table.names) + (list(table.presets) if self.presets else [])

@@ -1,7 +1,7 @@
 """``puppeteer play TAKE``: play a take, an OpenFace CSV or a MIDI file in the live app's window.
 
 The window, overlay, control panel, keys and offscreen mode are the live app's
-(``puppeteer.takes.playback``); the take plays as its state source with a transport: space
+(``puppeteer.app.playback``); the take plays as its state source with a transport: space
 play/pause, left/right seek 5 s (shift: 1 s), home/end, l loop, -/= slower/faster, backspace
 normal speed, comma reverse; the panel has a transport bar, H lists every key. ``--offscreen
 --frames N [--screenshot FILE]`` plays headless on a fixed clock (tests, servers, bug reports).
@@ -14,10 +14,14 @@ into the face); ``--mapping`` with a take replays the take's raw events through 
 from __future__ import annotations
 
 import argparse
+from typing import TYPE_CHECKING
 from pathlib import Path
 
 from puppeteer.cli import options as options_mod
 from puppeteer.errors import UserError
+
+if TYPE_CHECKING:
+    from puppeteer.pipeline.types import Surface
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -32,6 +36,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--start", type=float, default=0.0, metavar="S", help="start at S seconds")
     parser.add_argument("--view", default="front", help="camera preset (default front)")
     parser.add_argument("--au-scale", default="auto", help="OpenFace AU scale: auto, 5 or 1")
+    parser.add_argument("--min-confidence", type=float, default=0.5, metavar="C",
+                        help="OpenFace rows tracked with confidence below C hold the last good row (default 0.5)")
     parser.add_argument("--head", default="centre", help="OpenFace head pose: centre or camera")
     parser.add_argument("--offscreen", action="store_true", help="no window: play on a fixed clock into EGL")
     parser.add_argument("--frames", type=int, default=None, help="frames to play (offscreen default: the whole take)")
@@ -51,18 +57,31 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-panel", action="store_true", help="start with the control panel hidden (P shows it)")
 
 
+def _midi_file_mapping(path: Path, port: str | None) -> Path:
+    """The default mapping of the controller a MIDI file was played on (its ``--port`` or track
+    name, resolved as ``midifile:`` URLs are); UserError with the one line when none is known."""
+    from urllib.parse import urlencode
+
+    from puppeteer.inputs.resolve import no_mapping_line, resolve
+    device = resolve(f"midifile:{path}" + (f"?{urlencode({'port': port})}" if port else ""))
+    if device.mapping is None:
+        raise UserError(no_mapping_line(device, "a MIDI file plays through a mapping: add --mapping FILE "
+                                                "(e.g. nanokontrol2.toml)"))
+    return device.mapping
+
+
 def load(args: argparse.Namespace):
     from puppeteer.takes.load import load_any
     from puppeteer.takes.show import find_mapping
     mappings = [find_mapping(m) for m in args.mappings]
     if args.take.suffix.lower() in (".mid", ".midi"):
-        from puppeteer.takes.midifile import read_midi
+        from puppeteer.inputs.midi.file import read_midi
         from puppeteer.takes.remap import take_from_events
         if not mappings:
-            raise UserError("a MIDI file plays through a mapping: add --mapping FILE (e.g. nanokontrol2.toml)")
+            mappings = [_midi_file_mapping(args.take, args.port)]
         events = read_midi(args.take, args.port)
         return take_from_events(events, mappings, 60.0, source={"kind": "midi", "file": args.take.name})
-    take = load_any(args.take, args.au_scale, args.head,
+    take = load_any(args.take, args.au_scale, args.head, min_confidence=args.min_confidence,
                     rig=options_mod.face_rig_from_args(args, lod=0) if getattr(args, "face", None) else None)
     recorded_on = take.header.get("rig")
     if recorded_on:
@@ -85,7 +104,7 @@ def run(args: argparse.Namespace) -> int:
     from puppeteer.pipeline.clock import FixedClock
     from puppeteer.pipeline.surface import OffscreenSurface, display_available
     from puppeteer.render.offscreen import parse_size
-    from puppeteer.takes.playback import PlayOptions, key_lines, play
+    from puppeteer.app.playback import PlayOptions, key_lines, play
     from puppeteer.takes.transport import Transport
 
     size = parse_size(args.size)
@@ -117,7 +136,7 @@ def run(args: argparse.Namespace) -> int:
                           chase_mtc=args.chase_mtc, timecode_rate=args.timecode_rate)
     if args.offscreen:
         frames = args.frames if args.frames is not None else int(take.duration / abs(args.speed) * args.fps) + 1
-        surface = OffscreenSurface(size)
+        surface: Surface = OffscreenSurface(size)
         try:
             drawn = play(take, surface, options, FixedClock(args.fps), frames, args.screenshot, args.exit_at_end)
         finally:

@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+from typing import NoReturn
 
 from puppeteer.errors import UserError
 
@@ -26,13 +27,14 @@ COMMANDS: dict[str, str] = {
     "record": "record a take (raw events and face states) from devices, headless",
     "play": "play a take, an OpenFace CSV or a MIDI file, in a window with transport or offscreen",
     "rig": "rig any face mesh (OBJ + landmark file) into a RIGDIR for --face",
+    "batch": "render a stimulus set (PNG images and a metadata table) from a spec file",
 }
 
 
 class OneLineParser(argparse.ArgumentParser):
     """ArgumentParser whose errors are a single line naming the problem (no usage dump)."""
 
-    def error(self, message: str) -> None:  # noqa: D401 - argparse API
+    def error(self, message: str) -> NoReturn:
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 

@@ -5,7 +5,8 @@ Unity all read a face as ARKit's 52 weights in 0..1 ("perfect sync"). Each ``[sh
 the table says which face controls show that shape, ``weight = clip(sum gain * level, 0, 1)``,
 so the table is one matrix ``M`` (52 shapes x F *features*) applied to the control levels after
 the expression layer. A feature is a control's level, or for a signed control (gaze) one of its
-halves, ``max(level, 0)`` and ``max(-level, 0)`` ("-gaze_x" in the file).
+halves, ``max(level, 0)`` and ``max(-level, 0)`` (a negative gain in the file: ``gaze_x = -1.0``
+reads the negative half).
 
 Import (a Live Link Face CSV) runs the table backwards: the features the ``[import] leave``
 list does not name are solved from the 52 weights by least squares (the pseudo-inverse of
@@ -34,6 +35,7 @@ import numpy as np
 from puppeteer import configfile, resources
 from puppeteer.errors import unknown_name
 from puppeteer.face.controls import ControlSpace, FaceState
+from puppeteer.face.expressions import expression_layer
 
 #: ARKit's 52 blendshape names, in the order of Apple's ARFaceAnchor.BlendShapeLocation docs
 ARKIT_SHAPES = (
@@ -91,6 +93,16 @@ class ArkitTable:
     imported: np.ndarray
     presets: tuple[str, ...] = ()
     preset_gains: np.ndarray = field(default_factory=lambda: np.zeros((0, 52)))
+    # derived once in __post_init__ (see there)
+    _cols: np.ndarray = field(init=False, repr=False, compare=False)
+    _signs: np.ndarray = field(init=False, repr=False, compare=False)
+    _pos: np.ndarray = field(init=False, repr=False, compare=False)
+    _neg: np.ndarray = field(init=False, repr=False, compare=False)
+    _has_neg: bool = field(init=False, repr=False, compare=False)
+    _pinv: np.ndarray = field(init=False, repr=False, compare=False)
+    _head: np.ndarray = field(init=False, repr=False, compare=False)
+    _low: np.ndarray = field(init=False, repr=False, compare=False)
+    _high: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         cols = np.array([f.control for f in self.features], dtype=np.intp)
@@ -127,8 +139,7 @@ class ArkitTable:
     def weights(self, state: FaceState) -> np.ndarray:
         """(52,) ARKit weights of a face state (expressions and AUs resolved first)."""
         if state.expressions or state.action_units:
-            from puppeteer.face.expressions import expression_layer
-            levels = expression_layer(state.space).resolve(state)
+            levels = self._layer(state.space).resolve(state)
         else:
             levels = state.levels
         if state.space is not self.space:
@@ -141,7 +152,18 @@ class ArkitTable:
         np.maximum(w, 0.0, out=w)
         return np.minimum(w, 1.0, out=w)
 
-    def head_pose(self, levels: np.ndarray, head_range: float) -> np.ndarray:
+    def _layer(self, space: ControlSpace):
+        """The expression layer of ``space``, kept for this table's own space: looking it up
+        in the layer cache hashes the whole control space, a measurable part of a frame."""
+        if space is not self.space:
+            return expression_layer(space)
+        layer = self.__dict__.get("_own_layer")
+        if layer is None:
+            layer = expression_layer(space)
+            object.__setattr__(self, "_own_layer", layer)
+        return layer
+
+    def head_pose(self, levels: np.ndarray, head_range: float) -> tuple[float, ...] | np.ndarray:
         """(yaw, pitch, roll) or (N, 3) head yaw (+ subject's left), pitch (+ up), roll (+ top to the subject's
         left) in radians from the head controls (``head_range`` degrees at a level of 1)."""
         levels = np.asarray(levels, dtype=np.float64)
@@ -176,7 +198,7 @@ class ArkitTable:
         """The controls import writes, in space order."""
         return [self.space.controls[i].name for i in np.unique(self._cols[self.imported])]
 
-    def for_rig(self, rig) -> "ArkitTable":
+    def for_rig(self, rig) -> ArkitTable:
         """The table for a rigged face: controls the rig does not drive show no shape (the eyes'
         gaze is drawn by the renderer, so it stays whatever the rig)."""
         driven = set(rig.controls) | {"gaze_x", "gaze_y"}
@@ -221,16 +243,19 @@ def parse(doc: configfile.Document, space: ControlSpace) -> ArkitTable:
         if not isinstance(sources, dict):
             raise entry.error("from", "from must be a table { control = gain, ... } (empty: always 0)")
         row: dict[int, float] = {}
-        for key, gain in sources.items():
-            negative = key.startswith("-")
-            control = key[1:] if negative else key
+        for control, gain in sources.items():
             where = entry.table("from")
             if control not in space.index:
-                raise where.error(key, str(unknown_name("face control", control, space.names)))
-            if negative and space.controls[space.index[control]].low >= 0:
-                raise where.error(key, f"{control} has no negative half (its range starts at 0)")
-            configfile.check_number(gain, 0.0, 1.0, 0.0, lambda m, key=key: where.error(
-                key, f"gain {gain!r} for {key} must be a number in (0, 1]"))
+                raise where.error(control, str(unknown_name("face control", control, space.names)))
+            signed = space.controls[space.index[control]].low < 0
+            configfile.check_number(gain, -1.0 if signed else 0.0, 1.0, None,
+                                    lambda m, control=control, gain=gain, where=where, signed=signed: where.error(
+                control, f"gain {gain!r} for {control} must be a number in "
+                         + ("[-1, 1] (negative: its negative half)" if signed else "(0, 1] (its range starts at 0)")))
+            if gain == 0:
+                raise where.error(control, f"gain 0 for {control}: leave the control out instead")
+            negative = gain < 0
+            gain = abs(gain)
             feature = Feature(space.index[control], -1.0 if negative else 1.0)
             if feature not in index:
                 index[feature] = len(features)
@@ -276,7 +301,7 @@ def _presets(root) -> tuple[tuple[str, ...], np.ndarray]:
         for shape, gain in sources.items():
             if shape not in ARKIT_SHAPES:
                 raise where.error(shape, str(unknown_name("ARKit shape", shape, ARKIT_SHAPES)))
-            configfile.check_number(gain, 0.0, 1.0, 0.0, lambda m, shape=shape, gain=gain: where.error(
+            configfile.check_number(gain, 0.0, 1.0, 0.0, lambda m, shape=shape, gain=gain, where=where: where.error(
                 shape, f"gain {gain!r} for {shape} must be a number in (0, 1]"))
             row[ARKIT_SHAPES.index(shape)] = gain
         names.append(name)

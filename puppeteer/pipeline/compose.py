@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from puppeteer.face.controls import FaceState
+from puppeteer.face.controls import ControlSpace, FaceState
 from puppeteer.face.eyes import GazePose
 from puppeteer.face.solver import DEFAULT_DC, check_combine
 from puppeteer.render.background import Backdrop
@@ -79,7 +79,7 @@ class Poser:
         self.solves = 0
         self._vertices = np.empty((rig.mesh.n_vertices, 3), dtype=np.float64)
         self._last: PosedFace | None = None
-        self._space = None
+        self._space: ControlSpace | None = None
         self._drawn: tuple[int | None, ...] = ()
 
     def _drawn_levels(self, state: FaceState) -> tuple[float, float, float, float]:
@@ -125,18 +125,19 @@ class FaceDrawer:
         samples: MSAA samples for the face (0: none).
         fxaa: antialias each frame with FXAA (``render/fxaa.py``; the export's default).
         iris: iris colour name from configs/face/eyes.toml (None: the config's default).
+        scale: the face's render scale (0.25..1; ``render/frame.py`` upscales it to ``size``).
         backdrop: what is behind the face (``render/background.py``: the studio gradient by
             default, a solid key colour, or transparent for frames with alpha).
     """
 
     def __init__(self, ctx, mesh, size: tuple[int, int], samples: int = 4, fxaa: bool = False,
-                 iris: str | None = None, backdrop: Backdrop | None = None) -> None:
+                 iris: str | None = None, scale: float = 1.0, backdrop: Backdrop | None = None) -> None:
         self.ctx = ctx
         self.scene = FaceScene(ctx, mesh, iris=iris, backdrop=backdrop)
         self.backdrop = self.scene.background.backdrop
         self.eyes = self.scene.eyes
         self.samples, self.fxaa = samples, fxaa
-        self.frames = FrameRenderer(ctx, size, samples, fxaa=fxaa)
+        self.frames = FrameRenderer(ctx, size, samples, fxaa=fxaa, scale=scale)
         self._uploaded: np.ndarray | None = None
         self._gaze: tuple[float, float] | None = None
         self._gaze_pose: GazePose | None = None
@@ -149,8 +150,13 @@ class FaceDrawer:
         """Draw at ``size`` from now on (a window was resized)."""
         if tuple(size) == self.frames.size:
             return
+        scale = self.frames.scale
         self.frames.release()
-        self.frames = FrameRenderer(self.ctx, size, self.samples, fxaa=self.fxaa)
+        self.frames = FrameRenderer(self.ctx, size, self.samples, fxaa=self.fxaa, scale=scale)
+
+    def set_scale(self, scale: float) -> None:
+        """Draw the face at ``scale`` of the frame size from the next frame on (``render/scale.py``)."""
+        self.frames.set_scale(scale)
 
     def gaze_pose(self, gaze: tuple[float, float]) -> GazePose | None:
         """The eyes' rotations for (gaze_x, gaze_y) (None for a face without eyes)."""

@@ -29,6 +29,8 @@ from puppeteer.inputs.events import EventQueue
 from puppeteer.pipeline.camera import default_camera
 from puppeteer.pipeline.compose import FaceDrawer, Poser, PosedFace
 from puppeteer.pipeline.frame import Frame, FrameHook, StateSource
+from puppeteer.pipeline.types import Clock, Engine, Surface
+from puppeteer.render.camera import Camera
 
 log = logging.getLogger(__name__)
 
@@ -41,25 +43,27 @@ class FrameLoop:
     Args:
         surface: WindowSurface or OffscreenSurface (``ctx``, ``fbo``, ``size``, ``present``), or
             None: no picture (``record``), the loop runs input, mappings, sources and hooks.
-        rig: the FaceRig posed each frame.
+        rig: the FaceRig posed each frame (None without a surface: nothing is posed).
         state: the FaceState mappings, sources and the panel write.
         engine: the MappingEngine (``step(events, now)``), or None for no live input.
         queue: the EventQueue the input sources fill.
         clock: WallClock (live, record) or FixedClock (export, deterministic playback).
         samples: MSAA samples for the face (0: none).
+        fxaa: FXAA over the face after drawing (``render/fxaa.py``; the live default with 0 samples).
+        scale: the face's render scale (``render/scale.py``): a number in 0.25..1, or a
+            DynamicScale that picks it from the frame times (the overlay and panel stay sharp).
         view: the starting camera view.
         stats: a LatencyStats to receive per-phase times (it is also added as a hook).
-        fxaa: antialias the face with FXAA (export's default; ``render/antialias.py``).
         iris: iris colour name (configs/face/eyes.toml).
         backdrop: what is behind the face (``render/background.py``: studio, or a key colour).
         poser, drawer: a composer's halves to share (a renderer that also draws single states);
             by default the loop makes its own on ``surface.ctx`` and releases them on close.
     """
 
-    def __init__(self, surface, rig, state: FaceState, engine, queue: EventQueue, clock,
-                 samples: int = 4, view: str = "front", stats=None, fxaa: bool = False,
+    def __init__(self, surface: Surface | None, rig, state: FaceState, engine: Engine | None, queue: EventQueue,
+                 clock: Clock, samples: int = 4, view: str = "front", stats=None, fxaa: bool = False,
                  iris: str | None = None, poser: Poser | None = None,
-                 drawer: FaceDrawer | None = None, backdrop=None) -> None:
+                 drawer: FaceDrawer | None = None, scale=1.0, backdrop=None) -> None:
         self.surface = surface
         self.rig = rig
         self.state = state
@@ -68,6 +72,9 @@ class FrameLoop:
         self.clock = clock
         self.view = view
         self.samples = samples
+        self.fxaa = fxaa
+        self.resolution = None if isinstance(scale, (int, float)) else scale   # a DynamicScale
+        scale = scale.scale if self.resolution is not None else float(scale)
         self.sources: list[StateSource] = []
         self.hooks: list[FrameHook] = []
         self.layers: list[Layer] = []
@@ -78,26 +85,29 @@ class FrameLoop:
         self.stats = stats
         if stats is not None:
             self.hooks.append(stats)
-        self.poser = poser or Poser(rig)
-        self._own_drawer = drawer is None and surface is not None
+        self.resolution = None if isinstance(scale, (int, float)) else scale   # a DynamicScale
+        scale = scale.scale if self.resolution is not None else float(scale)
+        drawing = surface is not None
+        self.poser = poser or (Poser(rig) if drawing else None)
+        self._own_drawer = drawer is None and drawing
         if surface is not None and drawer is None:
-            drawer = FaceDrawer(surface.ctx, rig.mesh, surface.size, samples, fxaa=fxaa, iris=iris,
+            drawer = FaceDrawer(surface.ctx, rig.mesh, surface.size, samples, fxaa=fxaa, iris=iris, scale=scale,
                                 backdrop=backdrop)
         self.drawer = drawer
         self.eyes = drawer.eyes if drawer is not None else None
-        self.camera = default_camera(rig.mesh, surface.size if surface is not None else (1, 1), view)
+        self.camera: Camera | None = default_camera(rig.mesh, surface.size, view) if surface is not None else None
         self.posed: PosedFace | None = None
         self.index = 0
         self.time = 0.0
         self._screenshot: list = []
         self._phase = time.perf_counter
-        self.last_rect = None          # the multisampled rectangle of the last frame
+        self.last_rect: tuple[int, int, int, int] | None = None     # the multisampled rectangle of the last frame
         self.started = False
 
     @property
     def solves(self) -> int:
         """How many frames were solved (the others repeated the last frame's levels)."""
-        return self.poser.solves
+        return self.poser.solves if self.poser is not None else 0
 
     @property
     def frames(self):
@@ -110,15 +120,18 @@ class FrameLoop:
         self._screenshot.append((path, done))
 
     def reset_camera(self) -> None:
-        size = self.surface.size if self.surface is not None else (1, 1)
-        self.camera = default_camera(self.rig.mesh, size, self.view)
+        if self.surface is not None:
+            self.camera = default_camera(self.rig.mesh, self.surface.size, self.view)
 
     def _resize(self) -> None:
-        size = self.surface.size
-        if size == self.drawer.size or size[0] < 1 or size[1] < 1:
+        surface, drawer, camera = self.surface, self.drawer, self.camera
+        if surface is None or drawer is None or camera is None:
             return
-        self.drawer.resize(size)
-        self.camera.aspect = size[0] / size[1]
+        size = surface.size
+        if size == drawer.size or size[0] < 1 or size[1] < 1:
+            return
+        drawer.resize(size)
+        camera.aspect = size[0] / size[1]
 
     def _guard(self, where: str, fn, *args) -> None:
         try:
@@ -151,30 +164,37 @@ class FrameLoop:
             self._guard("frame callback", fn)
         t0 = phase()
         events = self.queue.drain()
+        drained = time.monotonic()
         if self.engine is not None:
             self.engine.step(events, self.clock.now)
         for source in self.sources:
             self._guard(f"state source {type(source).__name__}", source.apply, t, self.state)
         t1 = phase()
         rect = None
-        if surface is not None:
-            self.posed = self.poser.pose(self.state)
+        poser, drawer, camera = self.poser, self.drawer, self.camera
+        posed = None
+        if surface is not None and poser is not None:
+            posed = self.posed = poser.pose(self.state)
             for fn in self.before_draw:
                 fn()
         t2 = phase()
-        if surface is not None:
-            rect = self.drawer.draw(self.posed, self.camera, dst=surface.fbo)
+        if surface is not None and drawer is not None and posed is not None and camera is not None:
+            rect = drawer.draw(posed, camera, dst=surface.fbo)
         t3 = phase()
         for layer in self.layers:
             self._guard(f"layer {getattr(layer, '__name__', type(layer).__name__)}", layer, self, dt)
         t4 = phase()
         if self._screenshot:
             self._write_screenshots()
+        presenting = time.monotonic()
         if surface is not None:
             surface.present()
-        swap = time.monotonic()
+        # shown now; without a surface nothing is shown: the frame's moment is its clock's
+        swap = time.monotonic() if surface is not None else self.clock.now
         t5 = phase()
-        frame = Frame(self.index, t, self.state, events, swap)
+        frame = Frame(self.index, t, self.state, events, swap, drained, presenting)
+        if self.resolution is not None and self.drawer is not None:
+            self.drawer.set_scale(self.resolution.observe(swap))
         for hook in self.hooks:
             self._guard(f"frame hook {type(hook).__name__}", hook.on_frame, frame)
         if stats is not None:
@@ -190,7 +210,10 @@ class FrameLoop:
         return frame
 
     def _write_screenshots(self) -> None:
-        from puppeteer.pipeline.surface import read_image
+        from puppeteer.pipeline.surface import read_image  # noqa: PLC0415 - image writing only when a screenshot is asked for
+        if self.surface is None:       # no picture to write (record): the requests are dropped
+            self._screenshot = []
+            return
         image = read_image(self.surface.fbo)
         requests, self._screenshot = self._screenshot, []
         for path, done in requests:
@@ -220,5 +243,5 @@ class FrameLoop:
                 obj.close()
             except Exception:
                 log.exception("closing %s failed", type(obj).__name__)
-        if self._own_drawer:
+        if self._own_drawer and self.drawer is not None:
             self.drawer.release()

@@ -64,7 +64,8 @@ def parse_backdrop(text: str | None) -> Backdrop:
     if m is None:
         raise UserError(f"bad --background {text!r}; expected {BACKDROP_CHOICES}")
     digits = m.group(1)
-    return Backdrop("colour", tuple(int(digits[i:i + 2], 16) / 255.0 for i in (0, 2, 4)))
+    red, green, blue = (int(digits[i:i + 2], 16) / 255.0 for i in (0, 2, 4))
+    return Backdrop("colour", (red, green, blue))
 
 
 def straight_alpha(rgba: np.ndarray) -> np.ndarray:

@@ -47,6 +47,7 @@ import numpy as np
 from puppeteer.errors import UserError
 from puppeteer.face.arkit import ARKIT_SHAPES, arkit_table
 from puppeteer.face.controls import ControlSpace, FaceState
+from puppeteer.face.eyes import default_config
 from puppeteer.mapping.space import mapping_space
 from puppeteer.render.head_pose import HEAD_RANGE
 from puppeteer.takes import format as fmt
@@ -109,7 +110,7 @@ def timecode(seconds: float, rate: int = WRITE_RATE) -> str:
         whole, frames = whole + 1, 0.0
     h, rest = divmod(int(whole) % 86400, 3600)
     m, s = divmod(rest, 60)
-    return f"{h:02d}:{m:02d}:{s:02d}:{int(frames):02d}.{int(round((frames % 1) * 1000)) % 1000:03d}"
+    return f"{h:02d}:{m:02d}:{s:02d}:{int(frames):02d}.{round((frames % 1) * 1000) % 1000:03d}"
 
 
 def timecode_rate(stamps: list[tuple[int, float]]) -> int | None:
@@ -195,7 +196,6 @@ def _number(text: str) -> float:
 
 def livelink_rows(take: Take, rig=None) -> list[list[str]]:
     """The data rows of a take as Live Link Face CSV (``COLUMNS`` order)."""
-    from puppeteer.face.eyes import default_config
     table = arkit_table(take.space, rig)
     eye = default_config().ranges["right"]
     start_day = _start_of_day(take)

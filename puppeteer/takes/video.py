@@ -14,6 +14,7 @@ browsers and three.js video textures take). H.264 has no alpha, so ``.mp4``/``.m
 
 from __future__ import annotations
 
+import io
 import queue
 import sys
 import threading
@@ -24,6 +25,7 @@ import numpy as np
 from PIL import Image
 
 from puppeteer.errors import UserError
+from puppeteer.outputs import write_bytes_replacing
 from puppeteer.render.background import straight_alpha
 
 PRESETS = ("ultrafast", "superfast", "veryfast", "faster", "fast", "medium")
@@ -74,7 +76,7 @@ class VideoWriter:
 
     def __init__(self, path: Path | str, size: tuple[int, int], fps: float, crf: int = 20,
                  preset: str = "ultrafast", alpha: bool = False, timecode=None) -> None:
-        import imageio_ffmpeg
+        import imageio_ffmpeg  # noqa: PLC0415 - the FFmpeg wrapper only when a video is written
         if preset not in PRESETS:
             raise UserError(f"unknown x264 preset {preset!r}; valid: {', '.join(PRESETS)}")
         self.path = Path(path)
@@ -105,7 +107,7 @@ class VideoWriter:
                 except (OSError, RuntimeError, StopIteration) as exc:  # FFmpeg died (disk full ...)
                     self._error = exc
 
-    def write(self, raw: bytes) -> None:
+    def write(self, raw: bytes | np.ndarray) -> None:
         if self._error is not None:
             self._fail()
         self._queue.put(raw)
@@ -140,17 +142,16 @@ class PngWriter:
             raise UserError(f"cannot create {self.folder}: {exc.strerror or exc}") from None
         self.frames = 0
 
-    def write(self, raw: bytes) -> None:
+    def write(self, raw: bytes | np.ndarray) -> None:
         components = 4 if self.alpha else 3
         pixels = np.frombuffer(raw, np.uint8).reshape(self.size[1], self.size[0], components)[::-1]
         path = self.folder / f"frame_{self.frames:05d}.png"
-        try:
-            if self.alpha:
-                Image.fromarray(straight_alpha(pixels), "RGBA").save(path, compress_level=1)
-            else:
-                Image.fromarray(pixels, "RGB").save(path, compress_level=1)
-        except OSError as exc:
-            raise UserError(f"cannot write {path}: {exc.strerror or exc}") from None
+        png = io.BytesIO()
+        if self.alpha:
+            Image.fromarray(straight_alpha(pixels), "RGBA").save(png, "PNG", compress_level=1)
+        else:
+            Image.fromarray(pixels, "RGB").save(png, "PNG", compress_level=1)
+        write_bytes_replacing(path, png.getvalue())   # a temp file and a rename: a link there is replaced
         self.frames += 1
 
     def close(self) -> None:

@@ -93,7 +93,9 @@ class MtcReader:
         self._expect = (piece + 1) % 8
         if piece != 7:
             return
-        p = self._pieces
+        if any(v is None for v in self._pieces):
+            return                      # (cannot happen: pieces arrive in order from 0)
+        p = [int(v or 0) for v in self._pieces]
         rate = BY_MTC_TYPE[(p[7] >> 1) & 0x3]
         hours, minutes = (p[6] | ((p[7] & 1) << 4)), (p[4] | (p[5] << 4))
         seconds, frames = (p[2] | (p[3] << 4)), (p[0] | (p[1] << 4))

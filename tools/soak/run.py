@@ -23,15 +23,15 @@ from pathlib import Path
 
 import numpy as np
 
-from puppeteer.soak import faults as fault_kinds
-from puppeteer.soak import ledger as ledgers
-from puppeteer.soak.disk import take_disk
-from puppeteer.soak.injector import FaultRecord, during, judge, run_faults
-from puppeteer.soak.pauses import PauseWatcher
-from puppeteer.soak.priority import rank_render_threads
-from puppeteer.soak.rig import devices as soak_devices
-from puppeteer.soak.rig import write_show
-from puppeteer.soak.watch import FrameLog, GcPauses, MessageLog, open_fds, rss_bytes, shared_bytes, thread_cpu
+from tools.soak import faults as fault_kinds
+from tools.soak import ledger as ledgers
+from tools.soak.disk import take_disk
+from tools.soak.injector import FaultRecord, during, judge, run_faults
+from tools.soak.pauses import PauseWatcher
+from tools.soak.priority import rank_render_threads
+from tools.soak.rig import devices as soak_devices
+from tools.soak.rig import write_show
+from tools.soak.watch import FrameLog, GcPauses, MessageLog, open_fds, rss_bytes, shared_bytes, thread_cpu
 
 log = logging.getLogger(__name__)
 
@@ -59,7 +59,7 @@ class SoakResult:
     wall: float = 0.0
     frames: int = 0
     frame_ms: np.ndarray = field(default_factory=lambda: np.zeros(0))      # after warm-up
-    worst: list[tuple[float, float, str]] = field(default_factory=list)     # (ms, at s, during)
+    worst: list[tuple[float, float, str, dict[str, float]]] = field(default_factory=list)     # (ms, at s, during, phase ms)
     rss_start: int = 0
     rss_end: int = 0
     shared_start: int = 0                                   # of which file-backed or shared (statm)
@@ -157,7 +157,7 @@ def _check_take(ctx: SoakContext, frames_recorded: int, events_recorded: int, re
     path = recorder.takes[-1]
     try:
         take = load_take(path)
-    except Exception as exc:        # the target is that it loads: say why it did not
+    except Exception as exc:  # noqa: BLE001 - the target is that it loads: say why it did not
         return {"loaded": False, "path": str(path), "problem": str(exc)}
     for rec in records:            # what the file held while its disk was full
         if rec.on_disk >= 0:
@@ -179,7 +179,6 @@ def _check_take(ctx: SoakContext, frames_recorded: int, events_recorded: int, re
 def run_soak(options: SoakOptions) -> SoakResult:
     from puppeteer.app.live import LiveApp, freeze_startup_objects
     from puppeteer.app.messages import Messages
-    from puppeteer.app.recording import register_recorder, unregister_recorder
     from puppeteer.app.show import load_show
     from puppeteer.pipeline.surface import OffscreenSurface
     from puppeteer.takes.live import LiveRecorder
@@ -195,11 +194,11 @@ def run_soak(options: SoakOptions) -> SoakResult:
     result = SoakResult(options, nice=os.nice(0), scheduling=policy, machine=f"{os.cpu_count()} cores, {platform.machine()}, Python "
                                          f"{platform.python_version()}")
     own_tmp = tempfile.TemporaryDirectory(prefix="puppeteer-soak-") if options.folder is None else None
-    folder = Path(own_tmp.name) if own_tmp else Path(options.folder)
+    folder = Path(own_tmp.name) if own_tmp else Path(str(options.folder))
     disk = take_disk(folder / "takes", options.disk, options.namespaced)
     result.disk_kind = disk.kind
-    factory = lambda app: LiveRecorder(app, **disk.recorder_options())  # noqa: E731
-    register_recorder(factory)
+    def recorder(*parts):
+        return LiveRecorder(*parts, **disk.recorder_options())
     surface = None
     try:
         show = load_show(write_show(folder / "show", disk.folder, options.size, options.msaa, options.fps,
@@ -208,7 +207,7 @@ def run_soak(options: SoakOptions) -> SoakResult:
         threads_before = set(threading.enumerate())
         result.fds_before = open_fds()
         messages = Messages()
-        app = LiveApp(show, surface, messages=messages)
+        app = LiveApp(show, surface, messages=messages, recorder=recorder)
         capacity = int((options.duration + 60) * options.fps * 1.5) + 1000
         frames, shown = FrameLog(capacity, steal_capacity=int((options.duration + 60) * 20)), MessageLog(messages)
         app.loop.hooks += [frames, shown]
@@ -227,7 +226,8 @@ def run_soak(options: SoakOptions) -> SoakResult:
         t0 = time.monotonic()
         t_end = t0 + options.duration
         if not app.record.start():
-            raise RuntimeError("the take did not start: " + (messages.get("record").text if messages.get("record") else ""))
+            said = messages.get("record")
+            raise RuntimeError("the take did not start: " + (said.text if said else ""))
         drained0, frames0 = app.queue.drained, frames.count
         plan = (fault_kinds.schedule(options.duration, options.warmup, tail=6.0, only=options.only)
                 if options.faults else [])
@@ -311,7 +311,6 @@ def run_soak(options: SoakOptions) -> SoakResult:
         return result
     finally:
         gc.callbacks[:] = [c for c in gc.callbacks if not isinstance(c, GcPauses)]
-        unregister_recorder(factory)
         if surface is not None:
             surface.close()
         disk.close()
