@@ -122,6 +122,8 @@ LOADERS = {
                         MP_LANDMARKS, "nose_tip"),
     "show": Loader("puppeteer.app.show", _show, _config("shows", "demo.toml"), "url"),
     "record_show": Loader("puppeteer.takes.show", _record_show, _config("shows", "demo.toml"), "url"),
+    "batch_spec": Loader("puppeteer.batch.spec", _call("puppeteer.batch.spec", "read_spec"),
+                         Path(__file__).resolve().parents[1] / "examples" / "batch" / "au12_series.toml", "design"),
 }
 
 

@@ -151,10 +151,11 @@ def test_typed_access_names_file_line_key_and_value():
 
 
 def test_numbers_must_be_finite():
-    doc = doc_of("a = nan\nb = inf\nc = [1.0, -inf]\n")
-    for key in ("a", "b"):
-        assert "finite" in error(doc.root.number, key)
-    assert "finite" in error(doc.root.numbers, "c")
+    # refused when the file is read, at the value's line, whatever key reads it later
+    for text, line in (("a = nan\n", 1), ("x = 1\nb = inf\n", 2), ("c = [1.0, -inf]\n", 1)):
+        with pytest.raises(ConfigError, match="finite") as info:
+            doc_of(text)
+        assert str(info.value).startswith(f"t.toml:{line}:")
 
 
 def test_unknown_and_missing_keys_name_the_table_and_the_choices():

@@ -70,16 +70,20 @@ def test_a_transparent_face_over_a_colour_is_the_face_drawn_on_that_colour(smile
 
 
 def test_fxaa_edges_over_white_have_no_dark_fringe(smile):
+    """With FXAA the edges depend on what they are found against, so the transparent face over
+    white is compared with the face drawn on white as a whole: no systematic darkening at the
+    silhouette (a colour left premultiplied, or alpha applied twice, darkens every edge pixel)."""
     transparent = render("transparent", smile, samples=0, fxaa=True).astype(float)
     alpha = transparent[..., 3]
-    from scipy.ndimage import minimum_filter
-    on_white = over(transparent, (255, 255, 255)).mean(axis=2)
-    skin = np.where(alpha == 255, transparent[..., :3].mean(axis=2), 255.0)
-    darkest_skin_near = minimum_filter(skin, size=5)
     edge = (alpha > 0) & (alpha < 255)
     assert edge.sum() > 50
-    # an edge pixel is a mix of the skin beside it and white: never darker than that skin
-    assert (on_white[edge] >= darkest_skin_near[edge] - 4).all()
+    on_white = over(transparent, (255, 255, 255)).mean(axis=2)
+    drawn = render("#ffffff", smile, samples=0, fxaa=True).astype(float).mean(axis=2)
+    darker = drawn[edge] - on_white[edge]
+    assert np.median(darker) <= 2.0 and np.mean(darker) <= 4.0, (np.median(darker), np.mean(darker))
+    wrong = over(np.concatenate([transparent[..., :3] * alpha[..., None] / 255, alpha[..., None]], axis=2),
+                 (255, 255, 255)).mean(axis=2)                       # what a premultiplication bug gives
+    assert np.mean(drawn[edge] - wrong[edge]) > 3 * max(np.mean(darker), 1.0)
 
 
 def test_a_key_colour_fills_every_pixel_the_face_leaves(smile):

@@ -1,14 +1,15 @@
 """One batch item to one picture and its ground truth: the batch's single call into the renderer.
 
-``render_item`` is the only place the batch poses and draws a face (levels -> pose -> draw).
-It goes through the same single-frame path as ``puppeteer render`` (``FaceRig.frame`` and
-``OffscreenRenderer``) with the head pose turning the camera as ``render.head_pose`` does for
-every other view; when the project's one frame composer lands, this function is the one line to
-switch. Everything else in the batch (design, storage, engines) only sees ``Rendered``.
+``render_item`` is the only place the batch poses and draws a face. It goes through the
+project's one frame composer (``pipeline/compose.py``: ``Poser.pose`` then ``FaceDrawer.draw``
+into an ``OffscreenSurface``), as ``puppeteer render``, the live loop and the exporter do, so
+an item's picture is the one those commands show for the same state (the head pose turns the
+view, the gaze aims the eyes). Everything else in the batch (design, storage, engines) only
+sees ``Rendered``.
 
 Rigs and renderers are kept per thread, because a GL context belongs to the thread that made
 it: a process-pool worker has one thread, a dask worker may run its tasks on more than one.
-At most ``KEEP`` renderers (one per face, size, anti-aliasing and iris) stay alive per thread,
+At most ``KEEP`` drawers (one per face, size, anti-aliasing and iris) stay alive per thread,
 all in the thread's ONE context: moderngl does not make a context current before each call, so
 a renderer in a second context would draw with the objects of whichever context was made last
 (a blue-eyed item drawn with the brown iris of the renderer made after it).
@@ -93,8 +94,23 @@ def _rig(face: str, lod: int):
     return rigs[key]
 
 
-def _renderer(face: str, lod: int, mesh, size: tuple[int, int], antialias: str, iris: str):
-    from puppeteer.render.offscreen import OffscreenRenderer
+class _Drawing:
+    """An offscreen surface in the thread's context and the composer's drawer for it."""
+
+    def __init__(self, mesh, size: tuple[int, int], antialias: str, iris: str) -> None:
+        from puppeteer.pipeline.compose import FaceDrawer
+        from puppeteer.pipeline.surface import OffscreenSurface
+        ctx = _context()
+        self.surface = OffscreenSurface(size, ctx=ctx)
+        samples = 4 if antialias == "msaa" else 0
+        self.drawer = FaceDrawer(ctx, mesh, self.surface.size, samples, fxaa=antialias == "fxaa", iris=iris)
+
+    def release(self) -> None:
+        self.drawer.release()
+        self.surface.close()
+
+
+def _renderer(face: str, lod: int, mesh, size: tuple[int, int], antialias: str, iris: str) -> _Drawing:
     _, renderers = _cache()
     key = (face, lod, size, antialias, iris)
     if key in renderers:
@@ -102,8 +118,7 @@ def _renderer(face: str, lod: int, mesh, size: tuple[int, int], antialias: str, 
         return renderers[key]
     while len(renderers) >= KEEP:
         renderers.popitem(last=False)[1].release()
-    samples = 4 if antialias == "msaa" else 0
-    renderer = OffscreenRenderer(mesh, size, samples, iris, ctx=_context(), fxaa=antialias == "fxaa")
+    renderer = _Drawing(mesh, size, antialias, iris)
     renderers[key] = renderer
     return renderer
 
@@ -111,20 +126,23 @@ def _renderer(face: str, lod: int, mesh, size: tuple[int, int], antialias: str, 
 def render_item(factors: dict, ramp: float = 1.0, face_path: str | None = None) -> Rendered:
     """Pose and draw one item. ``face_path`` is the item's ``face`` resolved to a folder (None
     for the built-in head)."""
-    from puppeteer.render.head_pose import head_camera, head_levels
+    from puppeteer.pipeline.camera import default_camera
+    from puppeteer.pipeline.compose import Poser
+    from puppeteer.pipeline.surface import read_image
+    from puppeteer.render.head_pose import head_camera
     from puppeteer.render.offscreen import parse_size
     face = face_path or "default"
     lod = int(factors["lod"])
     size = parse_size(factors["size"])
     rig, anchors, mesh_points = _rig(face, lod)
     state = face_state(factors, ramp)
-    posed = rig.frame(state, factors["combine"], dc=float(factors["dc"]), wrinkles=bool(factors["wrinkles"]))
-    renderer = _renderer(face, lod, rig.mesh, size, factors["antialias"], factors["iris"])
-    camera = head_camera(renderer.camera(factors["view"]), *head_levels(state))
-    image = renderer.render(posed.vertices, posed.normals, camera,
-                            gaze=(state.get("gaze_x"), state.get("gaze_y")),
-                            facets=posed.facets, rigid=rig.rigid(state))
-    levels = dict(zip(rig.controls, np.asarray(rig.levels(state), dtype=float).tolist()))
+    posed = Poser(rig, factors["combine"], float(factors["dc"]), bool(factors["wrinkles"])).pose(state)
+    drawing = _renderer(face, lod, rig.mesh, size, factors["antialias"], factors["iris"])
+    preset = default_camera(rig.mesh, drawing.surface.size, factors["view"])
+    drawing.drawer.draw(posed, preset, dst=drawing.surface.fbo)     # the drawer turns the view by the head pose
+    image = read_image(drawing.surface.fbo)
+    camera = head_camera(preset, *posed.head)                       # the view as drawn, for the landmarks
+    levels = dict(zip(rig.controls, np.asarray(posed.levels, dtype=float).tolist()))
     points = landmarks.locate(anchors, posed.vertices, rig.mesh.triangles, camera, size)
     mediapipe = {} if mesh_points is None else \
         landmarks.locate(mesh_points, posed.vertices, rig.mesh.triangles, camera, size)

@@ -17,7 +17,7 @@ from puppeteer.configfile.reader import parse as parse_toml
 from puppeteer.errors import UserError
 from puppeteer.face.anymesh.obj import MAX_COORDINATE, parse_obj
 from puppeteer.takes import format as fmt
-from puppeteer.takes.midifile import MAX_SECONDS, tracks
+from puppeteer.inputs.midi.file import MAX_SECONDS, tracks
 from puppeteer.takes.openface import load_openface
 from puppeteer.takes.reader import parse_take
 

@@ -10,7 +10,7 @@ from hypothesis import given, settings, strategies as st
 
 from puppeteer.errors import UserError
 from puppeteer.takes import format as fmt
-from puppeteer.takes.midifile import TempoMap, tracks
+from puppeteer.inputs.midi.file import TempoMap, tracks
 from puppeteer.takes.openface import load_openface
 from puppeteer.takes.reader import parse_take
 
