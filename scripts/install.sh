@@ -11,6 +11,7 @@ if command -v apt-get >/dev/null 2>&1; then
   sudo=""
   [ "$(id -u)" -ne 0 ] && sudo="sudo"
   want="libegl1 libgl1 libgl1-mesa-dri libgles2 xvfb xauth libx11-6 libxrandr2 libxinerama1 libxcursor1 libxi6 libxxf86vm1 libasound2"
+  command -v npm >/dev/null 2>&1 || want="$want nodejs npm"      # the tests' glTF validator
   python3 -c "import ensurepip" 2>/dev/null || want="$want python3-venv"
   missing=""
   for p in $want; do dpkg -s "$p" >/dev/null 2>&1 || missing="$missing $p"; done
@@ -24,4 +25,8 @@ fi
 [ -x .venv/bin/python ] || python3 -m venv .venv
 .venv/bin/python -m pip install -q --disable-pip-version-check --upgrade pip
 .venv/bin/python -m pip install -q --disable-pip-version-check -e ".[test]"
+# The Khronos glTF validator (npm package gltf-validator) checks every exported .glb in the tests.
+if command -v npm >/dev/null 2>&1; then
+  npm install --prefix tests/node --no-audit --no-fund --silent >/dev/null
+fi
 echo "install.sh: ready (.venv/bin/puppeteer)"

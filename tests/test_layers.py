@@ -18,7 +18,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "puppeteer"
 #: do not import each other)
 LAYERS = (
     ("__init__", "errors", "resources"),   # the version; the one exception type; the data folders
-    ("configfile", "outputs"),        # the one reader of TOML files; output files that never touch inputs
+    ("configfile", "outputs", "timecode"),  # TOML files; output files that never touch inputs; SMPTE/MTC
     ("face", "inputs"),               # the face model and solver; devices -> ControlEvents
     ("mapping",),                     # control events -> face state changes
     ("render",),                      # drawing a posed mesh with moderngl

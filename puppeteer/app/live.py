@@ -112,7 +112,8 @@ class LiveApp:
     """
 
     def __init__(self, show: Show, surface, clock=None, rig=None, samples: int | None = None,
-                 messages: Messages | None = None, recorder: Callable | None = LiveRecorder) -> None:
+                 messages: Messages | None = None, recorder: Callable | None = LiveRecorder,
+                 backdrop=None) -> None:
         from puppeteer.face.rig import default_rig
         self.show = show
         self.surface = surface
@@ -130,7 +131,7 @@ class LiveApp:
         aa = show.antialias if samples is None else from_samples(samples)
         self.loop = FrameLoop(surface, self.rig, self.state, self.engine, self.queue, self.clock,
                               aa.samples, show.view, self.stats, fxaa=aa.fxaa,
-                              scale=render_scale(show.scale, show.fps))
+                              scale=render_scale(show.scale, show.fps), backdrop=backdrop)
         self.loop.on_error = lambda where, exc: self.messages.say(f"{where}: {exc}", "error", key=where)
         self.devices = DeviceSet(self.queue, self.engine, self.messages)
         self.presets = PresetPlayer(show.presets, show.preset_ease)

@@ -35,10 +35,18 @@ from puppeteer.face.mesh import REGIONS
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("take", nargs="?", type=Path, metavar="TAKE",
                         help="a take file or an OpenFace CSV to export (with --video/--frames/--csv/--midi)")
-    parser.add_argument("--video", type=Path, metavar="OUT.mp4", help="render the take to H.264 video")
+    parser.add_argument("--video", type=Path, metavar="OUT.mp4", help="render the take to video: .mp4/.mkv/.mov H.264; with --background transparent .mov (ProRes 4444) or .webm (VP9) with alpha")
     parser.add_argument("--frames", type=Path, metavar="DIR", help="render the take to a PNG sequence in DIR")
     parser.add_argument("--csv", type=Path, metavar="OUT.csv", help="one row per frame, one column per control")
     parser.add_argument("--midi", type=Path, metavar="OUT.mid", help="the take's control events as a MIDI file")
+    parser.add_argument("--pc2", type=Path, metavar="OUT.pc2",
+                        help="the take's solved vertices at --fps as a PC2 point cache (Blender's Mesh Cache "
+                             "modifier), with the rest mesh as OUT.obj beside it in the same vertex order")
+    parser.add_argument("--gltf", type=Path, metavar="OUT.glb",
+                        help="glTF 2.0 binary: the face with morph targets, eyes and teeth as nodes; with TAKE "
+                             "also an animation of the morph weights, eyes and jaw at --fps")
+    parser.add_argument("--targets", default="arkit", metavar="arkit|controls",
+                        help="the glTF's morph targets: ARKit's 52 blendshapes (default) or one per face control")
     parser.add_argument("--livelink", type=Path, metavar="OUT.csv",
                         help="the take as ARKit's 52 blendshapes in a Live Link Face CSV (Unreal, Blender, Maya)")
     parser.add_argument("--fps", type=float, default=30.0, help="frames per second of the video (default 30)")
@@ -64,6 +72,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--obj", type=Path, metavar="FILE.obj", help="write the posed mesh as Wavefront OBJ")
     parser.add_argument("--rig", type=Path, metavar="FILE.json", help="write mesh, regions and muscles as JSON")
     parser.add_argument("--lod", type=int, default=0, choices=LODS, help="level of detail (default 0)")
+    options.add_background_argument(parser)
     export_outputs.add_argument(parser)
     options.add_face_argument(parser)
     options.add_pose_arguments(parser, au_scale=False)
@@ -110,14 +119,18 @@ def write(path: Path, text: str, overwrite: bool = False, option: str = "output"
 
 def run(args: argparse.Namespace) -> int:
     export_outputs.check(args)
-    take_outputs = (args.video, args.frames, args.csv, args.midi, args.livelink)
+    take_outputs = (args.video, args.frames, args.csv, args.midi, args.pc2, args.livelink)
     if args.take is not None or any(o is not None for o in take_outputs):
         export_take(args)
         if args.obj is None and args.rig is None:
             return 0
+    elif args.gltf is not None:
+        export_gltf(None, args)
+        if args.obj is None and args.rig is None:
+            return 0
     if args.obj is None and args.rig is None:
-        raise UserError("nothing to export; give TAKE with --video/--frames/--csv/--midi, --obj FILE.obj "
-                        "and/or --rig FILE.json")
+        raise UserError("nothing to export; give TAKE with --video/--frames/--csv/--midi/--pc2/--livelink/--gltf, "
+                        "--gltf FILE.glb, --obj FILE.obj and/or --rig FILE.json")
     options.check_combine_argument(args.combine)
     state = options.state_from_args(args, face_controls.default_space())
     rig = options.face_rig_from_args(args)
@@ -140,18 +153,22 @@ def run(args: argparse.Namespace) -> int:
 
 def export_take(args: argparse.Namespace) -> None:
     from puppeteer.cli.cmd_play import load
+    from puppeteer.render.background import parse_backdrop
     from puppeteer.render.offscreen import parse_size
     from puppeteer.takes.render import choose_antialias
+    from puppeteer.takes.video import codec_for
 
     if args.take is None:
         raise UserError("--video, --frames, --csv and --midi export a take: give TAKE (a take file or OpenFace CSV)")
-    if not any(o is not None for o in (args.video, args.frames, args.csv, args.midi, args.livelink)):
+    if not any(o is not None for o in (args.video, args.frames, args.csv, args.midi, args.pc2, args.livelink,
+                                       args.gltf)):
         raise UserError(f"nothing to export from {args.take}; give --video OUT.mp4, --frames DIR, --csv OUT.csv, "
-                        "--midi OUT.mid or --livelink OUT.csv")
+                        "--midi OUT.mid, --pc2 OUT.pc2, --livelink OUT.csv or --gltf OUT.glb")
     if not 1 <= args.fps <= 240:
         raise UserError(f"bad --fps {args.fps:g}; expected 1..240 (30 or 60 for video)")
-    if args.video is not None and args.video.suffix.lower() not in (".mp4", ".mkv", ".mov"):
-        raise UserError(f"--video {str(args.video)!r} must name a .mp4, .mkv or .mov file")
+    backdrop = parse_backdrop(args.background)
+    if args.video is not None:
+        codec_for(args.video, backdrop.alpha, 20, args.preset)      # a container that cannot hold it: one line
     size = parse_size(args.size)
     aa = choose_antialias(args.aa, args.samples).name
     take = load(args)
@@ -177,12 +194,47 @@ def export_take(args: argparse.Namespace) -> None:
             assert tmp is not None
             tracks = write_midi(take, tmp)
         print(f"wrote {args.midi} ({len(take.events)} events on {tracks} tracks)")
+    if args.pc2 is not None:
+        export_point_cache(take, args)
+    if args.gltf is not None:
+        export_gltf(take, args)
     if args.video is not None or args.frames is not None:
         from puppeteer.takes.export import export_take as render
         with outputs.replacing(args.video, args.overwrite, "--video") as video:
             result = render(take, video, args.frames, args.fps, size, preset=args.preset, view=args.view,
                             start=args.start, end=args.end, progress=not args.quiet,
-                            rig=options.face_rig_from_args(args) if args.face else None, aa=aa)
+                            rig=options.face_rig_from_args(args) if args.face else None, aa=aa,
+                            backdrop=backdrop)
         where = " and ".join(str(p) for p in (args.video, args.frames) if p is not None)
-        print(f"wrote {where} ({result.frames} frames at {args.fps:g} fps, {size[0]}x{size[1]}, {aa}, "
+        print(f"wrote {where} ({result.frames} frames at {args.fps:g} fps, {size[0]}x{size[1]}, {aa}, background {backdrop}, "
               f"{result.seconds:.1f} s, {result.speed:.2f}x real time)")
+
+
+def export_point_cache(take, args: argparse.Namespace) -> None:
+    """``--pc2 OUT.pc2``: the cache, and the rest mesh as OUT.obj in the cache's vertex order."""
+    from puppeteer.takes.pointcache import rest_obj_text, take_vertices, write_pc2
+
+    if args.pc2.suffix.lower() != ".pc2":
+        raise UserError(f"--pc2 {str(args.pc2)!r} must name a .pc2 file (the rest mesh goes beside it as .obj)")
+    rig = options.face_rig_from_args(args)
+    rest = args.pc2.with_suffix(".obj")
+    header = ["puppeteer rest mesh for the point cache " + args.pc2.name,
+              "vertex order = the cache's; units cm, +y up, +z out of the face, subject's right at -x"]
+    write(rest, rest_obj_text(rig.mesh.vertices, rig.mesh.triangles, header))
+    samples = write_pc2(args.pc2, take_vertices(take, rig, args.fps, args.start, args.end), rig.mesh.n_vertices)
+    print(f"wrote {args.pc2} ({samples} frames of {rig.mesh.n_vertices} points at {args.fps:g} fps) and {rest}")
+
+
+def export_gltf(take, args: argparse.Namespace) -> None:
+    """``--gltf OUT.glb``: the face (and with a take, its animation at --fps) as binary glTF."""
+    from puppeteer.takes.gltf import GltfScene, write_glb
+
+    if args.gltf.suffix.lower() != ".glb":
+        raise UserError(f"--gltf {str(args.gltf)!r} must name a .glb file (binary glTF)")
+    rig = options.face_rig_from_args(args)
+    space = take.space if take is not None else face_controls.default_space()
+    scene = GltfScene(rig, space, args.targets, iris=getattr(args, "iris", None))
+    animation = scene.take_animation(take, args.fps, args.start, args.end) if take is not None else None
+    write_glb(scene.document(animation), args.gltf)
+    what = f", an animation of {animation['frames']} frames at {args.fps:g} fps" if animation else ""
+    print(f"wrote {args.gltf} ({rig.mesh.n_vertices} vertices, {len(scene.targets)} {args.targets} morph targets{what})")

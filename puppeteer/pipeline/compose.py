@@ -28,6 +28,7 @@ import numpy as np
 from puppeteer.face.controls import ControlSpace, FaceState
 from puppeteer.face.eyes import GazePose
 from puppeteer.face.solver import DEFAULT_DC, check_combine
+from puppeteer.render.background import Backdrop
 from puppeteer.render.camera import Camera
 from puppeteer.render.context import Rect
 from puppeteer.render.frame import FrameRenderer
@@ -125,12 +126,15 @@ class FaceDrawer:
         fxaa: antialias each frame with FXAA (``render/fxaa.py``; the export's default).
         iris: iris colour name from configs/face/eyes.toml (None: the config's default).
         scale: the face's render scale (0.25..1; ``render/frame.py`` upscales it to ``size``).
+        backdrop: what is behind the face (``render/background.py``: the studio gradient by
+            default, a solid key colour, or transparent for frames with alpha).
     """
 
     def __init__(self, ctx, mesh, size: tuple[int, int], samples: int = 4, fxaa: bool = False,
-                 iris: str | None = None, scale: float = 1.0) -> None:
+                 iris: str | None = None, scale: float = 1.0, backdrop: Backdrop | None = None) -> None:
         self.ctx = ctx
-        self.scene = FaceScene(ctx, mesh, iris=iris)
+        self.scene = FaceScene(ctx, mesh, iris=iris, backdrop=backdrop)
+        self.backdrop = self.scene.background.backdrop
         self.eyes = self.scene.eyes
         self.samples, self.fxaa = samples, fxaa
         self.frames = FrameRenderer(ctx, size, samples, fxaa=fxaa, scale=scale)

@@ -55,6 +55,7 @@ class FrameLoop:
         view: the starting camera view.
         stats: a LatencyStats to receive per-phase times (it is also added as a hook).
         iris: iris colour name (configs/face/eyes.toml).
+        backdrop: what is behind the face (``render/background.py``: studio, or a key colour).
         poser, drawer: a composer's halves to share (a renderer that also draws single states);
             by default the loop makes its own on ``surface.ctx`` and releases them on close.
     """
@@ -62,7 +63,7 @@ class FrameLoop:
     def __init__(self, surface: Surface | None, rig, state: FaceState, engine: Engine | None, queue: EventQueue,
                  clock: Clock, samples: int = 4, view: str = "front", stats=None, fxaa: bool = False,
                  iris: str | None = None, poser: Poser | None = None,
-                 drawer: FaceDrawer | None = None, scale=1.0) -> None:
+                 drawer: FaceDrawer | None = None, scale=1.0, backdrop=None) -> None:
         self.surface = surface
         self.rig = rig
         self.state = state
@@ -90,7 +91,8 @@ class FrameLoop:
         self.poser = poser or (Poser(rig) if drawing else None)
         self._own_drawer = drawer is None and drawing
         if surface is not None and drawer is None:
-            drawer = FaceDrawer(surface.ctx, rig.mesh, surface.size, samples, fxaa=fxaa, iris=iris, scale=scale)
+            drawer = FaceDrawer(surface.ctx, rig.mesh, surface.size, samples, fxaa=fxaa, iris=iris, scale=scale,
+                                backdrop=backdrop)
         self.drawer = drawer
         self.eyes = drawer.eyes if drawer is not None else None
         self.camera: Camera | None = default_camera(rig.mesh, surface.size, view) if surface is not None else None

@@ -15,6 +15,7 @@ from pathlib import Path
 from puppeteer.takes.render import TakeRenderer, frame_count
 from puppeteer.takes.take import Take
 from puppeteer.takes.video import PngWriter, Progress, VideoWriter, check_size
+from puppeteer.timecode.smpte import RATES, Rate, from_seconds
 
 
 @dataclass
@@ -29,28 +30,48 @@ class ExportResult:
         return self.video_seconds / self.seconds if self.seconds > 0 else float("inf")
 
 
+def export_timecode(take: Take, start: float = 0.0, fps: float = 30.0):
+    """The SMPTE timecode of an export's first frame (the take's start timecode plus ``start``),
+    counted at the video's own rate (a container's timecode track runs at its frame rate), None
+    for a take without one or a rate that has no timecode (not a whole number, nor 29.97)."""
+    tc = take.timecode
+    if tc is None:
+        return None
+    if abs(fps - 30000 / 1001) < 1e-3:
+        rate = RATES["29.97df"]
+    elif abs(fps - round(fps)) < 1e-6:
+        rate = RATES.get(str(round(fps))) or Rate(str(round(fps)), round(fps), float(round(fps)), False, 3)
+    else:
+        return None
+    return from_seconds(tc.time + start + 1e-4, rate)
+
+
 def export_take(take: Take, video: Path | None = None, frames: Path | None = None, fps: float = 30.0,
                 size: tuple[int, int] = (1280, 720), samples: int | None = None, preset: str = "ultrafast",
                 view: str = "front", start: float = 0.0, end: float | None = None, progress: bool = True,
-                stream=None, rig=None, aa: str | None = None) -> ExportResult:
+                stream=None, rig=None, aa: str | None = None, backdrop=None) -> ExportResult:
     """Render ``take`` at ``fps`` from ``start`` to ``end`` into an MP4 and/or a PNG folder.
 
     The frames are the frame loop's on a fixed clock (``TakeRenderer.frames``): the next frame is
     solved while the GPU threads draw this one, and frames are read into reused buffers. ``rig``:
     a FaceRig to draw instead of the default head (``--face RIGDIR``). ``aa``: antialiasing mode
     (``render/antialias.py``; default ``fxaa``), or ``samples`` for an MSAA mode by its count.
+    ``backdrop``: what is behind the face (``render/background.py``); a transparent one writes
+    RGBA PNGs and a video with alpha (``.mov``: ProRes 4444, ``.webm``: VP9).
     """
     if video is not None:
         check_size(size)
     end = take.duration if end is None else min(end, take.duration)
     total = frame_count(max(0.0, end - start), fps)
-    with TakeRenderer(size, view, samples, rig=rig, aa=aa) as renderer:
+    with TakeRenderer(size, view, samples, rig=rig, aa=aa, backdrop=backdrop) as renderer:
         writers: list[VideoWriter | PngWriter] = []
+        alpha = renderer.components == 4
         try:
             if video is not None:
-                writers.append(VideoWriter(video, renderer.size, fps, preset=preset))
+                writers.append(VideoWriter(video, renderer.size, fps, preset=preset, alpha=alpha,
+                                           timecode=export_timecode(take, start, fps)))
             if frames is not None:
-                writers.append(PngWriter(frames, renderer.size))
+                writers.append(PngWriter(frames, renderer.size, alpha=alpha))
             bar = Progress(total, fps, stream=stream) if progress else None
             began = time.perf_counter()
             done = 0
