@@ -228,17 +228,23 @@ def build_base(params: dict) -> dict:
     Only when no order gives one are folds relaxed by moving a sample (_relax_folds): a moved
     sample once sat where the imported-mesh path (anymesh) deformed it 0.2 mm differently.
     """
+    prepared = _prepare(params)        # what does not depend on the sample order: made once
     for relax in (False, True):         # a moved sample is the last resort (see _relax_folds)
         for seed in SEEDS:
-            base = _build_base(params, seed, relax)
+            base = _build_base(params, prepared, seed, relax)
             if np.all(_facing(base["vertices"], base["triangles"], base["shape"].centre) > 0):
                 return base
     raise RuntimeError(f"every sample order ({len(SEEDS)} tried) leaves a folded triangle; "
                        "change the densities in configs/face/head.toml")
 
 
-def _build_base(params: dict, seed: int, relax: bool) -> dict:
-    """One attempt of build_base with the Poisson-disc order ``seed``, folds relaxed or not."""
+def _prepare(params: dict) -> dict:
+    """The loops and the cast candidates, which every attempt of build_base shares.
+
+    Casting the candidates is most of a build's time, and neither they nor the loops depend on
+    the sample order, so a second attempt reuses them instead of casting them again (nothing
+    here is modified by an attempt).
+    """
     shape = HeadShape(params)
     eye = shape.eyes[0]
     el = L.eye_loops(eye, params["eye_loops"]["offsets"], params["eye_loops"]["counts"])
@@ -258,7 +264,15 @@ def _build_base(params: dict, seed: int, relax: bool) -> dict:
     row_margin = margin_e + 0.5 * params["forehead_rows"]["spacing"]
     keep_out |= front & R.row_band(cxy, params, shape.brow_y, row_margin)
     keep_out |= _ear_band(cand_pts, params["ears"], 0.5 * spc)
-    chosen = poisson_half(cand_pts, cand, spc, keep_out, seed)
+    return {"shape": shape, "el": el, "ml": ml, "half_mouth": half_mouth, "cand": cand,
+            "cand_pts": cand_pts, "spc": spc, "keep_out": keep_out}
+
+
+def _build_base(params: dict, prepared: dict, seed: int, relax: bool) -> dict:
+    """One attempt of build_base with the Poisson-disc order ``seed``, folds relaxed or not."""
+    shape, el, ml, half_mouth = prepared["shape"], prepared["el"], prepared["ml"], prepared["half_mouth"]
+    cand = prepared["cand"]
+    chosen = poisson_half(prepared["cand_pts"], cand, prepared["spc"], prepared["keep_out"], seed)
 
     # right half: free samples and forehead rows + right eye loops + right half of the mouth loops
     free_dirs = np.vstack([cand[chosen], _lift(shape, R.row_points(params, shape.brow_y)),
