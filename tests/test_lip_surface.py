@@ -88,10 +88,12 @@ def _second_derivative_jumps(controls: np.ndarray, samples: int) -> tuple[float,
 @given(levels=levels_strategy)
 def test_posed_lip_surface_is_c2_on_a_fine_grid(levels):
     """Second differences of a C2 surface change by O(h) from sample to sample: halving the
-    step halves the largest change. Across a crease or a kink (C0 or C1 only) it would not shrink."""
+    step halves the largest change. Across a crease or a kink (C0 or C1 only) it would not shrink.
+    The surface is piecewise cubic, so its second differences are exact: 10 samples per control
+    span along u (240 over the 24 spans) already show the halving exactly."""
     _, controls = posed(RIG, levels)
-    coarse_u, coarse_v = _second_derivative_jumps(controls, 480)
-    fine_u, fine_v = _second_derivative_jumps(controls, 960)
+    coarse_u, coarse_v = _second_derivative_jumps(controls, 240)
+    fine_u, fine_v = _second_derivative_jumps(controls, 480)
     assert fine_u < 0.62 * coarse_u and fine_v < 0.62 * coarse_v
 
 
@@ -102,7 +104,7 @@ def test_the_c2_check_fails_across_a_crease():
         s = np.abs(u - 0.5)
         d2 = (np.roll(s, -1) - 2 * s + np.roll(s, 1)) / (u[1] - u[0]) ** 2
         return np.abs(np.roll(d2, -1) - d2).max()
-    assert jumps(960) > 0.62 * jumps(480)
+    assert jumps(480) > 0.62 * jumps(240)
 
 
 @settings(max_examples=5, deadline=None, suppress_health_check=[HealthCheck.too_slow])
