@@ -18,13 +18,9 @@ def test_devices_without_alsa_is_one_line_and_success(monkeypatch, capsys):
 
 def test_devices_lists_ports_with_their_profile(sim, monkeypatch, capsys):
     monkeypatch.setenv("MIDO_BACKEND", backend.SIM)
-    backend.get.cache_clear()
     sim.plug("MIDI Mix (test)")
     sim.plug("Mystery Synth", output=False)
-    try:
-        assert main(["devices", "--profiles"]) == 0
-    finally:
-        backend.get.cache_clear()
+    assert main(["devices", "--profiles"]) == 0
     out = capsys.readouterr().out
     assert "MIDI Mix (test)  [in/out]  profile midimix" in out
     assert "Mystery Synth  [in]  no profile" in out
@@ -53,3 +49,13 @@ def test_simulate_mistakes_are_one_line_exit_2(argv, words, capsys):
     assert main(argv) == 2
     err = capsys.readouterr().err.strip()
     assert "\n" not in err and all(w in err for w in words)
+
+
+def test_the_backend_follows_mido_backend_set_after_a_first_call(sim, monkeypatch):
+    # a first call without MIDO_BACKEND must not pin rtmidi for the rest of the process
+    monkeypatch.delenv("MIDO_BACKEND", raising=False)
+    assert backend.get().name == backend.RTMIDI
+    monkeypatch.setenv("MIDO_BACKEND", backend.SIM)
+    sim.plug("Late Sim")
+    assert backend.get().name == backend.SIM
+    assert "Late Sim" in backend.input_names()

@@ -32,10 +32,16 @@ def default_name() -> str:
     return os.environ.get("MIDO_BACKEND", RTMIDI)
 
 
-@lru_cache(maxsize=None)
 def get(name: str | None = None) -> mido.Backend:
-    """The mido Backend object for ``name`` (loaded lazily by mido on first use)."""
-    return mido.Backend(name or default_name(), use_environ=False)
+    """The mido Backend object for ``name``, or for ``MIDO_BACKEND`` as it is now (loaded lazily
+    by mido on first use). The name is resolved before the cache, so a ``MIDO_BACKEND`` set after
+    a first call is obeyed rather than the backend that call found."""
+    return _backend(name or default_name())
+
+
+@lru_cache(maxsize=None)
+def _backend(name: str) -> mido.Backend:
+    return mido.Backend(name, use_environ=False)
 
 
 def problem(name: str | None = None) -> str | None:
