@@ -86,11 +86,13 @@ def test_the_sampler_tells_which_thread_ran_while_a_frame_was_slow():
     time.sleep(0.05)
 
     def spin(until):
-        while time.monotonic() < until:
+        # 0.3 s of this thread's own CPU time, however long the shared host makes that take
+        # (a wall-clock 0.3 s gave the spinner only 0.1 s of CPU when other jobs ran)
+        while time.thread_time() < 0.3 and time.monotonic() < until:
             sum(range(500))
 
     start = time.monotonic()
-    spinner = threading.Thread(target=spin, args=(start + 0.3,), name="spinner")
+    spinner = threading.Thread(target=spin, args=(start + 3.0,), name="spinner")
     spinner.start()
     spinner.join()
     end = time.monotonic()
