@@ -19,10 +19,6 @@ def _angle(p, a, b):
     return np.arccos(np.clip(c, -1.0, 1.0))
 
 
-def _normal(a, b, c):
-    return np.cross(b - a, c - a)
-
-
 # A triangle with an angle over this is a "cap", its three corners nearly in a line. Where four
 # points lie nearly in a line the Delaunay rule can flip an edge into a cap; one beside the
 # mouth's outer ring turned over when the jaw opened. Flips never make a cap.
@@ -33,45 +29,70 @@ def _largest(v, p, q, r) -> float:
     return max(_angle(v[p], v[q], v[r]), _angle(v[q], v[r], v[p]), _angle(v[r], v[p], v[q]))
 
 
+def _angles(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(n,) angles at the points p between a and b, all (n, 3): ``_angle`` for many at once."""
+    u, w = a - p, b - p
+    c = np.einsum("ij,ij->i", u, w) / np.maximum(np.linalg.norm(u, axis=1) * np.linalg.norm(w, axis=1), 1e-20)
+    return np.arccos(np.clip(c, -1.0, 1.0))
+
+
+def _edge_triangles(tri: np.ndarray) -> dict[tuple[int, int], list[int]]:
+    """Each edge (smaller index first) and the triangles that use it, in triangle order."""
+    edge_tri: dict[tuple[int, int], list[int]] = {}
+    for t, (a, b, c) in enumerate(tri.tolist()):
+        for x, y in ((a, b), (b, c), (c, a)):
+            edge_tri.setdefault((min(x, y), max(x, y)), []).append(t)
+    return edge_tri
+
+
 def delaunay_flips(vertices: np.ndarray, triangles: np.ndarray, passes: int = 8,
                    keep: np.ndarray | None = None) -> np.ndarray:
     """Return a copy of ``triangles`` with non-Delaunay edges flipped.
 
     ``keep`` (N,) bool marks vertices whose edges between each other must stay (edge loops).
+    Within a pass an edge is only flipped when neither of its triangles was flipped earlier in
+    the pass, so every test of the pass sees the triangles as the pass found them: the tests
+    are made for all the pass's edges at once, and the flips then taken in edge order.
     """
     tri = np.array(triangles, dtype=np.int64)
     v = vertices
     for _ in range(passes):
-        edge_tri: dict[tuple[int, int], list[int]] = {}
-        for t, (a, b, c) in enumerate(tri):
-            for x, y in ((a, b), (b, c), (c, a)):
-                edge_tri.setdefault((min(x, y), max(x, y)), []).append(t)
-        flipped = 0
-        touched: set[int] = set()
+        edge_tri = _edge_triangles(tri)
+        rows = tri.tolist()
+        cand = []                       # (t1, t2, a, b, c, d, x, y) of each edge that may flip
         for (a, b), ts in edge_tri.items():
-            if len(ts) != 2 or ts[0] in touched or ts[1] in touched:
+            if len(ts) != 2:
                 continue
             if keep is not None and keep[a] and keep[b]:
                 continue
             t1, t2 = ts
-            c = int(next(x for x in tri[t1] if x != a and x != b))
-            d = int(next(x for x in tri[t2] if x != a and x != b))
+            r = rows[t1]
+            c = next(z for z in r if z != a and z != b)
+            d = next(z for z in rows[t2] if z != a and z != b)
             if c == d or (min(c, d), max(c, d)) in edge_tri:
                 continue
-            if _angle(v[c], v[a], v[b]) + _angle(v[d], v[a], v[b]) <= np.pi + 1e-9:
-                continue
-            if max(_largest(v, c, d, a), _largest(v, c, d, b)) > CAP:
-                continue
-            # orientation: in t1 the edge runs a->b or b->a; keep the winding of both triangles
-            r = list(tri[t1])
             i = r.index(c)
-            x, y = r[(i + 1) % 3], r[(i + 2) % 3]        # t1 = (c, x, y)
-            new1, new2 = (c, x, d), (c, d, y)
-            n_old = _normal(*v[list(tri[t1])]) + _normal(*v[list(tri[t2])])
-            n1, n2 = _normal(*v[list(new1)]), _normal(*v[list(new2)])
-            if np.dot(n1, n_old) <= 0 or np.dot(n2, n_old) <= 0:
+            cand.append((t1, t2, a, b, c, d, r[(i + 1) % 3], r[(i + 2) % 3]))   # t1 = (c, x, y)
+        if not cand:
+            break
+        t1s, t2s, a_, b_, c_, d_, x_, y_ = (np.array(col, dtype=np.int64) for col in zip(*cand))
+        va, vb, vc, vd = v[a_], v[b_], v[c_], v[d_]
+        delaunay = _angles(vc, va, vb) + _angles(vd, va, vb) > np.pi + 1e-9
+        # the largest angle of each new triangle (c, d, a) and (c, d, b)
+        largest = np.maximum.reduce([_angles(vc, vd, va), _angles(vd, va, vc), _angles(va, vc, vd),
+                                     _angles(vc, vd, vb), _angles(vd, vb, vc), _angles(vb, vc, vd)])
+        n_old = _normals(v, tri[t1s]) + _normals(v, tri[t2s])
+        n1 = _normals(v, np.stack([c_, x_, d_], axis=1))
+        n2 = _normals(v, np.stack([c_, d_, y_], axis=1))
+        ok = (delaunay & (largest <= CAP) & (np.einsum("ij,ij->i", n1, n_old) > 0)
+              & (np.einsum("ij,ij->i", n2, n_old) > 0))
+        flipped = 0
+        touched: set[int] = set()
+        for k in np.flatnonzero(ok).tolist():
+            t1, t2, _a, _b, c, d, x, y = cand[k]
+            if t1 in touched or t2 in touched:
                 continue
-            tri[t1], tri[t2] = new1, new2
+            tri[t1], tri[t2] = (c, x, d), (c, d, y)
             touched.update((t1, t2))
             flipped += 1
         if not flipped:
@@ -79,9 +100,21 @@ def delaunay_flips(vertices: np.ndarray, triangles: np.ndarray, passes: int = 8,
     return tri
 
 
+def _normals(v: np.ndarray, tri: np.ndarray) -> np.ndarray:
+    """(n, 3) unnormalised normals of the triangles (n, 3): ``_normal`` for many at once."""
+    a, b, c = v[tri[:, 0]], v[tri[:, 1]], v[tri[:, 2]]
+    return np.cross(b - a, c - a)
+
+
 def _faces_out(v, tri, centre) -> bool:
     a, b, c = v[list(tri)]
     return float(np.dot(np.cross(b - a, c - a), (a + b + c) / 3 - centre)) > 0
+
+
+def _all_face_out(v: np.ndarray, tri: np.ndarray, centre: np.ndarray) -> np.ndarray:
+    """(T,) ``_faces_out`` of every triangle at once."""
+    a, b, c = v[tri[:, 0]], v[tri[:, 1]], v[tri[:, 2]]
+    return np.einsum("ij,ij->i", np.cross(b - a, c - a), (a + b + c) / 3 - centre) > 0
 
 
 def _try_flip(v, tri, edge_tri, t1, x, y, centre, keep, touched) -> bool:
@@ -125,11 +158,8 @@ def unfold(vertices: np.ndarray, triangles: np.ndarray, centre: np.ndarray, pass
     tri = np.array(triangles, dtype=np.int64)
     v = vertices
     for _ in range(passes):
-        edge_tri: dict[tuple[int, int], list[int]] = {}
-        for t, (a, b, c) in enumerate(tri):
-            for x, y in ((a, b), (b, c), (c, a)):
-                edge_tri.setdefault((min(x, y), max(x, y)), []).append(t)
-        bad = [t for t in range(len(tri)) if not _faces_out(v, tri[t], centre)]
+        edge_tri = _edge_triangles(tri)
+        bad = np.flatnonzero(~_all_face_out(v, tri, centre)).tolist()
         if not bad:
             break
         touched: set[int] = set()
