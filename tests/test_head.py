@@ -118,10 +118,28 @@ def test_lip_seam_is_two_surfaces(head):
     assert np.median(d) < 0.15
 
 
-def test_deterministic_and_cache_faithful(head, tmp_path, monkeypatch):
-    fresh = build(head_params(), 0)
-    assert np.array_equal(fresh.vertices, head.vertices)
-    assert np.array_equal(fresh.triangles, head.triangles)
+def same_mesh(a, b) -> None:
+    """Every array of two FaceMeshes equal (what the disk cache stores, see face/head/__init__.py)."""
+    assert a.lod == b.lod
+    for name in ("vertices", "triangles", "region", "tint"):
+        assert np.array_equal(getattr(a, name), getattr(b, name)), name
+    assert a.subregions.keys() == b.subregions.keys() and a.landmarks.keys() == b.landmarks.keys()
+    for k in a.subregions:
+        assert np.array_equal(a.subregions[k], b.subregions[k]), k
+    for k in a.landmarks:
+        assert np.array_equal(a.landmarks[k], b.landmarks[k]), k
+
+
+def test_deterministic_and_cache_faithful(head):
+    # one fresh build (the slow part of this suite's head: ~20 s of CPU) against the session's
+    # head, which came from the disk cache of an earlier run or was itself built fresh
+    same_mesh(build(head_params(), 0), head)
+
+
+def test_the_cache_file_round_trips_every_array(head, tmp_path):
+    from puppeteer.face.head import _load, _save
+    _save(head, tmp_path / "head.npz")
+    same_mesh(_load(tmp_path / "head.npz"), head)
 
 
 @pytest.mark.parametrize("lod,low,high", [(1, 9000, 12000)])
