@@ -2,13 +2,26 @@
 The input and mapping tests get the simulated MIDI backend, the control space and a face state;
 the GL tests one headless context, the egg test head (tests/headless.py), a renderer per module
 and a private X server; the take tests an OpenFace 2 clip written by the tests
-(tests/openface_support.py)."""
+(tests/openface_support.py).
 
-import pytest
+Under pytest-xdist (``-n 2``) each worker process gets one OpenBLAS/OpenMP thread and one
+llvmpipe rasteriser thread, set here before numpy or GL are loaded: with two workers on two
+cores that is already all the parallelism there is, and each library's own threads fighting
+over the cores made the parallel suite no faster than the serial one (the batch pool does the
+same for its workers, puppeteer/batch/pool.py). A serial run and variables the user set are
+left alone."""
 
-from puppeteer.face.controls import FaceState
-from puppeteer.inputs.midi import simbackend
-from puppeteer.mapping.space import mapping_space
+import os
+
+if "PYTEST_XDIST_WORKER" in os.environ:
+    for _name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS", "LP_NUM_THREADS"):
+        os.environ.setdefault(_name, "1")
+
+import pytest  # noqa: E402 - after the thread counts, which must be set before numpy loads
+
+from puppeteer.face.controls import FaceState  # noqa: E402
+from puppeteer.inputs.midi import simbackend  # noqa: E402
+from puppeteer.mapping.space import mapping_space  # noqa: E402
 
 
 @pytest.fixture(scope="session")

@@ -74,10 +74,9 @@ def test_the_render_thread_and_the_rasterisers_are_ranked_above_every_other_thre
     assert done.stdout.split() == ["['llvmpipe-0',", "'render']", "7", "6", "5"]
 
 
-def test_the_sampler_tells_which_thread_ran_while_a_frame_was_slow():
-    # a slow frame with no steal in it: the report names the thread that had the CPU then
-    import os
-    import time
+SAMPLER_SCRIPT = textwrap.dedent("""
+    import json, os, threading, time
+    from tools.soak.watch import StealSampler
     fds = len(os.listdir("/proc/self/fd"))
     sampler = StealSampler(400, interval=0.01)
     idle = threading.Event()
@@ -101,6 +100,20 @@ def test_the_sampler_tells_which_thread_ran_while_a_frame_was_slow():
     sleeper.join()
     sampler.close()
     busy = dict(sampler.threads_between(start, end, top=5))
-    assert max(busy, key=busy.get) == "spinner" and busy["spinner"] >= 0.15
+    print(json.dumps({"busy": busy, "fds_left": len(os.listdir("/proc/self/fd")) - fds}))
+""")
+
+
+def test_the_sampler_tells_which_thread_ran_while_a_frame_was_slow():
+    # a slow frame with no steal in it: the report names the thread that had the CPU then. In a
+    # process of its own, so that no thread an earlier test (or pytest-xdist) left running in
+    # this one can outrun the spinner
+    import json
+    done = subprocess.run([sys.executable, "-c", SAMPLER_SCRIPT], capture_output=True, text=True, timeout=60,
+                          env=dict(os.environ, PYTHONPATH=str(ROOT)))
+    assert done.returncode == 0, done.stderr
+    report = json.loads(done.stdout)
+    busy = report["busy"]
+    assert max(busy, key=busy.get) == "spinner" and busy["spinner"] >= 0.15, busy
     assert "sleeper" not in busy
-    assert len(os.listdir("/proc/self/fd")) == fds        # every thread's stat file closed
+    assert report["fds_left"] == 0                        # every thread's stat file closed
