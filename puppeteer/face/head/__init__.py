@@ -1,8 +1,11 @@
 """The procedural default head (see build.py for the steps, shape.py for the surface).
 
 ``build_head(lod)`` returns the same deterministic FaceMesh every time for the same
-``configs/face/head.toml``; results are cached in memory and on disk (the build casts a few
-thousand rays and takes seconds; a cached load takes milliseconds).
+``configs/face/head.toml``; results are cached in memory and on disk (the build casts about
+twenty thousand rays, most of them candidates for the samples, each sampled some ninety times
+along its length, and takes 20-30 s of CPU at level 0 on a slow 2-core host; a cached load
+takes milliseconds). The cache key covers the
+proportions and the code of the build, so a change to either builds afresh.
 """
 
 from __future__ import annotations
