@@ -52,6 +52,15 @@ def test_ids_come_from_the_factors_alone(tmp_path):
     assert item_id(changed) != a.items[0].id
 
 
+def test_a_background_has_one_spelling_and_every_item_has_one(tmp_path):
+    upper = plan_of(tmp_path, '[factors]\nbackground = "#00FF00"\n')
+    lower = plan_of(tmp_path, '[factors]\nbackground = "00ff00"\n')
+    assert [i.id for i in upper.items] == [i.id for i in lower.items]
+    assert upper.items[0].factors["background"] == "#00ff00"
+    plain = plan_of(tmp_path, '[factors]\nview = "front"\n')
+    assert plain.items[0].factors["background"] == "studio" and plain.items[0].id != upper.items[0].id
+
+
 def test_skip_rules_leave_out_matching_items(tmp_path):
     plan = plan_of(tmp_path, '[factors]\n"au:AU12" = [0.0, 0.5, 1.0]\nview = ["front", "side"]\n'
                              '[[skip]]\nview = "side"\n"au:AU12" = { above = 0.4 }\n')
@@ -136,6 +145,9 @@ BAD = [
      "one value shared"),
     ('[factors]\nview = "front"\n[colour]\nx = 1\n', 3, "unknown table 'colour'"),
     ('[factors\nview = "front"\n', 1, "TOML syntax error"),
+    ('[factors]\nbackground = ["studio", "checker"]\n', 2,
+     "bad background 'checker'; valid: studio (the default gradient), transparent, or a colour as #rrggbb"),
+    ('[factors]\nbackground = ["#00FF00", "00ff00"]\n', 2, "listed twice"),
 ]
 
 

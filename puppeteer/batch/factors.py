@@ -1,7 +1,7 @@
 """What a factor may be called and which values it may take.
 
-A factor is either a *setting* of the picture (view, iris colour, face, size, anti-aliasing, the
-solver's scheme) or a *face target* of the control space: a control (``zygomatic_major_right``,
+A factor is either a *setting* of the picture (view, iris colour, face, size, anti-aliasing,
+background, the solver's scheme) or a *face target* of the control space: a control (``zygomatic_major_right``,
 ``gaze_x``, ``head_yaw``), an action unit (``au:AU12``) or an expression (``expression:happiness``)
 with its level. ``expression`` and ``au`` as plain names are categorical factors whose level is
 the ``intensity`` factor, so an emotion x intensity grid is two factors, not one per emotion.
@@ -26,7 +26,7 @@ POSE_TARGETS = ("gaze_x", "gaze_y", "head_yaw", "head_pitch", "head_roll")   # n
 # settings every item has, with their defaults (a spec changes them as factors)
 DEFAULTS: dict[str, object] = {
     "face": "default", "lod": 0, "view": "front", "size": "256x256", "antialias": "msaa",
-    "iris": None, "combine": "parallel", "dc": DEFAULT_DC, "wrinkles": True,
+    "iris": None, "combine": "parallel", "dc": DEFAULT_DC, "wrinkles": True, "background": "studio",
 }
 CATEGORICAL = ("expression", "au")
 SETTINGS = tuple(DEFAULTS) + CATEGORICAL + ("intensity",)
@@ -70,7 +70,7 @@ def kind_of(name: str) -> Kind:
         "dc": Kind("number", 1e-6, 1.0), "wrinkles": Kind("boolean"),
         "expression": Kind("text", choices=(NEUTRAL,) + space().expressions),
         "au": Kind("text", choices=(NEUTRAL,) + space().action_units),
-        "intensity": Kind("number", 0.0, 1.0),
+        "intensity": Kind("number", 0.0, 1.0), "background": Kind("text"),
     }
     if name in fixed:
         return fixed[name]
@@ -112,7 +112,19 @@ def check_value(name: str, value: object) -> object:
     if name == "size":
         from puppeteer.render.offscreen import parse_size
         parse_size(value)
+    if name == "background":
+        return background(value)
     return value
+
+
+def background(value: str) -> str:
+    """A ``background`` value in the one spelling its id is made from (``#00FF00`` and
+    ``00ff00`` are the same item, ``#00ff00``); UserError naming the valid forms."""
+    from puppeteer.render.background import BACKDROP_CHOICES, parse_backdrop
+    try:
+        return str(parse_backdrop(value))
+    except UserError:
+        raise UserError(f"bad background {value!r}; valid: {BACKDROP_CHOICES}") from None
 
 
 def is_setting(name: str) -> bool:

@@ -4,8 +4,10 @@
 project's one frame composer (``pipeline/compose.py``: ``Poser.pose`` then ``FaceDrawer.draw``
 into an ``OffscreenSurface``), as ``puppeteer render``, the live loop and the exporter do, so
 an item's picture is the one those commands show for the same state (the head pose turns the
-view, the gaze aims the eyes). Everything else in the batch (design, storage, engines) only
-sees ``Rendered``.
+view, the gaze aims the eyes), over the backdrop those commands take as ``--background``
+(``render/background.py``: the studio gradient, a key colour, or transparent, which gives an
+RGBA picture with straight alpha as PNG stores it). Everything else in the batch (design,
+storage, engines) only sees ``Rendered``.
 
 Rigs and renderers are kept per thread, because a GL context belongs to the thread that made
 it: a process-pool worker has one thread, a dask worker may run its tasks on more than one.
@@ -32,14 +34,17 @@ _local = threading.local()
 
 @dataclass
 class Rendered:
-    """The picture (PIL RGB image), the levels the solver got ({control: level}), the named
-    landmarks ({name: (x, y, visible)} in image pixels, top-left origin) and, for a face rigged
-    from the MediaPipe mesh, its 468 points ({"mp.<k>": (x, y, visible)}; else empty)."""
+    """The picture (PIL image: RGB, or RGBA with straight alpha over a transparent backdrop),
+    the levels the solver got ({control: level}), the named landmarks ({name: (x, y, visible)}
+    in image pixels, top-left origin), for a face rigged from the MediaPipe mesh its 468 points
+    ({"mp.<k>": (x, y, visible)}; else empty), and ARKit's 52 blendshape weights of the item's
+    state ({shape: weight in 0..1}, ``face/arkit.py``, in ``ARKIT_SHAPES`` order)."""
 
     image: object
     levels: dict[str, float]
     landmarks: dict[str, tuple[float, float, bool]]
     mediapipe: dict[str, tuple[float, float, bool]]
+    arkit: dict[str, float]
 
 
 def face_state(factors: dict, ramp: float = 1.0):
@@ -88,37 +93,42 @@ def _rig(face: str, lod: int):
         else:
             from puppeteer.face.anymesh.rigdir import face_rig
             rig = face_rig(face)
+        from puppeteer.face.arkit import arkit_table
         points = landmarks.anchors(rig.mesh)
         mesh_points = None if face == "default" else landmarks.mediapipe(face, rig.mesh)
-        rigs[key] = (rig, points, mesh_points)
+        rigs[key] = (rig, points, mesh_points, arkit_table(known.space(), rig))
     return rigs[key]
 
 
 class _Drawing:
     """An offscreen surface in the thread's context and the composer's drawer for it."""
 
-    def __init__(self, mesh, size: tuple[int, int], antialias: str, iris: str) -> None:
+    def __init__(self, mesh, size: tuple[int, int], antialias: str, iris: str, background: str) -> None:
         from puppeteer.pipeline.compose import FaceDrawer
         from puppeteer.pipeline.surface import OffscreenSurface
+        from puppeteer.render.background import parse_backdrop
         ctx = _context()
         self.surface = OffscreenSurface(size, ctx=ctx)
         samples = 4 if antialias == "msaa" else 0
-        self.drawer = FaceDrawer(ctx, mesh, self.surface.size, samples, fxaa=antialias == "fxaa", iris=iris)
+        self.drawer = FaceDrawer(ctx, mesh, self.surface.size, samples, fxaa=antialias == "fxaa", iris=iris,
+                                 backdrop=parse_backdrop(background))
+        self.alpha = self.drawer.backdrop.alpha
 
     def release(self) -> None:
         self.drawer.release()
         self.surface.close()
 
 
-def _renderer(face: str, lod: int, mesh, size: tuple[int, int], antialias: str, iris: str) -> _Drawing:
+def _renderer(face: str, lod: int, mesh, size: tuple[int, int], antialias: str, iris: str,
+              background: str) -> _Drawing:
     _, renderers = _cache()
-    key = (face, lod, size, antialias, iris)
+    key = (face, lod, size, antialias, iris, background)
     if key in renderers:
         renderers.move_to_end(key)
         return renderers[key]
     while len(renderers) >= KEEP:
         renderers.popitem(last=False)[1].release()
-    renderer = _Drawing(mesh, size, antialias, iris)
+    renderer = _Drawing(mesh, size, antialias, iris, background)
     renderers[key] = renderer
     return renderer
 
@@ -134,17 +144,18 @@ def render_item(factors: dict, ramp: float = 1.0, face_path: str | None = None) 
     face = face_path or "default"
     lod = int(factors["lod"])
     size = parse_size(factors["size"])
-    rig, anchors, mesh_points = _rig(face, lod)
+    rig, anchors, mesh_points, arkit = _rig(face, lod)
     state = face_state(factors, ramp)
     posed = Poser(rig, factors["combine"], float(factors["dc"]), bool(factors["wrinkles"])).pose(state)
-    drawing = _renderer(face, lod, rig.mesh, size, factors["antialias"], factors["iris"])
+    drawing = _renderer(face, lod, rig.mesh, size, factors["antialias"], factors["iris"], factors["background"])
     preset = default_camera(rig.mesh, drawing.surface.size, factors["view"])
     drawing.drawer.draw(posed, preset, dst=drawing.surface.fbo)     # the drawer turns the view by the head pose
-    image = read_image(drawing.surface.fbo)
+    image = read_image(drawing.surface.fbo, alpha=drawing.alpha)
     camera = head_camera(preset, *posed.head)                       # the view as drawn, for the landmarks
     levels = dict(zip(rig.controls, np.asarray(posed.levels, dtype=float).tolist()))
     points = landmarks.locate(anchors, posed.vertices, rig.mesh.triangles, camera, size)
     mediapipe = {} if mesh_points is None else \
         landmarks.locate(mesh_points, posed.vertices, rig.mesh.triangles, camera, size)
-    return Rendered(image, levels, points, mediapipe)
+    weights = dict(zip(arkit.names, arkit.weights(state).tolist()))
+    return Rendered(image, levels, points, mediapipe, weights)
 

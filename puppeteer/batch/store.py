@@ -2,10 +2,11 @@
 
 Layout::
 
-    DIR/images/<id>.png      one image per item
+    DIR/images/<id>.png      one image per item (RGBA over a transparent background)
     DIR/rows/<id>.json       its metadata row, written after the image: the item is done
     DIR/metadata.parquet     every row of the run, gathered at the end (and metadata.csv)
     DIR/videos/<id>.mp4      clips with ``video = true``: one per item, made from its frames
+                             (``.mov``, ProRes 4444 with alpha, over a transparent background)
 
 Every file is written to a temporary name beside its final one (``.<name>.<pid>.tmp``) and
 renamed over it (``os.replace`` is atomic on one filesystem), so a reader, a killed worker or
@@ -23,6 +24,7 @@ from pathlib import Path
 from puppeteer.errors import UserError
 
 TMP = ".tmp"
+PART = ".part"      # a clip video being encoded: .<id>.<pid>.part.mp4 (.mov with alpha)
 PNG_LEVEL = 3       # zlib level: 2.5x faster to write than PIL's 6 for files ~15 % larger (a
                     # 512x512 face: 0.10 s and 121 kB against 0.24 s and 103 kB, loaded machine)
 
@@ -64,7 +66,8 @@ class Store:
         except OSError as exc:
             raise UserError(f"cannot create {self.out}: {exc.strerror or exc}") from None
         folders = (self.images, self.rows, self.out, self.out / "videos")
-        stale = [p for d in folders for pattern in (f".*{TMP}", ".*.part.mp4") for p in d.glob(pattern)]
+        patterns = (f".*{TMP}", f".*{PART}.mp4", f".*{PART}.mov")
+        stale = [p for d in folders for pattern in patterns for p in d.glob(pattern)]
         for path in stale:
             path.unlink(missing_ok=True)
         return len(stale)

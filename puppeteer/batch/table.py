@@ -9,10 +9,14 @@ Columns, in this order:
 - ``lm.<landmark>.x``, ``lm.<landmark>.y`` (pixels, top-left origin, y down) and
   ``lm.<landmark>.visible`` for every named landmark (``landmarks.py``);
 - for a face rigged from the MediaPipe canonical mesh, ``mp.<k>.x``, ``mp.<k>.y``,
-  ``mp.<k>.visible`` for its 468 points (k = 0..467, MediaPipe's numbering).
+  ``mp.<k>.visible`` for its 468 points (k = 0..467, MediaPipe's numbering);
+- ``arkit_<shape>`` for ARKit's 52 blendshapes (``arkit_eyeBlinkLeft`` ... ``arkit_tongueOut``,
+  Apple's names and order, ``face/arkit.py``): the weight in 0..1 that the live bridge, the
+  glTF morph targets and the Live Link Face CSV give the same face state, so a detector trained
+  on the set can be scored against what those tools read.
 
 ``COLUMN_GROUPS`` is the one list of what a row holds besides the item itself: a new group of
-columns (the 52 ARKit weights, once the face has that table) is one more function there.
+columns is one more function there.
 pyarrow is the maintained reference implementation of Parquet and writes the CSV as well, with
 the same column types.
 """
@@ -24,6 +28,8 @@ from pathlib import Path
 
 from puppeteer.batch.design import Item
 from puppeteer.batch.store import write_atomic
+
+ARKIT_PREFIX = "arkit_"         # arkit_<shape>: a name pandas and R take as it is (no dots)
 
 
 def level_columns(rendered) -> dict:
@@ -45,7 +51,11 @@ def mediapipe_columns(rendered) -> dict:
     return _points(rendered.mediapipe, "")
 
 
-COLUMN_GROUPS = (level_columns, landmark_columns, mediapipe_columns)
+def arkit_columns(rendered) -> dict:
+    return {f"{ARKIT_PREFIX}{name}": weight for name, weight in rendered.arkit.items()}
+
+
+COLUMN_GROUPS = (level_columns, landmark_columns, mediapipe_columns, arkit_columns)
 
 
 def row(item: Item, rendered) -> dict:

@@ -19,6 +19,7 @@ import numpy as np
 from PIL import Image
 
 from puppeteer.errors import UserError
+from puppeteer.render.background import straight_alpha
 from puppeteer.render.context import OffscreenTarget, headless_context
 
 
@@ -34,11 +35,15 @@ def _gl_flush():
 gl_flush = _gl_flush()
 
 
-def read_image(fbo: moderngl.Framebuffer) -> Image.Image:
-    """What ``fbo`` holds now, as a PIL RGB image (top row first)."""
+def read_image(fbo: moderngl.Framebuffer, alpha: bool = False) -> Image.Image:
+    """What ``fbo`` holds now, as a PIL RGB image (top row first); with ``alpha`` (a frame drawn
+    over a transparent backdrop, premultiplied) an RGBA image with straight alpha, as PNG stores it."""
     width, height = fbo.size
-    data = fbo.read(components=3, alignment=1)
-    pixels = np.frombuffer(data, np.uint8).reshape(height, width, 3)[::-1]
+    components = 4 if alpha else 3
+    data = fbo.read(components=components, alignment=1)
+    pixels = np.frombuffer(data, np.uint8).reshape(height, width, components)[::-1]
+    if alpha:
+        return Image.fromarray(straight_alpha(pixels), "RGBA")
     return Image.fromarray(np.ascontiguousarray(pixels), "RGB")
 
 

@@ -69,19 +69,21 @@ def check_writable(path: Path) -> None:
 
 class VideoWriter:
     """Encodes bottom-up RGB frames of ``size`` to H.264 at ``fps`` (``alpha``: premultiplied
-    RGBA frames to ProRes 4444 .mov or VP9 .webm with alpha; see ``codec_for``); ``timecode``:
-    the first frame's SMPTE timecode, written as the file's ``timecode`` metadata."""
+    RGBA frames to ProRes 4444 .mov or VP9 .webm with alpha; see ``codec_for``; ``straight``:
+    the RGBA frames already have straight alpha, as PNG files do); ``timecode``: the first
+    frame's SMPTE timecode, written as the file's ``timecode`` metadata."""
 
     queue_frames = 3
 
     def __init__(self, path: Path | str, size: tuple[int, int], fps: float, crf: int = 20,
-                 preset: str = "ultrafast", alpha: bool = False, timecode=None) -> None:
+                 preset: str = "ultrafast", alpha: bool = False, timecode=None, straight: bool = False) -> None:
         import imageio_ffmpeg  # noqa: PLC0415 - the FFmpeg wrapper only when a video is written
         if preset not in PRESETS:
             raise UserError(f"unknown x264 preset {preset!r}; valid: {', '.join(PRESETS)}")
         self.path = Path(path)
         self.size = check_size(size)
         self.alpha = alpha
+        self.premultiplied = alpha and not straight
         codec, pix_fmt, params = codec_for(self.path, alpha, crf, preset)
         if timecode is not None:       # the first frame's SMPTE timecode, as editors and players read it
             params = params + ["-timecode", str(timecode)]
@@ -101,7 +103,7 @@ class VideoWriter:
         while (data := self._queue.get()) is not None:
             if self._error is None:
                 try:
-                    if self.alpha:
+                    if self.premultiplied:
                         data = straight_alpha(np.frombuffer(data, np.uint8).reshape(-1, 4)).tobytes()
                     self._gen.send(data)
                 except (OSError, RuntimeError, StopIteration) as exc:  # FFmpeg died (disk full ...)
