@@ -96,7 +96,7 @@ def main() -> None:
                     rates[workers].append((steady, total, cpu_ms, busy))
                     print(f"{size} round {r + 1} workers {workers}: {steady:.2f} images/s steady, "
                           f"{total:.2f} with start-up, {cpu_ms:.0f} CPU ms per image, "
-                          f"{busy:.2f} cores busy", flush=True)
+                          f"{busy:.2f} cores busy, load {os.getloadavg()[0]:.2f}", flush=True)
             ratios = [b[0] / a[0] for a, b in zip(rates[1], rates[2])]
             one = statistics.median(r[0] for r in rates[1])
             two = statistics.median(r[0] for r in rates[2])

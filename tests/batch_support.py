@@ -3,13 +3,15 @@
 ``dying_work`` is what a pool worker runs in the worker-death tests: it dies (``os._exit``, as a
 crash or the OOM killer would end it) on the items named by marker files in the output folder,
 ``die-once-<id>`` (removed as it dies, so the retry succeeds) and ``die-always-<id>``, or finds
-the disk full on ``disk-full-<id>``; any other item goes through the real ``job.run``.
+the disk full on ``disk-full-<id>``, or takes a second longer on ``slow-<id>`` (so it is still
+being drawn when a sibling's worker dies); any other item goes through the real ``job.run``.
 """
 
 from __future__ import annotations
 
 import errno
 import os
+import time
 from pathlib import Path
 
 import numpy as np
@@ -45,6 +47,8 @@ def dying_work(job: jobs.Job) -> jobs.Done:
         os._exit(3)
     if (out / f"disk-full-{job.item.id}").exists():
         raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+    if (out / f"slow-{job.item.id}").exists():
+        time.sleep(1.0)
     return jobs.run(job)
 
 

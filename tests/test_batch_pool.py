@@ -77,3 +77,18 @@ def test_a_dead_worker_is_retried_once_then_its_item_is_reported(tmp_path):
     assert not (out / "images" / f"{items[-1]}.png").exists()
     assert not (out / "metadata.parquet").exists()
     assert any(line.startswith(f"failed: {items[-1]}") for line in summary.lines(out))
+
+
+def test_an_item_that_kills_its_worker_does_not_fail_the_item_drawn_beside_it(tmp_path):
+    # two workers: when one dies, the pool cannot say which of the two items in flight killed
+    # it; each is retried alone, so only the item that dies again is reported
+    spec = tiny_spec(tmp_path)
+    items = [i.id for i in expand(read_spec(spec)).items]
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / f"die-always-{items[0]}").touch()
+    (out / f"slow-{items[1]}").touch()                  # still drawing when the first one dies
+    summary = run_batch(spec, out, workers=2, progress=False, work=dying_work)
+    assert summary.failed == [(items[0], "its worker process died twice")]
+    assert summary.written == 5 and not summary.complete
+    assert sorted(p.stem for p in (out / "images").iterdir()) == sorted(items[1:])

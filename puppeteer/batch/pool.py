@@ -4,9 +4,11 @@ Workers are started with ``spawn`` (a fresh interpreter: no GL state or threads 
 the parent) and ignore Ctrl-C, so an interrupted run lets each worker finish the item it is
 writing (atomically) and stops handing out new ones. Only as many items are in flight as there
 are workers, so when a worker dies (killed, out of memory, a crash in the driver) exactly the
-items it and its siblings were drawing are known: each is retried once on a fresh pool and
-reported as failed if it dies again. Rendering on llvmpipe is CPU-bound and single-threaded per
-context, so one worker per core is the default.
+items it and its siblings were drawing are known, though not which of them killed it (the pool
+breaks for all of them): each is retried once, alone, on a fresh pool, so a death there is its
+own; it is reported as failed if it dies again, and the siblings it took down are written.
+Rendering on llvmpipe is CPU-bound and single-threaded per context, so one worker per core is
+the default.
 
 Each worker gets one BLAS thread and its share of the cores for llvmpipe's rasteriser
 (``worker_environment``): a worker per core is already all the parallelism there is, and
@@ -28,7 +30,6 @@ from contextlib import contextmanager
 from puppeteer.batch import job as jobs
 from puppeteer.batch.job import Job, Outcome
 
-ATTEMPTS = 2            # a job whose worker dies is tried once more
 
 
 def default_workers() -> int:
@@ -79,40 +80,50 @@ def run_inline(todo: list[Job], work: Callable[[Job], jobs.Done] = jobs.run) -> 
 
 def run_pool(todo: list[Job], workers: int, work: Callable[[Job], jobs.Done] = jobs.run) -> Generator[Outcome, None, None]:
     """Run every job on ``workers`` processes; one Outcome per job, in completion order."""
-    pending = deque(todo)
-    attempts: dict[str, int] = {}
     context = multiprocessing.get_context("spawn")
     with environment(worker_environment(workers)):
-        yield from _rounds(pending, attempts, context, workers, work)
+        yield from _rounds(deque(todo), context, workers, work)
 
 
-def _rounds(pending: deque, attempts: dict, context, workers: int, work) -> Generator[Outcome, None, None]:
-    """Pools one after another: a fresh one after a worker died, until nothing is pending."""
-    while pending:
+def _rounds(pending: deque, context, workers: int, work) -> Generator[Outcome, None, None]:
+    """Pools one after another: a fresh one after a worker died, until nothing is pending.
+
+    The jobs in flight when a worker died are ``suspects``: each runs again alone (nothing else
+    in flight), so a worker that dies under it was killed by it, and it is reported."""
+    suspects: deque = deque()
+    retried: set[str] = set()
+    while pending or suspects:
         pool = ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_ignore_interrupt)
         inflight: dict = {}
+        alone = False
         broken = False
         try:
-            while (pending or inflight) and not broken:
-                while pending and len(inflight) < workers:
+            while (pending or suspects or inflight) and not broken:
+                if suspects and not inflight:
+                    job = suspects.popleft()
+                    inflight[pool.submit(work, job)] = job
+                    alone = True
+                while not suspects and not alone and pending and len(inflight) < workers:
                     job = pending.popleft()
                     inflight[pool.submit(work, job)] = job
                 finished, _ = wait(inflight, return_when=FIRST_COMPLETED)
                 for future in finished:
                     job = inflight.pop(future)
                     try:
-                        yield Outcome(job, future.result(), retried=attempts.get(job.item.id, 0) > 0)
+                        yield Outcome(job, future.result(), retried=job.item.id in retried)
                     except BrokenProcessPool:
                         broken = True
                         inflight[future] = job          # with the others still in flight
                     except Exception as exc:  # noqa: BLE001 - the item's own failure (disk full, bad rig): reported
                         yield Outcome(job, error=describe(exc))
+                alone = alone and bool(inflight)
             if broken:
-                for job in reversed(list(inflight.values())):
-                    attempts[job.item.id] = attempts.get(job.item.id, 0) + 1
-                    if attempts[job.item.id] >= ATTEMPTS:
-                        yield Outcome(job, error="its worker process died twice", retried=True)
-                    else:
-                        pending.appendleft(job)
+                if alone:                               # it died alone: it is what kills its worker
+                    (job,) = inflight.values()
+                    yield Outcome(job, error="its worker process died twice", retried=True)
+                else:
+                    for job in inflight.values():
+                        retried.add(job.item.id)
+                        suspects.append(job)
         finally:
             pool.shutdown(wait=not broken, cancel_futures=True)
