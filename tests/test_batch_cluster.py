@@ -37,3 +37,36 @@ def test_an_unreachable_scheduler_is_one_line(tmp_path):
     spec = tiny_spec(tmp_path)
     with pytest.raises(UserError, match="cannot reach the dask scheduler at 'tcp://127.0.0.1:9'"):
         run_batch(spec, tmp_path / "out", engine="dask", scheduler="tcp://127.0.0.1:9", progress=False)
+
+
+HIDDEN_SCHEDULER = """\
+import sys
+sys.modules["puppeteer"] = None          # a scheduler machine without puppeteer installed
+sys.argv = ["dask-scheduler", "--host", "127.0.0.1", "--port", sys.argv[1], "--no-dashboard"]
+from distributed.cli.dask_scheduler import main
+main()
+"""
+
+
+def test_a_scheduler_without_puppeteer_is_one_line_before_any_job(tmp_path):
+    import socket
+    import subprocess
+    import sys
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    scheduler = subprocess.Popen([sys.executable, "-c", HIDDEN_SCHEDULER, str(port)], cwd=tmp_path,
+                                 stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        for line in scheduler.stderr:                   # dask logs its address once it listens
+            if "Scheduler at:" in line:
+                break
+        address = f"tcp://127.0.0.1:{port}"
+        with pytest.raises(UserError) as info:
+            run_batch(tiny_spec(tmp_path), tmp_path / "out", engine="dask", scheduler=address, progress=False)
+        message = str(info.value)
+        assert message.startswith(f"puppeteer is not installed on the scheduler {address}:") and "\n" not in message
+        assert not list((tmp_path / "out" / "images").iterdir())
+    finally:
+        scheduler.terminate()
+        scheduler.wait(timeout=30)

@@ -10,6 +10,12 @@ reschedules a task whose worker died (``distributed.scheduler.allowed-failures``
 
 Workers keep their rigs and GL contexts between tasks (``frame.py`` caches them per thread);
 start them with ``--nthreads 1`` so each uses one core, as the process pool does.
+
+The scheduler unpickles every task it is sent (dask 2024 and later), so it needs puppeteer
+installed as much as the workers do; without it every job failed with dask's "Error during
+deserialization of the task graph". ``check_environment`` asks the scheduler and each worker
+first, with a probe that is pickled by value (it imports nothing of puppeteer to arrive), and
+refuses the run in one line naming the machines that lack it.
 """
 
 from __future__ import annotations
@@ -51,11 +57,36 @@ def connect(address: str):
         raise UserError(f"cannot reach the dask scheduler at {address!r} ({describe(exc)}); {HINT}") from None
 
 
+def _probe_puppeteer():
+    """A function that says whether puppeteer imports where it runs. It is defined inside a
+    function so that cloudpickle sends its code (by value), not a reference to this module,
+    which a machine without puppeteer could not resolve."""
+    def importable() -> bool:
+        try:
+            import puppeteer.batch.job  # noqa: F401 - the job a task runs
+        except ImportError:
+            return False
+        return True
+    return importable
+
+
+def check_environment(client, address: str) -> None:
+    """UserError (one line) unless the scheduler and every worker can import puppeteer."""
+    probe = _probe_puppeteer()
+    missing = [] if client.run_on_scheduler(probe) else [f"the scheduler {address}"]
+    missing += [f"worker {w}" for w, ok in sorted(client.run(probe).items()) if not ok]
+    if missing:
+        raise UserError(f"puppeteer is not installed on {', '.join(missing)}: the scheduler unpickles every "
+                        f"job and the workers run it, so install puppeteer (this version) on every machine "
+                        f"of the cluster")
+
+
 def run_dask(todo: list[Job], address: str, work: Callable[[Job], jobs.Done] = jobs.run) -> Generator[Outcome, None, None]:
     """Run every job on the cluster at ``address``; one Outcome per job, in completion order."""
     from distributed import as_completed
     client = connect(address)
     try:
+        check_environment(client, address)
         futures = client.map(work, todo, pure=False, retries=1)
         owner = {f.key: j for f, j in zip(futures, todo)}
         for future in as_completed(futures):
