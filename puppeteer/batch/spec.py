@@ -12,6 +12,7 @@
     "au:AU12" = { range = [0.0, 1.0], step = 0.1 }   # 0, 0.1, ... 1 (both ends included)
     view = ["front", "three-quarter"]                 # a list of values
     size = "256x256"                                  # one value: every item has it
+    background = "transparent"                        # RGBA PNGs (or "studio", "#00ff00")
     gaze_x = { uniform = [-0.5, 0.5], draws = 3 }     # three seeded draws (grid, list)
     "au:AU6" = { uniform = [0.0, 1.0] }               # random design: drawn for every sample
 

@@ -1,8 +1,9 @@
 """``puppeteer batch SPEC.toml --out DIR``: a stimulus set of exactly controlled face images.
 
 The spec (docs/batch.md) names factors and a design; every item becomes a PNG in DIR/images
-and a row of DIR/metadata.parquet (with DIR/metadata.csv) holding its factors, the solver's
-control levels and the landmarks' image positions. A rerun skips what is done. Exit status 0
+(RGBA over ``background = "transparent"``) and a row of DIR/metadata.parquet (with
+DIR/metadata.csv) holding its factors, the solver's control levels, ARKit's 52 blendshape
+weights and the landmarks' image positions. A rerun skips what is done. Exit status 0
 when every item is written, 1 when some failed (each named in the summary), 2 for a bad spec
 or option, 130 when interrupted.
 """
