@@ -10,6 +10,7 @@ import json
 import numpy as np
 import pytest
 from PIL import Image
+from scipy import ndimage
 
 from puppeteer.batch import table
 from puppeteer.batch.run import run_batch
@@ -61,12 +62,12 @@ def test_a_transparent_background_gives_rgba_pictures_with_the_face_opaque(tmp_p
     size = 96
     spec = tmp_path / "s.toml"
     spec.write_text(f'[factors]\nsize = "{size}x{size}"\nview = ["front", "three-quarter"]\n'
-                    'background = ["transparent", "studio"]\n')
+                    'antialias = ["msaa", "fxaa"]\nbackground = ["transparent", "studio"]\n')
     out = tmp_path / "out"
     assert run_batch(spec, out, workers=0, progress=False).complete
-    rows = {(r["view"], r["background"]): r for r in table.read(out / "metadata.parquet")}
-    for view in ("front", "three-quarter"):
-        clear, studio = rows[view, "transparent"], rows[view, "studio"]
+    rows = {(r["view"], r["antialias"], r["background"]): r for r in table.read(out / "metadata.parquet")}
+    for view, antialias in [(v, a) for v in ("front", "three-quarter") for a in ("msaa", "fxaa")]:
+        clear, studio = rows[view, antialias, "transparent"], rows[view, antialias, "studio"]
         with Image.open(out / clear["file"]) as image:
             assert image.mode == "RGBA"
             rgba = np.asarray(image)
@@ -78,13 +79,21 @@ def test_a_transparent_background_gives_rgba_pictures_with_the_face_opaque(tmp_p
         # the face is where its landmarks are, opaque except on the silhouette (the far eye's
         # corner in a turned view covers part of its pixel)
         cover = {n: alpha[int(clear[f"lm.{n}.y"]), int(clear[f"lm.{n}.x"])] for n in seen}
-        assert all(a > 0 for a in cover.values()), (view, cover)
+        assert all(a > 0 for a in cover.values()), (view, antialias, cover)
         assert cover["nose_tip"] == 255 and sum(a == 255 for a in cover.values()) >= 0.9 * len(seen)
         assert 0.15 < (alpha == 255).mean() < 0.9
         # the same face over the studio backdrop: identical wherever the face covers the pixel
+        # (FXAA finds the silhouette by its contrast with what is behind, so near the edge, and
+        # along it as far as its search runs, it blends differently over clear black)
         drawn = pixels(out / studio["file"]).astype(int)
         inside = alpha == 255
-        assert np.abs(rgba[inside, :3].astype(int) - drawn[inside]).max() <= 1
+        if antialias == "fxaa":
+            inside = ndimage.binary_erosion(inside, iterations=4)
+        diff = np.abs(rgba[inside, :3].astype(int) - drawn[inside]).max(axis=1)
+        if antialias == "msaa":
+            assert diff.max() <= 1
+        else:
+            assert (diff <= 1).mean() > 0.995 and diff.max() <= 8
         assert {k: v for k, v in clear.items() if k.startswith(("lm.", "arkit_", "level."))} == \
             {k: v for k, v in studio.items() if k.startswith(("lm.", "arkit_", "level."))}
 
