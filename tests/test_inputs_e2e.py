@@ -1,6 +1,8 @@
 """End to end: a simulated nanoKONTROL2, bytes on its wire, through the real MIDI adapter on its
 own thread, the default mapping, the face state, the solved mesh and the offscreen frame."""
 
+import time
+
 import mido
 import numpy as np
 import pytest
@@ -10,6 +12,7 @@ from puppeteer.face.controls import FaceState
 from puppeteer.face.rig import default_rig
 from puppeteer.inputs import profiles
 from puppeteer.inputs.events import EventQueue
+from puppeteer.inputs.midi.decode import MidiDecoder
 from puppeteer.inputs.open import open_source
 from puppeteer.mapping.engine import MappingEngine
 from puppeteer.mapping.loader import parse_mapping
@@ -25,6 +28,16 @@ def collect(queue: EventQueue, count: int, timeout: float = 5.0) -> list:
     while len(events) < count and queue.wait(timeout):
         events += queue.drain()
     assert len(events) >= count, f"only {len(events)} of {count} events arrived"
+    return events
+
+
+def collect_until(queue: EventQueue, done, timeout: float = 5.0) -> list:
+    """Events from ``queue`` until ``done(events)`` holds (or ``timeout`` s, which fails)."""
+    events: list = []
+    deadline = time.monotonic() + timeout
+    while not done(events) and queue.wait(max(0.0, deadline - time.monotonic())):
+        events += queue.drain()
+    assert done(events), f"not all events arrived: {events}"
     return events
 
 
@@ -101,8 +114,17 @@ def test_fourteen_bit_cc_and_nrpn_reach_the_face_at_full_resolution(nano, state)
     msgs = [("control_change", 1, fine >> 7), ("control_change", 33, fine & 127),
             ("control_change", 99, 300 >> 7), ("control_change", 98, 300 & 127),
             ("control_change", 6, para >> 7), ("control_change", 38, para & 127)]
-    dev.send(*[mido.Message(t, channel=1, control=c, value=v) for t, c, v in msgs])
-    events = collect(queue, 4)
+    for _ in range(5):
+        dev.send(*[mido.Message(t, channel=1, control=c, value=v) for t, c, v in msgs])
+        events = collect_until(queue, lambda got: any(e.control == "nrpn:2:300" and e.raw == para for e in got))
+        if any(e.control == "cc14:2:1" for e in events):
+            break
+        # No 14-bit event is right only when the MSB and its LSB were stamped further apart than
+        # the pair window (a busy host held the sending thread between the two callbacks): by the
+        # rule they are then two 7-bit values, and the burst is sent again. Within the window,
+        # a missing pair is the bug this test is for.
+        stamp = {e.control: e.timestamp for e in events}
+        assert stamp["cc:2:33"] - stamp["cc:2:1"] > MidiDecoder.pair_window, events
     engine.step(events, 1.0)
     assert engine.state.get("jaw_open") == pytest.approx(fine / 16383)
     assert engine.state.get("mentalis") == pytest.approx(para / 16383)
