@@ -16,6 +16,7 @@
 #include "common.glsl"
 #include "skin_light.glsl"
 #include "inside.glsl"
+#include "brow_hair.glsl"
 
 in vec4 v_shade;
 in vec3 v_brow_shade;
@@ -23,6 +24,7 @@ in vec2 v_brow;
 in float v_facet;
 in vec3 v_position;
 in vec4 v_tint;
+in vec3 v_rest;
 
 out vec4 f_colour;
 
@@ -43,15 +45,13 @@ void main() {
         brow_shade = mix(brow_shade, b, w);
     }
 #endif
-    // The brow band, per pixel from the interpolated brow coordinate: a soft edge, thinning
-    // hairs towards it (a cheap stripe pattern across the band breaks up the flat colour).
+    // The brows as strands of hair and the lash lines, per pixel from the interpolated brow
+    // coordinates and rest position (brow_hair.glsl).
     // NO_BROW: for triangles the band cannot reach (FaceRenderer), where brow would be 0.
 #ifdef NO_BROW
     vec3 front = tone_map(skin);
 #else
-    float hairs = 0.85 + 0.15 * sin(gl_FragCoord.x * 2.3 + 7.0 * v_brow.x + 3.0 * sin(gl_FragCoord.y * 0.9));
-    float brow = (1.0 - smoothstep(0.4, 1.0, length(v_brow))) * hairs;
-    vec3 front = tone_map(mix(skin, brow_shade, brow));
+    vec3 front = tone_map(mix(skin, brow_shade, brow_cover(v_brow, v_rest)));
 #endif
 #ifdef WRINKLES
     vec3 c = gl_FrontFacing ? front : inside_colour(v_position, v_shade.a);

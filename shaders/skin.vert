@@ -16,6 +16,7 @@ in vec3 in_position;
 in vec3 in_normal;
 in float in_facet;      // 0..1: how much of its triangle's own normal this corner takes (wrinkles)
 in vec4 in_tint;        // lip weight, brow across, brow beyond (FaceMesh.tint), flush weight (complexion.py)
+in vec3 in_rest;        // rest x, y (cm) and the brow strands' weight (brow_hair.glsl; FaceRenderer)
 
 uniform mat4 u_view_proj;
 
@@ -25,6 +26,7 @@ out vec2 v_brow;        // brow coordinates: the band is drawn per pixel where t
 out float v_facet;      // the facet weight, and what skin.frag needs to light a crease:
 out vec3 v_position;    // world position (its screen derivatives give the triangle's normal)
 out vec4 v_tint;
+out vec3 v_rest;
 
 void main() {
     vec3 n = normalize(in_normal);
@@ -37,5 +39,6 @@ void main() {
     v_facet = in_facet;
     v_position = in_position;
     v_tint = in_tint;
+    v_rest = in_rest;
     gl_Position = u_view_proj * vec4(in_position, 1.0);
 }

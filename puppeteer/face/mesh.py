@@ -55,6 +55,8 @@ class FaceMesh:
             see head/regions.py brow_tint). ``plain_tint(n)`` is skin everywhere.
         landmarks: name -> (3,) float64 named points (eye centres, mouth corners, ...).
         lod: level of detail this mesh was built at (0 is the paper's density).
+        outline: how the mesh is drawn with a smooth outline (``face/outline.py``
+            ``OutlineRefinement.arrays``); empty: drawn as it is.
     """
 
     vertices: np.ndarray
@@ -64,6 +66,7 @@ class FaceMesh:
     tint: np.ndarray
     landmarks: dict[str, np.ndarray] = field(default_factory=dict)
     lod: int = 0
+    outline: dict[str, np.ndarray] = field(default_factory=dict)
 
     @property
     def n_vertices(self) -> int:

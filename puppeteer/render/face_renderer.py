@@ -36,6 +36,7 @@ import numpy as np
 
 from puppeteer.face.geometry import incidence, vertex_normals
 from puppeteer.face.mesh import FaceMesh
+from puppeteer.face.outline import OutlineRefinement
 from puppeteer.render.camera import Camera, gl
 from puppeteer.render.complexion import flush_weights
 from puppeteer.render.lights import Studio, srgb_to_linear
@@ -67,6 +68,23 @@ def browless_triangles(tint: np.ndarray, triangles: np.ndarray, margin: float = 
             | (beyond >= margin).all(axis=1))
 
 
+def brow_strands(vertices: np.ndarray, landmarks: dict) -> np.ndarray:
+    """(N,) weight of the brow's strands (brow_hair.glsl): 1, but 0 on the lash lines.
+
+    The lash lines along the lid margins are drawn by the same brow coordinates (head/regions.py
+    lash_tint) and must stay plain dark lines; they lie within 1.45 cm of an eye centre in the
+    front plane (the canthi 1.3 cm, the lash ring 0.11 cm beyond), the brows' lower edge 1.85 cm
+    above it and more, so the weight rises between 1.5 and 1.7 cm. A mesh without eye landmarks
+    has no lash lines: strands everywhere.
+    """
+    xy = np.asarray(vertices)[:, :2]
+    near = np.full(len(xy), np.inf)
+    for side in ("right", "left"):
+        if f"eye_{side}_center" in landmarks:
+            near = np.minimum(near, np.linalg.norm(xy - np.asarray(landmarks[f"eye_{side}_center"])[:2], axis=1))
+    return np.clip((near - 1.5) / 0.2, 0.0, 1.0)
+
+
 def eye_centres(landmarks: dict) -> tuple[tuple[float, float, float], ...]:
     """The two eye centres for interior.frag, or points far away for a mesh without eyes.
 
@@ -90,19 +108,24 @@ class FaceRenderer:
         self.ctx = ctx
         self.studio = studio or Studio()
         self.n_vertices = mesh.n_vertices
-        self.triangles = np.asarray(mesh.triangles)
-        self.loops = boundary_loops(self.triangles, self.n_vertices)
+        self.mesh_triangles = np.asarray(mesh.triangles)
+        self.loops = boundary_loops(self.mesh_triangles, self.n_vertices)
+        # the drawn surface: the mesh with its long edges split on its surface (face/outline.py)
+        self.outline = OutlineRefinement.of_mesh(mesh)
+        self.triangles: Any = self.outline.triangles
         self._incidence: Any = None
         self.program = load_program(ctx, "skin.vert", "skin.frag", defines=("WRINKLES",))
         self.plain = load_program(ctx, "skin.vert", "skin.frag")
         self.browless = load_program(ctx, "skin.vert", "skin.frag", defines=("NO_BROW",))
-        self._dynamic = np.zeros((self.n_vertices, 7), dtype=np.float32)
+        self._dynamic = np.zeros((self.outline.n_vertices, 7), dtype=np.float32)
         self.vbo = ctx.buffer(reserve=self._dynamic.nbytes, dynamic=True)
         tint = np.asarray(mesh.tint, dtype=np.float32).reshape(self.n_vertices, 3)
         flush = flush_weights(mesh.vertices, mesh.landmarks)
-        self.tint = ctx.buffer(np.ascontiguousarray(np.c_[tint, flush], dtype=np.float32).tobytes())
+        rest = np.c_[np.asarray(mesh.vertices)[:, :2], brow_strands(mesh.vertices, mesh.landmarks)]
+        tint = self.outline.interpolate(np.c_[tint, flush, rest].astype(np.float32))
+        self.tint = ctx.buffer(np.ascontiguousarray(tint, dtype=np.float32).tobytes())
         self.ibo = ctx.buffer(np.ascontiguousarray(self.triangles, dtype=np.int32).tobytes(), dynamic=True)
-        self._no_brow = browless_triangles(tint, self.triangles)
+        self._no_brow = browless_triangles(tint[:, :3], self.triangles)
         self._wrinkled: np.ndarray | None = None
         self.n_browless = self.n_plain = 0      # the ibo's ranges: browless, plain, wrinkled
         self.vao = self._vertex_array(self.program)
@@ -123,6 +146,7 @@ class FaceRenderer:
                          u_caruncle=srgb_to_linear(CARUNCLE), u_eye_right=right, u_eye_left=left,
                          u_wrap=WRAP, u_roughness=ROUGHNESS, u_specular=SPECULAR, u_rim=RIM)
         self.vertices = np.asarray(mesh.vertices, dtype=np.float64)
+        self.normals: np.ndarray = np.zeros_like(self.vertices)     # this frame's (update())
         self.lo: np.ndarray = self.vertices.min(axis=0)     # (re)computed by update()
         self.hi: np.ndarray = self.vertices.max(axis=0)
         self.update(mesh.vertices, None)
@@ -136,21 +160,26 @@ class FaceRenderer:
             raise ValueError(f"vertices must be ({self.n_vertices}, 3), got {vertices.shape}")
         if normals is None:
             normals = self._normals(vertices)
-        self._dynamic[:, :3] = vertices
-        self._dynamic[:, 3:6] = normals
+        self.normals = normals
+        drawn, drawn_normals = self.outline.refine(vertices, normals)
+        if facets is not None:
+            facets = self.outline.interpolate(np.asarray(facets, dtype=np.float32))
+        self._dynamic[:, :3] = drawn
+        self._dynamic[:, 3:6] = drawn_normals
         self._dynamic[:, 6] = 0.0 if facets is None else facets
         self.vbo.write(self._dynamic)
         self._order(facets)
         self.vertices = vertices
-        self.lo, self.hi = vertices.min(axis=0), vertices.max(axis=0)
+        self.lo, self.hi = drawn.min(axis=0), drawn.max(axis=0)
 
     def _vertex_array(self, program: moderngl.Program) -> moderngl.VertexArray:
         """The mesh's buffers bound to ``program``'s attributes (a variant that never reads the
         facet weight has that attribute dropped by the compiler: skip its bytes)."""
         facet = ("1f", ["in_facet"]) if "in_facet" in program else ("4x", [])
+        rest = ("3f", ["in_rest"]) if "in_rest" in program else ("12x", [])
         return self.ctx.vertex_array(
             program, [(self.vbo, f"3f 3f {facet[0]}", "in_position", "in_normal", *facet[1]),
-                      (self.tint, "4f", "in_tint")],
+                      (self.tint, f"4f {rest[0]}", "in_tint", *rest[1])],
             index_buffer=self.ibo, index_element_size=4)
 
     def _order(self, facets: np.ndarray | None) -> None:
@@ -205,8 +234,8 @@ class FaceRenderer:
     def _normals(self, vertices: np.ndarray) -> np.ndarray:
         """Vertex normals for callers that only have positions (incidence matrix cached)."""
         if self._incidence is None:
-            self._incidence = incidence(self.n_vertices, self.triangles)
-        return vertex_normals(np.asarray(vertices, np.float64), self.triangles, self._incidence)
+            self._incidence = incidence(self.n_vertices, self.mesh_triangles)
+        return vertex_normals(np.asarray(vertices, np.float64), self.mesh_triangles, self._incidence)
 
     def release(self) -> None:
         for obj in (self.vao, self.plain_vao, self.browless_vao, self.interior_vao, self.vbo, self.tint,

@@ -16,6 +16,7 @@ from puppeteer.render.background import Background, Backdrop
 from puppeteer.render.camera import Camera
 from puppeteer.render.eye_renderer import EyeRenderer
 from puppeteer.render.face_renderer import FaceRenderer
+from puppeteer.render.lashes import LashRenderer
 from puppeteer.render.lights import Studio
 from puppeteer.render.mouth_renderer import MouthRenderer, has_mouth
 
@@ -47,6 +48,7 @@ class FaceScene:
         self.face = FaceRenderer(ctx, mesh, self.studio)
         self.eye_renderer = EyeRenderer(ctx, eyes, iris, self.studio) if eyes is not None else None
         self.mouth = MouthRenderer(ctx, mesh, self.studio) if has_mouth(mesh) else None
+        self.lashes = LashRenderer(ctx, mesh, self.studio) if eyes is not None else None
         if self.mouth is not None:
             # the cavity closes the mouth opening: the skin's back faces need not be drawn there
             rim = set(self.mouth.interior.rim.tolist())
@@ -60,6 +62,8 @@ class FaceScene:
         self.face.update(vertices, normals, facets)
         if self.mouth is not None:
             self.mouth.update(vertices, rigid)
+        if self.lashes is not None:
+            self.lashes.update(vertices, self.face.normals)
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """(min, max) corners of everything drawn except the backdrop."""
@@ -81,6 +85,8 @@ class FaceScene:
             self.mouth.draw(camera, fbo)
         if self.eye_renderer is not None:
             self.eye_renderer.draw(camera, fbo, pose)
+        if self.lashes is not None:
+            self.lashes.draw(camera, fbo)
 
     def release(self) -> None:
         self.background.release()
@@ -89,3 +95,5 @@ class FaceScene:
             self.mouth.release()
         if self.eye_renderer is not None:
             self.eye_renderer.release()
+        if self.lashes is not None:
+            self.lashes.release()

@@ -45,6 +45,7 @@ def _key(lod: int) -> str:
     src = resources.config_path("face", "head.toml").read_bytes()
     code = b"".join((Path(__file__).parent / f).read_bytes()
                     for f in ("shape.py", "ears.py", "loops.py", "rows.py", "sampling.py", "regions.py", "flips.py", "build.py"))
+    code += (Path(__file__).parent.parent / "outline.py").read_bytes()
     return hashlib.sha256(src + code + _BUILD_VERSION.encode() + bytes([lod])).hexdigest()[:16]
 
 
@@ -53,6 +54,7 @@ def _save(mesh: FaceMesh, path: Path) -> None:
               "tint": mesh.tint, "lod": np.array(mesh.lod)}
     arrays.update({f"sub_{k}": v for k, v in mesh.subregions.items()})
     arrays.update({f"lm_{k}": v for k, v in mesh.landmarks.items()})
+    arrays.update({f"ol_{k}": v for k, v in mesh.outline.items()})
     buf = io.BytesIO()
     np.savez(buf, **arrays)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -66,7 +68,7 @@ def _load(path: Path) -> FaceMesh:
         return FaceMesh(vertices=z["vertices"], triangles=z["triangles"], region=z["region"],
                         subregions={k[4:]: z[k] for k in z.files if k.startswith("sub_")},
                         tint=z["tint"], landmarks={k[3:]: z[k] for k in z.files if k.startswith("lm_")},
-                        lod=int(z["lod"]))
+                        lod=int(z["lod"]), outline={k[3:]: z[k] for k in z.files if k.startswith("ol_")})
 
 
 @cache
@@ -81,7 +83,7 @@ def build_head(lod: int = 0) -> FaceMesh:
         pass
     from puppeteer.face.head.build import build  # noqa: PLC0415 - build.py imports this package: a cycle at module level
     mesh = build(head_params(), lod)
-    for arr in (mesh.vertices, mesh.triangles, mesh.region, mesh.tint):
+    for arr in (mesh.vertices, mesh.triangles, mesh.region, mesh.tint, *mesh.outline.values()):
         arr.setflags(write=False)
     try:
         _save(mesh, path)

@@ -12,6 +12,8 @@ vertices onto the same surface, so larger meshes show the same face.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 from scipy.spatial import ConvexHull, cKDTree
 
@@ -23,6 +25,7 @@ from puppeteer.face.head.regions import assign_regions, brow_tint, lash_tint, li
 from puppeteer.face.head.sampling import fibonacci_sphere, poisson_half, spacing
 from puppeteer.face.head.shape import HeadShape
 from puppeteer.face.mesh import FaceMesh
+from puppeteer.face.outline import OutlineRefinement
 
 MIRROR = np.array([-1.0, 1.0, 1.0])
 
@@ -393,7 +396,8 @@ def build(params: dict, lod: int = 0) -> FaceMesh:
         landmarks=landmarks(shape, params),
         lod=lod,
     )
-    return mesh
+    # drawn with a smooth outline: the coarse regions' long edges split on curves (face/outline.py)
+    return replace(mesh, outline=OutlineRefinement.plan(mesh.vertices, mesh.triangles).arrays())
 
 
 def landmarks(shape: HeadShape, params: dict) -> dict[str, np.ndarray]:
