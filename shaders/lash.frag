@@ -38,7 +38,7 @@ void main() {
         strands = max(strands, line);
     }
     // the roots crowd into a dark line along the margin
-    float alpha = max(strands, 1.0 - smoothstep(0.04, 0.16, v)) * 0.97;
+    float alpha = max(strands, 1.0 - smoothstep(0.04, 0.16, v)) * 0.97 * clamp(v_lash.z, 0.0, 1.0);
     if (alpha < 0.01) {
         discard;
     }

@@ -1,7 +1,8 @@
 #version 330 core
 // Eyelashes (render/lashes.py): a ribbon per lid, root on the lid margin, tip in the air. The
 // positions come from the solved mesh each frame; in_lash is static: the strand coordinate
-// along the margin (strands), the place along the lash (0 root .. 1 tip) and upper (1) or lower.
+// along the margin (strands), the place along the lash (0 root .. 1 tip) and the lashes'
+// presence (0 where they have faded out towards a canthus, 1 from 30% of the longest).
 
 in vec3 in_position;
 in vec3 in_lash;

@@ -95,3 +95,10 @@ def to_image_xy(camera, points, size) -> np.ndarray:
     """(N, 2) pixel column and row (row 0 at the top, as in images) of world points."""
     p = camera.project(np.asarray(points, float).reshape(-1, 3), size)
     return np.c_[p[:, 0], size[1] - p[:, 1]]
+
+
+def without_lashes(renderer) -> None:
+    """Take the eyelashes (render/lashes.py) out of an OffscreenRenderer's scene: for tests that
+    find the irises as the dark pixels over the eyeball, where the lashes' strands are dark too."""
+    renderer.scene.lashes.release()
+    renderer.scene.lashes = None

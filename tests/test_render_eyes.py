@@ -8,14 +8,17 @@ import pytest
 from puppeteer.render.camera import Camera
 from puppeteer.render.offscreen import OffscreenRenderer
 from puppeteer.render.openings import boundary_loops
-from tests.headless import to_image_xy
+from tests.headless import to_image_xy, without_lashes
 
 SIZE = (120, 120)
 
 
 @pytest.fixture(scope="module")
 def closeup(gl_ctx, egg):
+    """The egg's eyes without their lashes (render/lashes.py): the irises are found as the dark
+    pixels inside the eyeball's disc, and the lashes' strands in front of it are dark too."""
     r = OffscreenRenderer(egg, SIZE, ctx=gl_ctx)
+    without_lashes(r)
     yield r
     r.release()
 
@@ -57,6 +60,7 @@ def test_iris_moves_with_gaze_up_down(closeup, egg):
 
 def test_look_at_converges_both_irises(gl_ctx, egg):
     with OffscreenRenderer(egg, SIZE, ctx=gl_ctx) as r:
+        without_lashes(r)
         near = np.array([0.0, 2.5, 20.0])
         left, _, _ = iris_centroid(r, egg, (0.0, 0.0), "left")
         r_left, radius, _ = iris_centroid(r, egg, r.pose(look_at=near), "left")

@@ -10,7 +10,7 @@ from PIL import Image, ImageDraw, ImageFilter
 from puppeteer.render.camera import VIEWS, Camera
 from puppeteer.render.offscreen import OffscreenRenderer, portrait_points
 from puppeteer.render.openings import boundary_loops
-from tests.headless import backdrop, foreground, to_image_xy
+from tests.headless import backdrop, foreground, to_image_xy, without_lashes
 
 SIZE = (200, 200)
 
@@ -85,7 +85,9 @@ def test_the_inner_canthi_show_the_caruncle_not_a_dark_gap(gl_ctx, head):
     caruncle), while the inside seen through the mouth keeps its dark shade.
 
     Rendered twice, the second time with the caruncle's colour set to the mouth interior's:
-    the pixels that differ are where the inside shows through an eye opening.
+    the pixels that differ are where the inside shows through an eye opening. Without the
+    eyelashes: in the three-quarter view the far eye's lashes stand in front of its caruncle
+    and darken a tenth of it (as they would on a person); what is judged is the inside's shade.
     """
     from puppeteer.render.face_renderer import INTERIOR
     from puppeteer.render.lights import srgb_to_linear
@@ -93,6 +95,7 @@ def test_the_inner_canthi_show_the_caruncle_not_a_dark_gap(gl_ctx, head):
 
     size = (600, 600)
     with OffscreenRenderer(head, size, ctx=gl_ctx) as r:
+        without_lashes(r)
         camera = r.camera("three-quarter")
         pink = np.asarray(r.render(view=camera), dtype=int)
         set_uniforms(r.scene.face.interior, u_caruncle=srgb_to_linear(INTERIOR))

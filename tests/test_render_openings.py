@@ -87,6 +87,7 @@ def test_two_passes_draw_what_culling_off_draws(gl_ctx, egg, view):
     gl_ctx.disable(moderngl.CULL_FACE)
     face.vao.render(moderngl.TRIANGLES)                        # skin.frag shades back faces too
     scene.eye_renderer.draw(cam, fbo)
+    scene.lashes.draw(cam, fbo)                                # as the scene draws them, last
     reference = np.asarray(frames.target.read_image(), dtype=int)
     frames.release()
     scene.release()

@@ -22,7 +22,7 @@ import moderngl
 import numpy as np
 import scipy.sparse as sp
 
-from puppeteer.face.geometry import normalise
+from puppeteer.face.geometry import normalise, vertex_normals
 from puppeteer.face.mesh import FaceMesh
 from puppeteer.render.camera import Camera, gl
 from puppeteer.render.lights import Studio, srgb_to_linear
@@ -53,6 +53,7 @@ class LashShape:
 UPPER = LashShape(length=0.8, peak=0.7, lean=(0.3, 1.4), density=14.0)
 LOWER = LashShape(length=0.3, peak=0.75, lean=(0.6, 1.2), density=7.0)
 ROWS = (0.0, 0.5, 1.0)          # root, middle, tip along a lash
+BARE = 0.12                     # the inner part of each margin without lashes
 
 
 def _margins(mesh: FaceMesh) -> list[tuple[np.ndarray, bool, float]]:
@@ -129,8 +130,10 @@ class Lid:
         rest = mesh.vertices[margin]
         arc = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(rest, axis=0), axis=1))]
         t = arc / max(arc[-1], 1e-9)
-        # longest at ``peak``, short at both canthi
-        shape = np.where(t < p.peak, np.sin(0.5 * np.pi * t / p.peak),
+        # longest at ``peak``, short at both canthi, none over the inner ``BARE`` of the margin
+        # (a lid has no lashes over its tear duct; the pink caruncle shows there)
+        t = np.clip((t - BARE) / (1.0 - BARE), 0.0, 1.0)
+        shape = np.where(t < p.peak, np.sin(0.5 * np.pi * t / p.peak) ** 1.6,
                          np.cos(0.5 * np.pi * (t - p.peak) / (1.0 - p.peak) * 0.8))
         self.length = p.length * np.clip(shape, 0.0, 1.0) ** 0.7
         self.lean = p.lean
@@ -166,7 +169,8 @@ class LashRenderer:
             a, b, c, d = idx[:-1, :-1], idx[:-1, 1:], idx[1:, 1:], idx[1:, :-1]
             quads.append(np.stack([a, b, c, a, c, d], axis=-1).reshape(-1, 3))
             v = np.repeat(np.asarray(ROWS, np.float32), k)
-            static.append(np.c_[np.tile(lid.along, rows), v, np.full(rows * k, float(lid.upper))])
+            presence = np.clip(lid.length / (0.3 * max(lid.length.max(), 1e-9)), 0.0, 1.0)
+            static.append(np.c_[np.tile(lid.along, rows), v, np.tile(presence, rows)])
             first += rows * k
         self.n_points = first
         self._dynamic = np.zeros((max(first, 1), 3), dtype=np.float32)
@@ -178,6 +182,7 @@ class LashRenderer:
         self.vao = ctx.vertex_array(self.program, [(self.vbo, "3f", "in_position"),
                                                    (self.static, "3f", "in_lash")],
                                     index_buffer=self.ibo, index_element_size=4)
+        self.update(mesh.vertices, vertex_normals(np.asarray(mesh.vertices, np.float64), mesh.triangles))
 
     def update(self, vertices: np.ndarray, normals: np.ndarray) -> None:
         """Set the lashes on this frame's solved (N, 3) vertices and unit normals."""
