@@ -101,7 +101,7 @@ def test_the_default_head_is_drawn_with_its_outline_refined(lod):
     mesh = build_head(lod)
     plan = OutlineRefinement.of_mesh(mesh)
     assert mesh.n_vertices <= 3200                              # what the solver moves (issue 19)
-    assert plan.n_vertices > 2 * mesh.n_vertices                # what is drawn
+    assert plan.n_vertices > 1.5 * mesh.n_vertices              # what is drawn
     edges, _, count = _edges(plan.triangles)
     _, _, count0 = _edges(np.asarray(mesh.triangles))
     assert (count == 1).sum() == (count0 == 1).sum()            # the openings' rims unchanged, no crack

@@ -10,7 +10,7 @@ at most 3,200), so the drawing refines the solved mesh instead, and the solver, 
 count and everything that exports the mesh stay as they are.
 
 Each edge at least ``min_length`` long is split, twice over (a 2.4 cm edge becomes four of
-0.6 cm). The new vertex lies on the line through the edge's midpoint along the mean of its
+0.6 cm; 0.8 cm looked no smoother and drew 30% more triangles, each of which llvmpipe pays for). The new vertex lies on the line through the edge's midpoint along the mean of its
 ends' normals, at a height ``h`` above the midpoint fixed on the rest mesh:
 
     m = (p0 + p1) / 2 + h (n0 + n1) / |n0 + n1|,    normal (n0 + n1) / |n0 + n1|,
@@ -19,7 +19,7 @@ ends' normals, at a height ``h`` above the midpoint fixed on the rest mesh:
 Mitchell, "Curved PN triangles", I3D 2001), the cubic that leaves each end in its tangent plane
 (on a circle it lies on the arc to second order). Posed, the new vertices ride on their edge's
 ends and normals, so they follow the jaw and the muscles; a frame costs a few array operations
-(0.5-0.8 ms for the default head). Casting the new rest vertices onto the head's own surface
+(about 0.6 ms for the default head). Casting the new rest vertices onto the head's own surface
 (``HeadShape``, as the levels of detail do) was tried and looked worse: the surface has small
 ridges the solved mesh does not sample (where the face's slab meets the cranium at the crown),
 and the cast vertices drew them as a corner in the front view's outline.
@@ -39,7 +39,7 @@ import numpy as np
 
 from puppeteer.face.geometry import normalise, vertex_normals
 
-MIN_LENGTH = 0.8    # cm: the face's own edges (0.3-0.45 cm spacing, rarely 0.8) stay as solved
+MIN_LENGTH = 1.0    # cm: the face's own edges (0.3-0.45 cm spacing) stay as solved; see docs/expressions.md
 MAX_ANGLE = 40.0    # degrees between the ends' normals beyond which an edge is a crease
 LEVELS = 2
 
