@@ -64,6 +64,10 @@ TARGETS = (
     Target("expression:fear=1", "brow_inner_raised", 0.3, why="fear: brows raised"),
     Target("expression:fear=1", "brow_gap", high=-0.3, versus="expression:surprise=1",
            why="and drawn together, unlike surprise"),
+    Target("expression:fear=1", "brow_arch", high=-0.08, versus="expression:surprise=1",
+           why="and flattened: less arched than in surprise"),
+    Target("expression:fear=1", "brow_arch", high=0.0, versus=NEUTRAL,
+           why="no more arched than at rest (FACS: raised, drawn together and flattened)"),
     Target("expression:fear=1", "mouth_width", 0.6, versus="expression:surprise=1",
            why="lips stretched wide, unlike surprise"),
     Target("expression:fear=0.5", "brow_gap", high=-0.3, versus="expression:surprise=0.5",
@@ -120,7 +124,7 @@ def table(measurer: Measurer, markdown: bool) -> tuple[list[str], bool]:
     for t in TARGETS:
         value = measurer.value(t)
         ok &= met(t, value)
-        what = t.measurement + (f" minus {t.versus}" if t.versus else "")
+        what = t.measurement + (f" minus {t.versus or 'neutral'}" if t.versus is not None else "")
         cells = [t.state or "neutral", what, t.bounds(), f"{value:.3f}", "yes" if met(t, value) else "NO", t.why]
         rows.append("| " + " | ".join(cells) + " |" if markdown else
                     f"{cells[0]:<22} {what:<44} {cells[2]:>12} {cells[3]:>8}  {cells[4]:<3}  {t.why}")
