@@ -35,6 +35,17 @@ def target_range(space: ControlSpace, target: str) -> tuple[float, float, float]
     return c.low, c.high, c.rest
 
 
+def _reader(space: ControlSpace, target: str) -> tuple[int, bool, str]:
+    """How ``FaceState.get`` finds ``target``: (level index or -1, True for an expression /
+    False for an action unit, the name in its table)."""
+    kind, _, name = target.partition(":")
+    if name and kind in ("expression", "au"):
+        space.check_target(target)
+        return -1, kind == "expression", name
+    space.control(target)
+    return space.index[target], False, target
+
+
 class Binding:
     def __init__(self, spec: BindingSpec, space: ControlSpace, ident: int) -> None:
         self.spec, self.id = spec, ident
@@ -50,6 +61,10 @@ class Binding:
             low, high, rest = target_range(space, t)
             lo, hi = o["out"] if o["out"] else (low, high)
             self.targets.append((t, lo, hi, rest))
+        self.target_names = tuple(t for t, *_ in self.targets)
+        self.first_target = self.target_names[0] if self.targets else ""
+        self._space = space
+        self._first = _reader(space, self.first_target) if self.targets else None
         self.mode = spec.mode
         self.takeover = Takeover(o["takeover"], o["pickup_band"])
         self.jitter = Hysteresis(o["jitter"]) if o["jitter"] > 0 else None
@@ -66,12 +81,25 @@ class Binding:
         self._ease: Slew | None = None
 
     # -- state -----------------------------------------------------------------------------
+    def first_level(self, state: FaceState) -> float:
+        """The first target's current value in its own units (``state.get`` without parsing the
+        name again: this runs for every event)."""
+        first = self._first
+        if first is None or state.space is not self._space:
+            return state.get(self.first_target)
+        index, table, name = first
+        if index >= 0:
+            return state.levels.item(index)     # a Python float, as float(levels[i]) but faster
+        return (state.expressions if table else state.action_units).get(name, 0.0)
+
     def reference(self, state: FaceState) -> float:
         """The first target's current value in this binding's normalised space."""
         if not self.targets:
             return 0.0
-        t, lo, hi, _ = self.targets[0]
-        return min(1.0, max(0.0, (state.get(t) - lo) / (hi - lo)))
+        _, lo, hi, _ = self.targets[0]
+        x = (self.first_level(state) - lo) / (hi - lo)
+        x = x if x > 0.0 else 0.0           # min(1, max(0, x)) exactly (NaN -> 0), without two calls
+        return x if x < 1.0 else 1.0
 
     def rest(self) -> float:
         t, lo, hi, rest = self.targets[0]
@@ -92,9 +120,11 @@ class Binding:
     def feed(self, ev: ControlEvent, current: float, now: float) -> bool | str:
         """Take one event; True when the goal changed, "press" for an action's press edge."""
         self._ease = None
-        for f in (self.smooth, self.slew):  # filters start where the face is, never from nowhere
-            if f is not None and f.value is None:
-                f.reset(current, now)
+        smooth, slew = self.smooth, self.slew   # filters start where the face is, never from nowhere
+        if smooth is not None and smooth.value is None:
+            smooth.reset(current, now)
+        if slew is not None and slew.value is None:
+            slew.reset(current, now)
         if self.button is not None:
             return self._feed_button(ev, now)
         if self.mode == "relative":

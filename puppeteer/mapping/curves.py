@@ -76,12 +76,22 @@ class Shape:
     steepness: float = 2.0
     points: tuple[tuple[float, ...], tuple[float, ...]] = field(default=((0.0, 1.0), (0.0, 1.0)))
 
+    def __post_init__(self) -> None:
+        # the table's points as lists once, not per call (a frozen dataclass: set around it)
+        object.__setattr__(self, "_xs", list(self.points[0]))
+        object.__setattr__(self, "_ys", list(self.points[1]))
+
     def __call__(self, x: float) -> float:
-        span = self.high - self.low
-        x = _clip((x - self.low) / span) if span else 0.0
-        x = self._deadzones(x)
+        low = self.low
+        span = self.high - low
+        x = _clip((x - low) / span) if span else 0.0
+        if self.deadzone > 0.0 or self.center_deadzone > 0.0:
+            x = self._deadzones(x)
         if self.invert:
             x = 1.0 - x
+        curve = self.curve
+        if curve == "linear":
+            return _clip(x)
         return _clip(self._curve(x))
 
     def _deadzones(self, x: float) -> float:
@@ -101,7 +111,7 @@ class Shape:
         if self.curve == "s-curve":
             return s_curve(x, self.steepness)
         if self.curve == "table":
-            return table(x, list(self.points[0]), list(self.points[1]))
+            return table(x, self._xs, self._ys)
         return x
 
     def inverse(self, y: float, iterations: int = 32) -> float:

@@ -47,6 +47,7 @@ def any_channel(control: str) -> str:
 class MappingEngine:
     status_interval = 0.1   # how often device loss is checked (s)
     max_activity = 512
+    max_routes = 4096       # (device, control) pairs whose bindings are kept looked up
 
     def __init__(self, state: FaceState, mapping: Mapping | None = None) -> None:
         self.state = state
@@ -58,9 +59,10 @@ class MappingEngine:
         self.unhandled_actions: Counter[str] = Counter()
         self.activity: OrderedDict[tuple[str, str], tuple[float, float]] = OrderedDict()
         self._actions: dict[str, list[ActionCallback]] = defaultdict(list)
-        self._observers: list[Callable[[ControlEvent], None]] = []
+        self._observers: tuple[Callable[[ControlEvent], None], ...] = ()
         self._index: dict[str, list[Binding]] = {}
         self._wild: dict[str, list[Binding]] = {}
+        self._routes: dict[tuple[str, str], tuple[Binding, ...]] = {}   # (control, device) -> bindings
         self._live: set[Binding] = set()
         self._written: dict[str, float] = {}
         self._contrib: dict[str, dict[int, float]] = defaultdict(dict)
@@ -97,6 +99,7 @@ class MappingEngine:
             (wild if ":*" in b.spec.address else index)[b.spec.address].append(b)
         self.mapping, self.bindings = mapping, bindings
         self._index, self._wild = dict(index), dict(wild)
+        self._routes = {}
         self._live.clear()
         self._contrib.clear()
         self._moved.clear()
@@ -108,7 +111,7 @@ class MappingEngine:
 
     def observe(self, callback: Callable[[ControlEvent], None]) -> None:
         """Also hand every event to ``callback`` (MIDI learn, recorders, the overlay)."""
-        self._observers.append(callback)
+        self._observers = (*self._observers, callback)   # a new tuple: a running step keeps its own
 
     def attach(self, source) -> None:
         """Use ``source`` for device status (hold/ease on loss) and feedback."""
@@ -118,57 +121,82 @@ class MappingEngine:
     # -- the per-frame entry point ---------------------------------------------------------
     def step(self, events: list[ControlEvent], now: float | None = None) -> None:
         now = time.monotonic() if now is None else now
-        for ev in events:
-            self.process(ev, now)
+        if events:
+            # the counters are added once per step, by (device, outcome): three Counter updates
+            # an event cost more than the rest of an unbound event's path
+            tally: dict[tuple[str, str], int] = {}
+            apply = self._apply
+            for ev in events:
+                key = (ev.device, apply(ev, now))
+                tally[key] = tally.get(key, 0) + 1
+            self._count(tally)
         self.update(now)
 
     def process(self, ev: ControlEvent, now: float) -> None:
-        self.stats["events"] += 1
+        """Apply one event (``step`` does this for each of a frame's events)."""
+        self._count({(ev.device, self._apply(ev, now)): 1})
+
+    def _count(self, tally: dict[tuple[str, str], int]) -> None:
+        stats, by_device = self.stats, self.by_device
+        for (device, outcome), n in tally.items():
+            stats["events"] += n
+            stats[outcome] += n
+            by_device[device][outcome] += n
+
+    def _apply(self, ev: ControlEvent, now: float) -> str:
+        """Feed one event to its bindings; its outcome: matched, unmatched or non_finite."""
         if not _finite(ev):
             # a NaN or infinity (a replayed take's null, a device's junk) reaches no observer,
             # recorder or filter: one would hold a smoothed binding at NaN for good
-            self.stats["non_finite"] += 1
-            self.by_device[ev.device]["non_finite"] += 1
-            return
-        for observer in list(self._observers):
+            return "non_finite"
+        for observer in self._observers:
             observer(ev)
-        self.activity[(ev.device, ev.control)] = (ev.value, ev.timestamp)
-        self.activity.move_to_end((ev.device, ev.control))
-        if len(self.activity) > self.max_activity:
-            self.activity.popitem(last=False)
-        found = self._index.get(ev.control, ())
+        key = (ev.device, ev.control)
+        activity = self.activity
+        activity[key] = (ev.value, ev.timestamp)
+        activity.move_to_end(key)
+        if len(activity) > self.max_activity:
+            activity.popitem(last=False)
+        found = self._routes.get(key)
+        if found is None:
+            found = self._route(ev.control, ev.device)
+        if found:
+            for b in found:
+                self._feed(b, ev, now)
+            return "matched"
+        if self.direct.apply(ev):
+            return "matched"          # /puppeteer/... with no binding: the face target itself
+        return "unmatched"
+
+    def _route(self, control: str, device: str) -> tuple[Binding, ...]:
+        """The bindings an event of ``device`` on ``control`` feeds, in mapping order: exact
+        addresses first, then the any-channel ones; kept per (device, control) pair until the
+        next ``use`` (bounded: a device sending endless new addresses only refills it)."""
+        found = list(self._index.get(control, ()))
         if self._wild:
-            found = list(found) + self._wild.get(any_channel(ev.control), [])
-        matched = False
-        for b in found:
-            if not selects(b.spec.device, ev.device):
-                continue
-            matched = True
-            self._feed(b, ev, now)
-        if not matched and self.direct.apply(ev):
-            matched = True          # /puppeteer/... with no binding: the face target itself
-        outcome = "matched" if matched else "unmatched"
-        self.stats[outcome] += 1
-        self.by_device[ev.device][outcome] += 1
+            found += self._wild.get(any_channel(control), [])
+        routed = tuple(b for b in found if selects(b.spec.device, device))
+        if len(self._routes) >= self.max_routes:
+            self._routes.clear()
+        self._routes[(device, control)] = routed
+        return routed
 
     def _feed(self, b: Binding, ev: ControlEvent, now: float) -> None:
-        current = b.reference(self.state)
-        if b.targets and self._moved_elsewhere(b):
-            b.retake(current, now)
+        state = self.state
+        current = b.reference(state)
+        if b.targets:
+            written = self._written.get(b.first_target)
+            if written is not None and abs(b.first_level(state) - written) > 1e-9:
+                b.retake(current, now)          # something else moved the target
         b.last_event = now
         result = b.feed(ev, current, now)
         if result == "press":
             self._fire(b, ev)
         elif result:
             self._live.add(b)
-            for target, *_ in b.targets:
-                self._moved[target] = b.id
-
-    def _moved_elsewhere(self, b: Binding) -> bool:
-        target = b.targets[0][0]
-        if target not in self._written:
-            return False
-        return abs(self.state.get(target) - self._written[target]) > 1e-9
+            moved, ident = self._moved, b.id
+            for target in b.target_names:
+                moved[target] = ident
 
     def _fire(self, b: Binding, ev: ControlEvent) -> None:
         name = b.spec.action
