@@ -75,6 +75,8 @@ class Shape:
     gamma: float = 2.0
     steepness: float = 2.0
     points: tuple[tuple[float, ...], tuple[float, ...]] = field(default=((0.0, 1.0), (0.0, 1.0)))
+    _xs: list[float] = field(default_factory=list, init=False, repr=False, compare=False)
+    _ys: list[float] = field(default_factory=list, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         # the table's points as lists once, not per call (a frozen dataclass: set around it)
