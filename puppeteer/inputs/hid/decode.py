@@ -98,6 +98,9 @@ class ReportDecoder:
         self._needed = {rid: max(f.bit_offset + f.bit_size for c in cs
                                  for f in self._slots.get(c.field, [c.field]))
                         for rid, cs in self._by_report.items()}
+        # per report, each control's extraction worked out once: (name, array field or None,
+        # button usage, bit offset, mask, sign bit, 2**size, hat range or None)
+        self._plans = {rid: [_plan(c) for c in cs] for rid, cs in self._by_report.items()}
 
     def decode(self, report: bytes | bytearray | list[int]) -> dict[str, int]:
         data = bytes(report) if not isinstance(report, bytes) else report
@@ -108,8 +111,8 @@ class ReportDecoder:
             rid, body = data[0], data[1:]
         else:
             rid, body = 0, data
-        controls = self._by_report.get(rid)
-        if controls is None:
+        plan = self._plans.get(rid)
+        if plan is None:
             if rid not in self.descriptor.report_bytes:
                 self.bad["unknown_report_id"] += 1
             return {}  # a known report with nothing for us (vendor data) is not an error
@@ -119,18 +122,29 @@ class ReportDecoder:
         bits = int.from_bytes(body, "little")
         values: dict[str, int] = {}
         pressed: dict[Field, set[int]] = {}
-        for c in controls:
-            f = c.field
-            if c.button_usage:
-                if f not in pressed:
-                    pressed[f] = _array_usages(self._slots[f], bits)
-                values[c.name] = int(c.button_usage in pressed[f])
+        for name, array, usage, offset, mask, sign, full, hat in plan:
+            if array is not None:
+                if array not in pressed:
+                    pressed[array] = _array_usages(self._slots[array], bits)
+                values[name] = int(usage in pressed[array])
                 continue
-            value = _extract(bits, f)
-            if c.kind == "hat" and not f.logical_min <= value <= f.logical_max:
+            value = (bits >> offset) & mask
+            if sign and value & sign:
+                value -= full
+            if hat is not None and not hat[0] <= value <= hat[1]:
                 value = HAT_NEUTRAL
-            values[c.name] = value
+            values[name] = value
         return values
+
+
+def _plan(c: PadControl) -> tuple:
+    """How ``decode`` extracts control ``c`` (the same arithmetic as ``_extract``)."""
+    f = c.field
+    if c.button_usage:
+        return c.name, f, c.button_usage, 0, 0, 0, 0, None
+    sign = 1 << (f.bit_size - 1) if f.signed else 0
+    hat = (f.logical_min, f.logical_max) if c.kind == "hat" else None
+    return c.name, None, 0, f.bit_offset, (1 << f.bit_size) - 1, sign, 1 << f.bit_size, hat
 
 
 def _extract(bits: int, f: Field) -> int:

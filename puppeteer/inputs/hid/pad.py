@@ -81,44 +81,55 @@ class PadModel:
             self.last_outcome = "junk" if self.decoder.bad.total() != junk else "ignored"
             return []
         now = time.monotonic() if timestamp is None else timestamp
-        named = {self._friendly[k]: v for k, v in raw.items()}
+        friendly = self._friendly
+        named = {friendly[k]: v for k, v in raw.items()}
         self.raw.update(named)
         out = []
+        values, address, device = self.values, self._address, self.device
         for name, kind, value, raw_value in self._shape(named):
-            if self.values.get(name) != value:
-                self.values[name] = value
-                out.append(ControlEvent(self.device, self._address[name], float(raw_value), value, now,
+            if values.get(name) != value:
+                values[name] = value
+                out.append(ControlEvent(device, address[name], float(raw_value), value, now,
                                         kind=kind, velocity=value if kind == "button" else 0.0))
         self.last_outcome = "changed" if out else "unchanged"
         return out
 
-    def _shape(self, named: dict[str, int]):
+    def _shape(self, named: dict[str, int]) -> list[tuple[str, str, float, int]]:
         """(name, kind, normalised value, raw value) for every control in the report."""
+        out: list[tuple[str, str, float, int]] = []
         signed: dict[str, float] = {}
+        controls, profile, calibration = self.controls, self.profile, self.calibration
+        triggers, invert = profile.triggers, profile.invert
         for name, raw in named.items():
-            c = self.controls[name]
-            if c.kind == "button":
-                yield name, "button", float(1 if raw else 0), raw
-            elif c.kind == "hat":
+            c = controls[name]
+            kind = c.kind
+            if kind == "button":
+                out.append((name, "button", 1.0 if raw else 0.0, raw))
+            elif kind == "hat":
                 positions = c.high - c.low + 1
                 pos = raw - c.low if raw >= c.low else -1
                 for direction, on in zip(self._hat_names[name], hat_buttons(pos, positions)):
-                    yield direction, "button", float(on), raw
-            elif name in self.profile.triggers:
-                v = self.calibration[name].unit(raw)
-                v = 0.0 if v <= self.profile.trigger_dead_zone else v
-                yield name, "axis", v, raw
+                    out.append((direction, "button", float(on), raw))
+            elif name in triggers:
+                v = calibration[name].unit(raw)
+                v = 0.0 if v <= profile.trigger_dead_zone else v
+                out.append((name, "axis", v, raw))
             else:
-                s = self.calibration[name].signed(raw)
-                signed[name] = -s if name in self.profile.invert else s
-        for stick in self.sticks:
-            if stick.x in signed or stick.y in signed:
-                x = signed.get(stick.x, self._signed_from_raw(stick.x))
-                y = signed.get(stick.y, self._signed_from_raw(stick.y))
-                x, y = radial_dead_zone(x, y, stick.dead_zone)
-                signed[stick.x], signed[stick.y] = x, y
-        for name, s in signed.items():
-            yield name, "axis", 0.5 + 0.5 * s, named.get(name, self.raw.get(name, 0))
+                s = calibration[name].signed(raw)
+                signed[name] = -s if name in invert else s
+        if signed:
+            for stick in self.sticks:
+                if stick.x in signed or stick.y in signed:
+                    x = signed.get(stick.x)
+                    x = self._signed_from_raw(stick.x) if x is None else x
+                    y = signed.get(stick.y)
+                    y = self._signed_from_raw(stick.y) if y is None else y
+                    x, y = radial_dead_zone(x, y, stick.dead_zone)
+                    signed[stick.x], signed[stick.y] = x, y
+            last = self.raw
+            for name, s in signed.items():
+                out.append((name, "axis", 0.5 + 0.5 * s, named.get(name, last.get(name, 0))))
+        return out
 
     def _signed_from_raw(self, name: str) -> float:
         """The signed position of a stick axis this report did not carry (from its last raw)."""
