@@ -69,6 +69,21 @@ class EventQueue:
             self.accepted += 1
             self._ready.notify_all()
 
+    def put_many(self, events: list[ControlEvent]) -> None:
+        """Queue a burst of events in order under one lock and one wake-up (a reader hands over
+        everything one read produced; the same accounting as that many ``put`` calls)."""
+        if not events:
+            return
+        with self._lock:
+            items = self._items
+            items.extend(events)
+            self.accepted += len(events)
+            for _ in range(len(items) - self._maxlen):     # full: the oldest go, as with put
+                lost = items.popleft()
+                self.dropped["queue_full"] += 1
+                self.dropped_by_device[lost.device] += 1
+            self._ready.notify_all()
+
     def drain(self) -> list[ControlEvent]:
         with self._lock:
             out = list(self._items)

@@ -122,6 +122,16 @@ class InputSource:
         self.emitted[event.device] += 1
         self.queue.put(event)
 
+    def emit_all(self, events) -> None:
+        """Queue what one read produced as one burst: one lock and one wake-up for the lot, not
+        one an event (a pad report is several events, a MIDI packet several messages)."""
+        if not isinstance(events, list):
+            events = list(events)
+        if events:
+            self.events += len(events)
+            self.emitted.update(ev.device for ev in events)
+            self.queue.put_many(events)
+
     # -- subclass hooks --------------------------------------------------------------------
     def _open(self) -> None:
         raise NotImplementedError
@@ -190,8 +200,7 @@ class InputSource:
                     continue
             try:
                 cpu = time.thread_time()
-                for event in self._read(self.read_timeout):
-                    self.emit(event)
+                self.emit_all(self._read(self.read_timeout))
                 budget = self._spend(budget, time.thread_time() - cpu)
             except DeviceLost as exc:
                 opened = self._lose(str(exc))

@@ -7,7 +7,8 @@ tokenises complete messages but resets on an interleaved real-time byte and drop
 so this class sits in front of it and does what ALSA's raw-MIDI decoder does: expand running
 status, pass real-time bytes through without disturbing a message in progress, cap SysEx, and
 count every byte it cannot use in ``bad`` instead of raising. Only complete, well-formed messages
-reach mido's Parser, which turns them into Messages.
+leave it, each made a Message by ``mido.Message.from_bytes``, as mido's rtmidi backend does
+with the complete messages the driver hands it.
 """
 
 from __future__ import annotations
@@ -37,7 +38,7 @@ class ByteStream:
         self.max_sysex = max_sysex
         self.bad: Counter[str] = Counter()
         self.bytes = 0
-        self._parser = mido.Parser()
+        self._out: list[mido.Message] = []
         self._running = 0          # last channel status, for running status
         self._msg: list[int] = []  # message in progress (status first)
         self._need = 0             # data bytes it still needs
@@ -46,15 +47,30 @@ class ByteStream:
 
     def feed(self, data) -> list[mido.Message]:
         """Consume ``data`` (bytes or an iterable of ints) and return the messages completed."""
-        for byte in data:
-            self.bytes += 1
-            if not isinstance(byte, int) or not 0 <= byte <= 255:
-                self.bad["not_a_byte"] += 1
-            elif byte < 0x80:
-                self._data(byte)
-            else:
-                self._status(byte)
-        return list(self._parser)
+        if isinstance(data, (bytes, bytearray)):     # every item a byte: no check per item
+            self.bytes += len(data)
+            for byte in data:
+                if byte >= 0x80:
+                    self._status(byte)
+                elif self._msg and self._sysex is None:   # the common case of _data, inline
+                    self._msg.append(byte)
+                    self._need -= 1
+                    if self._need == 0:
+                        self._emit(self._msg)
+                        self._msg = []
+                else:
+                    self._data(byte)
+        else:
+            for byte in data:
+                self.bytes += 1
+                if not isinstance(byte, int) or not 0 <= byte <= 255:
+                    self.bad["not_a_byte"] += 1
+                elif byte < 0x80:
+                    self._data(byte)
+                else:
+                    self._status(byte)
+        out, self._out = self._out, []
+        return out
 
     # -- bytes -----------------------------------------------------------------------------
     def _data(self, byte: int) -> None:
@@ -124,6 +140,6 @@ class ByteStream:
 
     def _emit(self, msg: list[int]) -> None:
         try:
-            self._parser.feed(msg)
+            self._out.append(mido.Message.from_bytes(msg))
         except (ValueError, TypeError):  # mido refusing a message we built is junk, not a crash
             self.bad["undecodable"] += 1

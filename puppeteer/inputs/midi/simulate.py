@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import Callable, Iterable, Iterator
 
 from puppeteer.errors import UserError
-from puppeteer.inputs.midi.encode import value_messages
+from puppeteer.inputs.midi.encode import value_bytes
 from puppeteer.inputs.profiles import Profile
 
 PATTERNS = ("sweep", "random", "script")
@@ -35,8 +35,7 @@ def _bytes(profile: Profile, control: str, value: float) -> bytes:
     spec = profile.controls.get(control)
     address = profile.address_of(control)
     button = bool(spec and spec.type == "button")
-    msgs = value_messages(address, value, spec.on if spec else 127, spec.off if spec else 0, button)
-    return b"".join(bytes(m.bytes()) for m in msgs)
+    return value_bytes(address, value, spec.on if spec else 127, spec.off if spec else 0, button)
 
 
 def sweep(profile: Profile, rate: float = 50.0, period: float = 4.0) -> Iterator[Step]:
