@@ -21,6 +21,7 @@ from __future__ import annotations
 import datetime as _dt
 import hashlib
 import json
+import json.encoder
 import math
 import time
 from pathlib import Path
@@ -37,6 +38,7 @@ VERSION = 1
 MAX_SECONDS = 24 * 3600.0
 FPS_RANGE = (1.0, 1000.0)
 MAX_LINE_DEPTH = 32            # nesting of one record's JSON (a record nests two levels)
+_quote = json.encoder.encode_basestring      # json's own string escaping (ensure_ascii off)
 EVENT_DEFAULTS = {"kind": "cc", "relative": False, "velocity": 0.0}
 
 
@@ -115,10 +117,13 @@ def default_timecode_rate(fps: float) -> str:
 def event_record(frame: int, t: float, ev: ControlEvent) -> dict:
     rec = {"type": "event", "i": frame, "t": t, "device": ev.device, "control": ev.control,
            "raw": ev.raw, "value": ev.value}
-    for key, default in EVENT_DEFAULTS.items():
-        value = getattr(ev, key)
-        if value != default:
-            rec[key] = value
+    # the EVENT_DEFAULTS written out: this runs for every event of a recorded frame
+    if ev.kind != "cc":
+        rec["kind"] = ev.kind
+    if ev.relative != False:  # noqa: E712 - the same test as ``value != default`` for any type
+        rec["relative"] = ev.relative
+    if ev.velocity != 0.0:
+        rec["velocity"] = ev.velocity
     return rec
 
 
@@ -134,17 +139,50 @@ def frame_record(frame: int, t: float, values) -> dict:
     return {"type": "frame", "i": frame, "t": t, "v": [float(v) for v in values]}
 
 
+_ENCODER = json.JSONEncoder(separators=(",", ":"), allow_nan=False, ensure_ascii=False)
+_KEYS = {k: f'"{k}":' for k in ("type", "i", "t", "device", "control", "raw", "value", "kind", "relative",
+                                 "velocity")}
+
+
 def encode(record: dict) -> bytes:
     """One record as a line of UTF-8 JSON.
 
     NaN and infinities are not JSON: a device that sends them gets ``null`` in their place (and
     anything that is not a number, string or list its ``str``), so junk never stops a take.
     """
-    try:
-        text = json.dumps(record, separators=(",", ":"), allow_nan=False, ensure_ascii=False)
-    except (ValueError, TypeError):
-        text = json.dumps(_clean(record), separators=(",", ":"), allow_nan=False, ensure_ascii=False)
-    return (text + "\n").encode()
+    line = _event_line(record) if record.get("type") == "event" else None
+    if line is None:
+        try:
+            line = _ENCODER.encode(record)
+        except (ValueError, TypeError):
+            line = _ENCODER.encode(_clean(record))
+    return (line + "\n").encode()
+
+
+def _event_line(record: dict) -> str | None:
+    """An event record's JSON text, written out as ``json.dumps`` with the options above writes
+    it (strings by json's own escaping, numbers by ``repr``), or None for anything but plain
+    strings, ints, finite floats and bools under the known keys (the general path takes it).
+    Events are most of a take's lines, and a performance sends thousands a second."""
+    parts = []
+    for key, value in record.items():
+        name = _KEYS.get(key)
+        if name is None:
+            return None
+        kind = type(value)
+        if kind is str:
+            parts.append(name + _quote(value))
+        elif kind is float:
+            if value - value != 0.0:          # NaN or an infinity: the general path nulls it
+                return None
+            parts.append(name + float.__repr__(value))
+        elif kind is int:
+            parts.append(name + int.__repr__(value))
+        elif kind is bool:
+            parts.append(name + ("true" if value else "false"))
+        else:
+            return None
+    return "{" + ",".join(parts) + "}"
 
 
 def _clean(value):

@@ -122,9 +122,10 @@ class TakeRecorder:
             self._t0 = frame.time
         i = self._frame
         self._frame += 1
-        for ev in frame.events:
-            writer.put(fmt.event_record(i, ev.timestamp - self._mono0, ev))
-        writer.put(fmt.frame_record(i, frame.time - self._t0, self._values(frame.state)))
+        mono0, event_record = self._mono0, fmt.event_record
+        records = [event_record(i, ev.timestamp - mono0, ev) for ev in frame.events]
+        records.append(fmt.frame_record(i, frame.time - self._t0, self._values(frame.state)))
+        writer.put_many(records)
 
     def _values(self, state) -> list[float]:
         if state.space is self.space or state.space.controls == self.space.controls:

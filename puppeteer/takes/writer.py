@@ -103,6 +103,21 @@ class TakeWriter:
             self._queue.append(record)
             self._cv.notify()
 
+    def put_many(self, records: list[dict]) -> None:
+        """Queue a frame's records at once: one lock and one wake-up of the writer thread for
+        the lot (a frame of a busy show carries a hundred events), otherwise as ``put``."""
+        with self._cv:
+            if self._closing or not records:
+                return
+            room = self.max_queue - len(self._queue)
+            if room >= len(records):
+                self._queue.extend(records)
+            else:
+                self._queue.extend(records[:max(0, room)])
+                for record in records[max(0, room):]:   # the thread is stuck in a write: count, keep nothing
+                    self._overflow[0 if record.get("type") == "frame" else 1] += record.get("type") in ("frame", "event")
+            self._cv.notify()
+
     def close(self, timeout: float = 2.0) -> bool:
         """Write an ``end`` record, flush, fsync and close; True when everything reached the file."""
         with self._cv:
