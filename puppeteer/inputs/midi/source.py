@@ -72,6 +72,7 @@ class MidiSource(InputSource):
         self._outgoing: deque = deque(maxlen=8192)
         self._cv = threading.Condition()
         self._next_scan = 0.0
+        self._tallied: tuple = ()      # the counts' totals at the last _tally
 
     # -- InputSource hooks -----------------------------------------------------------------
     def _open(self) -> None:
@@ -237,6 +238,14 @@ class MidiSource(InputSource):
                 port.output = None
 
     def _tally(self) -> None:
+        # every count only grows, so while no total moved (nearly every read) nothing changed:
+        # the sums are cheap, the Counter arithmetic below is not
+        signature = (self._own_bad.total(), self._retired_bad.total(), self._retired_ignored.total(),
+                     tuple((id(p), (getattr(p.input, "bad", None) or Counter()).total(), p.decoder.bad.total(),
+                            p.decoder.ignored.total()) for p in self._ports.values()))
+        if signature == self._tallied:
+            return
+        self._tallied = signature
         bad = self._own_bad + self._retired_bad
         ignored = Counter(self._retired_ignored)
         for port in self._ports.values():

@@ -80,6 +80,10 @@ class SerialSource(WaitableStatus, InputSource):
             if port.timeout != timeout:     # pyserial reconfigures the port (tcsetattr) on every set
                 port.timeout = timeout
             data = port.read(max(1, min(READ_CHUNK, port.in_waiting)))
+            if len(data) == 1 and port.in_waiting:
+                # the wait ended on the first byte of a write; the rest of it is there already:
+                # take it in this read, so one USB packet is one pass, not two
+                data += port.read(min(READ_CHUNK - 1, port.in_waiting))
         except (serial.SerialException, OSError, TypeError) as exc:
             # TypeError: pyserial's posix read on a descriptor closed under it
             raise DeviceLost(f"serial port {self.device_path}: {_reason(exc)}") from None

@@ -14,6 +14,8 @@ value 0, no reflection: "CRC-8/SMBUS") of every byte from ``N`` to the last valu
 
 from __future__ import annotations
 
+import struct
+
 from puppeteer.inputs.serial.packetizer import Packetizer
 
 SYNC = 0xA5
@@ -45,12 +47,22 @@ def encode(values: list[int]) -> bytes:
     """One frame carrying ``values`` (raw integers 0..65535)."""
     if not 1 <= len(values) <= MAX_CHANNELS:
         raise ValueError(f"a frame carries 1..{MAX_CHANNELS} channels, not {len(values)}")
-    body = bytearray([len(values)])
     for v in values:
         if not 0 <= v <= 0xFFFF:
             raise ValueError(f"value {v} does not fit 16 bits")
-        body += bytes((v & 0xFF, v >> 8))
-    return bytes([SYNC]) + bytes(body) + bytes([crc8(body)])
+    body = bytes((len(values),)) + _words(len(values)).pack(*values)
+    return bytes((SYNC,)) + body + bytes((crc8(body),))
+
+
+def _words(n: int) -> struct.Struct:
+    """``n`` unsigned 16-bit little-endian values (the frame's body after N)."""
+    found = _WORDS.get(n)
+    if found is None:
+        found = _WORDS[n] = struct.Struct(f"<{n}H")
+    return found
+
+
+_WORDS: dict[int, struct.Struct] = {}
 
 
 class FramedPacketizer(Packetizer):
@@ -114,8 +126,9 @@ class FramedPacketizer(Packetizer):
             return None
         if not self.settled(n):
             return None
-        values = [body[1 + 2 * i] | body[2 + 2 * i] << 8 for i in range(n)]
-        if any(v > self.maximum for v in values):
+        values = _words(n).unpack_from(body, 1)
+        maximum = self.maximum
+        if max(values) > maximum:
             self.bad["out_of_range"] += 1
             return None
-        return [v / self.maximum for v in values]
+        return [v / maximum for v in values]
