@@ -23,6 +23,19 @@ def test_ring_keeps_the_newest_in_order():
     assert len(r) == 4
 
 
+def test_ring_extend_equals_adding_one_by_one():
+    rng = np.random.default_rng(8)
+    for size in (1, 4, 7):
+        one, many = Ring(size), Ring(size)
+        for n in (0, 1, 3, size, size + 2, 3 * size + 1, 2):
+            values = rng.uniform(-1.0, 1.0, n)
+            for v in values:
+                one.add(float(v))
+            many.extend(values)
+            assert many.count == one.count and np.array_equal(many.data, one.data)
+            assert list(many.last(size)) == list(one.last(size))
+
+
 def test_latency_and_frame_time_from_frames(space):
     rng = np.random.default_rng(3)
     state = FaceState(space)

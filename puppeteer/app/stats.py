@@ -33,6 +33,15 @@ class Ring:
         self.data[self.count % len(self.data)] = value
         self.count += 1
 
+    def extend(self, values: np.ndarray) -> None:
+        """``add`` each of ``values`` in order, as array operations (a frame's events at once)."""
+        size, n = len(self.data), len(values)
+        if n > size:                   # only the newest ``size`` would survive the wrap anyway
+            self.count += n - size
+            values, n = values[n - size:], size
+        self.data[(self.count + np.arange(n)) % size] = values
+        self.count += n
+
     def values(self) -> np.ndarray:
         return self.data[: min(self.count, len(self.data))]
 
@@ -126,12 +135,12 @@ class LatencyStats:
         if self._last_swap is not None:
             self.frame_times.add(swap - self._last_swap)
         self._last_swap = swap
-        for ev in frame.events:
-            self.latencies.add(swap - ev.timestamp)
+        events = frame.events
+        stamps = np.fromiter((ev.timestamp for ev in events), np.float64, len(events))
+        self.latencies.extend(swap - stamps)
         drained, presenting = frame.drain_time, frame.present_time
         if drained is not None and presenting is not None:
-            for ev in frame.events:
-                self.queue_waits.add(drained - ev.timestamp)
+            self.queue_waits.extend(drained - stamps)
             self.frame_work.add(presenting - drained)
             self.presents.add(swap - presenting)
 
