@@ -33,7 +33,7 @@ void main() {
         float half_width = (0.2 + 0.1 * h2) * (1.0 - 0.8 * v / reach);
         float aa = max(fwidth(w), 1e-4);
         float line = 1.0 - smoothstep(half_width - aa, half_width + aa, f);
-        line = mix(line, 2.0 * half_width, smoothstep(0.3, 0.7, aa));
+        line = mix(line, min(1.0, 2.6 * half_width), smoothstep(0.3, 0.7, aa));
         line *= 1.0 - smoothstep(reach - 0.12, reach, v);
         strands = max(strands, line);
     }

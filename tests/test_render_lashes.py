@@ -38,7 +38,7 @@ def test_four_lids_from_the_inner_canthus_to_the_outer(rig):
     for lid, side in lids:
         xs = rig.mesh.vertices[lid.margin, 0] * side
         assert xs[-1] - xs[0] > 2.0                       # runs outwards across the eye
-        assert lid.length.max() == pytest.approx(0.8 if lid.upper else 0.3, rel=0.05)
+        assert lid.length.max() == pytest.approx(0.7 if lid.upper else 0.3, rel=0.05)
         assert lid.length[0] < 0.5 * lid.length.max() and lid.length[-1] < 0.6 * lid.length.max()
 
 

@@ -50,7 +50,7 @@ class LashShape:
     density: float
 
 
-UPPER = LashShape(length=0.8, peak=0.7, lean=(0.3, 1.4), density=14.0)
+UPPER = LashShape(length=0.7, peak=0.7, lean=(0.2, 0.9), density=16.0)
 LOWER = LashShape(length=0.3, peak=0.75, lean=(0.6, 1.2), density=7.0)
 ROWS = (0.0, 0.5, 1.0)          # root, middle, tip along a lash
 BARE = 0.12                     # the inner part of each margin without lashes
