@@ -123,11 +123,11 @@ def same_mesh(a, b) -> None:
     assert a.lod == b.lod
     for name in ("vertices", "triangles", "region", "tint"):
         assert np.array_equal(getattr(a, name), getattr(b, name)), name
-    assert a.subregions.keys() == b.subregions.keys() and a.landmarks.keys() == b.landmarks.keys()
-    for k in a.subregions:
-        assert np.array_equal(a.subregions[k], b.subregions[k]), k
-    for k in a.landmarks:
-        assert np.array_equal(a.landmarks[k], b.landmarks[k]), k
+    for field in ("subregions", "landmarks", "outline"):
+        x, y = getattr(a, field), getattr(b, field)
+        assert x.keys() == y.keys(), field
+        for k in x:
+            assert np.array_equal(x[k], y[k]), f"{field}[{k}]"
 
 
 def test_deterministic_and_cache_faithful(head):
