@@ -40,7 +40,7 @@ class Studio:
     """The light rig and the background of every render."""
 
     key: Light = Light((-0.72, 0.50, 0.48), (1.0, 0.95, 0.88), 1.6)
-    fill: Light = Light((0.72, -0.05, 0.69), (0.85, 0.92, 1.0), 0.22)
+    fill: Light = Light((0.72, -0.05, 0.69), (0.85, 0.92, 1.0), 0.45)
     back: Light = Light((0.35, 0.45, -0.82), (1.0, 0.97, 0.92), 1.2)
     sky: tuple[float, float, float] = (0.05, 0.055, 0.065)
     ground: tuple[float, float, float] = (0.022, 0.02, 0.018)
