@@ -28,6 +28,13 @@ def same_run(a: Path, b: Path) -> None:
         assert np.array_equal(pixels(a / row["file"]), pixels(b / row["file"]))
 
 
+def _terminal_sigint() -> None:
+    """Ctrl-C as a terminal delivers it: a suite started in the background by a non-interactive
+    shell (``.ci/run &``) hands its children SIGINT ignored, and Python then never raises
+    KeyboardInterrupt, so the batch would not see the Ctrl-C this test sends."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def test_interrupted_and_run_again_every_image_is_there_exactly_once(tmp_path):
     spec = tiny_spec(tmp_path, step=0.1, size="32x32")            # 22 items
     planned = [i.id for i in expand(read_spec(spec)).items]
@@ -36,7 +43,7 @@ def test_interrupted_and_run_again_every_image_is_there_exactly_once(tmp_path):
                "--workers"]
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     first = subprocess.Popen(command + ["2"], cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                             start_new_session=True)
+                             start_new_session=True, preexec_fn=_terminal_sigint)
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and len(list((out / "rows").glob("*.json"))) < 4 and first.poll() is None:
         time.sleep(0.05)

@@ -169,11 +169,18 @@ def test_live_offscreen_closes_threads_and_files_on_exit(exit_by, tmp_path, monk
     show = show_file(tmp_path)
     argv = ["--config", str(show), "--offscreen"] + (["--frames", "6"] if exit_by == "frames" else [])
     ending = _ctrl_c if exit_by == "ctrl-c" else (lambda app: None)
-    assert _cli(argv, monkeypatch, ending) == 0
-    before = counts()
-    for _ in range(2):
+    # Python installs its KeyboardInterrupt handler only when SIGINT was not ignored at start-up,
+    # and a job started in the background by a non-interactive shell (``.ci/run &``, nohup)
+    # inherits SIGINT ignored: a Ctrl-C is what a terminal sends, so give the test the terminal's
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
         assert _cli(argv, monkeypatch, ending) == 0
-        assert counts() == before
+        before = counts()
+        for _ in range(2):
+            assert _cli(argv, monkeypatch, ending) == 0
+            assert counts() == before
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 WINDOW_RUN = """
