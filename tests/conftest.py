@@ -64,6 +64,16 @@ def gl_ctx():
     ctx.release()
 
 
+@pytest.fixture(autouse=True)
+def _gl_ctx_current(request):
+    """Make the session's context current for each test that uses it: a test before it in the
+    same process may have made another one current (a batch run draws in its own thread's
+    context), and moderngl calls whichever context is current."""
+    if "gl_ctx" in request.fixturenames:
+        request.getfixturevalue("gl_ctx").__enter__()
+    yield
+
+
 @pytest.fixture(scope="session")
 def egg():
     """The ellipsoid test head (tests/headless.py; the real head is ``head``)."""
@@ -81,6 +91,7 @@ def render_mesh(head):
 def renderer(request, gl_ctx, render_mesh):
     """An OffscreenRenderer of ``render_mesh`` at the module's ``SIZE``, shared by its tests."""
     from puppeteer.render.offscreen import OffscreenRenderer
+    gl_ctx.__enter__()                  # current for the objects it makes (see _gl_ctx_current)
     r = OffscreenRenderer(render_mesh, request.module.SIZE, ctx=gl_ctx)
     yield r
     r.release()

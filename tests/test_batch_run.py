@@ -171,3 +171,35 @@ def test_items_of_different_renderers_in_one_worker_keep_their_own_iris(tmp_path
         x, y = int(row["lm.eye_left_center.x"]), int(row["lm.eye_left_center.y"])
         r, g, b = image[y - 3:y + 4, x - 3:x + 4].reshape(-1, 3).mean(axis=0)
         assert (b > r) if row["iris"] == "blue" else (r > b + 10), (row["iris"], row["size"], (r, g, b))
+
+
+def test_an_item_drawn_after_the_thread_drew_in_another_context_is_the_same_picture():
+    # The batch keeps one GL context per thread; the thread may have made another context current
+    # since (an app that renders beside the batch). The item must be drawn in the batch's context
+    # all the same, and the other context must still draw right when entered again. On a thread
+    # of the test's own, so that the contexts current on the test process's thread stay as they are.
+    from concurrent.futures import ThreadPoolExecutor
+
+    from puppeteer.batch import factors as known
+    from puppeteer.batch.frame import render_item
+    from puppeteer.render.context import headless_context
+
+    def body():
+        item = dict(known.defaults(), size="64x64", **{"au:AU12": 0.5})
+        first = render_item(item).image
+        other = headless_context()
+        with other:
+            scratch = other.simple_framebuffer((8, 8))
+            scratch.use()
+            scratch.clear(1.0, 0.0, 0.0, 1.0)
+            again = render_item(item).image
+        with other:
+            red = scratch.read(components=3)[:3]
+            scratch.release()
+        other.release()
+        return first, again, red
+
+    with ThreadPoolExecutor(max_workers=1) as thread:
+        first, again, red = thread.submit(body).result()
+    assert np.array_equal(first, again)
+    assert red == bytes([255, 0, 0])

@@ -147,10 +147,15 @@ def render_item(factors: dict, ramp: float = 1.0, face_path: str | None = None) 
     rig, anchors, mesh_points, arkit = _rig(face, lod)
     state = face_state(factors, ramp)
     posed = Poser(rig, factors["combine"], float(factors["dc"]), bool(factors["wrinkles"])).pose(state)
-    drawing = _renderer(face, lod, rig.mesh, size, factors["antialias"], factors["iris"], factors["background"])
-    preset = default_camera(rig.mesh, drawing.surface.size, factors["view"])
-    drawing.drawer.draw(posed, preset, dst=drawing.surface.fbo)     # the drawer turns the view by the head pose
-    image = read_image(drawing.surface.fbo, alpha=drawing.alpha)
+    # The thread's context is made current for the GL work: the calling thread may have drawn in
+    # another context since (a test process, an app that renders beside the batch), and moderngl
+    # calls whichever context is current. It stays current after (glcontext's EGL exit does not
+    # bring the previous one back), so a caller with a context of its own enters it again.
+    with _context():
+        drawing = _renderer(face, lod, rig.mesh, size, factors["antialias"], factors["iris"], factors["background"])
+        preset = default_camera(rig.mesh, drawing.surface.size, factors["view"])
+        drawing.drawer.draw(posed, preset, dst=drawing.surface.fbo)     # the drawer turns the view by the head pose
+        image = read_image(drawing.surface.fbo, alpha=drawing.alpha)
     camera = head_camera(preset, *posed.head)                       # the view as drawn, for the landmarks
     levels = dict(zip(rig.controls, np.asarray(posed.levels, dtype=float).tolist()))
     points = landmarks.locate(anchors, posed.vertices, rig.mesh.triangles, camera, size)

@@ -23,7 +23,7 @@ import os
 import signal
 from collections import deque
 from collections.abc import Callable, Generator
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, ThreadPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from contextlib import contextmanager
 
@@ -68,12 +68,26 @@ def describe(exc: BaseException) -> str:
     return f"{type(exc).__name__}: {text[0]}" if text else type(exc).__name__
 
 
+_inline_thread: ThreadPoolExecutor | None = None
+
+
+def _inline() -> ThreadPoolExecutor:
+    """The one thread of this process that draws inline runs. A GL context is current per
+    thread, and drawing makes the batch's own context current: on a thread of its own the
+    caller's context (an app's, a test's) stays current on the caller's thread."""
+    global _inline_thread
+    if _inline_thread is None:
+        _inline_thread = ThreadPoolExecutor(max_workers=1, thread_name_prefix="batch-inline")
+    return _inline_thread
+
+
 def run_inline(todo: list[Job], work: Callable[[Job], jobs.Done] = jobs.run) -> Generator[Outcome, None, None]:
-    """Run every job in this process, in order (``--workers 0``: no start-up, for a quick look
-    or a debugger; a crash here ends the run)."""
+    """Run every job in this process, in order (``--workers 0``: no start-up, for a quick look;
+    a crash here ends the run). The jobs run one at a time on one thread kept for the process
+    (``_inline``), so its context, rigs and drawers serve every inline run."""
     for job in todo:
         try:
-            yield Outcome(job, work(job))
+            yield Outcome(job, _inline().submit(work, job).result())
         except Exception as exc:  # noqa: BLE001 - any failure of one item is that item's, reported
             yield Outcome(job, error=describe(exc))
 
