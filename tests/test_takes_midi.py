@@ -110,6 +110,19 @@ def test_a_mid_through_the_mapping_engine_gives_the_face_of_the_original_events(
     assert moved.sum() >= 3                                               # the performance moves the face
 
 
+def test_an_event_on_a_frames_time_is_that_frames_whatever_the_rounding():
+    # A tick on a frame boundary comes out of a MIDI file's tempo map a bit or two away from the
+    # same tick snapped directly (ticks * TEMPO / tpb / 1e6 against ticks * TICK): both must fall
+    # in the same frame, or the two faces differ by a frame of smoothing.
+    ticks = 7 * TICKS_PER_BEAT * 1e6 / TEMPO / 60      # 7 frames at 60 fps
+    a = ticks * TEMPO / TICKS_PER_BEAT / 1e6
+    frames = []
+    for t in (a, 7 / 60, np.nextafter(7 / 60, 1.0)):
+        ev = ControlEvent("nanoKONTROL2", "cc:1:0", 127, 1.0, t, "absolute", False, None)
+        frames.append(take_from_events([ev], [MAPPING], fps=60).events[0].frame)
+    assert frames == [7, 7, 7]
+
+
 def test_a_mid_plays_down_the_simulated_wire_into_the_real_adapter(tmp_path, recorded, sim):
     write_midi(recorded, tmp_path / "t.mid")
     queue = EventQueue()

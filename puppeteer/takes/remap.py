@@ -23,6 +23,9 @@ from puppeteer.takes import format as fmt
 from puppeteer.takes.take import Take, TakeEvent
 
 
+#: seconds within which an event counts as on a frame's time (float rounding, not timing)
+EPSILON = 1e-9
+
 #: frames a remapped take may hold (each a level per target, ~1 KB): 4.6 hours at 60 fps
 MAX_FRAMES = 1_000_000
 
@@ -52,7 +55,9 @@ def take_from_events(events: list[ControlEvent], mappings: list[Path], fps: floa
     for i in range(n):
         t = i / fps
         batch = []
-        while k < len(events) and events[k].timestamp <= t:
+        # an event stamped at a frame's time is that frame's, however its seconds were rounded
+        # (a MIDI file's ticks through a tempo map, a take's times snapped to ticks)
+        while k < len(events) and events[k].timestamp <= t + EPSILON:
             batch.append(events[k])
             taken.append(TakeEvent(i, events[k].timestamp, events[k]))
             k += 1
