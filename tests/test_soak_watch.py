@@ -8,6 +8,7 @@ import subprocess
 import sys
 import textwrap
 import threading
+import time
 
 from puppeteer import resources
 from tools.soak.watch import FrameLog, StealSampler
@@ -117,3 +118,34 @@ def test_the_sampler_tells_which_thread_ran_while_a_frame_was_slow():
     assert max(busy, key=busy.get) == "spinner" and busy["spinner"] >= 0.15, busy
     assert "sleeper" not in busy
     assert report["fds_left"] == 0                        # every thread's stat file closed
+
+
+def test_a_thread_seen_before_python_knows_its_id_is_counted_under_its_python_name(monkeypatch):
+    # a new Python thread is in /proc/self/task before threading has its native_id: the first
+    # sample sees only the OS's name ("python"); the CPU it uses later goes to its own name
+    from tools.soak import watch
+    ticks = watch.ThreadTicks(4)
+    go, spun, leave = threading.Event(), threading.Event(), threading.Event()
+
+    def spin():
+        go.wait()
+        while time.thread_time() < 0.25:
+            sum(range(500))
+        spun.set()
+        leave.wait()
+
+    thread = threading.Thread(target=spin, name="late-named")
+    thread.start()
+    real = threading.enumerate
+    monkeypatch.setattr(watch.threading, "enumerate", lambda: [t for t in real() if t is not thread])
+    ticks.sample(0)
+    monkeypatch.setattr(watch.threading, "enumerate", real)
+    go.set()
+    assert spun.wait(30.0)
+    ticks.sample(1)
+    leave.set()
+    thread.join()
+    ticks.close()
+    busy = dict(ticks.between(0, 1, top=5))
+    assert busy.get("late-named", 0.0) >= 0.15, busy
+

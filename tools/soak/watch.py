@@ -144,7 +144,12 @@ class ThreadTicks:
         self._files: dict[int, tuple[int, int]] = {}       # tid -> (fd, column)
         self._seen: set[int] = set()
         self._last: dict[int, int] = {}                    # tid -> ticks at its last sample
+        self._unnamed: dict[int, int] = {}                 # tid named by the OS -> looks left
         self._task = "/proc/self/task"
+
+    #: samples in which a thread the OS names (``python``, ``llvmpipe-0``) is looked up again by
+    #: Python's name: a Python thread is in /proc before its ``native_id`` is known to threading
+    RENAME_LOOKS = 5
 
     def _follow(self) -> None:
         try:
@@ -152,6 +157,9 @@ class ThreadTicks:
         except OSError:
             return
         names = None
+        if self._unnamed:
+            names = {t.native_id: t.name for t in threading.enumerate()}
+            self._rename(names)
         for tid in tids:
             if tid in self._seen:
                 continue
@@ -164,14 +172,37 @@ class ThreadTicks:
                 fd = os.open(f"{self._task}/{tid}/stat", os.O_RDONLY)
             except OSError:
                 continue
-            column = self._column.get(name)
+            column = self._column_of(name)
             if column is None:
-                if len(self.names) >= self.MAX_THREADS:
-                    os.close(fd)
-                    continue
-                column = self._column[name] = len(self.names)
-                self.names.append(name)
+                os.close(fd)
+                continue
+            if tid not in names:
+                self._unnamed[tid] = self.RENAME_LOOKS
             self._files[tid] = (fd, column)
+
+    def _column_of(self, name: str) -> int | None:
+        column = self._column.get(name)
+        if column is None:
+            if len(self.names) >= self.MAX_THREADS:
+                return None
+            column = self._column[name] = len(self.names)
+            self.names.append(name)
+        return column
+
+    def _rename(self, names: dict[int | None, str]) -> None:
+        """Threads first seen under the OS's name that Python now names move to that name's
+        column (what they used before stays where it was counted: at most a sample's worth)."""
+        for tid, looks in list(self._unnamed.items()):
+            name = names.get(tid)
+            held = self._files.get(tid)
+            if name is not None and held is not None:
+                column = self._column_of(name)
+                if column is not None:
+                    self._files[tid] = (held[0], column)
+            if name is not None or held is None or looks <= 1:
+                del self._unnamed[tid]
+            else:
+                self._unnamed[tid] = looks - 1
 
     def sample(self, row: int) -> None:
         """Row ``row``: every column's ticks so far (the previous row plus what each followed
