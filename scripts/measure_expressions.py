@@ -1,7 +1,7 @@
 """Print the expression targets of the default head, measured on the solved mesh (cm, LOD 0).
 
 Each row: the face state, the measurement (puppeteer/face/measures.py), the target and the value,
-and whether it is met. The targets are what a viewer needs to read the face (issue 19, FACS and
+and whether it is met. Values are cm, but for the lips' thinning, a share of the rest height. The targets are what a viewer needs to read the face (issue 19, FACS and
 the paper's Figures 13-16): a relaxed neutral whose upper lid covers the top of the iris, a brow
 lowerer that really lowers the brows, a nose wrinkler that wrinkles the nose, fear told apart from
 surprise, anger that glares at half strength. tests/test_expression_targets.py asserts every row,
@@ -61,6 +61,13 @@ TARGETS = (
     Target("au:AU7=1", "lower_lid_raise", 0.15, why="the lower lid raised"),
     Target("au:AU7=1", "lower_lid_straightened", 0.1, why="and straightened (less sag below its chord)"),
     Target("au:AU20=1", "mouth_corner_lateral", 0.5, why="the mouth corners pulled sideways"),
+    Target("au:AU20=1", "lip_thinning", 0.25, why="with the lips flattened: their red at the midline a quarter lower (share)"),
+    Target("au:AU20=1", "upper_lip_thinning", 0.2, why="the upper lip's red thinner (share)"),
+    Target("au:AU20=1", "lower_lip_thinning", 0.2, why="and the lower lip's (share)"),
+    Target("au:AU20=1", "mouth_height", high=-0.4, versus=NEUTRAL,
+           why="the mouth lower from vermilion border to border"),
+    Target("au:AU20=1", "lips_pressed", 0.1, why="the lips pressed back onto the teeth, not pouting"),
+    Target("au:AU20=0.5", "lip_thinning", 0.08, why="half the stretch, thinner lips already"),
     Target("expression:fear=1", "brow_inner_raised", 0.3, why="fear: brows raised"),
     Target("expression:fear=1", "brow_gap", high=-0.3, versus="expression:surprise=1",
            why="and drawn together, unlike surprise"),
@@ -70,6 +77,8 @@ TARGETS = (
            why="no more arched than at rest (FACS: raised, drawn together and flattened)"),
     Target("expression:fear=1", "mouth_width", 0.6, versus="expression:surprise=1",
            why="lips stretched wide, unlike surprise"),
+    Target("expression:fear=1", "lip_thinning", 0.15, versus="expression:surprise=1",
+           why="and thin, unlike surprise (share)"),
     Target("expression:fear=0.5", "brow_gap", high=-0.3, versus="expression:surprise=0.5",
            why="fear at 0.5: brows drawn together, unlike surprise"),
     Target("expression:anger=0.5", "brow_inner_lowered", 0.5, why="anger at 0.5: the lowered brow"),

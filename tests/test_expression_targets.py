@@ -38,7 +38,8 @@ def test_target_is_met_on_the_solved_mesh(measurer, target):
 def test_the_rest_face_measures_no_motion(measurer):
     rest = measurer.of("")
     for name in ("brow_inner_lowered", "brow_inner_medial", "ala_raised", "upper_lip_raised",
-                 "mouth_corner_lateral", "lower_lid_raise", "glabella_relief", "nasolabial_deepened"):
+                 "mouth_corner_lateral", "lower_lid_raise", "glabella_relief", "nasolabial_deepened",
+                 "lip_thinning", "lips_pressed"):
         assert abs(rest[name]) < 1e-9, name
 
 
@@ -53,6 +54,26 @@ def test_measurements_see_a_moved_feature(measurer):
     assert m["brow_inner_lowered"] == pytest.approx(0.25)
     assert m["mouth_corner_lateral.right"] == pytest.approx(0.4)
     assert m["mouth_corner_lateral"] == pytest.approx(0.0)   # the weaker side did not move
+
+
+def test_lip_measures_read_a_thinned_lip(measurer):
+    """The upper lip's red squeezed by hand to half its height towards the seam, the lips moved
+    back: the thinning and the press read as that, the lower lip as untouched."""
+    f = measurer.features
+    posed = f.rest.copy()
+    upper = f.lip_midline["upper"]
+    seam = posed[upper, 1].min()
+    posed[upper, 1] = seam + 0.5 * (posed[upper, 1] - seam)
+    both = np.concatenate([upper, f.lip_midline["lower"]])
+    posed[both, 2] -= 0.2
+    m = measures.measure(f, posed)
+    rest = measures.measure(f, f.rest)
+    assert m["upper_lip_thinning"] == pytest.approx(0.5)
+    assert m["lower_lip_thinning"] == pytest.approx(0.0)
+    assert m["lip_thinning"] == pytest.approx(0.5 * rest["upper_lip_red_height"] / rest["lip_red_height"])
+    assert m["mouth_height"] == pytest.approx(rest["mouth_height"] - 0.5 * rest["upper_lip_red_height"])
+    assert m["mouth_opening"] == pytest.approx(rest["mouth_opening"])
+    assert m["lips_pressed"] == pytest.approx(0.2)
 
 
 def test_sides_mirror(measurer):

@@ -31,6 +31,8 @@ def test_default_config_parses_with_a_realistic_jaw():
     ("jaw", "max_angle_deg", 80, "80 is outside [0, 45]"),
     ("jaw", "corner_share", True, "expected a number, got True (a boolean)"),
     ("orbicularis_oris", "skin_fade", [1.0, 0.5], "skin_fade must rise"),
+    ("lip_stretch", "most", 0.95, "0.95 is outside [0, 0.9]"),
+    ("lip_stretch", "thin", "much", "expected a number, got 'much' (a string)"),
 ])
 def test_bad_values_name_section_and_key(section, key, value, words):
     doc = copy.deepcopy(default_doc())

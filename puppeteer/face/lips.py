@@ -160,12 +160,14 @@ class LipSurface:
         self.weight = 1.0 - smoothstep((v - lip_v) / (1.0 - lip_v))
         self.basis = bspline.surface(self.uv[:, 0], v, self.nu, self.nv)
         self.seam = boundary_vertices(mesh.triangles, mesh.n_vertices)[self.vertices]
-        self.rest_controls = self._fit(mesh.vertices[self.vertices])
+        self.rest_controls = self.fit(mesh.vertices[self.vertices])
         self.fit_error = np.linalg.norm(self.basis @ self.rest_controls - mesh.vertices[self.vertices], axis=1)
         self.control_uv = np.stack(np.meshgrid(bspline.periodic_centres(self.nu),
                                                bspline.open_centres(self.nv), indexing="ij"), -1).reshape(-1, 2)
 
-    def _fit(self, target: np.ndarray) -> np.ndarray:
+    def fit(self, target: np.ndarray) -> np.ndarray:
+        """(nu * nv, 3) mirror-symmetric controls whose surface best meets (L, 3) ``target`` at
+        the carried vertices (positions, or a displacement field: the fit is linear)."""
         w = np.where(self.seam, self.params.seam_weight, 1.0)[:, None]
         penalty = np.sqrt(self.params.smoothing) * _second_differences(self.nu, self.nv)
         a = np.vstack([self.basis * w, penalty])

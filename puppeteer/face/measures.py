@@ -66,6 +66,7 @@ class FaceFeatures:
     fold_cheek: dict[str, np.ndarray]
     mouth_corner: dict[str, int]
     lip: dict[str, int]
+    lip_midline: dict[str, np.ndarray]
     glabella: np.ndarray
     nose_root: np.ndarray
     nose_bridge: np.ndarray
@@ -107,6 +108,7 @@ def features(mesh: FaceMesh, normals: np.ndarray, iris_radius: float, ala=(1.25,
         out["corner"][side] = int(np.linalg.norm(v - lm[f"mouth_corner_{side}"], axis=1).argmin())
     lip = {k: int(np.linalg.norm(v - lm[k], axis=1).argmin())
            for k in ("upper_lip_outer", "lower_lip_outer", "upper_lip_inner", "lower_lip_inner")}
+    midline = {name: _midline_column(v, mesh.subregions[f"{name}_lip"]) for name in ("upper", "lower")}
     inner = float(np.abs(v[np.concatenate([out["bi"][s] for s in SIDES]), 0]).min())
     brow_y = float(v[np.concatenate([out["bi"][s] for s in SIDES]), 1].mean())
     return FaceFeatures(
@@ -114,10 +116,18 @@ def features(mesh: FaceMesh, normals: np.ndarray, iris_radius: float, ala=(1.25,
         iris_radius=float(iris_radius), upper_margin=out["up"], lower_margin=out["lo"],
         brow_inner=out["bi"], brow_middle=out["bm"], brow_outer=out["bo"], ala=out["ala"],
         infraorbital=out["io"], fold=out["fold"], fold_cheek=out["cheek"],
-        mouth_corner=out["corner"], lip=lip,
+        mouth_corner=out["corner"], lip=lip, lip_midline=midline,
         glabella=_box(v, inner, brow_y - 0.9, brow_y + 0.3),
         nose_root=_box(v, 0.7, brow_y - 1.6, brow_y - 0.5),
         nose_bridge=_box(v, 0.6, brow_y - 2.2, brow_y - 1.1))
+
+
+def _midline_column(v: np.ndarray, lip: np.ndarray) -> np.ndarray:
+    """The vertices of a lip sub-region in its columns nearest the midline, both sides (the red
+    from the seam to the vermilion border)."""
+    idx = np.flatnonzero(lip)
+    ax = np.abs(v[idx, 0])
+    return idx[ax <= ax.min() + 0.1]
 
 
 def _box(v: np.ndarray, half_width: float, y_lo: float, y_hi: float) -> np.ndarray:
@@ -198,12 +208,24 @@ def measure(f: FaceFeatures, posed: np.ndarray, smooth: np.ndarray | None = None
     sided("mouth_corner_raised", {s: d[f.mouth_corner[s], 1] for s in SIDES})
     out["mouth_width"] = float(p[f.mouth_corner["left"], 0] - p[f.mouth_corner["right"], 0])
 
-    def red(q: np.ndarray) -> float:
-        return float((q[lip["upper_lip_outer"], 1] - q[lip["upper_lip_inner"], 1])
-                     + (q[lip["lower_lip_inner"], 1] - q[lip["lower_lip_outer"], 1]))
-    out["lip_red_height"] = red(p)
-    out["lip_red_thinned"] = red(r) - red(p)
-    out["jaw_opening"] = float(p[lip["upper_lip_inner"], 1] - p[lip["lower_lip_inner"], 1])
+    # the lips at the midline: each lip's red from the seam (its vertex nearest the other lip)
+    # to the vermilion border, the opening between the seams and the mouth's whole height
+    edges = {}
+    for q, when in ((r, "rest"), (p, "posed")):
+        for name in ("upper", "lower"):
+            y = q[f.lip_midline[name], 1]
+            edges[when, name] = (float(y.max()), float(y.min()))
+    for name in ("upper", "lower"):
+        height = {when: edges[when, name][0] - edges[when, name][1] for when in ("rest", "posed")}
+        out[f"{name}_lip_red_height"] = height["posed"]
+        out[f"{name}_lip_thinning"] = 1.0 - height["posed"] / height["rest"]
+    rest_red = sum(edges["rest", n][0] - edges["rest", n][1] for n in ("upper", "lower"))
+    out["lip_red_height"] = out["upper_lip_red_height"] + out["lower_lip_red_height"]
+    out["lip_thinning"] = 1.0 - out["lip_red_height"] / rest_red
+    out["mouth_opening"] = edges["posed", "upper"][1] - edges["posed", "lower"][0]
+    out["mouth_height"] = edges["posed", "upper"][0] - edges["posed", "lower"][1]
+    both = np.concatenate([f.lip_midline["upper"], f.lip_midline["lower"]])
+    out["lips_pressed"] = float(-d[both, 2].mean())
     if smooth is not None:
         w = np.einsum("ij,ij->i", p - np.asarray(smooth)[: len(r)], n)
         for name in ("glabella", "nose_root", "nose_bridge"):

@@ -11,7 +11,9 @@ the skin round the lips; the jaw turns every point it reaches about its axis by 
 the step's angle, at the point's current position; then ``carry`` sets the lip vertices from
 the control points' displacement (one product with the fixed basis matrix) and mixes the
 hand-over band between surface and skin. The lip vertices themselves are never moved by any
-stage directly (the muscle stage skips them).
+stage directly (the muscle stage skips them). At the end (``finish``) the lips are placed from
+the final control points, thinned and pressed onto the teeth as far as the mouth corners have
+been pulled apart (``lip_stretch``).
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from puppeteer.face.jaw import RADIUS_SLACK, Jaw
+from puppeteer.face.lip_stretch import LipStretch
 from puppeteer.face.lips import LipSurface
 from puppeteer.face.mesh import FaceMesh
 from puppeteer.face.mouth_config import MouthConfig, default_config
@@ -44,6 +47,7 @@ class MouthStage(Stage):
         self.frame = MouthFrame.from_landmarks(mesh.landmarks)
         self.surface = LipSurface(mesh, self.frame, self.config.lips)
         self.jaw = Jaw.from_mesh(mesh.landmarks, self.frame, self.config.jaw)
+        self.stretch = LipStretch(self.surface, self.frame, self.config.stretch)
         self.region = np.asarray(mesh.region)
         self._layout: Layout | None = None
         self._turns: dict[float, tuple] = {}
@@ -92,6 +96,7 @@ class MouthStage(Stage):
         self._band_flat = _flat(surface.vertices[band])
         self._band_matrix = np.ascontiguousarray(surface.basis[band] * surface.weight[band, None])
         self._band_keep = np.ascontiguousarray(1.0 - surface.weight[band, None])
+        self._band_stretch = [(self._band_matrix @ side).reshape(-1) for side in self.stretch.field]
         self._controls = slice(layout.own.start, layout.own.stop)
         # per step: flat indices of the jaw points' y and z (one (2, J) block), the pucker's x, y, z
         self._jaw_yz = np.concatenate([3 * self.jaw_points + 1, 3 * self.jaw_points + 2])
@@ -131,8 +136,16 @@ class MouthStage(Stage):
         flat[self._band_flat] = band.reshape(-1)
 
     def finish(self, points: np.ndarray) -> None:
-        """The lips proper: the surface of the final control points."""
-        points.reshape(-1)[self._lips_flat] = (self._lips_matrix @ points[self._controls]).reshape(-1)
+        """The lips proper: the surface of the final control points, thinned as far as the
+        mouth is stretched (``lip_stretch``: the controls and the hand-over band move by the
+        fitted field times the share, as if the surface had taken one more step)."""
+        controls = points[self._controls]
+        flat = points.reshape(-1)
+        for t, field, band in zip(self.stretch.shares(controls).tolist(), self.stretch.field, self._band_stretch):
+            if t:
+                controls += t * field
+                flat[self._band_flat] += t * band
+        points.reshape(-1)[self._lips_flat] = (self._lips_matrix @ controls).reshape(-1)
 
     def add_displacement(self, positions: np.ndarray, amounts: np.ndarray, delta: np.ndarray,
                          only: int | None = None) -> None:

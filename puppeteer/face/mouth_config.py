@@ -46,15 +46,25 @@ class OrisParams:
 
 
 @dataclass(frozen=True)
+class StretchParams:
+    slack: float              # share the mouth widens before the lips thin
+    thin: float               # share of the red's height lost per unit of further widening
+    most: float               # the largest share lost
+    press: float              # the depth in front of the teeth shrinks by press times that share
+
+
+@dataclass(frozen=True)
 class MouthConfig:
     lips: LipParams
     jaw: JawParams
     oris: OrisParams
+    stretch: StretchParams
 
 
 KEYS = {"lips": ("grid", "reach", "gamma", "middle_density", "smoothing", "seam_weight"),
         "jaw": ("max_angle_deg", "glide", "corner_share", "cheek_band", "neck_band", "lip_reach"),
-        "orbicularis_oris": ("narrow", "opening", "thicken", "protrude", "evert_deg", "skin_fade")}
+        "orbicularis_oris": ("narrow", "opening", "thicken", "protrude", "evert_deg", "skin_fade"),
+        "lip_stretch": ("slack", "thin", "most", "press")}
 
 
 def parse(doc: configfile.Document | dict, source: str = "mouth.toml") -> MouthConfig:
@@ -63,8 +73,8 @@ def parse(doc: configfile.Document | dict, source: str = "mouth.toml") -> MouthC
         doc = configfile.Document(Path(source), "", doc, "mouth file")
     top = doc.root
     top.check_keys(KEYS, kind="table")
-    lips, jaw, oris = (top.table(name) for name in KEYS)
-    for table, name in ((lips, "lips"), (jaw, "jaw"), (oris, "orbicularis_oris")):
+    lips, jaw, oris, stretch = (top.table(name) for name in KEYS)
+    for table, name in ((lips, "lips"), (jaw, "jaw"), (oris, "orbicularis_oris"), (stretch, "lip_stretch")):
         table.check_keys(KEYS[name], required=KEYS[name])
     grid = lips.numbers("grid", 2, 4.0)
     if any(g != int(g) for g in grid):
@@ -81,7 +91,9 @@ def parse(doc: configfile.Document | dict, source: str = "mouth.toml") -> MouthC
     oo = OrisParams(oris.number("narrow", 0.2, 1.0), oris.numbers("opening", 2, 0.0),
                     oris.number("thicken", 0.5, 3.0), oris.number("protrude", 0.0, 3.0),
                     math.radians(oris.number("evert_deg", -60.0, 60.0)), fade)
-    return MouthConfig(lip, jw, oo)
+    st = StretchParams(stretch.number("slack", 0.0, 1.0), stretch.number("thin", 0.0, 10.0),
+                       stretch.number("most", 0.0, 0.9), stretch.number("press", 0.0, 1.0))
+    return MouthConfig(lip, jw, oo, st)
 
 
 def load(path: Path) -> MouthConfig:
