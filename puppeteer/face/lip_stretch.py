@@ -78,7 +78,7 @@ class LipStretch:
     def half_widths(self, controls: np.ndarray) -> np.ndarray:
         """(2,) cm in x from the right and the left corner of the seam of ``controls`` to the
         middle of the mouth (a jaw opening leaves them as they are)."""
-        right, left, upper, lower = (self._seam @ controls)[:, 0]
+        right, left, upper, lower = (self._seam @ controls[:, 0]).tolist()
         middle = 0.5 * (upper + lower)
         return np.array([middle - right, left - middle])
 
@@ -87,4 +87,4 @@ class LipStretch:
         ``controls`` thin there (0 at rest and where the mouth is narrower)."""
         p = self.params
         s = self.half_widths(controls) / self.rest_half
-        return np.clip(p.thin * (s - 1.0 - p.slack), 0.0, p.most)
+        return np.minimum(np.maximum(p.thin * (s - 1.0 - p.slack), 0.0), p.most)

@@ -96,7 +96,9 @@ class MouthStage(Stage):
         self._band_flat = _flat(surface.vertices[band])
         self._band_matrix = np.ascontiguousarray(surface.basis[band] * surface.weight[band, None])
         self._band_keep = np.ascontiguousarray(1.0 - surface.weight[band, None])
-        self._band_stretch = [(self._band_matrix @ side).reshape(-1) for side in self.stretch.field]
+        # the thinning of both sides at once: (2, 3 A) controls' and (2, 3 B) the band's fields
+        self._stretch_controls = self.stretch.field.reshape(2, -1)
+        self._stretch_band = np.stack([(self._band_matrix @ side).reshape(-1) for side in self.stretch.field])
         self._controls = slice(layout.own.start, layout.own.stop)
         # per step: flat indices of the jaw points' y and z (one (2, J) block), the pucker's x, y, z
         self._jaw_yz = np.concatenate([3 * self.jaw_points + 1, 3 * self.jaw_points + 2])
@@ -140,11 +142,11 @@ class MouthStage(Stage):
         mouth is stretched (``lip_stretch``: the controls and the hand-over band move by the
         fitted field times the share, as if the surface had taken one more step)."""
         controls = points[self._controls]
-        flat = points.reshape(-1)
-        for t, field, band in zip(self.stretch.shares(controls).tolist(), self.stretch.field, self._band_stretch):
-            if t:
-                controls += t * field
-                flat[self._band_flat] += t * band
+        shares = self.stretch.shares(controls)
+        if shares.any():
+            controls += (shares @ self._stretch_controls).reshape(-1, 3)
+            flat = points.reshape(-1)
+            flat[self._band_flat] += shares @ self._stretch_band
         points.reshape(-1)[self._lips_flat] = (self._lips_matrix @ controls).reshape(-1)
 
     def add_displacement(self, positions: np.ndarray, amounts: np.ndarray, delta: np.ndarray,
