@@ -135,6 +135,9 @@ class HeadShape:
         self.nose_height = _pchip(n["height"])
         self.nose_width = _pchip(n["width"])
         self.brow_y = _pchip(params["brow"]["ridge_y"])
+        self._skull_widening = _pchip(v["skull_widening"])
+        heights = [y for y, _ in v["skull_widening"]]
+        self._widening_span = (float(min(heights)), float(max(heights)))
         self.eyes = (EyeShape(params["eyes"], -1), EyeShape(params["eyes"], +1))
         self.mouth = MouthShape(params["mouth"])
 
@@ -257,10 +260,15 @@ class HeadShape:
         """Signed field of the head volume at points p (..., 3): negative inside."""
         v = self.params["volume"]
         x, y, z = p[..., 0], p[..., 1], p[..., 2]
-        # the cranium is egg-shaped: shorter in front (behind the face) than at the back
+        # the cranium is egg-shaped: shorter in front (behind the face) than at the back, and
+        # widest above the ears (the parietal bones), the temples a little and the sides at the
+        # cheekbones and the jaw more narrow (seen from the front a plain ellipsoid about the
+        # skull's centre was widest at eye level: a head wider at the cheeks than the temples)
         ax_s = np.array(v["skull_axes"], dtype=float)
         front = p[..., 2:3] > v["skull_centre"][2]
         axes = np.where(front, [ax_s[0], ax_s[1], v["skull_front"]], ax_s)
+        axes = axes * np.ones(p.shape)
+        axes[..., 0] *= self._skull_widening(np.clip(y, *self._widening_span))
         skull = _ellipsoid_axes(p, v["skull_centre"], axes)
         jaw = _ellipsoid(p, v["jaw_centre"], v["jaw_axes"])
         nx, nz = v["neck_centre"]
