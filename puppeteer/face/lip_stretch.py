@@ -62,8 +62,13 @@ class LipStretch:
     def __init__(self, surface: LipSurface, frame: MouthFrame, params: StretchParams) -> None:
         self.params = params
         # the seam at the right corner, the left corner and the middles of the upper and lower lip
-        self._seam = bspline.surface(np.array([0.0, 0.5, 0.25, 0.75]), np.zeros(4), surface.nu, surface.nv)
+        # (as the few controls each depends on and their weights: it is read once per solve)
+        seam = bspline.surface(np.array([0.0, 0.5, 0.25, 0.75]), np.zeros(4), surface.nu, surface.nv)
+        self._seam_controls = np.flatnonzero(np.abs(seam).max(axis=0) > 0.0)
+        self._seam = np.ascontiguousarray(seam[:, self._seam_controls])
         self.rest_half = self.half_widths(surface.rest_controls)
+        if min(self.rest_half) <= 0.0:
+            raise ValueError("the lip surface's corners do not lie either side of its middle")
         rest = surface.evaluate(surface.rest_controls)
         teeth = frame.arch_z(rest[:, 0]) - LIP_TO_TEETH * frame.half_width / INTERIOR_HALF_MOUTH
         lip_v = surface.coords.lip_v
@@ -75,16 +80,17 @@ class LipStretch:
         right = 1.0 - smoothstep((surface.rest_controls[:, 0] - frame.centre[0] + SIDE_BLEND) / (2.0 * SIDE_BLEND))
         self.field = np.stack([whole * right[:, None], whole * (1.0 - right)[:, None]])
 
-    def half_widths(self, controls: np.ndarray) -> np.ndarray:
-        """(2,) cm in x from the right and the left corner of the seam of ``controls`` to the
-        middle of the mouth (a jaw opening leaves them as they are)."""
-        right, left, upper, lower = (self._seam @ controls[:, 0]).tolist()
+    def half_widths(self, controls: np.ndarray) -> tuple[float, float]:
+        """cm in x from the right and the left corner of the seam of ``controls`` to the middle
+        of the mouth (a jaw opening leaves them as they are)."""
+        right, left, upper, lower = (self._seam @ controls[self._seam_controls, 0]).tolist()
         middle = 0.5 * (upper + lower)
-        return np.array([middle - right, left - middle])
+        return middle - right, left - middle
 
     def shares(self, controls: np.ndarray) -> np.ndarray:
         """(2,) t in [0, most] of the right and left side: how much the lips of posed
-        ``controls`` thin there (0 at rest and where the mouth is narrower)."""
+        ``controls`` thin there (0 at rest and where the mouth is narrower). Plain floats
+        inside: it runs once per solve on two numbers."""
         p = self.params
-        s = self.half_widths(controls) / self.rest_half
-        return np.minimum(np.maximum(p.thin * (s - 1.0 - p.slack), 0.0), p.most)
+        return np.array([min(max(p.thin * (half / rest - 1.0 - p.slack), 0.0), p.most)
+                         for half, rest in zip(self.half_widths(controls), self.rest_half)])
