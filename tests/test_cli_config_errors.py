@@ -89,3 +89,22 @@ def test_render_a_rig_whose_muscles_file_is_broken(tmp_path):
     lines = muscles.read_text(encoding="utf-8").splitlines()
     assert_one_line_exit_2(result, muscles, f"{muscles}:{len(lines)}:{len(lines[-1]) + 1}: TOML syntax error")
     assert not (tmp_path / "x.png").exists()
+
+
+HEAVY = ("puppeteer.render.scene", "puppeteer.face.rig", "puppeteer.face.lips", "scipy.optimize", "scipy.sparse")
+
+
+def test_a_broken_show_is_told_before_the_face_and_the_renderers_are_loaded(tmp_path):
+    # what a mistyped show costs before its one line: reading and checking it loads neither the
+    # face model nor the renderers (a second of imports on a slow host)
+    show = tmp_path / "broken.toml"
+    show.write_text(SHOW.replace("[window]", "[window]\nsizee = 1"))
+    code = ("import runpy, sys\n"
+            f"sys.argv = ['puppeteer', 'live', '--config', {str(show)!r}, '--offscreen', '--frames', '1']\n"
+            "try:\n    runpy.run_module('puppeteer', run_name='__main__')\n"
+            "except SystemExit as exc:\n    print('exit', exc.code)\n"
+            f"print(*[m for m in {HEAVY!r} if m in sys.modules])\n")
+    done = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=120,
+                          env={**os.environ, "PYTHONPATH": str(ROOT)})
+    assert "unknown key 'sizee' in [window]" in done.stderr, done.stderr
+    assert done.stdout.splitlines() == ["exit 2", ""], done.stdout

@@ -110,7 +110,7 @@ def check_value(name: str, value: object) -> object:
     if kind.choices is not None and value not in kind.choices:
         raise unknown_name(name, value, kind.choices)
     if name == "size":
-        from puppeteer.render.offscreen import parse_size
+        from puppeteer.render.size import parse_size
         parse_size(value)
     if name == "background":
         return background(value)

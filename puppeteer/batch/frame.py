@@ -140,7 +140,7 @@ def render_item(factors: dict, ramp: float = 1.0, face_path: str | None = None) 
     from puppeteer.pipeline.compose import Poser
     from puppeteer.pipeline.surface import read_image
     from puppeteer.render.head_pose import head_camera
-    from puppeteer.render.offscreen import parse_size
+    from puppeteer.render.size import parse_size
     face = face_path or "default"
     lod = int(factors["lod"])
     size = parse_size(factors["size"])

@@ -154,7 +154,7 @@ def run(args: argparse.Namespace) -> int:
 def export_take(args: argparse.Namespace) -> None:
     from puppeteer.cli.cmd_play import load
     from puppeteer.render.background import parse_backdrop
-    from puppeteer.render.offscreen import parse_size
+    from puppeteer.render.size import parse_size
     from puppeteer.takes.render import choose_antialias
     from puppeteer.takes.video import codec_for
 

@@ -67,7 +67,7 @@ def _show(args: argparse.Namespace):
             notes.append(f"no controllers found: the control panel is open; {DEMO_HINT}")
     changes: dict[str, Any] = {}
     if args.size:
-        from puppeteer.render.offscreen import parse_size
+        from puppeteer.render.size import parse_size
         changes["size"] = parse_size(args.size)
     if args.fullscreen:
         changes["fullscreen"] = True

@@ -103,7 +103,7 @@ def load(args: argparse.Namespace):
 def run(args: argparse.Namespace) -> int:
     from puppeteer.pipeline.clock import FixedClock
     from puppeteer.pipeline.surface import OffscreenSurface, display_available
-    from puppeteer.render.offscreen import parse_size
+    from puppeteer.render.size import parse_size
     from puppeteer.app.playback import PlayOptions, key_lines, play
     from puppeteer.takes.transport import Transport
 

@@ -35,7 +35,7 @@ def run(args: argparse.Namespace) -> int:
     from puppeteer.pipeline.compose import DRAWN_CONTROLS
     from puppeteer.pipeline.headless import HeadlessFace
     from puppeteer.render.background import parse_backdrop
-    from puppeteer.render.offscreen import parse_size
+    from puppeteer.render.size import parse_size
 
     size = parse_size(args.size)
     if args.view not in VIEWS:

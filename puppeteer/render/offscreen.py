@@ -10,28 +10,18 @@ and aims the eyes from the state's controls as the live loop does. ``parse_size`
 
 from __future__ import annotations
 
-import re
-
 import numpy as np
 from PIL import Image
 
-from puppeteer.errors import UserError
 from puppeteer.face.eyes import GazePose
 from puppeteer.face.mesh import FaceMesh
 from puppeteer.render.camera import VIEWS, Camera
 from puppeteer.render.context import headless_context
 from puppeteer.render.frame import FrameRenderer
 from puppeteer.render.scene import FaceScene
+from puppeteer.render.size import MAX_SIDE, parse_size
 
-MAX_SIDE = 8192
-
-
-def parse_size(text: str) -> tuple[int, int]:
-    """'WxH' (e.g. '1280x720') -> (W, H); UserError naming the bad value otherwise."""
-    m = re.fullmatch(r"\s*(\d+)\s*[xX]\s*(\d+)\s*", str(text))
-    if not m or not (1 <= int(m.group(1)) <= MAX_SIDE and 1 <= int(m.group(2)) <= MAX_SIDE):
-        raise UserError(f"bad image size {text!r}; expected WxH with sides 1..{MAX_SIDE}, e.g. 800x800")
-    return int(m.group(1)), int(m.group(2))
+__all__ = ["MAX_SIDE", "OffscreenRenderer", "parse_size", "portrait_points", "render_image"]
 
 
 def portrait_points(mesh: FaceMesh, below_chin: float = 0.15) -> np.ndarray:

@@ -44,7 +44,7 @@ def show_checks() -> dict:
     """The show schema's named checks (``puppeteer.configfile.show``), from the layers that
     know the answers; ``url`` gives (url, Resolved)."""
     from puppeteer.render.camera import VIEWS  # noqa: PLC0415 - the checks' layers only when a show file is read
-    from puppeteer.render.offscreen import parse_size  # noqa: PLC0415 - the checks' layers only when a show file is read
+    from puppeteer.render.size import parse_size  # noqa: PLC0415 - the checks' layers only when a show file is read
     from puppeteer.takes.player import MODES  # noqa: PLC0415 - the checks' layers only when a show file is read
     from puppeteer.takes.transport import Transport  # noqa: PLC0415 - the checks' layers only when a show file is read
 
