@@ -65,6 +65,13 @@ def test_cli_exit_status_and_message(capsys, tmp_path):
     assert code == 2 and "unknown expression 'joy'" in err and err.count("\n") == 1
 
 
+def test_render_into_a_missing_folder_is_one_line_before_anything_is_drawn(capsys, tmp_path):
+    code = main(["render", "--out", str(tmp_path / "no" / "x.png"), "--expression", "happiness=1"])
+    err = capsys.readouterr().err
+    assert code == 2 and f"no folder '{tmp_path / 'no'}'" in err and err.count("\n") == 1
+    assert not (tmp_path / "no").exists()
+
+
 def test_render_shows_an_expression(tmp_path, capsys):
     neutral, happy = tmp_path / "n.png", tmp_path / "h.png"
     assert main(["render", "--out", str(neutral), "--size", "96x96"]) == 0

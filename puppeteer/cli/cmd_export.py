@@ -214,8 +214,6 @@ def export_point_cache(take, args: argparse.Namespace) -> None:
     """``--pc2 OUT.pc2``: the cache, and the rest mesh as OUT.obj in the cache's vertex order."""
     from puppeteer.takes.pointcache import rest_obj_text, take_vertices, write_pc2
 
-    if args.pc2.suffix.lower() != ".pc2":
-        raise UserError(f"--pc2 {str(args.pc2)!r} must name a .pc2 file (the rest mesh goes beside it as .obj)")
     rig = options.face_rig_from_args(args)
     rest = args.pc2.with_suffix(".obj")
     header = ["puppeteer rest mesh for the point cache " + args.pc2.name,
@@ -229,8 +227,6 @@ def export_gltf(take, args: argparse.Namespace) -> None:
     """``--gltf OUT.glb``: the face (and with a take, its animation at --fps) as binary glTF."""
     from puppeteer.takes.gltf import GltfScene, write_glb
 
-    if args.gltf.suffix.lower() != ".glb":
-        raise UserError(f"--gltf {str(args.gltf)!r} must name a .glb file (binary glTF)")
     rig = options.face_rig_from_args(args)
     space = take.space if take is not None else face_controls.default_space()
     scene = GltfScene(rig, space, args.targets, iris=getattr(args, "iris", None))

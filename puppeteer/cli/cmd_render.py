@@ -32,19 +32,23 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from puppeteer.pipeline.compose import DRAWN_CONTROLS
-    from puppeteer.pipeline.headless import HeadlessFace
     from puppeteer.render.background import parse_backdrop
     from puppeteer.render.size import parse_size
 
+    # every argument is checked before the face and the renderers load (a mistake is told at once)
     size = parse_size(args.size)
     if args.view not in VIEWS:
         raise UserError(f"unknown view {args.view!r}; valid: {', '.join(VIEWS)}")
     if args.out.suffix.lower() != ".png":
         raise UserError(f"--out {str(args.out)!r} must name a .png file")
+    if not args.out.parent.is_dir():
+        raise UserError(f"cannot write {args.out}: no folder {str(args.out.parent)!r}")
     options.check_combine_argument(args.combine)
     backdrop = parse_backdrop(args.background)
     state = options.state_from_args(args, face_controls.default_space())
+
+    from puppeteer.pipeline.compose import DRAWN_CONTROLS
+    from puppeteer.pipeline.headless import HeadlessFace
     rig = options.face_rig_from_args(args)
     with HeadlessFace(rig, size, args.view, iris=args.iris, combine=args.combine, dc=args.dc,
                       wrinkles=args.wrinkles, backdrop=backdrop) as face:

@@ -21,8 +21,18 @@ def add_argument(parser: argparse.ArgumentParser) -> None:
                         help="replace existing output files (and frames in --frames DIR)")
 
 
+#: the file name ending each output must have, told before anything is read (an export that
+#: failed on its last output after writing the others would leave the user half of what they asked)
+SUFFIXES = {"pc2": (".pc2", "a .pc2 file (the rest mesh goes beside it as .obj)"),
+            "gltf": (".glb", "a .glb file (binary glTF)")}
+
+
 def check(args: argparse.Namespace) -> None:
     """UserError naming the first output that may not be written."""
+    for name, (suffix, what) in SUFFIXES.items():
+        path = getattr(args, name, None)
+        if path is not None and path.suffix.lower() != suffix:
+            raise UserError(f"--{name} {str(path)!r} must name {what}")
     inputs = [args.take, *args.mappings, getattr(args, "face", None)]
     files = [(f"--{name}", getattr(args, name)) for name in FILE_OPTIONS if getattr(args, name) is not None]
     outputs.refuse_inputs(files + [("--frames", args.frames)] if args.frames is not None else files, inputs)
