@@ -13,14 +13,52 @@ from __future__ import annotations
 import time
 from datetime import datetime
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, Protocol
 
 from puppeteer.errors import UserError
+
+if TYPE_CHECKING:
+    from puppeteer.app.blinker import BlinkSource
+    from puppeteer.app.gaze import CursorGaze
+    from puppeteer.app.messages import Messages
+    from puppeteer.app.presets import PresetPlayer
+    from puppeteer.app.recording import RecordControl
+    from puppeteer.app.show import Show
+    from puppeteer.face.controls import FaceState
+    from puppeteer.pipeline.loop import FrameLoop
+    from puppeteer.pipeline.types import Surface
 
 QUIT_AGAIN = 1.5        # seconds within which a second quit press really quits
 
 
+class ActionTarget(Protocol):
+    """Everything an action touches, and nothing else: the running show's parts (``LiveApp``
+    is one; mypy checks that it fits). Written out so that what a key or a controller can reach
+    is read here rather than searched for in the app, and so that a test can hand the actions
+    parts of its own."""
+
+    messages: Messages
+    presets: PresetPlayer
+    state: FaceState
+    blink: BlinkSource
+    gaze: CursorGaze
+    record: RecordControl
+    loop: FrameLoop
+    show: Show
+    surface: Surface
+    transport: Any                 # the playing take's Transport (takes.transport), or None
+    selected: str | None
+    overlay_visible: bool
+    panel_visible: bool
+    help_visible: bool
+
+    def quit(self) -> None: ...
+
+    def learn(self, target: str) -> None: ...
+
+
 class Actions:
-    def __init__(self, app) -> None:
+    def __init__(self, app: ActionTarget) -> None:
         self.app = app
         self._quit_pressed = -1e9
         self.count = 0
