@@ -15,7 +15,6 @@ import json
 
 from puppeteer import bench
 from puppeteer.cli import options
-from puppeteer.cli.cmd_info import LODS
 from puppeteer.errors import UserError
 from puppeteer.face import rig as face_rig
 
@@ -23,8 +22,8 @@ from puppeteer.face import rig as face_rig
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--repeat", type=int, default=200, metavar="N", help="timed runs per measurement (default 200)")
-    parser.add_argument("--lod", type=int, action="append", choices=LODS, metavar="N",
-                        help=f"levels of detail to time (repeatable; default all of {', '.join(map(str, LODS))})")
+    parser.add_argument("--lod", type=int, action="append", choices=options.LODS, metavar="N",
+                        help=f"levels of detail to time (repeatable; default all of {', '.join(map(str, options.LODS))})")
     options.add_face_argument(parser)
     parser.add_argument("--no-wrinkles", dest="wrinkles", action="store_false",
                         help="time the frame without wrinkles and bulges only")
@@ -78,7 +77,7 @@ def run(args: argparse.Namespace) -> int:
         rigs = [options.face_rig_from_args(args)]
         table_rig = rigs[0]
     else:
-        lods = sorted(set(args.lod or LODS))
+        lods = sorted(set(args.lod or options.LODS))
         rigs = [face_rig.default_rig(lod) for lod in lods]
         table_rig = rigs[0] if lods[0] == 0 else face_rig.default_rig(0)
     report = bench.run(rigs, args.repeat, table_rig, args.wrinkles)

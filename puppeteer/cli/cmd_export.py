@@ -24,11 +24,8 @@ import numpy as np
 
 from puppeteer import outputs
 from puppeteer.cli import export_outputs, options
-from puppeteer.cli.cmd_info import LODS
 from puppeteer.errors import UserError
 from puppeteer.face import controls as face_controls
-from puppeteer.face import geometry
-from puppeteer.face import rig as face_rig
 from puppeteer.face.mesh import REGIONS
 
 
@@ -71,7 +68,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.add_argument("--obj", type=Path, metavar="FILE.obj", help="write the posed mesh as Wavefront OBJ")
     parser.add_argument("--rig", type=Path, metavar="FILE.json", help="write mesh, regions and muscles as JSON")
-    parser.add_argument("--lod", type=int, default=0, choices=LODS, help="level of detail (default 0)")
+    parser.add_argument("--lod", type=int, default=0, choices=options.LODS, help="level of detail (default 0)")
     options.add_background_argument(parser)
     export_outputs.add_argument(parser)
     options.add_face_argument(parser)
@@ -95,6 +92,7 @@ def obj_text(vertices: np.ndarray, normals: np.ndarray, triangles: np.ndarray, r
     normal_index = triangles + 1
     if facets is not None and np.any(facets > 0):
         touched = np.flatnonzero((facets[triangles] > 0).any(axis=1))
+        from puppeteer.face import geometry  # noqa: PLC0415 - scipy.sparse only when an OBJ is written
         own = geometry.corner_normals(vertices, triangles[touched], normals, facets).reshape(-1, 3)
         lines += [f"vn {x:.6f} {y:.6f} {z:.6f}" for x, y, z in own]
         normal_index[touched] = len(normals) + 1 + np.arange(len(own)).reshape(-1, 3)
@@ -146,7 +144,8 @@ def run(args: argparse.Namespace) -> int:
                                  posed.facets), args.overwrite, "--obj")
         print(f"wrote {args.obj} ({rig.mesh.n_vertices} vertices, {rig.mesh.n_triangles} triangles)")
     if args.rig is not None:
-        write(args.rig, json.dumps(face_rig.rig_document(rig)), args.overwrite, "--rig")
+        from puppeteer.face.rig import rig_document  # noqa: PLC0415 - the face model only once the arguments are checked
+        write(args.rig, json.dumps(rig_document(rig)), args.overwrite, "--rig")
         print(f"wrote {args.rig} ({rig.mesh.n_vertices} vertices, {len(rig.muscles)} muscles)")
     return 0
 

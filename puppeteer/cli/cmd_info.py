@@ -12,12 +12,10 @@ import json
 
 import numpy as np
 
-from puppeteer.cli.options import add_face_argument, face_rig_from_args
+from puppeteer.cli.options import LODS, add_face_argument, face_rig_from_args
 from puppeteer.face import controls as face_controls
 from puppeteer.face import rig as face_rig
 from puppeteer.face.mesh import REGION_NUMBER
-
-LODS = (0, 1, 2)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -13,7 +13,6 @@ import argparse
 from pathlib import Path
 
 from puppeteer.cli import options
-from puppeteer.cli.cmd_info import LODS
 from puppeteer.errors import UserError
 from puppeteer.face import controls as face_controls
 from puppeteer.render.camera import VIEWS
@@ -24,7 +23,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--size", default="800x800", metavar="WxH", help="image size in pixels (default 800x800)")
     parser.add_argument("--view", default="front", metavar="|".join(VIEWS),
                         help="camera preset (default front)")
-    parser.add_argument("--lod", type=int, default=0, choices=LODS, help="level of detail (default 0)")
+    parser.add_argument("--lod", type=int, default=0, choices=options.LODS, help="level of detail (default 0)")
     parser.add_argument("--iris", default=None, metavar="COLOUR", help="iris colour from configs/face/eyes.toml")
     options.add_background_argument(parser)
     options.add_face_argument(parser)

@@ -23,6 +23,7 @@ from puppeteer.face.solver import COMBINE, DEFAULT_DC
 
 EXAMPLE = "zygomatic_major_right=0.5"
 EXAMPLES = {"--set": EXAMPLE, "--expression": "happiness=0.8", "--au": "AU12=1"}
+LODS = (0, 1, 2)                   # the default head's levels of detail (--lod)
 AU_SCALES = ("auto", "1", "5")     # as for OpenFace takes (puppeteer.takes.openface)
 
 
