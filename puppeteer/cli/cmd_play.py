@@ -104,7 +104,6 @@ def run(args: argparse.Namespace) -> int:
     from puppeteer.pipeline.clock import FixedClock
     from puppeteer.pipeline.surface import OffscreenSurface, display_available
     from puppeteer.render.size import parse_size
-    from puppeteer.app.playback import PlayOptions, key_lines, play
     from puppeteer.takes.transport import Transport
 
     size = parse_size(args.size)
@@ -129,6 +128,7 @@ def run(args: argparse.Namespace) -> int:
     print(f"{args.take}: {take.summary()}")
     for problem in take.problems:
         print(f"note: {problem}")
+    from puppeteer.app.playback import PlayOptions, key_lines, play   # the app once the take is read
     rig = options_mod.face_rig_from_args(args, lod=0) if args.face else None
     options = PlayOptions(size, args.samples, args.speed, args.loop, args.start, args.view,
                           overlay=not args.no_overlay, panel=not args.no_panel, paused=args.paused, rig=rig,

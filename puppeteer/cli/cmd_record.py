@@ -54,14 +54,6 @@ def input_mappings(urls: list[str]) -> tuple[list[Path], list[str]]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from puppeteer.face.controls import FaceState
-    from puppeteer.inputs.events import EventQueue
-    from puppeteer.inputs.open import open_source
-    from puppeteer.mapping.engine import MappingEngine
-    from puppeteer.mapping.space import mapping_space
-    from puppeteer.takes import format as fmt
-    from puppeteer.takes.capture import Capture
-    from puppeteer.takes.recorder import TakeRecorder
     from puppeteer.takes.show import find_mapping, load_show
 
     show = load_show(args.config) if args.config else None
@@ -80,6 +72,15 @@ def run(args: argparse.Namespace) -> int:
     if args.out.exists() and not args.out.is_dir() and not args.overwrite:
         raise UserError(f"take {args.out} exists; choose another name or add --overwrite")
 
+    # the arguments and the show are checked: now the face, the engine and the frame loop
+    from puppeteer.face.controls import FaceState
+    from puppeteer.inputs.events import EventQueue
+    from puppeteer.inputs.open import open_source
+    from puppeteer.mapping.engine import MappingEngine
+    from puppeteer.mapping.space import mapping_space
+    from puppeteer.takes import format as fmt
+    from puppeteer.takes.capture import Capture
+    from puppeteer.takes.recorder import TakeRecorder
     rig = face_rig_from_args(args, lod=0)  # the take's header names the face it was made for
     state = FaceState(mapping_space())
     engine = MappingEngine(state)
