@@ -3,6 +3,7 @@ combining, actions, outside changes, smoothing, envelopes, encoders, device loss
 
 import pytest
 
+from puppeteer import resources
 from puppeteer.inputs.events import ControlEvent
 from puppeteer.mapping.engine import MappingEngine
 from puppeteer.mapping.loader import parse_mapping
@@ -206,3 +207,12 @@ def test_several_files_play_together_and_conflicts_are_refused(state, tmp_path):
     assert state.get("jaw_open") == 1.0 and state.get("mentalis") == pytest.approx(64 / 127)
     error = e.try_load(a, b, c)
     assert error.startswith(f"{c}:1:") and f"in {b}:2" in error and e.mapping.files == (a, b)
+
+
+def test_loading_no_mapping_file_is_a_clear_error_and_keeps_the_mapping(state):
+    engine = MappingEngine(state)
+    engine.load(resources.config_path("mappings", "nanokontrol2.toml"))
+    before = engine.mapping
+    with pytest.raises(TypeError, match="at least one mapping file"):
+        engine.load()
+    assert engine.mapping is before

@@ -78,6 +78,8 @@ class MappingEngine:
     def load(self, *paths: Path | str) -> Mapping:
         """Load and use one or more mapping files (played together); UserError, and the old
         mapping kept, if any of them is bad."""
+        if not paths:
+            raise TypeError("MappingEngine.load() needs at least one mapping file (a Mapping goes to use())")
         mapping = merge([load_mapping(p, self.state.space) for p in paths])
         self.use(mapping)
         return mapping
