@@ -24,11 +24,8 @@ import numpy as np
 
 from puppeteer import outputs
 from puppeteer.cli import export_outputs, options
-from puppeteer.cli.cmd_info import LODS
 from puppeteer.errors import UserError
 from puppeteer.face import controls as face_controls
-from puppeteer.face import geometry
-from puppeteer.face import rig as face_rig
 from puppeteer.face.mesh import REGIONS
 
 
@@ -71,7 +68,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.add_argument("--obj", type=Path, metavar="FILE.obj", help="write the posed mesh as Wavefront OBJ")
     parser.add_argument("--rig", type=Path, metavar="FILE.json", help="write mesh, regions and muscles as JSON")
-    parser.add_argument("--lod", type=int, default=0, choices=LODS, help="level of detail (default 0)")
+    parser.add_argument("--lod", type=int, default=0, choices=options.LODS, help="level of detail (default 0)")
     options.add_background_argument(parser)
     export_outputs.add_argument(parser)
     options.add_face_argument(parser)
@@ -95,6 +92,7 @@ def obj_text(vertices: np.ndarray, normals: np.ndarray, triangles: np.ndarray, r
     normal_index = triangles + 1
     if facets is not None and np.any(facets > 0):
         touched = np.flatnonzero((facets[triangles] > 0).any(axis=1))
+        from puppeteer.face import geometry  # noqa: PLC0415 - scipy.sparse only when an OBJ is written
         own = geometry.corner_normals(vertices, triangles[touched], normals, facets).reshape(-1, 3)
         lines += [f"vn {x:.6f} {y:.6f} {z:.6f}" for x, y, z in own]
         normal_index[touched] = len(normals) + 1 + np.arange(len(own)).reshape(-1, 3)
@@ -146,7 +144,8 @@ def run(args: argparse.Namespace) -> int:
                                  posed.facets), args.overwrite, "--obj")
         print(f"wrote {args.obj} ({rig.mesh.n_vertices} vertices, {rig.mesh.n_triangles} triangles)")
     if args.rig is not None:
-        write(args.rig, json.dumps(face_rig.rig_document(rig)), args.overwrite, "--rig")
+        from puppeteer.face.rig import rig_document  # noqa: PLC0415 - the face model only once the arguments are checked
+        write(args.rig, json.dumps(rig_document(rig)), args.overwrite, "--rig")
         print(f"wrote {args.rig} ({rig.mesh.n_vertices} vertices, {len(rig.muscles)} muscles)")
     return 0
 
@@ -154,7 +153,7 @@ def run(args: argparse.Namespace) -> int:
 def export_take(args: argparse.Namespace) -> None:
     from puppeteer.cli.cmd_play import load
     from puppeteer.render.background import parse_backdrop
-    from puppeteer.render.offscreen import parse_size
+    from puppeteer.render.size import parse_size
     from puppeteer.takes.render import choose_antialias
     from puppeteer.takes.video import codec_for
 
@@ -214,8 +213,6 @@ def export_point_cache(take, args: argparse.Namespace) -> None:
     """``--pc2 OUT.pc2``: the cache, and the rest mesh as OUT.obj in the cache's vertex order."""
     from puppeteer.takes.pointcache import rest_obj_text, take_vertices, write_pc2
 
-    if args.pc2.suffix.lower() != ".pc2":
-        raise UserError(f"--pc2 {str(args.pc2)!r} must name a .pc2 file (the rest mesh goes beside it as .obj)")
     rig = options.face_rig_from_args(args)
     rest = args.pc2.with_suffix(".obj")
     header = ["puppeteer rest mesh for the point cache " + args.pc2.name,
@@ -229,8 +226,6 @@ def export_gltf(take, args: argparse.Namespace) -> None:
     """``--gltf OUT.glb``: the face (and with a take, its animation at --fps) as binary glTF."""
     from puppeteer.takes.gltf import GltfScene, write_glb
 
-    if args.gltf.suffix.lower() != ".glb":
-        raise UserError(f"--gltf {str(args.gltf)!r} must name a .glb file (binary glTF)")
     rig = options.face_rig_from_args(args)
     space = take.space if take is not None else face_controls.default_space()
     scene = GltfScene(rig, space, args.targets, iris=getattr(args, "iris", None))
