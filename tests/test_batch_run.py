@@ -83,7 +83,10 @@ def test_the_landmarks_are_on_the_face_in_the_pictures(tmp_path, gl_ctx):
             if not row[f"lm.{name}.visible"]:
                 continue
             x, y = int(row[f"lm.{name}.x"]), int(row[f"lm.{name}.y"])
-            assert np.abs(image[y, x] - empty[y, x]).max() > 12, (row["view"], name)   # the face is there
+            # the face is there: at the landmark's pixel or a neighbour (a landmark on a lid
+            # margin falls on the dark lash line, which can come close to the backdrop's grey)
+            near = np.s_[max(y - 1, 0):y + 2, max(x - 1, 0):x + 2]
+            assert np.abs(image[near] - empty[near]).max() > 12, (row["view"], name)
             checked += 1
     assert checked > 50
     by = {(r["view"], r["au:AU12"]): r for r in rows}
