@@ -79,7 +79,11 @@ def test_a_transparent_background_gives_rgba_pictures_with_the_face_opaque(tmp_p
         # the face is where its landmarks are, opaque except on the silhouette (the far eye's
         # corner in a turned view covers part of its pixel)
         cover = {n: alpha[int(clear[f"lm.{n}.y"]), int(clear[f"lm.{n}.x"])] for n in seen}
-        assert all(a > 0 for a in cover.values()), (view, antialias, cover)
+        # a landmark on the silhouette may lie a fraction of a pixel beside the pixels it covers
+        # (the far cheek in the three-quarter view): some cover at its pixel or a neighbour
+        near = {n: alpha[max(int(clear[f"lm.{n}.y"]) - 1, 0):int(clear[f"lm.{n}.y"]) + 2,
+                         max(int(clear[f"lm.{n}.x"]) - 1, 0):int(clear[f"lm.{n}.x"]) + 2].max() for n in seen}
+        assert all(a > 0 for a in near.values()), (view, antialias, near)
         assert cover["nose_tip"] == 255 and sum(a == 255 for a in cover.values()) >= 0.9 * len(seen)
         assert 0.15 < (alpha == 255).mean() < 0.9
         # the same face over the studio backdrop: identical wherever the face covers the pixel
