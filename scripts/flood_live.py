@@ -8,7 +8,13 @@ well-formed-looking OSC headers with garbage after them) to the port and random 
 a sprinkle of sync bytes, down the pty. It is bounded: ``--seconds`` of traffic, loopback only.
 
 Reported: the median frame time (ms) and fps idle and under the flood, their ratio, and what
-each source counted as junk. The goal (issue 23): flood within 1.5x of idle.
+each source counted as junk. The goal (issue 23): flood within 1.5x of idle. With several
+``--rounds`` (idle and flood interleaved, so a neighbour's load falls on both) each round's
+ratio is printed too, and their median; the machine's load average is printed before and after.
+On a busy machine the wall-clock ratio says more about the neighbours than about the junk, so
+two numbers that do not depend on the host's load are printed as well: the share of a core the
+reader threads spent (from /proc, idle and flooded) and the frame thread's own CPU time per
+frame (the work the junk would add to the frame itself, idle and flooded).
 
     PYTHONPATH=. python3 scripts/flood_live.py [--frames 300] [--seconds 8] [--size 640x360]
 
@@ -55,13 +61,35 @@ FLOODER = textwrap.dedent("""
 """)
 
 
-def frame_times(app, frames: int) -> list[float]:
+def frame_times(app, frames: int, cpu: list[float] | None = None) -> list[float]:
+    """Wall-clock ms of ``frames`` frames (the frame thread's CPU ms appended to ``cpu``)."""
     out = []
     for _ in range(frames):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         app.loop.step()
         out.append((time.perf_counter() - t0) * 1000.0)
+        if cpu is not None:
+            cpu.append((time.thread_time() - c0) * 1000.0)
     return out
+
+
+def thread_seconds(native_id: int | None) -> float:
+    """CPU seconds (user + system) a thread of this process has used, from /proc."""
+    if native_id is None:
+        return 0.0
+    try:
+        fields = Path(f"/proc/self/task/{native_id}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return 0.0
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def readers_share(app, run) -> tuple[list[float], float]:
+    """What ``run()`` returns, and the share of one core the reader threads used meanwhile."""
+    ids = [getattr(d.source._thread, "native_id", None) for d in app.devices.devices]
+    t0, c0 = time.monotonic(), sum(thread_seconds(i) for i in ids)
+    out = run()
+    return out, (sum(thread_seconds(i) for i in ids) - c0) / (time.monotonic() - t0)
 
 
 def main() -> int:
@@ -91,24 +119,43 @@ def main() -> int:
                          DeviceSpec(f"serial:{pts}?protocol=framed&channels=8&baud=115200", None, "box")))
     surface = OffscreenSurface(size)
     app = LiveApp(show, surface, clock=WallClock(None))
-    idle_all, flood_all = [], []
+    idle_all, flood_all, ratios = [], [], []
+    idle_cpu: list[float] = []
+    flood_cpu: list[float] = []
+    shares: dict[str, list[float]] = {"idle": [], "flood": []}
+    print("load average (1, 5, 15 min): {:.2f} {:.2f} {:.2f}".format(*os.getloadavg()))
     try:
         app.devices.wait_connected(5.0)
         frame_times(app, 60)                               # warm-up
         for _ in range(args.rounds):
-            idle_all += frame_times(app, args.frames)
+            idle, share = readers_share(app, lambda: frame_times(app, args.frames, idle_cpu))
+            idle_all += idle
+            shares["idle"].append(share)
             flooder = subprocess.Popen([sys.executable, "-c", FLOODER, str(port), str(master), str(args.seconds)],
                                        pass_fds=(master,), stdout=subprocess.PIPE, text=True)
             time.sleep(0.5)                                # the flood is running
-            flood_all += frame_times(app, args.frames)
+            flood, share = readers_share(app, lambda: frame_times(app, args.frames, flood_cpu))
+            flood_all += flood
+            shares["flood"].append(share)
             sent, written = flooder.communicate(timeout=args.seconds + 30)[0].split()
-            print(f"flood: {int(sent):,} datagrams, {int(written):,} serial bytes in {args.seconds:g} s")
+            ratios.append(statistics.median(flood) / statistics.median(idle))
+            print(f"flood: {int(sent):,} datagrams, {int(written):,} serial bytes in {args.seconds:g} s; "
+                  f"round ratio {ratios[-1]:.2f}")
         idle, flood = statistics.median(idle_all), statistics.median(flood_all)
         print(f"idle : median frame {idle:.2f} ms ({1000 / idle:.1f} fps) over {len(idle_all)} frames")
         print(f"flood: median frame {flood:.2f} ms ({1000 / flood:.1f} fps) over {len(flood_all)} frames")
         print(f"ratio flood/idle: {flood / idle:.2f} (goal: at most 1.5)")
+        print(f"frame thread CPU: median {statistics.median(idle_cpu):.2f} ms idle, "
+              f"{statistics.median(flood_cpu):.2f} ms flooded "
+              f"(ratio {statistics.median(flood_cpu) / statistics.median(idle_cpu):.2f})")
+        print(f"reader threads: {statistics.median(shares['idle']) * 100:.1f}% of a core idle, "
+              f"{statistics.median(shares['flood']) * 100:.1f}% flooded")
+        if len(ratios) > 1:
+            print(f"median of the {len(ratios)} round ratios: {statistics.median(ratios):.2f}")
+        print("load average (1, 5, 15 min): {:.2f} {:.2f} {:.2f}".format(*os.getloadavg()))
         for src in (d.source for d in app.devices.devices):
-            print(f"  {src.name}: status {src.status}, junk {dict(src.bad)}, intake {dict(src.intake)}")
+            print(f"  {src.name}: status {src.status}, junk {dict(src.bad)}, intake {dict(src.intake)}, "
+                  f"paused {src.paused:.1f} s, junk-only spells {getattr(src, 'junk_spells', 0)}")
     finally:
         app.close()
         surface.close()

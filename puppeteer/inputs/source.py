@@ -61,6 +61,12 @@ class InputSource:
     #: kernel's buffers instead of starving the frame loop (two busy readers made it 10x slower)
     max_duty = 0.1
     burst = 0.02
+    #: a reader whose last ``junk_reads`` reads all rejected something and delivered no event (a
+    #: flood, a babbling cable) keeps to ``junk_duty`` instead, so junk costs its reader and not
+    #: the frame; the first read that delivers an event gives the whole ``max_duty`` back. What
+    #: it does not read meanwhile is the kernel's to drop (counted where the kernel says so: OSC)
+    junk_duty = 0.01
+    junk_reads = 8
 
     def __init__(self, name: str, queue: EventQueue) -> None:
         self.name = name
@@ -72,7 +78,9 @@ class InputSource:
         self.intake: Counter[str] = Counter()
         self.bad: Counter[str] = Counter()
         self.losses = 0
-        self.paused = 0.0             # seconds the reader paused to keep within ``max_duty``
+        self.paused = 0.0             # seconds the reader paused to keep within its duty
+        self.junk_streak = 0          # reads in a row that rejected something and delivered nothing
+        self.junk_spells = 0          # times the reader fell back to ``junk_duty``
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
         self._status_lock = threading.Lock()
@@ -165,14 +173,41 @@ class InputSource:
         with self._changed:
             return self._changed.wait_for(predicate, timeout)
 
+    @property
+    def junk_only(self) -> bool:
+        """True while the reader keeps to ``junk_duty`` (its recent reads were all junk)."""
+        return self.junk_streak >= self.junk_reads
+
+    @property
+    def duty(self) -> float:
+        """The share of a core the reader may spend now: ``junk_duty`` while ``junk_only``."""
+        return self.junk_duty if self.junk_only else self.max_duty
+
+    def _judge(self, delivered: int, rejected: int) -> None:
+        """Update the junk streak after a read that delivered ``delivered`` events and grew
+        ``bad`` by ``rejected`` (a read with neither, a quiet timeout, leaves it as it is)."""
+        if delivered:
+            if self.junk_only:
+                log.info("input %s: good events again; reading at full budget", self.name)
+                self.junk_streak = 0
+                self._notify()
+            self.junk_streak = 0
+        elif rejected:
+            self.junk_streak += 1
+            if self.junk_streak == self.junk_reads:
+                self.junk_spells += 1
+                log.info("input %s: %d reads of junk only; reading at %g%% of a core until an event "
+                         "comes", self.name, self.junk_reads, self.junk_duty * 100)
+                self._notify()
+
     def _spend(self, budget: tuple[float, float], spent: float) -> tuple[float, float]:
         """The (tokens, time) of the CPU budget after a read that took ``spent`` seconds of CPU;
         pauses first when the tokens ran out."""
         tokens, last = budget
-        now = time.monotonic()
-        tokens = min(self.burst, tokens + (now - last) * self.max_duty) - spent
+        now, duty = time.monotonic(), self.duty
+        tokens = min(self.burst, tokens + (now - last) * duty) - spent
         if tokens < 0.0:
-            pause = -tokens / self.max_duty
+            pause = -tokens / duty
             self.paused += pause
             self._stop.wait(pause)
             now, tokens = time.monotonic(), 0.0
@@ -199,8 +234,9 @@ class InputSource:
                     self._stop.wait(self.reconnect_interval)
                     continue
             try:
-                cpu = time.thread_time()
+                cpu, count, bad = time.thread_time(), self.events, self.bad.total()
                 self.emit_all(self._read(self.read_timeout))
+                self._judge(self.events - count, self.bad.total() - bad)
                 budget = self._spend(budget, time.thread_time() - cpu)
             except DeviceLost as exc:
                 opened = self._lose(str(exc))

@@ -9,6 +9,13 @@ and then takes whatever else is queued without blocking. Each datagram is parsed
 ``pythonosc.osc_packet.OscPacket`` (messages and nested bundles); a datagram that does not
 parse is dropped and counted in ``bad['malformed']``, arguments that are not finite numbers in
 ``bad['non_numeric']``. Events carry the address as the control name (see ``addresses``).
+
+What the reader does not take in time (a flood, while it keeps to its junk budget: source.py)
+the kernel drops when the socket's buffer is full. On Linux the socket asks for the kernel's
+drop counter with every datagram (``SO_RXQ_OVFL``), so those datagrams are counted too, in
+``bad['overflow']``, as soon as the next datagram arrives. ``intake['datagrams']`` counts what
+was read: each one gave events or is in ``bad['malformed']`` (or had only non-numeric
+arguments, ``bad['non_numeric']``).
 """
 
 from __future__ import annotations
@@ -16,6 +23,7 @@ from __future__ import annotations
 import ipaddress
 import logging
 import socket
+import sys
 import threading
 import time
 
@@ -30,6 +38,10 @@ DEFAULT_PORT = 9000
 DEFAULT_HOST = "127.0.0.1"
 MAX_DATAGRAM = 65535
 DRAIN_LIMIT = 64    # datagrams per read: a read stays short, so its pause (source.py) is too
+#: Linux's option that attaches the socket's drop counter to each datagram (asm-generic/socket.h;
+#: the socket module does not name it)
+SO_RXQ_OVFL = getattr(socket, "SO_RXQ_OVFL", 40) if sys.platform.startswith("linux") else None
+_ANCILLARY = socket.CMSG_SPACE(4)
 
 
 class OscSource(WaitableStatus, InputSource):
@@ -43,6 +55,8 @@ class OscSource(WaitableStatus, InputSource):
         self.address: tuple[str, int] | None = None
         self.messages = 0
         self._sock: socket.socket | None = None
+        self._counts_drops = False
+        self._drops = 0                 # the kernel's drop counter when last told (uint32)
 
     def _open(self) -> None:
         try:
@@ -52,7 +66,8 @@ class OscSource(WaitableStatus, InputSource):
         except OSError as exc:
             raise DeviceUnavailable(f"cannot listen for OSC on {self.host}:{self.port}: "
                                     f"{exc.strerror or exc}") from None
-        self._sock = sock
+        self._sock, self._drops = sock, 0
+        self._counts_drops = _ask_for_drops(sock)
         self.address = sock.getsockname()[:2]
         self.bound.set()
         if self.notice:
@@ -74,16 +89,32 @@ class OscSource(WaitableStatus, InputSource):
         assert sock is not None         # _read runs only between _open and _close
         out: list[ControlEvent] = []
         sock.settimeout(timeout)
+        counts_drops, intake = self._counts_drops, self.intake
         for _ in range(DRAIN_LIMIT):
             try:
-                data, _ = sock.recvfrom(MAX_DATAGRAM)
+                if counts_drops:
+                    data, ancillary, _, _ = sock.recvmsg(MAX_DATAGRAM, _ANCILLARY)
+                    for _, kind, payload in ancillary:
+                        if kind == SO_RXQ_OVFL:
+                            self._told_drops(payload)
+                else:
+                    data = sock.recv(MAX_DATAGRAM)
             except (socket.timeout, BlockingIOError):
                 break
             except OSError:
                 break  # e.g. ICMP port unreachable echoes; a UDP server has no peer to lose
+            intake["datagrams"] += 1
             out.extend(self.events_from(data))
             sock.settimeout(0.0)
         return out
+
+    def _told_drops(self, payload: bytes) -> None:
+        """Count the datagrams the kernel dropped since it last said (its counter wraps)."""
+        total = int.from_bytes(payload[:4], sys.byteorder)
+        dropped = (total - self._drops) & 0xFFFFFFFF
+        if dropped:
+            self.bad["overflow"] += dropped
+            self._drops = total
 
     def events_from(self, data: bytes, now: float | None = None) -> list[ControlEvent]:
         """The events one datagram carries (bad ones counted)."""
@@ -112,3 +143,14 @@ class OscSource(WaitableStatus, InputSource):
         if self._sock is not None:
             sock, self._sock = self._sock, None
             sock.close()
+
+
+def _ask_for_drops(sock: socket.socket) -> bool:
+    """Have the kernel attach its drop counter to each datagram, where it can (Linux)."""
+    if SO_RXQ_OVFL is None:
+        return False
+    try:
+        sock.setsockopt(socket.SOL_SOCKET, SO_RXQ_OVFL, 1)
+    except OSError:
+        return False
+    return True
