@@ -16,6 +16,10 @@ The thread reconnects after a loss every ``reconnect_interval`` seconds, so unpl
 replugging a controller mid-show needs nothing from the performer. Junk from a device is the
 subclass's to count in ``self.bad`` (never raise for it). Nothing here blocks the main loop.
 
+Every reader keeps to a CPU budget (``max_duty``), and to a much smaller one (``junk_duty``)
+while its recent reads were all junk: the base tells that from ``bad`` growing while no event
+came, so a flood of junk costs its reader and not the frame; the first event ends it.
+
 Accounting: ``events`` counts every event handed to the queue and ``emitted`` the same by the
 ``device`` the events carry; a subclass counts what came off the wire in its own units
 (messages, frames, reports) in ``intake``, with every unit that produced no event under a
@@ -187,11 +191,10 @@ class InputSource:
         """Update the junk streak after a read that delivered ``delivered`` events and grew
         ``bad`` by ``rejected`` (a read with neither, a quiet timeout, leaves it as it is)."""
         if delivered:
-            if self.junk_only:
+            was_junk_only, self.junk_streak = self.junk_only, 0
+            if was_junk_only:
                 log.info("input %s: good events again; reading at full budget", self.name)
-                self.junk_streak = 0
                 self._notify()
-            self.junk_streak = 0
         elif rejected:
             self.junk_streak += 1
             if self.junk_streak == self.junk_reads:
