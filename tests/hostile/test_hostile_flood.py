@@ -14,6 +14,9 @@ from pythonosc.udp_client import SimpleUDPClient
 
 from puppeteer.inputs.events import ControlEvent, EventQueue
 from puppeteer.inputs.osc.server import OscSource
+from puppeteer.inputs.serial.adapter import SerialSource
+from puppeteer.inputs.serial.profile import get
+from puppeteer.inputs.serial.simulator import SliderBoxSimulator
 from puppeteer.inputs.source import InputSource
 
 
@@ -118,3 +121,21 @@ def test_datagrams_the_kernel_drops_are_counted_so_every_datagram_is_accounted_f
     assert src.bad["overflow"] == sent - read
     assert src.intake["datagrams"] + src.bad["overflow"] == sent + 1
     assert src.bad["malformed"] == read
+
+
+def test_a_serial_box_sending_only_junk_is_read_on_the_small_budget_until_a_frame_comes():
+    queue = EventQueue()
+    with SliderBoxSimulator(pattern=None) as box:
+        src = SerialSource(queue, box.path, get("sliderbox8"))
+        with src:
+            assert src.wait_status("connected")
+            for _ in range(200):               # junk in pieces the reader takes one at a time
+                box.write(b"\x13\x37 no sync byte in here \xff" * 8)
+                if src.wait_until(lambda: src.junk_only, 0.05):
+                    break
+            assert src.junk_only and src.junk_spells == 1 and src.bad["garbage_bytes"] > 0
+            box.send([0.5] * 8)
+            assert src.wait_until(lambda: not src.junk_only, 2.0)
+    values = {e.control: e.value for e in queue.drain()}
+    assert values == {str(i): pytest.approx(round(0.5 * 1023) / 1023) for i in range(8)}
+    assert src.intake["changed"] == 1 and src.intake["bytes"] == src.bad["garbage_bytes"] + 19
