@@ -118,6 +118,26 @@ def test_a_rerun_skips_what_is_done_and_writes_the_rest(tmp_path):
     assert len(rows_by_id(out)) == 6
 
 
+def test_an_image_or_row_a_machine_crash_cut_short_is_drawn_again(tmp_path):
+    # images and rows are renamed into place without fsync: after a power cut a renamed file
+    # can be empty or cut short, and the rerun must not count such an item as done
+    spec = tiny_spec(tmp_path)
+    out = tmp_path / "out"
+    assert run_batch(spec, out, limit=4, workers=0, progress=False).complete
+    first, second, third, whole = sorted((out / "images").iterdir())
+    stamp = whole.stat().st_mtime_ns
+    first.write_bytes(first.read_bytes()[:-5])                  # cut short inside its IEND chunk
+    second.write_bytes(b"")
+    row = out / "rows" / f"{third.stem}.json"
+    row.write_bytes(row.read_bytes()[:-1])                      # a row without its closing brace
+    again = run_batch(spec, out, workers=0, progress=False)
+    assert (again.written, again.already, again.complete) == (5, 1, True)
+    assert whole.stat().st_mtime_ns == stamp                    # the complete item was skipped
+    assert len(rows_by_id(out)) == 6
+    for image in (first, second, third):
+        assert pixels(image).shape == (48, 48, 3)
+
+
 def test_an_item_that_cannot_be_written_is_reported_and_the_rest_are_written(tmp_path):
     from puppeteer.batch.design import expand
     from puppeteer.batch.spec import read_spec

@@ -2,11 +2,14 @@
 
 Workers are started with ``spawn`` (a fresh interpreter: no GL state or threads inherited from
 the parent) and ignore Ctrl-C, so an interrupted run lets each worker finish the item it is
-writing (atomically) and stops handing out new ones. Only as many items are in flight as there
-are workers, so when a worker dies (killed, out of memory, a crash in the driver) exactly the
-items it and its siblings were drawing are known, though not which of them killed it (the pool
-breaks for all of them): each is retried once, alone, on a fresh pool, so a death there is its
-own; it is reported as failed if it dies again, and the siblings it took down are written.
+writing (atomically) and the one queued for it, and stops handing out new ones. ``DEPTH``
+items per worker are in flight: the one it draws and the next, already in the pool's call
+queue, so a worker that finishes starts its next item at once instead of waiting for this
+process to hear of the result and send another (1 to 10 ms per item, more on a loaded machine,
+a core idle meanwhile). When a worker dies (killed, out of memory, a crash in the driver)
+exactly the items in flight are known, though not which of them killed it (the pool breaks for
+all of them): each is retried once, alone, on a fresh pool, so a death there is its own; it is
+reported as failed if it dies again, and the others it took down are written.
 Rendering on llvmpipe is CPU-bound and single-threaded per context, so one worker per core is
 the default.
 
@@ -30,7 +33,7 @@ from contextlib import contextmanager
 from puppeteer.batch import job as jobs
 from puppeteer.batch.job import Job, Outcome
 
-
+DEPTH = 2           # items in flight per worker: the one drawn and the next one, queued
 
 def default_workers() -> int:
     """The cores this process may run on."""
@@ -117,7 +120,7 @@ def _rounds(pending: deque, context, workers: int, work) -> Generator[Outcome, N
                     job = suspects.popleft()
                     inflight[pool.submit(work, job)] = job
                     alone = True
-                while not suspects and not alone and pending and len(inflight) < workers:
+                while not suspects and not alone and pending and len(inflight) < workers * DEPTH:
                     job = pending.popleft()
                     inflight[pool.submit(work, job)] = job
                 finished, _ = wait(inflight, return_when=FIRST_COMPLETED)
