@@ -28,6 +28,7 @@ import statistics
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from pathlib import Path
 
@@ -48,9 +49,10 @@ size = "{size}"
 
 
 class WorkerCpu:
-    """CPU seconds (user + system, every thread) the pool's worker processes have used. The
-    children are looked up again only until all the workers are seen: scanning /proc for them
-    at every image took CPU from the very workers being measured."""
+    """CPU seconds (user + system, every thread) the pool's worker processes have used (not the
+    resource tracker's, which ``spawn`` starts beside them). The children are looked up again
+    only until all the workers are seen: scanning /proc for them at every image took CPU from
+    the very workers being measured."""
 
     def __init__(self, workers: int) -> None:
         import psutil
@@ -62,7 +64,11 @@ class WorkerCpu:
     def __call__(self) -> float:
         if len(self.children) < self.workers:
             for child in self.psutil.Process().children(recursive=True):
-                self.children.setdefault(child.pid, child)
+                try:
+                    if "spawn_main" in " ".join(child.cmdline()):     # not the resource tracker
+                        self.children.setdefault(child.pid, child)
+                except self.psutil.Error:
+                    pass
         for pid, child in self.children.items():
             try:
                 times = child.cpu_times()           # type: ignore[attr-defined]
@@ -70,6 +76,47 @@ class WorkerCpu:
             except self.psutil.Error:
                 pass                                # gone: its last reading stands
         return sum(self.last.values())
+
+
+class IdleSampler(threading.Thread):
+    """Every ``interval`` seconds, how many of the workers have no thread running or waiting for
+    a core (state R in /proc/PID/task/*/stat): a worker with none is idle by its own doing
+    (waiting on a file, the result queue, the next item), whatever the machine's load; a worker
+    that is only waiting for a core other work holds is not counted. The figure the load does
+    not move much: the share of the workers' time they left a core they could have had idle."""
+
+    def __init__(self, meter: WorkerCpu, interval: float = 0.01) -> None:
+        super().__init__(daemon=True)
+        self.meter, self.interval = meter, interval
+        self.samples: list[tuple[float, int, int]] = []        # (time, workers seen, idle ones)
+        self.stop = threading.Event()
+
+    def run(self) -> None:
+        while not self.stop.wait(self.interval):
+            pids = list(self.meter.children)
+            idle = sum(1 for pid in pids if not _runnable(pid))
+            self.samples.append((time.perf_counter(), len(pids), idle))
+
+    def idle(self, start: float, end: float) -> float:
+        """The workers' mean idle share between ``start`` and ``end``."""
+        window = [(seen, idle) for t, seen, idle in self.samples if start <= t <= end and seen]
+        return sum(i for _, i in window) / max(sum(s for s, _ in window), 1)
+
+
+def _runnable(pid: int) -> bool:
+    """Whether a thread of process ``pid`` is running or waiting for a core (a gone one: no)."""
+    try:
+        tasks = os.listdir(f"/proc/{pid}/task")
+    except OSError:
+        return False
+    for task in tasks:
+        try:
+            with open(f"/proc/{pid}/task/{task}/stat") as fh:
+                if fh.read().rpartition(")")[2].split()[0] == "R":
+                    return True
+        except OSError:
+            continue
+    return False
 
 
 def one_round(size: str, items_n: int, workers: int) -> dict:
@@ -87,6 +134,8 @@ def one_round(size: str, items_n: int, workers: int) -> dict:
             (Path(out) / sub).mkdir()
         jobs = [Job(i, None, out) for i in items]
         meter = WorkerCpu(workers)
+        sampler = IdleSampler(meter)
+        sampler.start()
         start = time.perf_counter()
         stamps, cpu, own = [], [], []
         for outcome in run_pool(jobs, workers):
@@ -95,13 +144,14 @@ def one_round(size: str, items_n: int, workers: int) -> dict:
             stamps.append(time.perf_counter())
             cpu.append(meter())
             own.append(time.process_time())
+        sampler.stop.set()
         skip = 2 * workers
         wall = stamps[-1] - stamps[skip - 1]
         used = cpu[-1] - cpu[skip - 1]
         parent = own[-1] - own[skip - 1]
         return {"steady": (len(stamps) - skip) / wall, "total": len(stamps) / (stamps[-1] - start),
                 "cpu_ms": 1000 * used / (len(stamps) - skip), "busy": used / wall,
-                "busy_all": (used + parent) / wall}
+                "busy_all": (used + parent) / wall, "idle": sampler.idle(stamps[skip - 1], stamps[-1])}
 
 
 def run_one(tree: Path, size: str, items: int, workers: int) -> dict:
@@ -117,7 +167,7 @@ def run_one(tree: Path, size: str, items: int, workers: int) -> dict:
 def line(label: str, r: dict) -> str:
     return (f"{label}: {r['steady']:.2f} images/s steady, {r['total']:.2f} with start-up, "
             f"{r['cpu_ms']:.0f} CPU ms per image, {r['busy']:.2f} cores busy "
-            f"({r['busy_all']:.2f} with the parent), load {os.getloadavg()[0]:.2f}")
+            f"({r['busy_all']:.2f} with the parent), workers idle {100 * r['idle']:.0f} %, load {os.getloadavg()[0]:.2f}")
 
 
 def median(runs: list[dict], key: str) -> float:
@@ -152,7 +202,7 @@ def main() -> None:
         for (name, workers), rs in runs.items():
             print(f"{size}: {name}, {workers} worker(s): median {median(rs, 'steady'):.2f} images/s, "
                   f"{median(rs, 'cpu_ms'):.0f} CPU ms per image, {median(rs, 'busy'):.2f} cores busy "
-                  f"({median(rs, 'busy_all'):.2f} with the parent)")
+                  f"({median(rs, 'busy_all'):.2f} with the parent), workers idle {100 * median(rs, 'idle'):.0f} %")
         for name in trees:
             if 1 in counts and 2 in counts:
                 ratios = [b["steady"] / a["steady"] for a, b in zip(runs[name, 1], runs[name, 2])]
