@@ -15,8 +15,12 @@ context and shaders are paid once per worker, not per image) over the time they 
 total rate with start-up is shown beside it, with the CPU time the workers spent per image and
 how many cores the workers and this process kept busy (CPU seconds over wall seconds): on a
 machine shared with other work, the CPU cost per image and the cores busy say whether a second
-worker adds overhead or idles even when the load hides its speed-up. Prints the medians and the
-ratio of each pair, and the load.
+worker adds overhead or idles even when the load hides its speed-up. Two figures come from
+sampling the workers' threads in /proc every 10 ms: "workers idle", the share of samples in
+which a worker had no thread running or waiting for a core (waiting for the disk, the result
+queue or its next item: a core it left idle by its own doing), and "demand", the mean number
+of the workers' threads running or runnable (at most the cores), the cores they would keep
+busy on a machine of their own. Prints the medians and the ratio of each pair, and the load.
 """
 
 from __future__ import annotations
@@ -94,29 +98,39 @@ class IdleSampler(threading.Thread):
     def run(self) -> None:
         while not self.stop.wait(self.interval):
             pids = list(self.meter.children)
-            idle = sum(1 for pid in pids if not _runnable(pid))
-            self.samples.append((time.perf_counter(), len(pids), idle))
+            running = [_runnable(pid) for pid in pids]
+            self.samples.append((time.perf_counter(), len(pids), sum(1 for r in running if not r), sum(running)))
+
+    def _window(self, start: float, end: float) -> list[tuple[float, int, int, int]]:
+        return [s for s in self.samples if start <= s[0] <= end and s[1]]
 
     def idle(self, start: float, end: float) -> float:
         """The workers' mean idle share between ``start`` and ``end``."""
-        window = [(seen, idle) for t, seen, idle in self.samples if start <= t <= end and seen]
-        return sum(i for _, i in window) / max(sum(s for s, _ in window), 1)
+        window = self._window(start, end)
+        return sum(s[2] for s in window) / max(sum(s[1] for s in window), 1)
+
+    def demand(self, start: float, end: float, cores: int) -> float:
+        """The mean number of the workers' threads running or runnable, at most ``cores``: the
+        cores they would keep busy with the machine to themselves (an estimate: a wait for the
+        disk or the queue does not lengthen with the load as the drawing does)."""
+        window = self._window(start, end)
+        return sum(min(s[3], cores) for s in window) / max(len(window), 1)
 
 
-def _runnable(pid: int) -> bool:
-    """Whether a thread of process ``pid`` is running or waiting for a core (a gone one: no)."""
+def _runnable(pid: int) -> int:
+    """How many threads of process ``pid`` are running or waiting for a core (a gone one: 0)."""
     try:
         tasks = os.listdir(f"/proc/{pid}/task")
     except OSError:
-        return False
+        return 0
+    count = 0
     for task in tasks:
         try:
             with open(f"/proc/{pid}/task/{task}/stat") as fh:
-                if fh.read().rpartition(")")[2].split()[0] == "R":
-                    return True
+                count += fh.read().rpartition(")")[2].split()[0] == "R"
         except OSError:
             continue
-    return False
+    return count
 
 
 def one_round(size: str, items_n: int, workers: int) -> dict:
@@ -151,7 +165,8 @@ def one_round(size: str, items_n: int, workers: int) -> dict:
         parent = own[-1] - own[skip - 1]
         return {"steady": (len(stamps) - skip) / wall, "total": len(stamps) / (stamps[-1] - start),
                 "cpu_ms": 1000 * used / (len(stamps) - skip), "busy": used / wall,
-                "busy_all": (used + parent) / wall, "idle": sampler.idle(stamps[skip - 1], stamps[-1])}
+                "busy_all": (used + parent) / wall, "idle": sampler.idle(stamps[skip - 1], stamps[-1]),
+                "demand": sampler.demand(stamps[skip - 1], stamps[-1], os.cpu_count() or 1)}
 
 
 def run_one(tree: Path, size: str, items: int, workers: int) -> dict:
@@ -167,7 +182,7 @@ def run_one(tree: Path, size: str, items: int, workers: int) -> dict:
 def line(label: str, r: dict) -> str:
     return (f"{label}: {r['steady']:.2f} images/s steady, {r['total']:.2f} with start-up, "
             f"{r['cpu_ms']:.0f} CPU ms per image, {r['busy']:.2f} cores busy "
-            f"({r['busy_all']:.2f} with the parent), workers idle {100 * r['idle']:.0f} %, load {os.getloadavg()[0]:.2f}")
+            f"({r['busy_all']:.2f} with the parent), workers idle {100 * r['idle']:.0f} %, demand {r['demand']:.2f} cores, load {os.getloadavg()[0]:.2f}")
 
 
 def median(runs: list[dict], key: str) -> float:
@@ -202,7 +217,8 @@ def main() -> None:
         for (name, workers), rs in runs.items():
             print(f"{size}: {name}, {workers} worker(s): median {median(rs, 'steady'):.2f} images/s, "
                   f"{median(rs, 'cpu_ms'):.0f} CPU ms per image, {median(rs, 'busy'):.2f} cores busy "
-                  f"({median(rs, 'busy_all'):.2f} with the parent), workers idle {100 * median(rs, 'idle'):.0f} %")
+                  f"({median(rs, 'busy_all'):.2f} with the parent), workers idle {100 * median(rs, 'idle'):.0f} %, "
+                  f"demand {median(rs, 'demand'):.2f} cores")
         for name in trees:
             if 1 in counts and 2 in counts:
                 ratios = [b["steady"] / a["steady"] for a, b in zip(runs[name, 1], runs[name, 2])]
