@@ -35,6 +35,7 @@ from puppeteer.batch.job import Job, Outcome
 
 DEPTH = 2           # items in flight per worker: the one drawn and the next one, queued
 
+
 def default_workers() -> int:
     """The cores this process may run on."""
     try:
