@@ -12,6 +12,16 @@ same for its workers, puppeteer/batch/pool.py). A serial run and variables the u
 left alone."""
 
 import os
+import sys
+
+# Bytecode is cached for the suite even where PYTHONDONTWRITEBYTECODE is set (container images
+# set it): the suite starts about eighty interpreters (the CLI tests, the batch and cluster
+# workers, the live windows), and without cached bytecode each compiled the package again, about
+# 1.5 s of CPU per `puppeteer export`, and each xdist worker rewrote every test module's asserts
+# again (collection 22 s instead of 7.5 s). The cache is __pycache__ in this checkout (ignored
+# by git); a checkout that cannot be written to is only slower, as before.
+if os.environ.pop("PYTHONDONTWRITEBYTECODE", None) is not None:
+    sys.dont_write_bytecode = False
 
 if "PYTEST_XDIST_WORKER" in os.environ:
     for _name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS", "LP_NUM_THREADS"):
