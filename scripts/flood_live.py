@@ -3,9 +3,15 @@
 The real ``LiveApp`` (offscreen, EGL) reads an OSC port on 127.0.0.1 and a serial slider box on
 a pseudo-terminal (framed protocol), both through their real adapters. A separate process (so
 the flood's own Python never competes with the loop for this one's interpreter lock) then
-sends junk as fast as it can for ``--seconds``: random UDP datagrams (half of them
-well-formed-looking OSC headers with garbage after them) to the port and random bytes, with
-a sprinkle of sync bytes, down the pty. It is bounded: ``--seconds`` of traffic, loopback only.
+sends junk for ``--seconds``: random UDP datagrams (half of them well-formed-looking OSC
+headers with garbage after them) to the port and random bytes, with a sprinkle of sync bytes,
+down the pty. It is bounded: ``--seconds`` of traffic, loopback only, and by default at rates a
+real link could carry: 20,000 datagrams a second (about 20 Mbit/s of junk, ten times what a
+control surface moving every control at 60 Hz sends) and 200,000 serial bytes a second (the
+whole of a 2 Mbaud link, the fastest an Arduino's USB serial runs; the box itself is a 115,200
+baud one). ``--rate max --serial-rate max`` sends as fast as the sender can instead: on a 2-core
+machine the sender then takes most of a core itself (printed), which the frame loses whatever
+the readers do.
 
 Reported: the median frame time (ms) and fps idle and under the flood, their ratio, and what
 each source counted as junk. The goal (issue 23): flood within 1.5x of idle. With several
@@ -38,25 +44,36 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 FLOODER = textwrap.dedent("""
     import os, random, socket, sys, time
     port, fd, seconds = int(sys.argv[1]), int(sys.argv[2]), float(sys.argv[3])
+    rate, serial_rate = float(sys.argv[4]), float(sys.argv[5])     # per second; 0: as fast as it can
     sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     rng = random.Random(7)
     junk = [rng.randbytes(rng.randrange(4, 400)) for _ in range(256)]
     junk += [b"/puppeteer/jaw\\0\\0,f\\0\\0" + rng.randbytes(rng.randrange(1, 60)) for _ in range(256)]
-    serial = [rng.randbytes(4096).replace(b"\\x00", b"\\xa5") for _ in range(32)]
+    chunk = 4096 if not serial_rate else max(1, min(4096, int(serial_rate / 500)))
+    serial = [rng.randbytes(chunk).replace(b"\\x00", b"\\xa5") for _ in range(32)]
     os.set_blocking(fd, False)
-    end, sent, written, i = time.monotonic() + seconds, 0, 0, 0
-    while time.monotonic() < end:
-        i += 1
-        try:
-            sock.sendto(junk[i % len(junk)], ("127.0.0.1", port))
-            sent += 1
-        except OSError:
-            pass
-        if i % 8 == 0:
+    start = time.monotonic()
+    end, sent, written, i = start + seconds, 0, 0, 0
+    while (now := time.monotonic()) < end:
+        # due: what the rates allow by now (everything, unbounded); bursts every 2 ms when bounded
+        due = rate * (now - start) if rate else sent + 8
+        serial_due = serial_rate * (now - start) if serial_rate else written + 1
+        while sent < due:
+            i += 1
             try:
-                written += os.write(fd, serial[i % len(serial)])
-            except (BlockingIOError, OSError):
+                sock.sendto(junk[i % len(junk)], ("127.0.0.1", port))
+            except OSError:
                 pass
+            sent += 1
+        while written < serial_due:
+            try:
+                n = os.write(fd, serial[i % len(serial)])
+            except (BlockingIOError, OSError):
+                break
+            written += n
+            i += 1
+        if rate and serial_rate:
+            time.sleep(0.002)
     print(sent, written, flush=True)
 """)
 
@@ -98,6 +115,13 @@ def main() -> int:
     parser.add_argument("--seconds", type=float, default=8.0, help="how long the flood lasts")
     parser.add_argument("--size", default="640x360")
     parser.add_argument("--rounds", type=int, default=2, help="idle/flood pairs, interleaved")
+    parser.add_argument("--rate", default="20000",
+                        help="junk datagrams a second (default 20000), or 'max': as fast as the sender can")
+    parser.add_argument("--nice", type=int, default=0,
+                        help="the sender's niceness (19: it gets the cores only when the loop leaves them)")
+    parser.add_argument("--serial-rate", default="200000",
+                        help="junk serial bytes a second (default 200000: a 2 Mbaud link's whole capacity), "
+                             "or 'max': as fast as the pty drains")
     args = parser.parse_args()
 
     from puppeteer.pipeline.clock import WallClock
@@ -107,6 +131,8 @@ def main() -> int:
     from puppeteer.render.offscreen import parse_size
 
     size = parse_size(args.size)
+    rate = 0.0 if args.rate == "max" else float(args.rate)
+    serial_rate = 0.0 if args.serial_rate == "max" else float(args.serial_rate)
     master, slave = os.openpty()
     tty.setraw(slave)
     pts = os.ttyname(slave)
@@ -131,16 +157,21 @@ def main() -> int:
             idle, share = readers_share(app, lambda: frame_times(app, args.frames, idle_cpu))
             idle_all += idle
             shares["idle"].append(share)
-            flooder = subprocess.Popen([sys.executable, "-c", FLOODER, str(port), str(master), str(args.seconds)],
-                                       pass_fds=(master,), stdout=subprocess.PIPE, text=True)
+            c0 = os.times()
+            flooder = subprocess.Popen([sys.executable, "-c", FLOODER, str(port), str(master), str(args.seconds),
+                                        str(rate), str(serial_rate)],
+                                       pass_fds=(master,), stdout=subprocess.PIPE, text=True,
+                                       preexec_fn=(lambda: os.nice(args.nice)) if args.nice else None)
             time.sleep(0.5)                                # the flood is running
             flood, share = readers_share(app, lambda: frame_times(app, args.frames, flood_cpu))
             flood_all += flood
             shares["flood"].append(share)
             sent, written = flooder.communicate(timeout=args.seconds + 30)[0].split()
+            c1 = os.times()
+            sender = (c1.children_user + c1.children_system - c0.children_user - c0.children_system) / args.seconds
             ratios.append(statistics.median(flood) / statistics.median(idle))
-            print(f"flood: {int(sent):,} datagrams, {int(written):,} serial bytes in {args.seconds:g} s; "
-                  f"round ratio {ratios[-1]:.2f}")
+            print(f"flood: {int(sent):,} datagrams, {int(written):,} serial bytes in {args.seconds:g} s "
+                  f"(the sender took {sender * 100:.0f}% of a core); round ratio {ratios[-1]:.2f}")
         idle, flood = statistics.median(idle_all), statistics.median(flood_all)
         print(f"idle : median frame {idle:.2f} ms ({1000 / idle:.1f} fps) over {len(idle_all)} frames")
         print(f"flood: median frame {flood:.2f} ms ({1000 / flood:.1f} fps) over {len(flood_all)} frames")
