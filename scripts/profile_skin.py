@@ -39,6 +39,8 @@ POSE = {"zygomatic_major_left": 0.7, "zygomatic_major_right": 0.7, "jaw_open": 0
 
 # variant -> (how skin.frag is changed, renderer keyword arguments)
 SKIN = "skin.frag"
+# The least any frame costs: every pixel of the frame written once (a clear), nothing drawn.
+FLOOR_CLEAR = "floor: clear the frame, no face (each pixel written once)"
 VARIANTS = {
     "full frame (fxaa)": (None, {"samples": 0, "fxaa": True}),
     "skin: no brow hairs (plain colour in the band)": (
@@ -62,6 +64,11 @@ VARIANTS = {
         None, {"samples": 0, "fxaa": True, "scale": 0.75, "upscale": "bilinear"}),
     "fxaa at render scale 0.5, bilinear upscale": (
         None, {"samples": 0, "fxaa": True, "scale": 0.5, "upscale": "bilinear"}),
+    "floor: do-nothing shader, no fxaa": (
+        lambda s: s[:s.index("void main()")] + "void main() { f_colour = vec4(v_shade.rgb + 1e-9 * (v_facet"
+        " + v_tint.x + v_position.x + v_brow.x + v_brow_shade.x), 1.0); }\n",
+        {"samples": 0, "fxaa": False}),
+    FLOOR_CLEAR: (None, {"samples": 0, "fxaa": False}),
 }
 
 
@@ -105,7 +112,10 @@ def main() -> int:
         for name, r in renderers.items():
             ctx.finish()
             c0, w0 = time.process_time(), time.perf_counter()
-            r.frames.render(r.scene, camera, r.pose())
+            if name == FLOOR_CLEAR:
+                r.frames.target.resolved.clear(0.2, 0.2, 0.2, 1.0, depth=1.0)
+            else:
+                r.frames.render(r.scene, camera, r.pose())
             ctx.finish()
             if round_ >= 3:                      # shader compiles and first uploads aside
                 cpu[name].append(time.process_time() - c0)
