@@ -284,18 +284,31 @@ class HeadShape:
         body = smooth_union(body, ear_field(p, e), e["blend"]) + canal_dent(p, e)
         # the face slab in front of the skull; behind the middle of the face the skull is carved
         # back so that it never shows through the eye sockets or around the mouth
-        eps = 0.02
-        h = self.face_height(x, y)
         f = self.params["face"]
         cx, cy, rx, ry = f["carve"]
         qm = np.sqrt((x / rx) ** 2 + ((y - cy) / ry) ** 2)
         wm = np.clip((1.3 - qm) / 0.3, 0, 1)
-        body = body + wm * np.maximum(z - h + f["carve_depth"] - body, 0)
-        hx = (self.face_height(x + eps, y) - self.face_height(x - eps, y)) / (2 * eps)
-        hy = (self.face_height(x, y + eps) - h) / eps
-        face = (z - h) / np.sqrt(1 + hx * hx + hy * hy)
-        face = np.maximum(face, v["face_back"] - z)
-        return smooth_union(body, face, v["face_blend"])
+        # The face height field (four evaluations for the slab and its slope, four fifths of the
+        # head build's CPU) is evaluated only where it can change the result: where the skull is
+        # carved (wm > 0), and where the slab's back face alone does not already put the union at
+        # the body. Since face >= face_back - z, the union's blend weight computed from the back
+        # face is a lower bound of the real one (every step is monotonic in IEEE arithmetic); where
+        # that bound is already 1 the union is the body exactly, whatever the face. Elsewhere the
+        # same elementwise operations run on the same numbers, so the field is the same bit for bit.
+        back = v["face_back"] - z
+        k = v["face_blend"]
+        need = (wm > 0) | (np.clip(0.5 + 0.5 * (back - body) / k, 0.0, 1.0) < 1.0)
+        face = back.copy()
+        if need.any():
+            xs, ys, zs, bs, ws = x[need], y[need], z[need], body[need], wm[need]
+            eps = 0.02
+            h = self.face_height(xs, ys)
+            bs = bs + ws * np.maximum(zs - h + f["carve_depth"] - bs, 0)
+            body[need] = bs
+            hx = (self.face_height(xs + eps, ys) - self.face_height(xs - eps, ys)) / (2 * eps)
+            hy = (self.face_height(xs, ys + eps) - h) / eps
+            face[need] = np.maximum((zs - h) / np.sqrt(1 + hx * hx + hy * hy), back[need])
+        return smooth_union(body, face, k)
 
     def cast(self, directions: np.ndarray, r_max: float = 28.0, coarse: int = 70,
              iterations: int = 22) -> np.ndarray:
