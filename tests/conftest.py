@@ -145,3 +145,26 @@ def xvfb_display():
             os.environ["DISPLAY"] = old
         server.terminate()
         server.wait(timeout=10)
+
+
+@pytest.fixture
+def cli(capsys):
+    """``puppeteer ARGS`` run in this process, its result shaped as ``subprocess.run`` gives it
+    (returncode, stdout, stderr): the command's own ``main``, its output and exit status, without
+    the two seconds of CPU a fresh interpreter spends importing the package. For what a command
+    says and returns; every command keeps at least one test through ``python -m puppeteer``
+    (tests/takes_support.run_cli and the like), the path a user takes."""
+    import subprocess
+
+    from puppeteer.cli.main import main
+
+    def run(*argv) -> subprocess.CompletedProcess:
+        args = [str(a) for a in argv]
+        capsys.readouterr()
+        try:
+            code = main(args)
+        except SystemExit as exc:           # argparse's own errors, as the interpreter exits
+            code = exc.code if isinstance(exc.code, int) else 1
+        out, err = capsys.readouterr()
+        return subprocess.CompletedProcess(["puppeteer", *args], code, out, err)
+    return run

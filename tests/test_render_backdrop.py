@@ -12,7 +12,7 @@ from puppeteer.face.controls import FaceState, default_space
 from puppeteer.face.rig import default_rig
 from puppeteer.pipeline.headless import HeadlessFace
 from puppeteer.render.background import parse_backdrop, straight_alpha
-from tests.takes_support import run_cli, write_take
+from tests.takes_support import write_take
 
 SIZE = (160, 160)
 
@@ -100,11 +100,11 @@ def short_take(tmp_path_factory):
     return write_take(path, {"zygomatic_major_left": [0.0, 0.5, 1.0]}, fps=10.0)
 
 
-def test_export_writes_rgba_frames_and_a_video_with_alpha(tmp_path, short_take):
+def test_export_writes_rgba_frames_and_a_video_with_alpha(tmp_path, short_take, cli):
     import imageio_ffmpeg
     frames, video = tmp_path / "frames", tmp_path / "take.mov"
-    result = run_cli("export", str(short_take), "--frames", str(frames), "--video", str(video), "--fps", "10",
-                     "--size", "96x96", "--background", "transparent", "--quiet")
+    result = cli("export", str(short_take), "--frames", str(frames), "--video", str(video), "--fps", "10",
+                 "--size", "96x96", "--background", "transparent", "--quiet")
     assert result.returncode == 0, result.stderr
     pngs = sorted(frames.glob("frame_*.png"))
     assert len(pngs) == 3
@@ -118,20 +118,20 @@ def test_export_writes_rgba_frames_and_a_video_with_alpha(tmp_path, short_take):
     assert np.abs(decoded[0][48, 48, :3].astype(int) - first[48, 48, :3]).max() <= 6
 
 
-def test_alpha_into_h264_is_one_line(tmp_path, short_take):
-    result = run_cli("export", str(short_take), "--video", str(tmp_path / "take.mp4"), "--background", "transparent")
+def test_alpha_into_h264_is_one_line(tmp_path, short_take, cli):
+    result = cli("export", str(short_take), "--video", str(tmp_path / "take.mp4"), "--background", "transparent")
     assert result.returncode == 2
     assert "H.264 has no alpha" in result.stderr and len(result.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "take.mp4").exists()
 
 
-def test_the_live_window_shows_a_key_colour_for_obs(tmp_path):
+def test_the_live_window_shows_a_key_colour_for_obs(tmp_path, cli):
     shot = tmp_path / "live.png"
-    result = run_cli("live", "--offscreen", "--frames", "3", "--screenshot", str(shot), "--size", "160x120",
-                     "--background", "#00ff00", "--no-overlay")
+    result = cli("live", "--offscreen", "--frames", "3", "--screenshot", str(shot), "--size", "160x120",
+                 "--background", "#00ff00", "--no-overlay")
     assert result.returncode == 0, result.stderr
     pixels = np.asarray(Image.open(shot).convert("RGB"))
     assert tuple(pixels[2, 2]) == (0, 255, 0) and tuple(pixels[-3, -3]) == (0, 255, 0)
     assert tuple(pixels[60, 80]) != (0, 255, 0)                         # the face in the middle
-    refused = run_cli("live", "--offscreen", "--frames", "1", "--background", "transparent")
+    refused = cli("live", "--offscreen", "--frames", "1", "--background", "transparent")
     assert refused.returncode == 2 and "a live window has no alpha" in refused.stderr

@@ -96,6 +96,8 @@ def test_export_command_writes_video_frames_and_csv_from_an_openface_file(tmp_pa
     assert digest(tmp_path / "f") == digest(tmp_path / "g")          # deterministic across processes
 
 
+# The mistakes in this process (the ``cli`` fixture): the command's own words and exit status;
+# the command through a fresh interpreter is the test above.
 @pytest.mark.parametrize("extra, words", [
     (["--video", "x.mp4", "--size", "161x120"], "even sides"),
     (["--video", "x.avi"], "must name a .mp4"),
@@ -106,14 +108,15 @@ def test_export_command_writes_video_frames_and_csv_from_an_openface_file(tmp_pa
     (["--video", "x.mp4", "--samples", "4", "--aa", "fxaa"], "not both"),
     ([], "nothing to export"),
 ])
-def test_export_mistakes_are_one_line(tmp_path, openface_csv, extra, words):
-    done = run_cli("export", str(openface_csv), *[e if not e.startswith("x.") else str(tmp_path / e) for e in extra])
+def test_export_mistakes_are_one_line(tmp_path, openface_csv, cli, extra, words):
+    done = cli("export", str(openface_csv), *[e if not e.startswith("x.") else str(tmp_path / e) for e in extra])
     assert done.returncode == 2 and words in done.stderr and done.stderr.count("\n") == 1, done.stderr
 
 
-def test_export_of_a_missing_take_is_one_line():
-    done = run_cli("export", "no-such-take.jsonl", "--csv", "x.csv")
-    assert done.returncode == 2 and "no such take" in done.stderr
+def test_export_of_a_missing_take_is_one_line(tmp_path, cli, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    done = cli("export", "no-such-take.jsonl", "--csv", "x.csv")
+    assert done.returncode == 2 and "no such take" in done.stderr and not (tmp_path / "x.csv").exists()
 
 
 def test_csv_has_one_row_per_frame_and_one_column_per_control(tmp_path, clip):

@@ -153,10 +153,10 @@ def test_quaternions_of_rotations():
     np.testing.assert_allclose(q, [np.sin(0.2), 0, 0, np.cos(0.2)], atol=1e-12)
 
 
-def test_gltf_mistakes_are_one_line(tmp_path):
+def test_gltf_mistakes_are_one_line(tmp_path, cli):
     for args, words in ((["--gltf", str(tmp_path / "face.gltf")], "must name a .glb file"),
                         (["--gltf", str(tmp_path / "face.glb"), "--targets", "visemes"], "--targets set")):
-        result = run_cli("export", *args)
+        result = cli("export", *args)
         assert result.returncode == 2 and words in result.stderr, result.stderr
         assert len(result.stderr.strip().splitlines()) == 1
     assert not any(tmp_path.iterdir())

@@ -14,7 +14,7 @@ from puppeteer.face.rig import default_rig
 from puppeteer.pipeline.compose import Poser
 from puppeteer.takes.load import load_any
 from puppeteer.takes.pointcache import HEADER, read_pc2, write_pc2
-from tests.takes_support import run_cli, write_take
+from tests.takes_support import write_take
 
 FPS = 10.0
 
@@ -27,9 +27,9 @@ def smile_take(tmp_path_factory):
                              "jaw_open": list(np.linspace(0.0, 0.6, 10))}, fps=FPS)
 
 
-def test_the_cache_holds_the_solver_vertices_of_every_frame(tmp_path, smile_take):
+def test_the_cache_holds_the_solver_vertices_of_every_frame(tmp_path, smile_take, cli):
     out = tmp_path / "smile.pc2"
-    result = run_cli("export", str(smile_take), "--pc2", str(out), "--fps", str(FPS))
+    result = cli("export", str(smile_take), "--pc2", str(out), "--fps", str(FPS))
     assert result.returncode == 0, result.stderr
     cache = read_pc2(out)
     rig = default_rig()
@@ -47,9 +47,9 @@ def test_the_cache_holds_the_solver_vertices_of_every_frame(tmp_path, smile_take
     assert moved > 0.3                      # the smile and the jaw moved the skin (cm)
 
 
-def test_the_rest_obj_has_the_cache_vertex_order(tmp_path, smile_take):
+def test_the_rest_obj_has_the_cache_vertex_order(tmp_path, smile_take, cli):
     out = tmp_path / "take.pc2"
-    assert run_cli("export", str(smile_take), "--pc2", str(out)).returncode == 0
+    assert cli("export", str(smile_take), "--pc2", str(out)).returncode == 0
     lines = (tmp_path / "take.obj").read_text().splitlines()
     assert not any(line.startswith("g ") for line in lines)      # no groups: importers keep the order
     vertices = np.array([[float(v) for v in line.split()[1:]] for line in lines if line.startswith("v ")])
@@ -86,7 +86,7 @@ def test_a_truncated_or_foreign_file_is_one_line(tmp_path):
         read_pc2(other)
 
 
-def test_a_pc2_name_without_its_suffix_is_one_line(tmp_path, smile_take):
-    result = run_cli("export", str(smile_take), "--pc2", str(tmp_path / "take.mdd"))
+def test_a_pc2_name_without_its_suffix_is_one_line(tmp_path, smile_take, cli):
+    result = cli("export", str(smile_take), "--pc2", str(tmp_path / "take.mdd"))
     assert result.returncode == 2
     assert "must name a .pc2 file" in result.stderr and len(result.stderr.strip().splitlines()) == 1

@@ -145,8 +145,8 @@ def test_the_record_command_under_a_file_size_limit_reports_once_and_runs_to_the
     assert 0 < take.n_frames < frames and os.path.getsize(out) <= 40000
 
 
-def test_the_record_command_refuses_a_file_it_cannot_create():
-    done = run_cli("record", "--input", SIM, "--out", "/sys/take.jsonl", "--duration", "1")
+def test_the_record_command_refuses_a_file_it_cannot_create(cli):
+    done = cli("record", "--input", SIM, "--out", "/sys/take.jsonl", "--duration", "1")
     assert done.returncode == 2
     assert done.stderr.count("\n") == 1 and "permission denied" in done.stderr
 

@@ -126,17 +126,16 @@ def stamped_take(path, timecode: str, rate: str, frames: int = 6, fps: float = 2
     return path
 
 
-def test_takes_carry_their_start_timecode_into_csv_and_video(tmp_path):
+def test_takes_carry_their_start_timecode_into_csv_and_video(tmp_path, cli):
     import imageio_ffmpeg
     from puppeteer.takes.load import load_any
-    from tests.takes_support import run_cli
     path = stamped_take(tmp_path / "t.take", "01:00:00:20", "25")
     take = load_any(path)
     assert str(take.timecode) == "01:00:00:20"
     assert [str(take.timecode_at(i)) for i in (0, 4, 5)] == ["01:00:00:20", "01:00:00:24", "01:00:01:00"]
     csv, video = tmp_path / "t.csv", tmp_path / "t.mp4"
-    result = run_cli("export", str(path), "--csv", str(csv), "--video", str(video), "--fps", "25",
-                     "--size", "64x64", "--quiet")
+    result = cli("export", str(path), "--csv", str(csv), "--video", str(video), "--fps", "25",
+                 "--size", "64x64", "--quiet")
     assert result.returncode == 0, result.stderr
     rows = csv.read_text().splitlines()
     assert rows[0].split(",")[:2] == ["time", "timecode"]
