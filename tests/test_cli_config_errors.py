@@ -78,10 +78,12 @@ def test_rig_with_a_broken_landmark_file(tmp_path):
     assert not (tmp_path / "rig").exists()
 
 
-def test_render_a_rig_whose_muscles_file_is_broken(tmp_path):
+def test_render_a_rig_whose_muscles_file_is_broken(tmp_path, cli):
     from tests.anymesh_support import MP_LANDMARKS, MP_OBJ
     rig = tmp_path / "rig"
-    assert puppeteer("rig", MP_OBJ, "--landmarks", MP_LANDMARKS, "--out", rig, cwd=tmp_path).returncode == 0
+    # the rig folder is made in this process (the rig command's own run through the entry point
+    # is the test above); the broken render is the fresh interpreter's
+    assert cli("rig", MP_OBJ, "--landmarks", MP_LANDMARKS, "--out", rig).returncode == 0
     muscles = rig / "muscles.toml"
     text = muscles.read_text(encoding="utf-8")
     muscles.write_text(text[: text.index("zone_angle = ") + len("zone_angle = ")])
