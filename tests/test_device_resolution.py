@@ -162,6 +162,7 @@ def test_a_device_nothing_maps_is_told_once_on_the_overlay_and_in_the_log(tmp_pa
     from puppeteer.cli.main import main
     show = tmp_path / "synth.toml"
     show.write_text('[[device]]\nurl = "midi:Some Synth?backend=sim"\n[blink]\nauto = false\n')
+    sim.plug("Some Synth")        # plugged in: the fixed-length run need not wait 5 s for it to appear
     seen = _watch_live(monkeypatch)
     with caplog.at_level(logging.WARNING, logger="puppeteer.live"):
         assert main(["live", "--config", str(show), *LIVE[:2], "12", *LIVE[3:]]) == 0
