@@ -1,6 +1,7 @@
 """The dask engine on a real local cluster of two worker processes started here: item by item the
-same pictures and rows as the process pool, with the workers writing into the shared folder
-and with ``--gather`` (the images sent back to the client)."""
+same pictures and rows as a run in this process, with the workers writing into the shared folder
+and with ``--gather`` (the images sent back to the client). The process pool makes what this
+process makes (test_batch_pool), so the cluster makes what the pool makes."""
 
 from __future__ import annotations
 
@@ -20,17 +21,17 @@ def cluster():
         yield local
 
 
-def test_the_cluster_makes_what_the_process_pool_makes(tmp_path, cluster):
+def test_the_cluster_makes_what_this_process_makes(tmp_path, cluster):
     spec = tiny_spec(tmp_path, step=0.25)                         # 10 items
-    pool = run_batch(spec, tmp_path / "pool", workers=1, progress=False)    # one rig to build, not two
+    here = run_batch(spec, tmp_path / "here", workers=0, progress=False)    # this process's rig, already built
     shared = run_batch(spec, tmp_path / "dask", engine="dask", scheduler=cluster.scheduler_address,
                        progress=False)
     gathered = run_batch(spec, tmp_path / "gather", engine="dask", scheduler=cluster.scheduler_address,
                          gather=True, progress=False)
-    assert pool.complete and shared.complete and gathered.complete
-    assert pool.written == shared.written == gathered.written == 10
-    same_run(tmp_path / "pool", tmp_path / "dask")
-    same_run(tmp_path / "pool", tmp_path / "gather")
+    assert here.complete and shared.complete and gathered.complete
+    assert here.written == shared.written == gathered.written == 10
+    same_run(tmp_path / "here", tmp_path / "dask")
+    same_run(tmp_path / "here", tmp_path / "gather")
 
 
 def test_an_unreachable_scheduler_is_one_line(tmp_path):

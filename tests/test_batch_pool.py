@@ -35,7 +35,7 @@ def _terminal_sigint() -> None:
     signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
-def test_interrupted_and_run_again_every_image_is_there_exactly_once(tmp_path):
+def test_interrupted_and_run_again_every_image_is_there_exactly_once(tmp_path, cli):
     spec = tiny_spec(tmp_path, step=0.1, size="32x32")            # 22 items
     planned = [i.id for i in expand(read_spec(spec)).items]
     out = tmp_path / "out"
@@ -54,9 +54,11 @@ def test_interrupted_and_run_again_every_image_is_there_exactly_once(tmp_path):
     done_before = {p.stem for p in (out / "rows").glob("*.json")}
     assert 4 <= len(done_before) < len(planned)
     assert not (out / "metadata.parquet").exists()               # only a complete run has a table
-    second = subprocess.run(command + ["1"], check=False, cwd=ROOT, env=env, capture_output=True, timeout=300)
-    assert second.returncode == 0, second.stderr.decode()
-    assert f"{len(done_before)} already there".encode() in second.stdout
+    # the rerun is the same command in this process (the interrupted one above is the batch
+    # command's run through a fresh interpreter); its pool still starts its own worker
+    second = cli(*command[3:], "1")
+    assert second.returncode == 0, second.stderr
+    assert f"{len(done_before)} already there" in second.stdout
     images = sorted(p.stem for p in (out / "images").iterdir())
     assert images == sorted(planned)                             # each once, no temporaries
     rows = rows_by_id(out)
