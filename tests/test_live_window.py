@@ -125,12 +125,14 @@ def test_offscreen_run_without_display_writes_the_frame_and_stats(tmp_path):
     assert "fps" in result.stdout and "latency" in result.stdout
 
 
-def test_offscreen_stats_as_json_at_a_render_scale(tmp_path):
+def test_offscreen_stats_as_json_at_a_render_scale(tmp_path, cli, monkeypatch):
     import json
     show = fader_show(tmp_path / "s", 1.0)
     png = tmp_path / "scaled.png"
-    result = live(["--config", str(show), "--offscreen", "--frames", "4", "--stats", "--json",
-                   "--scale", "0.5", "--screenshot", str(png), "--size", "320x200"], display=False)
+    # in this process (the offscreen run through a fresh interpreter is the test above)
+    monkeypatch.delenv("DISPLAY", raising=False)
+    result = cli("live", "--config", str(show), "--offscreen", "--frames", "4", "--stats", "--json",
+                 "--scale", "0.5", "--screenshot", str(png), "--size", "320x200")
     assert result.returncode == 0, result.stderr[-2000:]
     stats = json.loads(result.stdout.strip().splitlines()[-1])
     assert stats["frames"] == 4 and stats["scale"] == 0.5 and stats["aa"] == "fxaa"
@@ -145,8 +147,12 @@ def test_offscreen_stats_as_json_at_a_render_scale(tmp_path):
     (["--offscreen", "--frames", "1", "--msaa", "3"], "not a sample count"),
     (["--offscreen", "--frames", "1", "--json"], "needs --stats"),
     (["--frames", "1", "--screenshot", "/nonexistent/dir/x.png"], "no folder")])
-def test_command_line_mistakes_are_one_line(args, words):
-    result = live(args, display=False)
+def test_command_line_mistakes_are_one_line(args, words, cli, monkeypatch):
+    # in this process, without a display as above (the fresh interpreters are the runs above)
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    monkeypatch.chdir(ROOT)
+    result = cli("live", *args)
     assert result.returncode == 2
     assert result.stderr.count("\n") == 1 and words in result.stderr, result.stderr
 
