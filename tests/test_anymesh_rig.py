@@ -79,7 +79,7 @@ def test_every_region_is_non_empty_one_range_and_one_piece(mp):
 def test_openings_were_cut_and_their_margins_are_lids_and_lips(mp):
     face, rig = mp
     assert set(face.openings) == {"eye_right", "eye_left", "mouth"}
-    from puppeteer.face.eyelids.geometry import boundary_vertices
+    from puppeteer.face.geometry import boundary_vertices
     rim = boundary_vertices(rig.mesh.triangles, rig.mesh.n_vertices)
     for side in ("right", "left"):
         top, bottom = landmark_vertex(face, f"eye_{side}_top"), landmark_vertex(face, f"eye_{side}_bottom")

@@ -1,4 +1,5 @@
-"""Per-frame geometry over raw arrays: face and vertex normals of an indexed triangle mesh.
+"""Per-frame geometry over raw arrays: face and vertex normals of an indexed triangle mesh, and
+the mesh's boundary (the edges only one triangle has: the rims of its openings).
 
 Vertex normals are the area-weighted sum of the incident face normals, done as one sparse
 matrix product (as trimesh does) so the cost is a handful of array operations per frame.
@@ -8,6 +9,31 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
+
+
+def boundary_edges(triangles: np.ndarray) -> np.ndarray:
+    """(E, 2) int64 vertex pairs (lower index first, rows in lexicographic order) of the edges
+    that only one triangle has.
+
+    Every renderer, lid and lip stage of a face asks this of the same mesh when it is made;
+    each edge is counted as one int64 key (``low * n + high``, which sorts as the pair does)
+    instead of ``np.unique(axis=0)`` over the pairs, a sort of row records several times slower.
+    """
+    tris = np.asarray(triangles, dtype=np.int64)
+    if len(tris) == 0:
+        return np.zeros((0, 2), np.int64)
+    edges = np.sort(tris[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
+    n = int(edges.max()) + 1
+    keys, counts = np.unique(edges[:, 0] * n + edges[:, 1], return_counts=True)
+    once = keys[counts == 1]
+    return np.stack([once // n, once % n], axis=1)
+
+
+def boundary_vertices(triangles: np.ndarray, n_vertices: int) -> np.ndarray:
+    """(N,) bool: the vertex is on an edge that only one triangle has (an opening's rim)."""
+    out = np.zeros(n_vertices, dtype=bool)
+    out[boundary_edges(triangles).ravel()] = True
+    return out
 
 
 def corner_index(triangles: np.ndarray) -> np.ndarray:

@@ -33,6 +33,7 @@ import numpy as np
 from scipy.optimize import linprog
 
 from puppeteer.face import bspline
+from puppeteer.face.geometry import boundary_vertices
 from puppeteer.face.mesh import FaceMesh
 from puppeteer.face.mouth_config import LipParams
 from puppeteer.face.mouth_frame import TAU, MouthFrame
@@ -123,15 +124,6 @@ def _second_differences(nu: int, nv: int) -> np.ndarray:
                 r[index[j, i]] = -2.0
                 rows.append(r)
     return np.array(rows)
-
-
-def boundary_vertices(triangles: np.ndarray, n_vertices: int) -> np.ndarray:
-    """(N,) bool: vertices on an edge used by one triangle only (the openings' rims)."""
-    edges = np.sort(np.asarray(triangles, dtype=np.int64)[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
-    unique, counts = np.unique(edges, axis=0, return_counts=True)
-    out = np.zeros(n_vertices, dtype=bool)
-    out[unique[counts == 1].ravel()] = True
-    return out
 
 
 class LipSurface:

@@ -18,19 +18,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from puppeteer.face.geometry import boundary_vertices
 from puppeteer.face.mesh import REGION_NUMBER, FaceMesh
 
 SIDES = ("right", "left")
 SIGN = {"right": -1.0, "left": 1.0}
-
-
-def boundary_mask(triangles: np.ndarray, n: int) -> np.ndarray:
-    """(n,) True for vertices on an edge that belongs to one triangle only (the eye openings)."""
-    edges = np.sort(np.asarray(triangles, np.int64)[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
-    unique, counts = np.unique(edges, axis=0, return_counts=True)
-    out = np.zeros(n, bool)
-    out[unique[counts == 1].ravel()] = True
-    return out
 
 
 def near(vertices: np.ndarray, point, radius: float, front: float = 0.0) -> np.ndarray:
@@ -81,7 +73,7 @@ def features(mesh: FaceMesh, normals: np.ndarray, iris_radius: float, ala=(1.25,
     """
     v = mesh.vertices
     n = mesh.n_vertices
-    edge = boundary_mask(mesh.triangles, n)
+    edge = boundary_vertices(mesh.triangles, n)
     lm = mesh.landmarks
     brows = mesh.subregions["eyebrows"]
     out: dict[str, dict] = {k: {} for k in ("centre", "up", "lo", "bi", "bm", "bo", "ala", "io",

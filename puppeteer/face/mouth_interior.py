@@ -24,7 +24,7 @@ from puppeteer.face.jaw import lip_share
 from puppeteer.face.mesh import FaceMesh
 from puppeteer.face.mouth_config import MouthConfig, default_config
 from puppeteer.face.mouth_frame import MouthFrame
-from puppeteer.face.lips import boundary_vertices
+from puppeteer.face.geometry import boundary_vertices
 
 # The bag's inner rings: (half-width X, height above Y_up and below Y_down the seam, depth of
 # the ring's middle below the seam's z, how far it recedes at its sides: z = z0 - K x^2, and

@@ -22,7 +22,7 @@ import moderngl
 import numpy as np
 import scipy.sparse as sp
 
-from puppeteer.face.geometry import normalise, vertex_normals
+from puppeteer.face.geometry import boundary_edges, normalise, vertex_normals
 from puppeteer.face.mesh import FaceMesh
 from puppeteer.render.camera import Camera, gl
 from puppeteer.render.lights import Studio, srgb_to_linear
@@ -59,17 +59,17 @@ BARE = 0.12                     # the inner part of each margin without lashes
 def _margins(mesh: FaceMesh) -> list[tuple[np.ndarray, bool, float]]:
     """(margin vertices from the inner canthus to the outer, upper?, side) for each lid."""
     n = mesh.n_vertices
-    out = []
+    out: list[tuple[np.ndarray, bool, float]] = []
+    if not all(f"eye_{side}_center" in mesh.landmarks for side in ("right", "left")):
+        return out
+    edges = boundary_edges(mesh.triangles)
+    every = boundary_loops(mesh.triangles, n)
     for side_name, sign in (("right", -1.0), ("left", 1.0)):
-        key = f"eye_{side_name}_center"
-        if key not in mesh.landmarks:
-            return []
-        centre = np.asarray(mesh.landmarks[key])
-        loops = [loop for loop in boundary_loops(mesh.triangles, n)
-                 if np.linalg.norm(mesh.vertices[loop, :2].mean(axis=0) - centre[:2]) < 1.0]
+        centre = np.asarray(mesh.landmarks[f"eye_{side_name}_center"])
+        loops = [loop for loop in every if np.linalg.norm(mesh.vertices[loop, :2].mean(axis=0) - centre[:2]) < 1.0]
         if not loops:
             return []
-        loop = _ordered(max(loops, key=len), mesh.triangles)
+        loop = _ordered(max(loops, key=len), edges)
         xy = mesh.vertices[loop, :2]
         lateral = (xy[:, 0] - centre[0]) * sign              # increases towards the outer canthus
         inner, outer = int(np.argmin(lateral)), int(np.argmax(lateral))
@@ -82,13 +82,11 @@ def _margins(mesh: FaceMesh) -> list[tuple[np.ndarray, bool, float]]:
     return out
 
 
-def _ordered(loop: np.ndarray, triangles: np.ndarray) -> np.ndarray:
-    """The vertices of one boundary loop in their order round it."""
-    tris = np.asarray(triangles, dtype=np.int64)
-    edges = np.sort(tris[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
-    unique, counts = np.unique(edges, axis=0, return_counts=True)
+def _ordered(loop: np.ndarray, edges: np.ndarray) -> np.ndarray:
+    """The vertices of one boundary loop in their order round it (``edges``: the mesh's
+    boundary edges, geometry.boundary_edges)."""
     members = set(loop.tolist())
-    boundary = [e for e in unique[counts == 1].tolist() if e[0] in members]
+    boundary = [e for e in edges.tolist() if e[0] in members]
     nxt: dict[int, list[int]] = {}
     for a, b in boundary:
         nxt.setdefault(a, []).append(b)

@@ -17,6 +17,7 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
+from puppeteer.face.geometry import boundary_edges
 from puppeteer.render.camera import Camera
 
 Rect = tuple[int, int, int, int]
@@ -28,9 +29,7 @@ def boundary_loops(triangles: np.ndarray, n_vertices: int | None = None) -> list
     if len(tris) == 0:
         return []
     n = int(tris.max()) + 1 if n_vertices is None else n_vertices
-    edges = np.sort(tris[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
-    unique, counts = np.unique(edges, axis=0, return_counts=True)
-    boundary = unique[counts == 1]
+    boundary = boundary_edges(tris)
     if len(boundary) == 0:
         return []
     graph = coo_matrix((np.ones(len(boundary)), (boundary[:, 0], boundary[:, 1])), shape=(n, n))

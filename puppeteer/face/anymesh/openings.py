@@ -30,7 +30,7 @@ from scipy.sparse.csgraph import connected_components, dijkstra
 
 from puppeteer.errors import UserError
 from puppeteer.face.anymesh.topology import edges_of
-from puppeteer.face.eyelids.geometry import boundary_vertices
+from puppeteer.face.geometry import boundary_vertices
 
 MAX_CUT = 0.08          # share of the surface area an opening may remove
 OPENINGS = {

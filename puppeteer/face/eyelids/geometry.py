@@ -32,19 +32,10 @@ import scipy.sparse.linalg as spla
 from scipy.spatial import cKDTree
 
 from puppeteer.errors import UserError
+from puppeteer.face.geometry import boundary_vertices
 from puppeteer.face.mesh import REGION_NUMBER, FaceMesh
 
 SIDE_SIGN = {"right": -1.0, "left": 1.0}   # x of the temple side of each eye, relative to its centre
-
-
-def boundary_vertices(triangles: np.ndarray, n_vertices: int) -> np.ndarray:
-    """(N,) bool: the vertex is on an edge that only one triangle has."""
-    tris = np.asarray(triangles, dtype=np.int64)
-    edges = np.sort(tris[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
-    unique, counts = np.unique(edges, axis=0, return_counts=True)
-    out = np.zeros(n_vertices, dtype=bool)
-    out[unique[counts == 1].reshape(-1)] = True
-    return out
 
 
 def adjacency(triangles: np.ndarray, n_vertices: int) -> sp.csr_matrix:

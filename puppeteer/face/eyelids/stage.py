@@ -46,7 +46,8 @@ import numpy as np
 
 from puppeteer.face.eyelids import coupling, pose
 from puppeteer.face.eyelids.config import LidConfig, default_config
-from puppeteer.face.eyelids.geometry import adjacency, boundary_vertices, eye_lids, symmetrised
+from puppeteer.face.eyelids.geometry import adjacency, eye_lids, symmetrised
+from puppeteer.face.geometry import boundary_vertices
 from puppeteer.face.eyelids.kernels import EyeballGuard, LidPose, SqueezeZone
 from puppeteer.face.eyelids.sphincter import zone
 from puppeteer.face.eyes import SIDES, EyeModel
