@@ -274,3 +274,33 @@ def test_no_folds_on_the_face_front(lod):
     # the inner upper lids, where the fold was, curve gently
     eyes = front & (np.abs(np.abs(mid[:, 0]) - 2.45) < 0.6) & (np.abs(mid[:, 1] - 3.4) < 0.6)
     assert eyes.sum() > 50 and angle[eyes].max() < 60.0
+
+
+def test_processes_that_find_the_cache_empty_build_the_head_once(tmp_path, monkeypatch, egg):
+    # Two builders at once against an empty cache (two threads, each with its own open lock
+    # file, so the flock conflicts as between processes): the first builds and saves while the
+    # second waits on the lock, then loads the first one's file instead of building again.
+    import threading
+    import time
+
+    from puppeteer.face import head as head_package
+    from puppeteer.face.head import build as build_module
+    monkeypatch.setenv("PUPPETEER_CACHE", str(tmp_path))
+    builds = []
+
+    def slow_build(params, lod):
+        builds.append(lod)
+        time.sleep(0.3)                  # long enough for the other thread to reach the lock
+        return egg
+
+    monkeypatch.setattr(build_module, "build", slow_build)
+    got = []
+    threads = [threading.Thread(target=lambda: got.append(head_package.build_head.__wrapped__(0))) for _ in range(2)]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join(30)
+    assert builds == [0] and len(got) == 2
+    same_mesh(got[0], egg)
+    same_mesh(got[1], egg)
+    assert [p.suffix for p in tmp_path.iterdir() if p.suffix == ".npz"] == [".npz"]

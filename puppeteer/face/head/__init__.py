@@ -13,6 +13,8 @@ from __future__ import annotations
 import hashlib
 import io
 import os
+from collections.abc import Iterator
+from contextlib import contextmanager
 from functools import cache
 from pathlib import Path
 from typing import Any
@@ -84,12 +86,43 @@ def build_head(lod: int = 0) -> FaceMesh:
         return _load(path)
     except (OSError, ValueError, KeyError):
         pass
-    from puppeteer.face.head.build import build  # noqa: PLC0415 - build.py imports this package: a cycle at module level
-    mesh = build(head_params(), lod)
-    for arr in (mesh.vertices, mesh.triangles, mesh.region, mesh.tint, *mesh.outline.values()):
-        arr.setflags(write=False)
-    try:
-        _save(mesh, path)
-    except OSError:
-        pass   # a read-only home only costs the rebuild next time
+    with _building(path):
+        try:
+            return _load(path)      # another process built it while this one waited
+        except (OSError, ValueError, KeyError):
+            pass
+        from puppeteer.face.head.build import build  # noqa: PLC0415 - build.py imports this package: a cycle at module level
+        mesh = build(head_params(), lod)
+        for arr in (mesh.vertices, mesh.triangles, mesh.region, mesh.tint, *mesh.outline.values()):
+            arr.setflags(write=False)
+        try:
+            _save(mesh, path)
+        except OSError:
+            pass   # a read-only home only costs the rebuild next time
     return mesh
+
+
+@contextmanager
+def _building(path: Path) -> Iterator[None]:
+    """Hold an exclusive lock beside the cache file while the head is built.
+
+    Processes that start together with an empty cache (the batch pool's workers, the test
+    suite's workers, two live windows) would otherwise each spend the 20-30 s build on the same
+    head; with the lock the first builds it and the others wait for it and load its file. Where
+    no lock can be taken (no fcntl, a read-only cache folder) each process builds, as before.
+    """
+    try:
+        import fcntl  # noqa: PLC0415 - POSIX only; elsewhere every process builds for itself
+        path.parent.mkdir(parents=True, exist_ok=True)
+        handle = open(path.with_suffix(".lock"), "a+b")
+    except (ImportError, OSError):
+        yield
+        return
+    try:
+        try:
+            fcntl.flock(handle.fileno(), fcntl.LOCK_EX)
+        except OSError:
+            pass        # a file system without locks: build without waiting
+        yield
+    finally:
+        handle.close()  # closing releases the lock
