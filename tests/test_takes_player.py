@@ -163,10 +163,11 @@ def test_the_record_action_of_a_mapping_starts_and_stops_takes(tmp_path):
     assert take.complete and take.n_frames == 4
 
 
-def test_play_offscreen_writes_the_frame_at_the_position(tmp_path, openface_csv):
+def test_play_offscreen_writes_the_frame_at_the_position(tmp_path, openface_csv, cli):
+    # in this process; the play command through a fresh interpreter is the two tests below
     out = tmp_path / "last.png"
-    done = run_cli("play", str(openface_csv), "--offscreen", "--frames", "3", "--size", "160x120", "--start", "7.3",
-                   "--screenshot", str(out))
+    done = cli("play", str(openface_csv), "--offscreen", "--frames", "3", "--size", "160x120", "--start", "7.3",
+               "--screenshot", str(out))
     assert done.returncode == 0, done.stderr
     from PIL import Image
     assert Image.open(out).size == (160, 120)
