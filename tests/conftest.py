@@ -65,12 +65,17 @@ def openface_csv(tmp_path_factory):
     return write_openface(tmp_path_factory.mktemp("openface") / "clip.csv")
 
 
+_SESSION_GL: list = []      # the gl_ctx context once made (the cli fixture makes it current again)
+
+
 @pytest.fixture(scope="session")
 def gl_ctx():
     """One headless EGL context for the whole session (creating one takes tens of ms)."""
     from puppeteer.render.context import headless_context
     ctx = headless_context()
+    _SESSION_GL.append(ctx)
     yield ctx
+    _SESSION_GL.remove(ctx)
     ctx.release()
 
 
@@ -153,7 +158,11 @@ def cli(capsys):
     (returncode, stdout, stderr): the command's own ``main``, its output and exit status, without
     the two seconds of CPU a fresh interpreter spends importing the package. For what a command
     says and returns; every command keeps at least one test through ``python -m puppeteer``
-    (tests/takes_support.run_cli and the like), the path a user takes."""
+    (tests/takes_support.run_cli and the like), the path a user takes.
+
+    A command that draws makes and releases a context of its own, which leaves no context
+    current; the session's (gl_ctx) is made current again afterwards, as it was when the command
+    ran in another process: a module's GL fixture made next draws in it."""
     import subprocess
 
     from puppeteer.cli.main import main
@@ -165,6 +174,9 @@ def cli(capsys):
             code = main(args)
         except SystemExit as exc:           # argparse's own errors, as the interpreter exits
             code = exc.code if isinstance(exc.code, int) else 1
+        finally:
+            for ctx in _SESSION_GL:
+                ctx.__enter__()
         out, err = capsys.readouterr()
         return subprocess.CompletedProcess(["puppeteer", *args], code, out, err)
     return run
