@@ -8,6 +8,7 @@ test says so for every package pair as well, so a future layer change cannot let
 """
 
 import ast
+import functools
 from pathlib import Path
 
 import pytest
@@ -60,8 +61,10 @@ def imports(path: Path) -> list[tuple[int, str]]:
     return found
 
 
-def edges() -> list[tuple[str, str, str]]:
-    """(importing unit, imported unit, 'file:line') for every import across units."""
+@functools.cache
+def edges() -> tuple[tuple[str, str, str], ...]:
+    """(importing unit, imported unit, 'file:line') for every import across units (read once
+    for the module's tests: parsing the whole package is seconds of CPU)."""
     out = []
     for path in sorted(PACKAGE.rglob("*.py")):
         module = ".".join(("puppeteer", *path.relative_to(PACKAGE).with_suffix("").parts))
@@ -69,7 +72,7 @@ def edges() -> list[tuple[str, str, str]]:
         for line, target in imports(path):
             if unit(target) != source:
                 out.append((source, unit(target), f"{path.relative_to(PACKAGE.parent)}:{line}"))
-    return out
+    return tuple(out)
 
 
 def test_every_unit_of_the_package_has_a_layer():
