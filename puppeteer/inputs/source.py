@@ -89,6 +89,7 @@ class InputSource:
         self._thread: threading.Thread | None = None
         self._status_lock = threading.Lock()
         self._changed = threading.Condition()
+        self._waiting = 0             # wait_until callers now: the reader wakes them after each read
 
     # -- public API ------------------------------------------------------------------------
     def start(self) -> "InputSource":
@@ -172,10 +173,16 @@ class InputSource:
     def wait_until(self, predicate, timeout: float) -> bool:
         """Block until ``predicate()`` is true (re-checked on every change) or ``timeout``.
 
-        For tests and headless tools that must wait for 'connected' or 'lost' without sleeping.
+        For tests and headless tools that must wait for 'connected' or 'lost' without sleeping,
+        or for the counters (events, bad, reads): while anyone waits, the reader wakes them after
+        every read, so a wait for the last events ends when they arrive, not at ``timeout``.
         """
         with self._changed:
-            return self._changed.wait_for(predicate, timeout)
+            self._waiting += 1
+            try:
+                return self._changed.wait_for(predicate, timeout)
+            finally:
+                self._waiting -= 1
 
     @property
     def junk_only(self) -> bool:
@@ -240,6 +247,8 @@ class InputSource:
                 cpu, count, bad = time.thread_time(), self.events, self.bad.total()
                 self.emit_all(self._read(self.read_timeout))
                 self._judge(self.events - count, self.bad.total() - bad)
+                if self._waiting:       # one attribute read per read when nobody waits
+                    self._notify()
                 budget = self._spend(budget, time.thread_time() - cpu)
             except DeviceLost as exc:
                 opened = self._lose(str(exc))
