@@ -305,9 +305,20 @@ class HeadShape:
             h = self.face_height(xs, ys)
             bs = bs + ws * np.maximum(zs - h + f["carve_depth"] - bs, 0)
             body[need] = bs
-            hx = (self.face_height(xs + eps, ys) - self.face_height(xs - eps, ys)) / (2 * eps)
-            hy = (self.face_height(xs, ys + eps) - h) / eps
-            face[need] = np.maximum((zs - h) / np.sqrt(1 + hx * hx + hy * hy), back[need])
+            # The slope (three more evaluations) only divides z - h by sqrt(1 + slope^2) >= 1,
+            # which in IEEE arithmetic too leaves it at least min(z - h, 0): where that bound
+            # (or the back face) already gives the union a blend weight of 1, the union is the
+            # body exactly, and the bound stands in for the slab's distance.
+            zh, bk = zs - h, back[need]
+            low = np.maximum(np.minimum(zh, 0.0), bk)
+            slope = np.clip(0.5 + 0.5 * (low - bs) / k, 0.0, 1.0) < 1.0
+            fs = low
+            if slope.any():
+                xg, yg = xs[slope], ys[slope]
+                hx = (self.face_height(xg + eps, yg) - self.face_height(xg - eps, yg)) / (2 * eps)
+                hy = (self.face_height(xg, yg + eps) - h[slope]) / eps
+                fs[slope] = np.maximum(zh[slope] / np.sqrt(1 + hx * hx + hy * hy), bk[slope])
+            face[need] = fs
         return smooth_union(body, face, k)
 
     def cast(self, directions: np.ndarray, r_max: float = 28.0, coarse: int = 70,
