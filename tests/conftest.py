@@ -65,12 +65,17 @@ def openface_csv(tmp_path_factory):
     return write_openface(tmp_path_factory.mktemp("openface") / "clip.csv")
 
 
+_SESSION_GL: list = []      # the gl_ctx context once made (the cli fixture makes it current again)
+
+
 @pytest.fixture(scope="session")
 def gl_ctx():
     """One headless EGL context for the whole session (creating one takes tens of ms)."""
     from puppeteer.render.context import headless_context
     ctx = headless_context()
+    _SESSION_GL.append(ctx)
     yield ctx
+    _SESSION_GL.remove(ctx)
     ctx.release()
 
 
@@ -145,3 +150,33 @@ def xvfb_display():
             os.environ["DISPLAY"] = old
         server.terminate()
         server.wait(timeout=10)
+
+
+@pytest.fixture
+def cli(capsys):
+    """``puppeteer ARGS`` run in this process, its result shaped as ``subprocess.run`` gives it
+    (returncode, stdout, stderr): the command's own ``main``, its output and exit status, without
+    the two seconds of CPU a fresh interpreter spends importing the package. For what a command
+    says and returns; every command keeps at least one test through ``python -m puppeteer``
+    (tests/takes_support.run_cli and the like), the path a user takes.
+
+    A command that draws makes and releases a context of its own, which leaves no context
+    current; the session's (gl_ctx) is made current again afterwards, as it was when the command
+    ran in another process: a module's GL fixture made next draws in it."""
+    import subprocess
+
+    from puppeteer.cli.main import main
+
+    def run(*argv) -> subprocess.CompletedProcess:
+        args = [str(a) for a in argv]
+        capsys.readouterr()
+        try:
+            code = main(args)
+        except SystemExit as exc:           # argparse's own errors, as the interpreter exits
+            code = exc.code if isinstance(exc.code, int) else 1
+        finally:
+            for ctx in _SESSION_GL:
+                ctx.__enter__()
+        out, err = capsys.readouterr()
+        return subprocess.CompletedProcess(["puppeteer", *args], code, out, err)
+    return run
