@@ -79,6 +79,18 @@ def gl_ctx():
     ctx.release()
 
 
+@pytest.hookimpl(hookwrapper=True)
+def pytest_fixture_setup(fixturedef, request):
+    """Make the session's context current before any fixture that takes ``gl_ctx`` builds its GL
+    objects. A module- or session-scoped fixture (a module's renderer) is set up before the
+    function-scoped ``_gl_ctx_current`` below runs, and a test of another module in this worker
+    may have left another context current, or none (a command run in-process that made and
+    released its own): the fixture's objects would then belong to no context the tests draw in."""
+    if "gl_ctx" in fixturedef.argnames and _SESSION_GL:
+        _SESSION_GL[0].__enter__()
+    yield
+
+
 @pytest.fixture(autouse=True)
 def _gl_ctx_current(request):
     """Make the session's context current for each test that uses it: a test before it in the
